@@ -1,0 +1,365 @@
+//! Box commands: region, create_box, read_data.
+
+use crate::domain::{BoxBounds, Region};
+use crate::error::{InputError, Result, Span};
+use crate::particles::NewParticle;
+use crate::script::Args;
+use crate::simulation::Simulation;
+use std::sync::Arc;
+
+/// `region ID style args [side in|out] [units box]`.
+pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let id_word = args.peek().cloned();
+    let bounds = sim.world.domain.bounds.clone();
+    let region = Region::parse(args, bounds.as_ref())?;
+    if sim.world.region(&region.id).is_some() {
+        let span = id_word.map(|w| w.span).unwrap_or_else(|| args.end_span());
+        return Err(InputError::at(
+            span,
+            format!("region {} is already defined", region.id),
+        ));
+    }
+    sim.world.regions.push(region);
+    Ok(())
+}
+
+fn set_box(sim: &mut Simulation, bounds: BoxBounds, ntypes: usize, span: &Span) -> Result<()> {
+    if sim.world.domain.bounds.is_some() {
+        return Err(InputError::at(
+            span.clone(),
+            "the simulation box already exists (use clear to start again)",
+        ));
+    }
+    for d in 0..3 {
+        if bounds.hi[d] <= bounds.lo[d] {
+            return Err(InputError::at(
+                span.clone(),
+                "the box must have hi > lo in every dimension",
+            ));
+        }
+    }
+    sim.world.domain.bounds = Some(bounds.clone());
+    sim.world.domain.initial = Some(bounds);
+    sim.world.domain.ntypes = ntypes;
+    Ok(())
+}
+
+/// `create_box N REGION`.
+pub fn create_box(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let ntypes = args.positive("number of atom types")?;
+    let w = args.word("region ID")?;
+    let region = sim
+        .world
+        .region(&w.text)
+        .ok_or_else(|| InputError::at(w.span.clone(), format!("unknown region '{}'", w.text)))?;
+    let b = region.bounding_box().ok_or_else(|| {
+        InputError::at(
+            w.span.clone(),
+            format!(
+                "region {} is unbounded and cannot define the box: use a block",
+                w.text
+            ),
+        )
+    })?;
+    args.finish()?;
+    set_box(sim, b, ntypes, &w.span)
+}
+
+/// A line of a data file with its words and their spans.
+struct DataLine {
+    words: Vec<(String, Span)>,
+}
+
+fn data_lines(file: &str, text: &str) -> Vec<DataLine> {
+    let file: Arc<str> = file.into();
+    text.lines()
+        .enumerate()
+        .map(|(i, raw)| {
+            let body = raw.split('#').next().unwrap_or("");
+            let text: Arc<str> = raw.into();
+            let mut words = Vec::new();
+            let mut col = 0;
+            for part in body.split(|c: char| c.is_whitespace()) {
+                if !part.is_empty() {
+                    words.push((
+                        part.to_string(),
+                        Span {
+                            file: file.clone(),
+                            line: i + 1,
+                            col: col + 1,
+                            len: part.chars().count(),
+                            text: text.clone(),
+                        },
+                    ));
+                }
+                col += part.chars().count() + 1;
+            }
+            DataLine { words }
+        })
+        .collect()
+}
+
+fn num(w: &(String, Span), what: &str) -> Result<f64> {
+    w.0.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| {
+            InputError::at(
+                w.1.clone(),
+                format!("expected a number for {what}, found '{}'", w.0),
+            )
+        })
+}
+
+fn int(w: &(String, Span), what: &str) -> Result<i64> {
+    w.0.parse::<i64>().map_err(|_| {
+        InputError::at(
+            w.1.clone(),
+            format!("expected an integer for {what}, found '{}'", w.0),
+        )
+    })
+}
+
+/// `read_data FILE`: granular data file (header counts and box, `Atoms` as
+/// `id type diameter density x y z [ix iy iz]`, optional `Velocities` as
+/// `id vx vy vz wx wy wz`).
+pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let fw = args.word("data file name")?;
+    if let Some(k) = args.peek() {
+        return Err(InputError::at(
+            k.span.clone(),
+            format!(
+                "read_data keyword '{}' is not supported yet by granroast",
+                k.text
+            ),
+        ));
+    }
+    let text = std::fs::read_to_string(&fw.text).map_err(|e| {
+        InputError::at(
+            fw.span.clone(),
+            format!("cannot read data file {}: {e}", fw.text),
+        )
+    })?;
+    let lines = data_lines(&fw.text, &text);
+    let mut natoms: Option<i64> = None;
+    let mut ntypes: Option<usize> = None;
+    let mut lo = [-0.5; 3];
+    let mut hi = [0.5; 3];
+    let mut k = 1; // first line is the title
+                   // header
+    while k < lines.len() {
+        let ws = &lines[k].words;
+        if ws.is_empty() {
+            k += 1;
+            continue;
+        }
+        let kw: Vec<&str> = ws.iter().skip(1).map(|w| w.0.as_str()).collect();
+        match kw.as_slice() {
+            ["atoms"] => natoms = Some(int(&ws[0], "number of atoms")?),
+            ["atom", "types"] => {
+                let n = int(&ws[0], "number of atom types")?;
+                if n < 1 {
+                    return Err(InputError::at(
+                        ws[0].1.clone(),
+                        "the number of atom types must be at least 1",
+                    ));
+                }
+                ntypes = Some(n as usize);
+            }
+            [_, "xlo", "xhi"] | [_, "ylo", "yhi"] | [_, "zlo", "zhi"] => {
+                let d = (ws[2].0.as_bytes()[0] - b'x') as usize;
+                lo[d] = num(&ws[0], "box lower bound")?;
+                hi[d] = num(&ws[1], "box upper bound")?;
+            }
+            ["bonds"]
+            | ["angles"]
+            | ["dihedrals"]
+            | ["impropers"]
+            | ["bond", "types"]
+            | ["angle", "types"]
+            | ["dihedral", "types"]
+            | ["improper", "types"]
+            | ["extra", "bond", "per", "atom"] => {
+                if int(&ws[0], "count")? != 0 {
+                    return Err(InputError::at(
+                        ws[1].1.clone(),
+                        "bonds and angles are not supported by granroast",
+                    ));
+                }
+            }
+            [_, "xy", "xz", "yz"] => {
+                return Err(InputError::at(
+                    ws[3].1.clone(),
+                    "triclinic boxes are not supported yet by granroast",
+                ));
+            }
+            _ => break,
+        }
+        k += 1;
+    }
+    let Some(natoms) = natoms else {
+        return Err(InputError::at(
+            fw.span.clone(),
+            format!("data file {}: missing the 'N atoms' header line", fw.text),
+        ));
+    };
+    let Some(ntypes) = ntypes else {
+        return Err(InputError::at(
+            fw.span.clone(),
+            format!(
+                "data file {}: missing the 'N atom types' header line",
+                fw.text
+            ),
+        ));
+    };
+    if sim.world.domain.bounds.is_none() {
+        set_box(sim, BoxBounds { lo, hi }, ntypes, &fw.span)?;
+    } else {
+        return Err(InputError::at(
+            fw.span.clone(),
+            "the simulation box already exists: read_data must create it",
+        ));
+    }
+    let first_new = sim.world.particles.nlocal;
+    let mut read_atoms = 0i64;
+    let mut velocities: Vec<(usize, Span)> = Vec::new();
+    while k < lines.len() {
+        let ws = &lines[k].words;
+        if ws.is_empty() {
+            k += 1;
+            continue;
+        }
+        let section = ws[0].0.as_str();
+        let span = ws[0].1.clone();
+        k += 1;
+        match section {
+            "Atoms" => {
+                while k < lines.len() && read_atoms < natoms {
+                    let ws = &lines[k].words;
+                    k += 1;
+                    if ws.is_empty() {
+                        continue;
+                    }
+                    if ws.len() != 7 && ws.len() != 10 {
+                        return Err(InputError::at(
+                            ws[0].1.clone(),
+                            format!(
+                                "Atoms line has {} values: atom_style granular expects 'id type diameter density x y z' (optionally ix iy iz)",
+                                ws.len()
+                            ),
+                        ));
+                    }
+                    let tag = int(&ws[0], "atom ID")?;
+                    if tag < 1 {
+                        return Err(InputError::at(ws[0].1.clone(), "atom IDs must be positive"));
+                    }
+                    let kind = int(&ws[1], "atom type")?;
+                    if kind < 1 || kind as usize > ntypes {
+                        return Err(InputError::at(
+                            ws[1].1.clone(),
+                            format!("atom type {kind} is out of range: the file declares {ntypes} atom type(s)"),
+                        ));
+                    }
+                    let diameter = num(&ws[2], "diameter")?;
+                    if diameter <= 0.0 {
+                        return Err(InputError::at(ws[2].1.clone(), "diameter must be positive"));
+                    }
+                    let density = num(&ws[3], "density")?;
+                    if density <= 0.0 {
+                        return Err(InputError::at(ws[3].1.clone(), "density must be positive"));
+                    }
+                    let x = [num(&ws[4], "x")?, num(&ws[5], "y")?, num(&ws[6], "z")?];
+                    let mut image = [0i32; 3];
+                    if ws.len() == 10 {
+                        for d in 0..3 {
+                            image[d] = int(&ws[7 + d], "image flag")? as i32;
+                        }
+                    }
+                    let p = &mut sim.world.particles;
+                    if p.tag[..p.nlocal].contains(&tag) {
+                        return Err(InputError::at(
+                            ws[0].1.clone(),
+                            format!("duplicate atom ID {tag}"),
+                        ));
+                    }
+                    p.push_local(
+                        NewParticle {
+                            tag,
+                            kind: kind as usize,
+                            radius: 0.5 * diameter,
+                            density,
+                            x,
+                            v: [0.0; 3],
+                            omega: [0.0; 3],
+                        },
+                        1,
+                    );
+                    let n = p.nlocal - 1;
+                    p.image[n] = image;
+                    read_atoms += 1;
+                }
+                if read_atoms < natoms {
+                    return Err(InputError::at(
+                        span,
+                        format!("the Atoms section has {read_atoms} lines but the header says {natoms} atoms"),
+                    ));
+                }
+            }
+            "Velocities" => {
+                let mut count = 0;
+                while k < lines.len() && count < natoms {
+                    let ws = &lines[k].words;
+                    k += 1;
+                    if ws.is_empty() {
+                        continue;
+                    }
+                    if ws.len() != 7 {
+                        return Err(InputError::at(
+                            ws[0].1.clone(),
+                            format!(
+                                "Velocities line has {} values: expected 'id vx vy vz wx wy wz'",
+                                ws.len()
+                            ),
+                        ));
+                    }
+                    let tag = int(&ws[0], "atom ID")?;
+                    let p = &mut sim.world.particles;
+                    let Some(i) = (first_new..p.nlocal).find(|&i| p.tag[i] == tag) else {
+                        return Err(InputError::at(
+                            ws[0].1.clone(),
+                            format!("Velocities for unknown atom ID {tag}"),
+                        ));
+                    };
+                    for d in 0..3 {
+                        p.v[i][d] = num(&ws[1 + d], "velocity")?;
+                        p.omega[i][d] = num(&ws[4 + d], "angular velocity")?;
+                    }
+                    velocities.push((i, ws[0].1.clone()));
+                    count += 1;
+                }
+            }
+            "Masses" | "Bonds" | "Angles" | "Dihedrals" | "Impropers" | "Pair" => {
+                return Err(InputError::at(
+                    span,
+                    format!("data file section '{section}' is not supported by granroast"),
+                ));
+            }
+            _ => {
+                return Err(InputError::at(
+                    span,
+                    format!("unknown data file section '{section}': expected Atoms or Velocities"),
+                ));
+            }
+        }
+    }
+    let msg = format!(
+        "  read_data {}: {} atoms, {} velocities, {} atom types",
+        fw.text,
+        read_atoms,
+        velocities.len(),
+        ntypes
+    );
+    sim.log.line(&msg);
+    sim.world.neighbor.force_rebuild = true;
+    Ok(())
+}

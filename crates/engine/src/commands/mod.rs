@@ -1,0 +1,165 @@
+//! The command table: every script command granroast understands, in one
+//! plain, greppable list, and the dispatcher.
+//!
+//! A command is a function `fn(&mut Simulation, &mut Args) -> Result<()>`; it
+//! reads its own words with the argument cursor and must consume all of
+//! them. Adding a command: write the function in the file of its kind and add
+//! one line to [`COMMANDS`] and a page under docs/commands/.
+
+mod box_cmds;
+mod output_cmds;
+mod particle_cmds;
+mod run_cmds;
+mod script_cmds;
+mod setup_cmds;
+
+use crate::error::{InputError, Result};
+use crate::script::{Args, Line};
+use crate::simulation::Simulation;
+
+/// A command's implementation.
+pub type Command = fn(&mut Simulation, &mut Args) -> Result<()>;
+
+/// Every command, by name.
+pub const COMMANDS: &[(&str, Command)] = &[
+    ("atom_modify", setup_cmds::atom_modify),
+    ("atom_style", setup_cmds::atom_style),
+    ("boundary", setup_cmds::boundary),
+    ("clear", script_cmds::clear),
+    ("comm_modify", setup_cmds::comm_modify),
+    ("communicate", setup_cmds::communicate),
+    ("compute", run_cmds::compute),
+    ("create_box", box_cmds::create_box),
+    ("delete_atoms", particle_cmds::delete_atoms),
+    ("dimension", setup_cmds::dimension),
+    ("displace_atoms", particle_cmds::displace_atoms),
+    ("dump", output_cmds::dump),
+    ("dump_modify", output_cmds::dump_modify),
+    ("echo", script_cmds::echo),
+    ("fix", run_cmds::fix),
+    ("group", particle_cmds::group),
+    ("include", script_cmds::include),
+    ("jump", script_cmds::jump),
+    ("label", script_cmds::label),
+    ("log", script_cmds::log),
+    ("neigh_modify", run_cmds::neigh_modify),
+    ("neighbor", run_cmds::neighbor),
+    ("newton", setup_cmds::newton),
+    ("next", script_cmds::next),
+    ("pair_coeff", run_cmds::pair_coeff),
+    ("pair_style", run_cmds::pair_style),
+    ("print", script_cmds::print),
+    ("processors", setup_cmds::processors),
+    ("read_data", box_cmds::read_data),
+    ("region", box_cmds::region),
+    ("reset_timestep", run_cmds::reset_timestep),
+    ("run", run_cmds::run),
+    ("set", particle_cmds::set),
+    ("thermo", output_cmds::thermo),
+    ("thermo_modify", output_cmds::thermo_modify),
+    ("thermo_style", output_cmds::thermo_style),
+    ("timestep", run_cmds::timestep),
+    ("uncompute", run_cmds::uncompute),
+    ("undump", output_cmds::undump),
+    ("unfix", run_cmds::unfix),
+    ("units", setup_cmds::units),
+    ("variable", script_cmds::variable),
+    ("velocity", particle_cmds::velocity),
+    ("write_dump", output_cmds::write_dump),
+];
+
+/// LIGGGHTS 3.8.0 commands granroast does not have yet (named as such in the error).
+pub const NOT_YET: &[&str] = &[
+    "angle_coeff",
+    "angle_style",
+    "bond_coeff",
+    "bond_style",
+    "change_box",
+    "create_atoms",
+    "delete_bonds",
+    "dihedral_style",
+    "fix_modify",
+    "if",
+    "improper_style",
+    "kspace_style",
+    "lattice",
+    "mass",
+    "min_style",
+    "minimize",
+    "neigh_modify_exclude",
+    "pair_modify",
+    "partition",
+    "python",
+    "quit",
+    "read_dump",
+    "read_restart",
+    "replicate",
+    "rerun",
+    "restart",
+    "run_style",
+    "shell",
+    "special_bonds",
+    "suffix",
+    "thermo_modify_lost",
+    "velocity_ramp",
+    "write_data",
+    "write_restart",
+    "write_restart_mesh",
+];
+
+/// Look a command up.
+pub fn find(name: &str) -> Option<Command> {
+    COMMANDS.iter().find(|(n, _)| *n == name).map(|(_, c)| *c)
+}
+
+/// Execute a parsed line.
+pub fn execute(sim: &mut Simulation, line: &Line) -> Result<()> {
+    let name = &line.words[0];
+    let cmd = match find(&name.text) {
+        Some(c) => c,
+        None => {
+            let msg = if NOT_YET.contains(&name.text.as_str()) {
+                format!(
+                    "the LIGGGHTS command '{}' is not supported yet by granroast",
+                    name.text
+                )
+            } else {
+                let near = nearest(&name.text);
+                format!(
+                    "unknown command '{}'{}",
+                    name.text,
+                    near.map(|n| format!(": did you mean '{n}'?"))
+                        .unwrap_or_default()
+                )
+            };
+            return Err(InputError::at(name.span.clone(), msg));
+        }
+    };
+    let mut args = Args::new(line, 1);
+    cmd(sim, &mut args)
+}
+
+/// The known command closest to a misspelt one (edit distance <= 2).
+fn nearest(name: &str) -> Option<&'static str> {
+    COMMANDS
+        .iter()
+        .map(|(n, _)| (*n, edit_distance(n, name)))
+        .filter(|(_, d)| *d <= 2)
+        .min_by_key(|(_, d)| *d)
+        .map(|(n, _)| n)
+}
+
+/// Levenshtein distance.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}

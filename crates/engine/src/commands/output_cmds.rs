@@ -1,0 +1,350 @@
+//! Output commands: thermo, thermo_style, thermo_modify, dump, dump_modify,
+//! undump, write_dump.
+
+use crate::error::{InputError, Result};
+use crate::output::cformat::Format;
+use crate::output::dump::{self, Dump};
+use crate::output::{thermo, values};
+use crate::script::{Args, Word};
+use crate::simulation::Simulation;
+use crate::world::LostPolicy;
+
+/// `thermo N`.
+pub fn thermo(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let n = args.usize("thermo output interval")?;
+    args.finish()?;
+    sim.thermo.every = n as i64;
+    Ok(())
+}
+
+fn check_keyword(sim: &Simulation, w: &Word) -> Result<()> {
+    let k = w.text.as_str();
+    if thermo::KEYWORDS.contains(&k) {
+        return Ok(());
+    }
+    let bad = |m: String| Err(InputError::at(w.span.clone(), m));
+    match values::parse_reference(k) {
+        None => bad(format!(
+            "unknown thermo keyword '{k}': granroast has {} and c_ID, c_ID[N], f_ID, f_ID[N], v_name",
+            thermo::KEYWORDS.join(" ")
+        )),
+        Some(Err(e)) => bad(e),
+        Some(Ok(r)) => match r.kind {
+            'c' if !sim.computes.iter().any(|c| c.header().id == r.id) => bad(format!("unknown compute ID '{}'", r.id)),
+            'f' if !sim.fixes.iter().any(|f| f.header().id == r.id) => bad(format!("unknown fix ID '{}'", r.id)),
+            'v' if !sim.variables.contains(r.id) => bad(format!("unknown variable '{}'", r.id)),
+            _ => Ok(()),
+        },
+    }
+}
+
+/// `thermo_style custom keywords...` (also `one`, the default columns).
+pub fn thermo_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let style = args.choice("thermo style", &["custom", "one", "multi"])?;
+    match style {
+        "one" => {
+            args.finish()?;
+            sim.thermo.keywords = vec!["step".into(), "atoms".into(), "ke".into()];
+        }
+        "multi" => {
+            return Err(
+                args.error_last("thermo_style multi is not supported yet by granroast: use custom")
+            )
+        }
+        _ => {
+            let mut keys = Vec::new();
+            while let Some(w) = args.peek() {
+                args.word("keyword")?;
+                check_keyword(sim, w)?;
+                keys.push(w.text.clone());
+            }
+            if keys.is_empty() {
+                return Err(args
+                    .error_next("missing argument: expected thermo keywords (step atoms ke ...)"));
+            }
+            sim.thermo.keywords = keys;
+        }
+    }
+    Ok(())
+}
+
+fn parse_format(w: &Word) -> Result<Format> {
+    Format::parse(&w.text).map_err(|e| InputError::at(w.span.clone(), format!("bad format: {e}")))
+}
+
+/// `thermo_modify lost ignore|warn|error | norm yes|no | format int|float|line|N fmt | flush yes|no`.
+pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    if args.is_done() {
+        return Err(
+            args.error_next("missing argument: expected a keyword (lost, norm, format, flush)")
+        );
+    }
+    while !args.is_done() {
+        match args.choice(
+            "thermo_modify keyword",
+            &[
+                "lost",
+                "norm",
+                "format",
+                "flush",
+                "every",
+                "temp",
+                "press",
+                "lost/bond",
+            ],
+        )? {
+            "lost" => {
+                sim.world.lost_policy =
+                    match args.choice("lost setting", &["ignore", "warn", "error"])? {
+                        "ignore" => LostPolicy::Ignore,
+                        "warn" => LostPolicy::Warn,
+                        _ => LostPolicy::Error,
+                    }
+            }
+            "norm" => sim.thermo.norm = args.yes_no("norm")?,
+            "flush" => {
+                args.yes_no("flush")?;
+            }
+            "format" => {
+                let which = args.word("format target (int, float, line or a column number)")?;
+                let fw = args.word("C format string")?;
+                match which.text.as_str() {
+                    "int" => sim.thermo.int_format = parse_format(fw)?,
+                    "float" => sim.thermo.float_format = parse_format(fw)?,
+                    "line" => {
+                        let parts: Vec<&str> = fw.text.split_whitespace().collect();
+                        let mut formats = Vec::new();
+                        for (k, part) in parts.iter().enumerate() {
+                            let f = Format::parse(part).map_err(|e| {
+                                InputError::at(fw.span.clone(), format!("bad format: {e}"))
+                            })?;
+                            formats.push((k + 1, f));
+                        }
+                        sim.thermo.column_formats = formats;
+                    }
+                    t => {
+                        let n = t.parse::<usize>().ok().filter(|&n| n >= 1).ok_or_else(|| {
+                            InputError::at(
+                                which.span.clone(),
+                                format!(
+                                    "expected int, float, line or a column number, found '{t}'"
+                                ),
+                            )
+                        })?;
+                        let f = parse_format(fw)?;
+                        sim.thermo.column_formats.retain(|(c, _)| *c != n);
+                        sim.thermo.column_formats.push((n, f));
+                    }
+                }
+            }
+            kw => {
+                return Err(args.error_last(format!(
+                    "thermo_modify {kw} is not supported yet by granroast"
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
+fn read_fields(sim: &Simulation, args: &mut Args) -> Result<Vec<String>> {
+    let mut fields = Vec::new();
+    while let Some(w) = args.peek() {
+        if w.text == "modify" {
+            break;
+        }
+        args.word("field")?;
+        values::check_per_particle(sim, &w.text).map_err(|m| InputError::at(w.span.clone(), m))?;
+        fields.push(w.text.clone());
+    }
+    if fields.is_empty() {
+        return Err(args.error_next("missing argument: expected dump fields (id type x y z ...)"));
+    }
+    Ok(fields)
+}
+
+/// `dump ID group custom N FILE fields...`.
+pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("dump ID")?;
+    let gw = args.word("group ID")?;
+    let group = sim.world.groups.require(&gw.text, &gw.span)?;
+    let sw = args.word("dump style (custom)")?;
+    match sw.text.as_str() {
+        "custom" => {}
+        "custom/vtk" | "atom/vtk" | "mesh/stl" | "mesh/vtk" | "atom" | "xyz" | "local"
+        | "image" | "movie" | "cfg" | "dcd" | "xtc" => {
+            return Err(InputError::at(
+                sw.span.clone(),
+                format!(
+                    "dump style {} is not supported yet by granroast: use custom",
+                    sw.text
+                ),
+            ))
+        }
+        o => {
+            return Err(InputError::at(
+                sw.span.clone(),
+                format!("unknown dump style '{o}': expected custom"),
+            ))
+        }
+    }
+    let every = args.positive("dump interval N")? as i64;
+    let file = args.str("dump file name")?.to_string();
+    let fields = read_fields(sim, args)?;
+    args.finish()?;
+    if sim.dumps.iter().any(|d| d.id == idw.text) {
+        return Err(InputError::at(
+            idw.span.clone(),
+            format!("dump {} already exists: undump it first", idw.text),
+        ));
+    }
+    sim.dumps
+        .push(Dump::new(idw.text.clone(), group, every, file, fields));
+    Ok(())
+}
+
+/// `dump_modify ID format "..." | sort id|off | first yes|no`.
+pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("dump ID")?;
+    let Some(k) = sim.dumps.iter().position(|d| d.id == idw.text) else {
+        return Err(InputError::at(
+            idw.span.clone(),
+            format!("unknown dump ID '{}'", idw.text),
+        ));
+    };
+    if args.is_done() {
+        return Err(args.error_next("missing argument: expected a keyword (format, sort)"));
+    }
+    while !args.is_done() {
+        match args.choice(
+            "dump_modify keyword",
+            &["format", "sort", "first", "pad", "every", "append", "label"],
+        )? {
+            "format" => {
+                let fw = args.word("C format string (one conversion per column)")?;
+                let d = &mut sim.dumps[k];
+                if fw.text == "none" {
+                    *d = Dump::new(
+                        d.id.clone(),
+                        d.group,
+                        d.every,
+                        d.file.clone(),
+                        d.fields.clone(),
+                    );
+                    continue;
+                }
+                let parts: Vec<&str> = fw.text.split_whitespace().collect();
+                if parts.len() != d.fields.len() {
+                    return Err(InputError::at(
+                        fw.span.clone(),
+                        format!(
+                            "the format has {} conversions but the dump has {} columns",
+                            parts.len(),
+                            d.fields.len()
+                        ),
+                    ));
+                }
+                let mut formats = Vec::new();
+                for p in parts {
+                    let f = Format::parse(p)
+                        .map_err(|e| InputError::at(fw.span.clone(), format!("bad format: {e}")))?;
+                    if f.conversions() != 1 {
+                        return Err(InputError::at(
+                            fw.span.clone(),
+                            format!("'{p}' must hold exactly one conversion"),
+                        ));
+                    }
+                    formats.push(f);
+                }
+                d.formats = formats;
+            }
+            "sort" => {
+                let w = args.word("sort setting (id or off)")?;
+                sim.dumps[k].sort = match w.text.as_str() {
+                    "id" => true,
+                    "off" => false,
+                    o => {
+                        return Err(InputError::at(
+                            w.span.clone(),
+                            format!("dump_modify sort {o} is not supported: use id or off"),
+                        ))
+                    }
+                };
+            }
+            "every" => sim.dumps[k].every = args.positive("dump interval")? as i64,
+            kw => {
+                return Err(args.error_last(format!(
+                    "dump_modify {kw} is not supported yet by granroast"
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `undump ID`.
+pub fn undump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("dump ID")?;
+    args.finish()?;
+    let Some(k) = sim.dumps.iter().position(|d| d.id == idw.text) else {
+        return Err(InputError::at(
+            idw.span.clone(),
+            format!("unknown dump ID '{}'", idw.text),
+        ));
+    };
+    let mut d = sim.dumps.remove(k);
+    d.flush();
+    Ok(())
+}
+
+/// `write_dump group custom FILE fields... [modify format "..." sort id]`.
+pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let gw = args.word("group ID")?;
+    let group = sim.world.groups.require(&gw.text, &gw.span)?;
+    let sw = args.word("dump style (custom)")?;
+    if sw.text != "custom" {
+        return Err(InputError::at(
+            sw.span.clone(),
+            format!(
+                "write_dump style {} is not supported yet by granroast: use custom",
+                sw.text
+            ),
+        ));
+    }
+    let file = args.str("file name")?.to_string();
+    let fields = read_fields(sim, args)?;
+    let mut d = Dump::new(
+        "write_dump".into(),
+        group,
+        1,
+        file.replace('*', &sim.world.step.to_string()),
+        fields,
+    );
+    if args.eat("modify") {
+        while !args.is_done() {
+            match args.choice("modify keyword", &["format", "sort"])? {
+                "format" => {
+                    let fw = args.word("format")?;
+                    let parts: Vec<&str> = fw.text.split_whitespace().collect();
+                    if parts.len() != d.fields.len() {
+                        return Err(InputError::at(
+                            fw.span.clone(),
+                            "one conversion per column is needed",
+                        ));
+                    }
+                    d.formats = parts
+                        .iter()
+                        .map(|p| Format::parse(p).map_err(|e| InputError::at(fw.span.clone(), e)))
+                        .collect::<Result<_>>()?;
+                }
+                _ => d.sort = args.choice("sort", &["id", "off"])? == "id",
+            }
+        }
+    }
+    args.finish()?;
+    let text = dump::snapshot(sim, d.group, &d.fields, &d.formats, d.sort)
+        .map_err(|e| InputError::at(gw.span.clone(), e))?;
+    std::fs::write(&d.file, text)
+        .map_err(|e| InputError::at(gw.span.clone(), format!("cannot write {}: {e}", d.file)))?;
+    Ok(())
+}

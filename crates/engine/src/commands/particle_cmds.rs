@@ -1,0 +1,444 @@
+//! Commands on particles: group, set, velocity, delete_atoms, displace_atoms.
+
+use crate::error::{InputError, Result};
+use crate::particles::sphere_mass;
+use crate::script::{Args, Word};
+use crate::simulation::Simulation;
+
+/// A selection of integers written as `N`, `A:B`, `A*B`, `*B`, `A*`, `*`.
+fn int_range(w: &Word, what: &str) -> Result<(i64, i64)> {
+    let t = w.text.as_str();
+    let bad = || {
+        InputError::at(
+            w.span.clone(),
+            format!("expected {what} as N, A:B or A*B, found '{t}'"),
+        )
+    };
+    let sep = t.find([':', '*']);
+    match sep {
+        None => {
+            let v = t.parse::<i64>().map_err(|_| bad())?;
+            Ok((v, v))
+        }
+        Some(k) => {
+            let (a, b) = (&t[..k], &t[k + 1..]);
+            let a = if a.is_empty() {
+                i64::MIN
+            } else {
+                a.parse::<i64>().map_err(|_| bad())?
+            };
+            let b = if b.is_empty() {
+                i64::MAX
+            } else {
+                b.parse::<i64>().map_err(|_| bad())?
+            };
+            if a > b {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!("empty range '{t}': the lower bound is above the upper"),
+                ));
+            }
+            Ok((a, b))
+        }
+    }
+}
+
+/// `group ID region R | type T... | id I... | subtract A B... | union A... | intersect A B... | delete`.
+pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("group ID")?;
+    let id = idw.text.as_str();
+    let style = args.choice(
+        "group style",
+        &[
+            "region",
+            "type",
+            "id",
+            "subtract",
+            "union",
+            "intersect",
+            "delete",
+        ],
+    )?;
+    let w = &mut sim.world;
+    if style == "delete" {
+        args.finish()?;
+        if id == "all" {
+            return Err(InputError::at(
+                idw.span.clone(),
+                "group all cannot be deleted",
+            ));
+        }
+        let bit = w.groups.require(id, &idw.span)?;
+        if let Some(f) = sim.fixes.iter().find(|f| f.header().group == bit) {
+            return Err(InputError::at(
+                idw.span.clone(),
+                format!(
+                    "group {id} is used by fix {} and cannot be deleted",
+                    f.header().id
+                ),
+            ));
+        }
+        for m in w.particles.mask.iter_mut() {
+            *m &= !bit;
+        }
+        w.groups.delete(id);
+        return Ok(());
+    }
+    if id == "all" {
+        return Err(InputError::at(
+            idw.span.clone(),
+            "group all always holds every particle and cannot be changed",
+        ));
+    }
+    let n = w.particles.nlocal;
+    let mut select = vec![false; n];
+    match style {
+        "region" => {
+            let rw = args.word("region ID")?;
+            let r = w.region(&rw.text).ok_or_else(|| {
+                InputError::at(rw.span.clone(), format!("unknown region '{}'", rw.text))
+            })?;
+            for (i, s) in select.iter_mut().enumerate() {
+                *s = r.contains(w.particles.x[i]);
+            }
+            args.finish()?;
+        }
+        "type" | "id" => {
+            if args.is_done() {
+                return Err(
+                    args.error_next(format!("missing argument: expected the {style}s to select"))
+                );
+            }
+            let mut ranges = Vec::new();
+            while !args.is_done() {
+                let v = args.word(style)?;
+                let (a, b) = int_range(v, style)?;
+                if style == "type" && (a > w.domain.ntypes as i64 || b < 1) && a == b {
+                    return Err(InputError::at(
+                        v.span.clone(),
+                        format!(
+                            "atom type {a} is out of range: the box has {} type(s)",
+                            w.domain.ntypes
+                        ),
+                    ));
+                }
+                ranges.push((a, b));
+            }
+            for (i, s) in select.iter_mut().enumerate() {
+                let v = if style == "type" {
+                    w.particles.kind[i] as i64
+                } else {
+                    w.particles.tag[i]
+                };
+                *s = ranges.iter().any(|&(a, b)| v >= a && v <= b);
+            }
+        }
+        _ => {
+            let mut bits = Vec::new();
+            while !args.is_done() {
+                let g = args.word("group ID")?;
+                bits.push(w.groups.require(&g.text, &g.span)?);
+            }
+            let need = if style == "union" { 1 } else { 2 };
+            if bits.len() < need {
+                return Err(args.error_next(format!(
+                    "missing argument: group {style} needs at least {need} group(s)"
+                )));
+            }
+            for (i, s) in select.iter_mut().enumerate() {
+                let m = w.particles.mask[i];
+                *s = match style {
+                    "union" => bits.iter().any(|b| m & b != 0),
+                    "intersect" => bits.iter().all(|b| m & b != 0),
+                    _ => m & bits[0] != 0 && bits[1..].iter().all(|b| m & b == 0),
+                };
+            }
+        }
+    }
+    let bit = w.groups.find_or_create(id, &idw.span)?;
+    let mut count = 0;
+    for (i, s) in select.iter().enumerate() {
+        if *s {
+            w.particles.mask[i] |= bit;
+            count += 1;
+        }
+    }
+    let total = w.count(bit);
+    sim.log.line(&format!(
+        "  {count} atoms added to group {id} ({total} in group)"
+    ));
+    Ok(())
+}
+
+/// Selected owned particles for `set` and friends.
+fn selection(sim: &Simulation, style: &str, idw: &Word) -> Result<Vec<usize>> {
+    let w = &sim.world;
+    let p = &w.particles;
+    let n = p.nlocal;
+    Ok(match style {
+        "atom" => {
+            let (a, b) = int_range(idw, "atom IDs")?;
+            (0..n).filter(|&i| p.tag[i] >= a && p.tag[i] <= b).collect()
+        }
+        "type" => {
+            let (a, b) = int_range(idw, "atom types")?;
+            (0..n)
+                .filter(|&i| (p.kind[i] as i64) >= a && (p.kind[i] as i64) <= b)
+                .collect()
+        }
+        "group" => {
+            let bit = w.groups.require(&idw.text, &idw.span)?;
+            (0..n).filter(|&i| p.mask[i] & bit != 0).collect()
+        }
+        _ => {
+            let r = w.region(&idw.text).ok_or_else(|| {
+                InputError::at(idw.span.clone(), format!("unknown region '{}'", idw.text))
+            })?;
+            (0..n).filter(|&i| r.contains(p.x[i])).collect()
+        }
+    })
+}
+
+/// `set atom|type|group|region ID keyword value ...`.
+pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let style = args.choice("set style", &["atom", "type", "group", "region", "mol"])?;
+    if style == "mol" {
+        return Err(args.error_last("set mol is not supported by granroast (no molecules)"));
+    }
+    let idw = args.word(&format!("{style} ID"))?;
+    let sel = selection(sim, style, idw)?;
+    if args.is_done() {
+        return Err(args.error_next("missing argument: expected a keyword (diameter, density, type, vx, vy, vz, omega, property/atom)"));
+    }
+    while !args.is_done() {
+        let kw = args.word("set keyword")?;
+        let p = &mut sim.world.particles;
+        match kw.text.as_str() {
+            "diameter" => {
+                let d = args.f64_where("diameter", "positive", |v| v > 0.0)?;
+                for &i in &sel {
+                    p.radius[i] = 0.5 * d;
+                    p.rmass[i] = sphere_mass(p.radius[i], p.density[i]);
+                }
+            }
+            "density" => {
+                let rho = args.f64_where("density", "positive", |v| v > 0.0)?;
+                for &i in &sel {
+                    p.density[i] = rho;
+                    p.rmass[i] = sphere_mass(p.radius[i], rho);
+                }
+            }
+            "mass" => {
+                let m = args.f64_where("mass", "positive", |v| v > 0.0)?;
+                for &i in &sel {
+                    p.rmass[i] = m;
+                }
+            }
+            "type" => {
+                let t = args.positive("atom type")?;
+                if t > sim.world.domain.ntypes {
+                    return Err(args.error_last(format!(
+                        "atom type {t} is out of range: the box has {} type(s)",
+                        sim.world.domain.ntypes
+                    )));
+                }
+                for &i in &sel {
+                    sim.world.particles.kind[i] = t;
+                }
+            }
+            "vx" | "vy" | "vz" => {
+                let d = (kw.text.as_bytes()[1] - b'x') as usize;
+                let v = args.f64(&kw.text)?;
+                for &i in &sel {
+                    p.v[i][d] = v;
+                }
+            }
+            "omega" => {
+                let w = [args.f64("omega x")?, args.f64("omega y")?, args.f64("omega z")?];
+                for &i in &sel {
+                    p.omega[i] = w;
+                }
+            }
+            "property/atom" | "property/peratom" => {
+                let nw = args.word("property name (e.g. Temp, heatSource)")?;
+                let Some(col) = p.find(&nw.text) else {
+                    let names: Vec<&str> = p.extra.iter().map(|c| c.spec.name.as_str()).collect();
+                    return Err(InputError::at(
+                        nw.span.clone(),
+                        format!(
+                            "unknown per-particle property '{}': {}",
+                            nw.text,
+                            if names.is_empty() {
+                                "none is defined yet (heat fixes define Temp and heatSource)".to_string()
+                            } else {
+                                format!("defined are {}", names.join(", "))
+                            }
+                        ),
+                    ));
+                };
+                let width = p.column(col).spec.width;
+                let mut vals = Vec::new();
+                for k in 0..width {
+                    vals.push(args.f64(&format!("value {} of {}", k + 1, nw.text))?);
+                }
+                let data = p.values_mut(col);
+                for &i in &sel {
+                    data[i * width..(i + 1) * width].copy_from_slice(&vals);
+                }
+            }
+            other => {
+                return Err(InputError::at(
+                    kw.span.clone(),
+                    format!("unknown set keyword '{other}': expected diameter, density, mass, type, vx, vy, vz, omega or property/atom"),
+                ))
+            }
+        }
+    }
+    sim.log.line(&format!(
+        "  setting atom values ... {} settings made",
+        sel.len()
+    ));
+    Ok(())
+}
+
+/// `velocity GROUP set vx vy vz | zero linear|angular | create T SEED` (+ `sum`, `units box`).
+pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let gw = args.word("group ID")?;
+    let bit = sim.world.groups.require(&gw.text, &gw.span)?;
+    let style = args.choice(
+        "velocity style",
+        &["set", "zero", "create", "scale", "ramp"],
+    )?;
+    let sel: Vec<usize> = (0..sim.world.particles.nlocal)
+        .filter(|&i| sim.world.particles.mask[i] & bit != 0)
+        .collect();
+    match style {
+        "set" => {
+            let mut v: [Option<f64>; 3] = [None; 3];
+            for (d, c) in ["vx", "vy", "vz"].iter().enumerate() {
+                let w = args.word(&format!("{c} (a number or NULL)"))?;
+                if w.text != "NULL" {
+                    v[d] = Some(crate::script::cursor::parse_f64(w, c)?);
+                }
+            }
+            let mut sum = false;
+            while !args.is_done() {
+                match args.choice("velocity keyword", &["sum", "units"])? {
+                    "sum" => sum = args.yes_no("sum")?,
+                    _ => {
+                        args.choice("units", &["box"])?;
+                    }
+                }
+            }
+            let p = &mut sim.world.particles;
+            for &i in &sel {
+                for d in 0..3 {
+                    if let Some(x) = v[d] {
+                        p.v[i][d] = if sum { p.v[i][d] + x } else { x };
+                    }
+                }
+            }
+        }
+        "zero" => {
+            let what = args.choice("what to zero", &["linear", "angular"])?;
+            args.finish()?;
+            let p = &mut sim.world.particles;
+            let m: f64 = sel.iter().map(|&i| p.rmass[i]).sum();
+            if what == "linear" && m > 0.0 {
+                let mut mom = [0.0; 3];
+                for &i in &sel {
+                    for d in 0..3 {
+                        mom[d] += p.rmass[i] * p.v[i][d];
+                    }
+                }
+                for &i in &sel {
+                    for d in 0..3 {
+                        p.v[i][d] -= mom[d] / m;
+                    }
+                }
+            } else {
+                for &i in &sel {
+                    p.omega[i] = [0.0; 3];
+                }
+            }
+        }
+        "create" => {
+            return Err(args.error_last(
+                "velocity create (a temperature for granular particles) is not supported yet by granroast: use velocity set",
+            ));
+        }
+        _ => {
+            return Err(args.error_last(format!(
+                "velocity {style} is not supported yet by granroast"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// `delete_atoms group G | region R`.
+pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let style = args.choice(
+        "delete_atoms style",
+        &["group", "region", "overlap", "porosity"],
+    )?;
+    if style == "overlap" || style == "porosity" {
+        return Err(args.error_last(format!(
+            "delete_atoms {style} is not supported yet by granroast"
+        )));
+    }
+    let idw = args.word(&format!("{style} ID"))?;
+    let sel = selection(sim, style, idw)?;
+    if let Some(k) = args.peek() {
+        if k.text == "compress" || k.text == "mol" {
+            args.word("keyword")?;
+            args.yes_no(&k.text)?;
+        }
+    }
+    args.finish()?;
+    let p = &mut sim.world.particles;
+    p.clear_ghosts();
+    let mut keep = vec![true; p.nlocal];
+    for &i in &sel {
+        keep[i] = false;
+    }
+    p.retain_local(&keep);
+    sim.world.neighbor.force_rebuild = true;
+    sim.log.line(&format!(
+        "  deleted {} atoms, new total = {}",
+        sel.len(),
+        sim.world.particles.nlocal
+    ));
+    Ok(())
+}
+
+/// `displace_atoms group move dx dy dz [units box]`.
+pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let gw = args.word("group ID")?;
+    let bit = sim.world.groups.require(&gw.text, &gw.span)?;
+    let style = args.word("displacement style (move)")?;
+    if style.text != "move" {
+        return Err(InputError::at(
+            style.span.clone(),
+            format!(
+                "displace_atoms style '{}' is not supported yet by granroast: use move",
+                style.text
+            ),
+        ));
+    }
+    let d = [args.f64("dx")?, args.f64("dy")?, args.f64("dz")?];
+    if args.eat("units") {
+        args.choice("units", &["box"])?;
+    }
+    args.finish()?;
+    let p = &mut sim.world.particles;
+    for i in 0..p.nlocal {
+        if p.mask[i] & bit != 0 {
+            for k in 0..3 {
+                p.x[i][k] += d[k];
+            }
+        }
+    }
+    sim.world.neighbor.force_rebuild = true;
+    Ok(())
+}

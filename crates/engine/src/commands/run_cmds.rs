@@ -1,0 +1,315 @@
+//! Run commands: neighbor, neigh_modify, timestep, reset_timestep, run, fix,
+//! unfix, compute, uncompute, pair_style, pair_coeff.
+
+use crate::compute::{self, ComputeHeader};
+use crate::contact::ContactModel;
+use crate::error::{InputError, Result};
+use crate::fix::{self, FixHeader};
+use crate::run::RunOptions;
+use crate::script::Args;
+use crate::simulation::Simulation;
+use crate::world::PairStyle;
+
+/// `neighbor SKIN bin`.
+pub fn neighbor(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let skin = args.f64_where("neighbor skin", ">= 0", |v| v >= 0.0)?;
+    let style = args.word("neighbor style (bin)")?;
+    match style.text.as_str() {
+        "bin" => {}
+        "nsq" | "multi" => {
+            return Err(InputError::at(
+                style.span.clone(),
+                format!(
+                    "neighbor style {} is not supported yet by granroast: use bin",
+                    style.text
+                ),
+            ))
+        }
+        o => {
+            return Err(InputError::at(
+                style.span.clone(),
+                format!("unknown neighbor style '{o}': expected bin"),
+            ))
+        }
+    }
+    args.finish()?;
+    sim.world.neighbor.settings.skin = skin;
+    sim.world.neighbor.force_rebuild = true;
+    Ok(())
+}
+
+/// `neigh_modify delay D every E check yes|no [once no] [one N] [page N]`.
+pub fn neigh_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    if args.is_done() {
+        return Err(args.error_next("missing argument: expected a keyword (delay, every, check)"));
+    }
+    let s = &mut sim.world.neighbor.settings;
+    while !args.is_done() {
+        match args.choice(
+            "neigh_modify keyword",
+            &[
+                "delay", "every", "check", "once", "one", "page", "exclude", "binsize",
+            ],
+        )? {
+            "delay" => s.delay = args.usize("delay")? as i64,
+            "every" => s.every = args.positive("every")? as i64,
+            "check" => s.check = args.yes_no("check")?,
+            "once" => {
+                if args.yes_no("once")? {
+                    return Err(
+                        args.error_last("neigh_modify once yes is not supported by granroast")
+                    );
+                }
+            }
+            "one" | "page" => {
+                args.positive("size")?;
+            }
+            kw => {
+                return Err(args.error_last(format!(
+                    "neigh_modify {kw} is not supported yet by granroast"
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `timestep DT`.
+pub fn timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let dt = args.f64_where("timestep", "positive", |v| v > 0.0)?;
+    args.finish()?;
+    sim.world.dt = dt;
+    Ok(())
+}
+
+/// `reset_timestep N`.
+pub fn reset_timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let n = args.i64("step")?;
+    if n < 0 {
+        return Err(args.error_last("the step must not be negative"));
+    }
+    args.finish()?;
+    sim.world.step = n;
+    for d in &mut sim.dumps {
+        d.last_step = None;
+    }
+    Ok(())
+}
+
+/// `run N [upto] [pre yes|no] [post yes|no]`.
+pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let span = args.line().words[0].span.clone();
+    let n = args.i64("number of steps")?;
+    if n < 0 {
+        return Err(args.error_last("the number of steps must not be negative"));
+    }
+    let mut opts = RunOptions {
+        steps: n,
+        pre: true,
+        post: true,
+    };
+    while !args.is_done() {
+        match args.choice(
+            "run keyword",
+            &["upto", "pre", "post", "start", "stop", "every"],
+        )? {
+            "upto" => {
+                if n < sim.world.step {
+                    return Err(args.error_last(format!(
+                        "run {n} upto: the current step {} is already past it",
+                        sim.world.step
+                    )));
+                }
+                opts.steps = n - sim.world.step;
+            }
+            "pre" => opts.pre = args.yes_no("pre")?,
+            "post" => opts.post = args.yes_no("post")?,
+            kw => {
+                return Err(args.error_last(format!(
+                    "run keyword '{kw}' is not supported yet by granroast"
+                )))
+            }
+        }
+    }
+    crate::run::run(sim, &opts, &span)
+}
+
+/// `fix ID GROUP STYLE args...`.
+pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("fix ID")?;
+    let gw = args.word("group ID")?;
+    let sw = args.word("fix style")?;
+    let group = sim.world.groups.require(&gw.text, &gw.span)?;
+    let Some(create) = fix::find(&sw.text) else {
+        let msg = if fix::NOT_YET.contains(&sw.text.as_str()) {
+            format!(
+                "fix style '{}' (LIGGGHTS) is not supported yet by granroast",
+                sw.text
+            )
+        } else {
+            let names: Vec<&str> = fix::STYLES.iter().map(|(n, _)| *n).collect();
+            format!(
+                "unknown fix style '{}': granroast has {}",
+                sw.text,
+                names.join(", ")
+            )
+        };
+        return Err(InputError::at(sw.span.clone(), msg));
+    };
+    let header = FixHeader {
+        id: idw.text.clone(),
+        group_name: gw.text.clone(),
+        group,
+        style: sw.text.clone(),
+    };
+    // a fix with an existing ID replaces it (as LAMMPS) if the style is the same
+    if let Some(k) = sim.fixes.iter().position(|f| f.header().id == idw.text) {
+        if sim.fixes[k].header().style != sw.text {
+            return Err(InputError::at(
+                sw.span.clone(),
+                format!(
+                    "fix {} already exists with style {}: unfix it first or use another ID",
+                    idw.text,
+                    sim.fixes[k].header().style
+                ),
+            ));
+        }
+        let mut old = sim.fixes.remove(k);
+        old.remove(&mut sim.world);
+        let new = create(&mut sim.world, header, args)?;
+        sim.fixes.insert(k, new);
+        return Ok(());
+    }
+    let new = create(&mut sim.world, header, args)?;
+    sim.fixes.push(new);
+    Ok(())
+}
+
+/// `unfix ID`.
+pub fn unfix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("fix ID")?;
+    args.finish()?;
+    let k = sim
+        .fixes
+        .iter()
+        .position(|f| f.header().id == idw.text)
+        .ok_or_else(|| {
+            InputError::at(idw.span.clone(), format!("unknown fix ID '{}'", idw.text))
+        })?;
+    let mut f = sim.fixes.remove(k);
+    f.remove(&mut sim.world);
+    Ok(())
+}
+
+/// `compute ID GROUP STYLE args...`.
+pub fn compute(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("compute ID")?;
+    let gw = args.word("group ID")?;
+    let sw = args.word("compute style")?;
+    let group = sim.world.groups.require(&gw.text, &gw.span)?;
+    if sim.computes.iter().any(|c| c.header().id == idw.text) {
+        return Err(InputError::at(
+            idw.span.clone(),
+            format!("compute {} already exists: uncompute it first", idw.text),
+        ));
+    }
+    let Some(create) = compute::find(&sw.text) else {
+        let msg = if compute::NOT_YET.contains(&sw.text.as_str()) {
+            format!(
+                "compute style '{}' (LIGGGHTS) is not supported yet by granroast",
+                sw.text
+            )
+        } else {
+            let names: Vec<&str> = compute::STYLES.iter().map(|(n, _)| *n).collect();
+            format!(
+                "unknown compute style '{}': granroast has {}",
+                sw.text,
+                names.join(", ")
+            )
+        };
+        return Err(InputError::at(sw.span.clone(), msg));
+    };
+    let header = ComputeHeader {
+        id: idw.text.clone(),
+        group,
+        style: sw.text.clone(),
+    };
+    let c = create(sim, header, args)?;
+    sim.computes.push(c);
+    Ok(())
+}
+
+/// `uncompute ID`.
+pub fn uncompute(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let idw = args.word("compute ID")?;
+    args.finish()?;
+    let k = sim
+        .computes
+        .iter()
+        .position(|c| c.header().id == idw.text)
+        .ok_or_else(|| {
+            InputError::at(
+                idw.span.clone(),
+                format!("unknown compute ID '{}'", idw.text),
+            )
+        })?;
+    sim.computes.remove(k);
+    Ok(())
+}
+
+/// `pair_style gran model ... tangential ... [rolling_friction ...] [cohesion ...]`.
+pub fn pair_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let sw = args.word("pair style (gran)")?;
+    match sw.text.as_str() {
+        "gran" => {}
+        "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
+            return Err(InputError::at(
+                sw.span.clone(),
+                format!("pair style {} is the old LAMMPS syntax: use pair_style gran model hertz|hooke tangential history", sw.text),
+            ))
+        }
+        "none" => {
+            args.finish()?;
+            sim.world.pair = None;
+            return Ok(());
+        }
+        o => return Err(InputError::at(sw.span.clone(), format!("unknown pair style '{o}': expected gran"))),
+    }
+    let model = ContactModel::parse(args)?;
+    args.finish()?;
+    sim.world.pair = Some(PairStyle {
+        model,
+        coeff_set: false,
+        material: None,
+    });
+    sim.world.neighbor.force_rebuild = true;
+    Ok(())
+}
+
+/// `pair_coeff * *` (materials come from fix property/global).
+pub fn pair_coeff(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let Some(pair) = sim.world.pair.as_mut() else {
+        return Err(InputError::at(
+            args.line().words[0].span.clone(),
+            "pair_coeff before pair_style",
+        ));
+    };
+    for what in ["first atom type (*)", "second atom type (*)"] {
+        let w = args.word(what)?;
+        let ok = w.text == "*" || w.text.parse::<usize>().is_ok_and(|t| t >= 1);
+        if !ok {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!("expected an atom type or * for {what}, found '{}'", w.text),
+            ));
+        }
+    }
+    if let Some(w) = args.peek() {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!("unexpected extra argument '{}': pair gran takes its coefficients from fix property/global, so pair_coeff is just * *", w.text),
+        ));
+    }
+    pair.coeff_set = true;
+    Ok(())
+}

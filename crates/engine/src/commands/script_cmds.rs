@@ -1,0 +1,330 @@
+//! Script-level commands: variable, print, include, label, jump, next, echo,
+//! log, clear.
+
+use crate::error::{InputError, Result};
+use crate::script::lexer;
+use crate::script::variables::VarKind;
+use crate::script::Args;
+use crate::simulation::{parse_formula, Echo, Simulation, Source};
+
+/// `variable NAME index|loop|string|equal|delete ...`.
+pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let nw = args.word("variable name")?;
+    let name = nw.text.as_str();
+    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(InputError::at(
+            nw.span.clone(),
+            format!("bad variable name '{name}': use letters, digits and _"),
+        ));
+    }
+    let style = args.choice(
+        "variable style",
+        &[
+            "index", "loop", "string", "equal", "delete", "world", "universe", "uloop", "atom",
+            "file", "getenv", "format", "python", "internal", "vector",
+        ],
+    )?;
+    let kind = match style {
+        "delete" => {
+            args.finish()?;
+            sim.variables.delete(name);
+            return Ok(());
+        }
+        "index" => {
+            let mut values = Vec::new();
+            while !args.is_done() {
+                values.push(args.str("value")?.to_string());
+            }
+            if values.is_empty() {
+                return Err(
+                    args.error_next("missing argument: an index variable needs at least one value")
+                );
+            }
+            VarKind::Index { values, pos: 0 }
+        }
+        "loop" => {
+            let a = args.i64("loop count or first value")?;
+            let (first, last) = match args.peek_str() {
+                Some(s) if s.parse::<i64>().is_ok() => (a, args.i64("last value")?),
+                _ => (1, a),
+            };
+            if last < first {
+                return Err(args.error_last("the loop's last value is below its first"));
+            }
+            let pad = args.eat("pad");
+            args.finish()?;
+            VarKind::Loop {
+                first,
+                last,
+                current: first,
+                pad,
+            }
+        }
+        "string" => {
+            let s = args.str("string value")?.to_string();
+            args.finish()?;
+            VarKind::Str(s)
+        }
+        "equal" => {
+            let mut parts = Vec::new();
+            let first = args.peek().map(|w| w.span.clone());
+            while !args.is_done() {
+                parts.push(args.str("formula")?.to_string());
+            }
+            if parts.is_empty() {
+                return Err(args.error_next("missing argument: expected a formula"));
+            }
+            let text = parts.join(" ");
+            let span = first.unwrap_or_else(|| nw.span.clone());
+            let expr = parse_formula(&text, &span)?;
+            VarKind::Equal {
+                text,
+                expr: Box::new(expr),
+            }
+        }
+        other => {
+            return Err(args.error_last(format!(
+                "variable style {other} is not supported yet by granroast"
+            )))
+        }
+    };
+    sim.variables.define(name, kind);
+    Ok(())
+}
+
+/// `print "text" [screen yes|no] [file F] [append F]`: the text is substituted again.
+pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let w = args.word("text to print")?;
+    let mut screen = true;
+    let mut file: Option<(String, bool)> = None;
+    while !args.is_done() {
+        match args.choice("print keyword", &["screen", "file", "append", "universe"])? {
+            "screen" => screen = args.yes_no("screen")?,
+            "file" => file = Some((args.str("file name")?.to_string(), false)),
+            "append" => file = Some((args.str("file name")?.to_string(), true)),
+            _ => {
+                args.yes_no("universe")?;
+            }
+        }
+    }
+    let raw = lexer::RawLine {
+        file: w.span.file.clone(),
+        line: w.span.line,
+        text: w.text.as_str().into(),
+    };
+    // substitute variables in the text (quotes kept literally)
+    let text = substitute_text(sim, &raw).map_err(|e| e.or_at(&w.span))?;
+    if screen {
+        sim.log.line(&text);
+    } else {
+        sim.log.log_only(&text);
+    }
+    if let Some((f, append)) = file {
+        use std::io::Write;
+        let mut h = std::fs::OpenOptions::new()
+            .create(true)
+            .write(true)
+            .append(append)
+            .truncate(!append)
+            .open(&f)
+            .map_err(|e| InputError::at(w.span.clone(), format!("cannot open {f}: {e}")))?;
+        writeln!(h, "{text}")
+            .map_err(|e| InputError::at(w.span.clone(), format!("cannot write {f}: {e}")))?;
+    }
+    Ok(())
+}
+
+/// Substitute `$x`, `${name}`, `$(expr)` in free text (for `print`).
+fn substitute_text(sim: &Simulation, raw: &lexer::RawLine) -> Result<String> {
+    let chars: Vec<char> = raw.text.chars().collect();
+    let mut out = String::new();
+    let mut i = 0;
+    while i < chars.len() {
+        if chars[i] != '$' {
+            out.push(chars[i]);
+            i += 1;
+            continue;
+        }
+        match chars.get(i + 1) {
+            Some('{') => {
+                let close = chars[i + 2..]
+                    .iter()
+                    .position(|&c| c == '}')
+                    .ok_or_else(|| InputError::new("'${' without a closing '}'"))?;
+                let name: String = chars[i + 2..i + 2 + close].iter().collect();
+                out.push_str(&sim.variable_text(&name)?);
+                i += 3 + close;
+            }
+            Some('(') => {
+                let mut depth = 0;
+                let mut end = None;
+                for (k, &c) in chars.iter().enumerate().skip(i + 1) {
+                    if c == '(' {
+                        depth += 1;
+                    } else if c == ')' {
+                        depth -= 1;
+                        if depth == 0 {
+                            end = Some(k);
+                            break;
+                        }
+                    }
+                }
+                let end = end.ok_or_else(|| InputError::new("'$(' without a matching ')'"))?;
+                let expr: String = chars[i + 2..end].iter().collect();
+                let v = sim.evaluate(&expr, None)?;
+                out.push_str(
+                    &crate::output::cformat::format_one(
+                        "%.20g",
+                        crate::output::cformat::Arg::Float(v),
+                    )
+                    .unwrap_or_default(),
+                );
+                i = end + 1;
+            }
+            Some(c) if !c.is_whitespace() => {
+                out.push_str(&sim.variable_text(&c.to_string())?);
+                i += 2;
+            }
+            _ => {
+                out.push('$');
+                i += 1;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// `include FILE`.
+pub fn include(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let fw = args.word("file name")?;
+    args.finish()?;
+    let text = std::fs::read_to_string(&fw.text)
+        .map_err(|e| InputError::at(fw.span.clone(), format!("cannot open {}: {e}", fw.text)))?;
+    sim.sources.push(Source {
+        name: fw.text.clone(),
+        lines: lexer::logical_lines(&fw.text, &text),
+        pos: 0,
+    });
+    Ok(())
+}
+
+/// `label NAME` (a jump target; does nothing when executed).
+pub fn label(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    args.str("label name")?;
+    args.finish()
+}
+
+/// `jump FILE|SELF [label]`.
+pub fn jump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let fw = args.word("file name or SELF")?;
+    let label = if args.is_done() {
+        None
+    } else {
+        Some(args.word("label name")?.clone())
+    };
+    args.finish()?;
+    if sim.variables.skip_next_jump {
+        sim.variables.skip_next_jump = false;
+        return Ok(());
+    }
+    if fw.text != "SELF" {
+        let text = std::fs::read_to_string(&fw.text).map_err(|e| {
+            InputError::at(fw.span.clone(), format!("cannot open {}: {e}", fw.text))
+        })?;
+        let top = sim
+            .sources
+            .last_mut()
+            .ok_or_else(|| InputError::new("jump outside a script"))?;
+        top.name = fw.text.clone();
+        top.lines = lexer::logical_lines(&fw.text, &text);
+        top.pos = 0;
+    }
+    let top = sim
+        .sources
+        .last_mut()
+        .ok_or_else(|| InputError::new("jump outside a script"))?;
+    match label {
+        None => top.pos = 0,
+        Some(l) => {
+            let found = top.lines.iter().position(|raw| {
+                let mut words = raw.text.split_whitespace();
+                words.next() == Some("label") && words.next() == Some(l.text.as_str())
+            });
+            match found {
+                Some(k) => top.pos = k + 1,
+                None => {
+                    return Err(InputError::at(
+                        l.span.clone(),
+                        format!("label {} not found in {}", l.text, top.name),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `next V1 V2 ...`.
+pub fn next(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    if args.is_done() {
+        return Err(args.error_next("missing argument: expected variable names"));
+    }
+    while !args.is_done() {
+        let w = args.word("variable name")?;
+        match sim.variables.next(&w.text) {
+            None => {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!("unknown variable '{}'", w.text),
+                ))
+            }
+            Some(false) => {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!(
+                        "variable {} is not an index or loop variable: next cannot advance it",
+                        w.text
+                    ),
+                ))
+            }
+            Some(true) => {}
+        }
+    }
+    Ok(())
+}
+
+/// `echo none|screen|log|both`.
+pub fn echo(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    sim.echo = match args.choice("echo setting", &["none", "screen", "log", "both"])? {
+        "none" => Echo::None,
+        "screen" => Echo::Screen,
+        "log" => Echo::Log,
+        _ => Echo::Both,
+    };
+    args.finish()
+}
+
+/// `log FILE [append]` (`log none` closes it).
+pub fn log(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let fw = args.word("log file name or none")?;
+    let append = args.eat("append");
+    args.finish()?;
+    sim.log.flush();
+    if fw.text == "none" {
+        sim.log.file = None;
+        return Ok(());
+    }
+    sim.log.open_file(&fw.text, append).map_err(|e| {
+        InputError::at(
+            fw.span.clone(),
+            format!("cannot open log file {}: {e}", fw.text),
+        )
+    })
+}
+
+/// `clear`.
+pub fn clear(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    args.finish()?;
+    sim.clear();
+    Ok(())
+}

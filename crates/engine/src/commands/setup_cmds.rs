@@ -1,0 +1,214 @@
+//! Set-up commands: units, atom_style, atom_modify, boundary, newton,
+//! communicate, comm_modify, processors, dimension.
+
+use crate::domain::Face;
+use crate::error::{InputError, Result};
+use crate::script::Args;
+use crate::simulation::Simulation;
+use crate::world::Units;
+
+fn before_box(sim: &Simulation, args: &Args, cmd: &str) -> Result<()> {
+    if sim.world.domain.bounds.is_some() {
+        return Err(InputError::at(
+            args.line().words[0].span.clone(),
+            format!(
+                "{cmd} must come before the simulation box is created (create_box or read_data)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `units si|cgs`.
+pub fn units(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    before_box(sim, args, "units")?;
+    let w = args.word("unit style (si or cgs)")?;
+    sim.world.units =
+        match w.text.as_str() {
+            "si" => Units::Si,
+            "cgs" => Units::Cgs,
+            "lj" | "real" | "metal" | "electron" | "micro" | "nano" => return Err(InputError::at(
+                w.span.clone(),
+                format!(
+                    "units {} is not supported by granroast: granular simulations use si or cgs",
+                    w.text
+                ),
+            )),
+            other => {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!("unknown unit style '{other}': expected si or cgs"),
+                ))
+            }
+        };
+    args.finish()
+}
+
+/// `atom_style granular|sphere`.
+pub fn atom_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    before_box(sim, args, "atom_style")?;
+    let w = args.word("atom style (granular or sphere)")?;
+    match w.text.as_str() {
+        "granular" | "sphere" => {}
+        "atomic" | "bond" | "molecular" | "full" | "charge" | "ellipsoid" | "hybrid"
+        | "superquadric" | "convexhull" | "line" | "tri" | "sph" => {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!(
+                    "atom_style {} is not supported yet by granroast: use granular",
+                    w.text
+                ),
+            ))
+        }
+        other => {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!("unknown atom style '{other}': expected granular or sphere"),
+            ))
+        }
+    }
+    sim.world.atom_style = Some(w.text.clone());
+    args.finish()
+}
+
+/// `atom_modify map array|hash|yes [sort N BIN] [first group]`: the ID map is always available here.
+pub fn atom_modify(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    if args.is_done() {
+        return Err(args.error_next("missing argument: expected a keyword (map, sort)"));
+    }
+    while !args.is_done() {
+        match args.choice("atom_modify keyword", &["map", "sort", "first", "id"])? {
+            "map" => {
+                args.choice("map style", &["array", "hash", "yes"])?;
+            }
+            "sort" => {
+                args.usize("sort frequency")?;
+                args.f64_where("sort bin size", ">= 0", |v| v >= 0.0)?;
+            }
+            "id" => {
+                args.yes_no("id")?;
+            }
+            _ => {
+                return Err(args.error_last("atom_modify first is not supported yet by granroast"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `boundary x y z`, each `p`, `f`, `s`, `m` or a pair like `fm`.
+pub fn boundary(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    before_box(sim, args, "boundary")?;
+    let mut faces = [[Face::Periodic; 2]; 3];
+    for (d, name) in ["x", "y", "z"].iter().enumerate() {
+        let w = args.word(&format!("boundary style for {name} (p, f, s or m)"))?;
+        let letters: Vec<char> = w.text.chars().collect();
+        let parse = |c: char| -> Option<Face> {
+            match c {
+                'p' => Some(Face::Periodic),
+                'f' => Some(Face::Fixed),
+                's' => Some(Face::Shrink),
+                'm' => Some(Face::ShrinkMin),
+                _ => None,
+            }
+        };
+        let pair = match letters.as_slice() {
+            [a] => parse(*a).map(|f| [f, f]),
+            [a, b] => parse(*a).zip(parse(*b)).map(|(x, y)| [x, y]),
+            _ => None,
+        };
+        let Some(pair) = pair else {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!(
+                    "bad boundary '{}' for {name}: expected p, f, s or m (or two letters like fm)",
+                    w.text
+                ),
+            ));
+        };
+        if (pair[0] == Face::Periodic) != (pair[1] == Face::Periodic) {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!(
+                    "boundary '{}': a periodic dimension must be periodic on both sides",
+                    w.text
+                ),
+            ));
+        }
+        faces[d] = pair;
+    }
+    args.finish()?;
+    sim.world.domain.faces = faces;
+    Ok(())
+}
+
+/// `newton on|off` (accepted; granroast always stores each pair once).
+pub fn newton(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    args.choice("newton setting", &["on", "off"])?;
+    if !args.is_done() {
+        args.choice("newton setting for bonds", &["on", "off"])?;
+    }
+    args.finish()
+}
+
+/// `communicate single vel yes` (and `cutoff X`): accepted for one process.
+pub fn communicate(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let style = args.choice("communication style", &["single", "multi"])?;
+    if style == "multi" {
+        return Err(args.error_last("communicate multi is not supported yet by granroast"));
+    }
+    comm_keywords(args)
+}
+
+/// `comm_modify vel yes [cutoff X]`.
+pub fn comm_modify(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    if args.is_done() {
+        return Err(args.error_next("missing argument: expected a keyword (vel, cutoff)"));
+    }
+    comm_keywords(args)
+}
+
+fn comm_keywords(args: &mut Args) -> Result<()> {
+    while !args.is_done() {
+        match args.choice("communication keyword", &["vel", "cutoff", "mode", "group"])? {
+            "vel" => {
+                args.yes_no("vel")?;
+            }
+            "cutoff" => {
+                args.f64_where("cutoff", ">= 0", |v| v >= 0.0)?;
+            }
+            "mode" => {
+                args.choice("mode", &["single"])?;
+            }
+            _ => {
+                return Err(args.error_last(
+                    "communication keyword 'group' is not supported yet by granroast",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `processors Px Py Pz`: one process only for now (`*` or 1).
+pub fn processors(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    for d in ["x", "y", "z"] {
+        let w = args.word(&format!("number of processes in {d} (* or 1)"))?;
+        if w.text != "*" && w.text != "1" {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!("granroast runs as one process (with threads: -threads N); processors must be * or 1, found '{}'", w.text),
+            ));
+        }
+    }
+    args.finish()
+}
+
+/// `dimension 3` (2d granular simulations are not supported).
+pub fn dimension(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let d = args.i64("dimension")?;
+    if d != 3 {
+        return Err(args.error_last("dimension 2 is not supported yet by granroast: only 3d"));
+    }
+    args.finish()
+}

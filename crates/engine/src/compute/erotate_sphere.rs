@@ -1,0 +1,41 @@
+//! `compute ID group erotate/sphere`: rotational kinetic energy
+//! `sum 1/2 I w^2` with `I = 2/5 m r^2` (solid spheres), as LIGGGHTS.
+
+use super::{Compute, ComputeHeader};
+use crate::error::Result;
+use crate::particles::SPHERE_INERTIA;
+use crate::script::Args;
+use crate::simulation::Simulation;
+
+/// Rotational kinetic energy.
+pub struct ErotateSphere {
+    header: ComputeHeader,
+}
+
+/// `compute ID group erotate/sphere`.
+pub fn create(
+    _sim: &mut Simulation,
+    header: ComputeHeader,
+    args: &mut Args,
+) -> Result<Box<dyn Compute>> {
+    args.finish()?;
+    Ok(Box::new(ErotateSphere { header }))
+}
+
+impl Compute for ErotateSphere {
+    fn header(&self) -> &ComputeHeader {
+        &self.header
+    }
+    fn scalar(&self, sim: &Simulation, _depth: usize) -> Option<std::result::Result<f64, String>> {
+        let p = &sim.world.particles;
+        let mut sum = 0.0;
+        for i in 0..p.nlocal {
+            if p.mask[i] & self.header.group != 0 {
+                let w = p.omega[i];
+                let r = p.radius[i];
+                sum += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * r * r * p.rmass[i];
+            }
+        }
+        Some(Ok(0.5 * SPHERE_INERTIA * sum))
+    }
+}

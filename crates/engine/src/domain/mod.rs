@@ -1,0 +1,252 @@
+//! The simulation box and its boundaries.
+//!
+//! `boundary` gives each dimension one of: `p` periodic, `f` fixed (a particle
+//! that leaves is lost), `s` shrink-wrapped (the box follows the particles) or
+//! `m` shrink-wrapped with the initial size as a minimum. Periodic dimensions
+//! wrap positions at neighbor rebuilds (counting images for unwrapped
+//! coordinates) and get ghost images of the particles within the neighbor
+//! cutoff of each face, so contacts across the boundary are ordinary pairs.
+
+pub mod region;
+
+pub use region::{BoxBounds, Region};
+
+use crate::particles::Particles;
+
+/// Boundary kind of one face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Face {
+    /// `p`
+    Periodic,
+    /// `f`
+    Fixed,
+    /// `s`
+    Shrink,
+    /// `m`
+    ShrinkMin,
+}
+
+impl Face {
+    /// The letter used in scripts and dump headers.
+    pub fn letter(self) -> char {
+        match self {
+            Face::Periodic => 'p',
+            Face::Fixed => 'f',
+            Face::Shrink => 's',
+            Face::ShrinkMin => 'm',
+        }
+    }
+}
+
+/// The box: bounds (once created) and boundary kinds per face.
+#[derive(Clone, Debug)]
+pub struct Domain {
+    /// Current bounds; `None` before `create_box` / `read_data`.
+    pub bounds: Option<BoxBounds>,
+    /// Bounds as created (the minimum for `m` faces).
+    pub initial: Option<BoxBounds>,
+    /// Boundary kinds `[dim][lo, hi]`.
+    pub faces: [[Face; 2]; 3],
+    /// Number of atom types declared by the box.
+    pub ntypes: usize,
+}
+
+impl Default for Domain {
+    fn default() -> Self {
+        Domain {
+            bounds: None,
+            initial: None,
+            faces: [[Face::Periodic; 2]; 3],
+            ntypes: 0,
+        }
+    }
+}
+
+/// Result of applying the boundaries at a neighbor rebuild.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LostParticles {
+    /// How many particles left through a fixed face and were removed.
+    pub count: usize,
+}
+
+impl Domain {
+    /// True if dimension `d` is periodic.
+    pub fn periodic(&self, d: usize) -> bool {
+        self.faces[d][0] == Face::Periodic
+    }
+
+    /// The `ITEM: BOX BOUNDS` flags, e.g. `pp pp ff`.
+    pub fn flags(&self) -> String {
+        (0..3)
+            .map(|d| format!("{}{}", self.faces[d][0].letter(), self.faces[d][1].letter()))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// Box volume (0 before the box exists).
+    pub fn volume(&self) -> f64 {
+        self.bounds
+            .as_ref()
+            .map(|b| (0..3).map(|d| b.hi[d] - b.lo[d]).product())
+            .unwrap_or(0.0)
+    }
+
+    /// Wrap owned particles into periodic dimensions, remove those lost through fixed
+    /// faces and shrink-wrap `s`/`m` faces. Ghosts must be cleared.
+    pub fn apply_boundaries(&mut self, p: &mut Particles) -> LostParticles {
+        let Some(mut b) = self.bounds.clone() else {
+            return LostParticles::default();
+        };
+        let n = p.nlocal;
+        for d in 0..3 {
+            if self.periodic(d) {
+                let len = b.hi[d] - b.lo[d];
+                for i in 0..n {
+                    let x = &mut p.x[i][d];
+                    if *x < b.lo[d] {
+                        *x += len;
+                        if *x >= b.hi[d] {
+                            *x = b.lo[d];
+                        }
+                        p.image[i][d] -= 1;
+                    } else if *x >= b.hi[d] {
+                        *x -= len;
+                        *x = x.max(b.lo[d]);
+                        p.image[i][d] += 1;
+                    }
+                }
+            }
+        }
+        // shrink-wrapping
+        for d in 0..3 {
+            for side in 0..2 {
+                let face = self.faces[d][side];
+                if !matches!(face, Face::Shrink | Face::ShrinkMin) || n == 0 {
+                    continue;
+                }
+                let ext = if side == 0 {
+                    p.x[..n].iter().map(|x| x[d]).fold(f64::INFINITY, f64::min)
+                } else {
+                    p.x[..n]
+                        .iter()
+                        .map(|x| x[d])
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                let init = self.initial.as_ref().unwrap_or(&b);
+                if side == 0 {
+                    b.lo[d] = if face == Face::ShrinkMin {
+                        ext.min(init.lo[d])
+                    } else {
+                        ext
+                    };
+                } else {
+                    b.hi[d] = if face == Face::ShrinkMin {
+                        ext.max(init.hi[d])
+                    } else {
+                        ext
+                    };
+                }
+            }
+        }
+        self.bounds = Some(b.clone());
+        // lost through fixed faces
+        let mut keep = vec![true; n];
+        let mut lost = 0;
+        for i in 0..n {
+            for d in 0..3 {
+                let x = p.x[i][d];
+                let out_lo = x < b.lo[d] && self.faces[d][0] == Face::Fixed;
+                let out_hi = x > b.hi[d] && self.faces[d][1] == Face::Fixed;
+                if out_lo || out_hi {
+                    keep[i] = false;
+                }
+            }
+            if !keep[i] {
+                lost += 1;
+            }
+        }
+        if lost > 0 {
+            p.retain_local(&keep);
+        }
+        LostParticles { count: lost }
+    }
+
+    /// Create ghost images within `cutoff` of each periodic face (corners included).
+    pub fn make_ghosts(&self, p: &mut Particles, cutoff: f64) {
+        p.clear_ghosts();
+        let Some(b) = self.bounds.as_ref() else {
+            return;
+        };
+        for d in 0..3 {
+            if !self.periodic(d) {
+                continue;
+            }
+            let len = b.hi[d] - b.lo[d];
+            let n = p.len();
+            for i in 0..n {
+                let x = p.x[i][d];
+                // the owner of a ghost, with the accumulated shift
+                let (owner, base) = if i < p.nlocal {
+                    (i, [0.0; 3])
+                } else {
+                    (p.ghost_owner[i - p.nlocal], p.ghost_shift[i - p.nlocal])
+                };
+                if x < b.lo[d] + cutoff {
+                    let mut s = base;
+                    s[d] += len;
+                    p.push_ghost(owner, s);
+                }
+                if x >= b.hi[d] - cutoff {
+                    let mut s = base;
+                    s[d] -= len;
+                    p.push_ghost(owner, s);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::NewParticle;
+
+    #[test]
+    fn periodic_wrap_and_ghosts() {
+        let mut dom = Domain {
+            bounds: Some(BoxBounds {
+                lo: [0.0; 3],
+                hi: [1.0; 3],
+            }),
+            ..Default::default()
+        };
+        dom.faces[2] = [Face::Fixed; 2];
+        dom.initial = dom.bounds.clone();
+        let mut p = Particles::default();
+        for (t, x) in [
+            (1, [1.05, 0.5, 0.5]),
+            (2, [0.02, 0.02, 0.5]),
+            (3, [0.5, 0.5, 1.5]),
+        ] {
+            p.push_local(
+                NewParticle {
+                    tag: t,
+                    kind: 1,
+                    radius: 0.01,
+                    density: 1.0,
+                    x,
+                    v: [0.0; 3],
+                    omega: [0.0; 3],
+                },
+                1,
+            );
+        }
+        let lost = dom.apply_boundaries(&mut p);
+        assert_eq!(lost.count, 1);
+        assert!((p.x[0][0] - 0.05).abs() < 1e-12);
+        assert_eq!(p.image[0][0], 1);
+        dom.make_ghosts(&mut p, 0.1);
+        // particle 1 (x=0.05): one x ghost; particle 2 (0.02,0.02): x, y and corner ghosts
+        assert_eq!(p.nghost(), 1 + 3);
+    }
+}

@@ -1,0 +1,79 @@
+//! `fix ID group gravity G vector x y z`: force `m * G * n` on each particle of
+//! the group, `n` the normalised direction (LAMMPS/LIGGGHTS `fix gravity`).
+
+use super::{Fix, FixHeader, Hooks};
+use crate::error::Result;
+use crate::script::Args;
+use crate::world::World;
+
+/// Constant gravitational acceleration.
+pub struct Gravity {
+    header: FixHeader,
+    acc: [f64; 3],
+}
+
+/// `fix ID group gravity G vector x y z` (other LAMMPS styles: error).
+pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let g = args.f64("gravity magnitude")?;
+    let style = args.word("gravity direction style (vector)")?;
+    if style.text != "vector" {
+        let msg = if matches!(style.text.as_str(), "chute" | "spherical" | "gradient") {
+            format!(
+                "fix gravity style '{}' is not supported yet by granroast: use 'vector x y z'",
+                style.text
+            )
+        } else {
+            format!(
+                "unknown fix gravity style '{}': expected vector",
+                style.text
+            )
+        };
+        return Err(crate::error::InputError::at(style.span.clone(), msg));
+    }
+    let x = args.f64("gravity direction x")?;
+    let y = args.f64("gravity direction y")?;
+    let z = args.f64("gravity direction z")?;
+    let len = (x * x + y * y + z * z).sqrt();
+    if len == 0.0 {
+        return Err(args.error_last("gravity direction must not be the zero vector"));
+    }
+    args.finish()?;
+    Ok(Box::new(Gravity {
+        header,
+        acc: [g * (x / len), g * (y / len), g * (z / len)],
+    }))
+}
+
+impl Fix for Gravity {
+    fn header(&self) -> &FixHeader {
+        &self.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::POST_FORCE
+    }
+    fn post_force(&mut self, w: &mut World) {
+        let p = &mut w.particles;
+        let g = self.header.group;
+        for i in 0..p.nlocal {
+            if p.mask[i] & g != 0 {
+                let m = p.rmass[i];
+                for d in 0..3 {
+                    p.f[i][d] += m * self.acc[d];
+                }
+            }
+        }
+    }
+    /// Potential energy of the group in the field, `-sum m (a . x)` (as LIGGGHTS reports it).
+    fn scalar(&self, w: &World) -> Option<f64> {
+        let p = &w.particles;
+        let g = self.header.group;
+        let mut e = 0.0;
+        for i in 0..p.nlocal {
+            if p.mask[i] & g != 0 {
+                let x = p.x[i];
+                e -= p.rmass[i] * (self.acc[0] * x[0] + self.acc[1] * x[1] + self.acc[2] * x[2]);
+            }
+        }
+        Some(e)
+    }
+}

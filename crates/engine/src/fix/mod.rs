@@ -1,0 +1,177 @@
+//! Fixes: everything that acts on particles at fixed points of the time step.
+//!
+//! A fix declares the [`Hooks`] it uses and implements those methods of the
+//! [`Fix`] trait; the others default to nothing. The step
+//! ([`crate::run`]) calls, in order of definition:
+//!
+//! | hook | when | used by |
+//! |---|---|---|
+//! | `initial_integrate` | start of the step | nve/sphere (half kick, drift) |
+//! | `post_force` | after the contact pass | gravity, wall/gran, freeze, heat fluxes |
+//! | `final_integrate` | after all forces | nve/sphere (second half kick), heat (temperature) |
+//! | `end_of_step` | last | roasting bookkeeping, deletion |
+//!
+//! `setup` runs once when a run starts, after the first force computation
+//! (LAMMPS calls `post_force` there; so do our defaults).
+//!
+//! Adding a fix style: one file in this folder with a `create` function,
+//! and one line in [`STYLES`].
+
+pub mod freeze;
+pub mod gravity;
+pub mod nve_sphere;
+pub mod property_global;
+pub mod wall_gran;
+
+use crate::error::Result;
+use crate::script::Args;
+use crate::timing::Part;
+use crate::world::World;
+
+/// The hook points a fix uses (bit set).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Hooks(pub u8);
+
+impl Hooks {
+    /// No hooks.
+    pub const NONE: Hooks = Hooks(0);
+    /// `initial_integrate`.
+    pub const INITIAL_INTEGRATE: Hooks = Hooks(1);
+    /// `post_force`.
+    pub const POST_FORCE: Hooks = Hooks(2);
+    /// `final_integrate`.
+    pub const FINAL_INTEGRATE: Hooks = Hooks(4);
+    /// `end_of_step`.
+    pub const END_OF_STEP: Hooks = Hooks(8);
+
+    /// True if all of `other` is set.
+    pub fn has(self, other: Hooks) -> bool {
+        self.0 & other.0 == other.0
+    }
+}
+
+impl std::ops::BitOr for Hooks {
+    type Output = Hooks;
+    fn bitor(self, rhs: Hooks) -> Hooks {
+        Hooks(self.0 | rhs.0)
+    }
+}
+
+/// ID, group and style of a fix, as given on its line.
+#[derive(Clone, Debug)]
+pub struct FixHeader {
+    /// Fix ID.
+    pub id: String,
+    /// Group name.
+    pub group_name: String,
+    /// Group bit.
+    pub group: u32,
+    /// Style name.
+    pub style: String,
+}
+
+/// What a fix offers to outputs (`f_ID`, `f_ID[N]`, per-particle `f_ID`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PerParticle {
+    /// A registered column of `width` values per particle.
+    Column(crate::particles::PropId, usize),
+}
+
+/// A fix: a set of hooks into the time step.
+pub trait Fix: Send {
+    /// The header it was created with.
+    fn header(&self) -> &FixHeader;
+    /// Which hooks it uses.
+    fn hooks(&self) -> Hooks;
+    /// Where its time is counted in the run breakdown.
+    fn part(&self) -> Part {
+        Part::Other
+    }
+    /// Check settings and look up properties before a run.
+    fn init(&mut self, _w: &mut World) -> Result<()> {
+        Ok(())
+    }
+    /// Once at the start of a run, after the first force computation.
+    fn setup(&mut self, w: &mut World) {
+        if self.hooks().has(Hooks::POST_FORCE) {
+            self.post_force(w);
+        }
+    }
+    /// Start of the step.
+    fn initial_integrate(&mut self, _w: &mut World) {}
+    /// After the contact pass.
+    fn post_force(&mut self, _w: &mut World) {}
+    /// After all forces.
+    fn final_integrate(&mut self, _w: &mut World) {}
+    /// End of the step.
+    fn end_of_step(&mut self, _w: &mut World) {}
+    /// Global scalar (`f_ID`), if it has one.
+    fn scalar(&self, _w: &World) -> Option<f64> {
+        None
+    }
+    /// Element `index` (1-based) of its global vector (`f_ID[N]`), if it has one.
+    fn vector(&self, _w: &World, _index: usize) -> Option<f64> {
+        None
+    }
+    /// Per-particle data (`f_ID` in dumps).
+    fn per_particle(&self) -> Option<PerParticle> {
+        None
+    }
+    /// Particles were added, removed or re-ordered (history kept in columns moves by itself).
+    fn particles_changed(&mut self, _w: &mut World) {}
+    /// Called on `unfix`: undo what the fix set up in the world.
+    fn remove(&mut self, _w: &mut World) {}
+}
+
+/// Creates a fix from its line (args positioned after the style name).
+pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
+
+/// Every fix style granroast has. Keep sorted by name; each has a page in docs/commands/.
+pub const STYLES: &[(&str, Create)] = &[
+    ("freeze", freeze::create),
+    ("gravity", gravity::create),
+    ("nve/sphere", nve_sphere::create),
+    ("property/global", property_global::create),
+    ("wall/gran", wall_gran::create),
+];
+
+/// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
+pub const NOT_YET: &[&str] = &[
+    "adapt",
+    "addforce",
+    "ave/atom",
+    "ave/euler",
+    "ave/time",
+    "check/timestep/gran",
+    "deform",
+    "efield",
+    "enforce2d",
+    "heat/gran",
+    "heat/gran/conduction",
+    "heat/gran/radiation",
+    "insert/pack",
+    "insert/rate/region",
+    "insert/stream",
+    "mesh/surface",
+    "mesh/surface/stress",
+    "move",
+    "move/mesh",
+    "multisphere",
+    "nve",
+    "nve/limit",
+    "particledistribution/discrete",
+    "particletemplate/multisphere",
+    "particletemplate/sphere",
+    "print",
+    "property/atom",
+    "recenter",
+    "setforce",
+    "spring",
+    "viscous",
+    "wall/region",
+];
+
+/// Look a style up.
+pub fn find(style: &str) -> Option<Create> {
+    STYLES.iter().find(|(n, _)| *n == style).map(|(_, c)| *c)
+}

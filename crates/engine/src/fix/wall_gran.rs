@@ -1,0 +1,241 @@
+//! `fix ID group wall/gran model ... tangential ... primitive type T STYLE args [shear DIM V] [temperature TW]`:
+//! a primitive wall (plane or cylinder) the particles of the group collide with.
+//!
+//! Styles: `xplane|yplane|zplane POS` and `xcylinder|ycylinder|zcylinder R C1 C2`
+//! (the axis through (C1, C2) in the other two dimensions, in order).
+//! The contact model is the same as between particles (see [`crate::contact`]),
+//! with the wall as a body of infinite mass and radius: `reff = r`,
+//! `meff = m`, and the material of atom type `T`. The contact history of each
+//! particle with this wall is a per-particle column, so it follows the
+//! particle through sorting and deletion.
+//!
+//! `shear DIM V` moves the wall surface with velocity V along DIM without
+//! moving the wall. `temperature TW` makes the wall exchange heat with a heat
+//! fix (see `fix heat/gran`).
+
+use super::{Fix, FixHeader, Hooks};
+use crate::contact::{ContactModel, PrimitiveWall, WallContact};
+use crate::error::{InputError, Result};
+use crate::particles::{PropId, PropSpec};
+use crate::script::Args;
+use crate::timing::Part;
+use crate::world::World;
+
+/// A primitive granular wall.
+pub struct WallGran {
+    header: FixHeader,
+    model: ContactModel,
+    material: Option<crate::contact::MaterialTable>,
+    wall: PrimitiveWall,
+    /// Material type of the wall, 1-based as in the script.
+    wall_type: usize,
+    shear: Option<(usize, f64)>,
+    /// Wall temperature for heat conduction, if given.
+    pub temperature: Option<f64>,
+    history: Option<PropId>,
+    /// Total force the wall received from the particles (global vector 1..3).
+    force: [f64; 3],
+}
+
+fn dim_of(c: u8) -> usize {
+    (c - b'x') as usize
+}
+
+/// Parse the wall line.
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let model = ContactModel::parse(args)?;
+    let kw = args.word("primitive")?;
+    if kw.text != "primitive" {
+        let msg = if kw.text == "mesh" {
+            "fix wall/gran mesh is not supported yet by granroast: use primitive".to_string()
+        } else {
+            format!(
+                "expected 'primitive' after the contact model, found '{}'",
+                kw.text
+            )
+        };
+        return Err(InputError::at(kw.span.clone(), msg));
+    }
+    if !args.eat("type") {
+        return Err(args.error_next("expected 'type T' (the wall's material type) after primitive"));
+    }
+    let wall_type = args.positive("wall material type")?;
+    if w.domain.bounds.is_some() && wall_type > w.domain.ntypes {
+        return Err(args.error_last(format!(
+            "wall type {wall_type} is out of range: the box has {} atom type(s)",
+            w.domain.ntypes
+        )));
+    }
+    let sw = args.word("wall style (xplane, yplane, zplane, xcylinder, ycylinder, zcylinder)")?;
+    let wall = match sw.text.as_str() {
+        "xplane" | "yplane" | "zplane" => PrimitiveWall::Plane {
+            axis: dim_of(sw.text.as_bytes()[0]),
+            position: args.f64("plane position")?,
+        },
+        "xcylinder" | "ycylinder" | "zcylinder" => {
+            let radius = args.f64_where("cylinder radius", "positive", |v| v > 0.0)?;
+            let c1 = args.f64("cylinder axis position (first coordinate)")?;
+            let c2 = args.f64("cylinder axis position (second coordinate)")?;
+            PrimitiveWall::Cylinder {
+                axis: dim_of(sw.text.as_bytes()[0]),
+                radius,
+                c1,
+                c2,
+            }
+        }
+        "cuboid" | "sphere" | "cone" | "xplane/one-sided" => {
+            return Err(InputError::at(
+                sw.span.clone(),
+                format!("primitive wall {} is not supported yet by granroast", sw.text),
+            ))
+        }
+        o => {
+            return Err(InputError::at(
+                sw.span.clone(),
+                format!("unknown primitive wall '{o}': expected xplane, yplane, zplane, xcylinder, ycylinder or zcylinder"),
+            ))
+        }
+    };
+    let mut shear = None;
+    let mut temperature = None;
+    while !args.is_done() {
+        match args.choice(
+            "wall keyword",
+            &[
+                "shear",
+                "temperature",
+                "store_force",
+                "contact_area",
+                "heattransfer",
+            ],
+        )? {
+            "shear" => {
+                let d = args.choice("shear direction", &["x", "y", "z"])?;
+                let v = args.f64("shear velocity")?;
+                shear = Some((dim_of(d.as_bytes()[0]), v));
+            }
+            "temperature" => {
+                let t = args.f64_where("wall temperature", ">= 0 K", |v| v >= 0.0)?;
+                temperature = Some(t);
+            }
+            kw => {
+                return Err(args.error_last(format!(
+                    "fix wall/gran keyword '{kw}' is not supported yet by granroast"
+                )));
+            }
+        }
+    }
+    let hl = model.history_len();
+    let history = (hl > 0).then(|| {
+        w.particles.register(PropSpec {
+            name: format!("wall_history_{}", header.id),
+            width: hl,
+            default: 0.0,
+            forward: false,
+            reverse: false,
+        })
+    });
+    Ok(Box::new(WallGran {
+        header,
+        model,
+        material: None,
+        wall,
+        wall_type,
+        shear,
+        temperature,
+        history,
+        force: [0.0; 3],
+    }))
+}
+
+impl WallGran {
+    fn apply(&mut self, w: &mut World, update_history: bool) {
+        let Some(mat) = self.material.as_ref() else {
+            return;
+        };
+        let hl = self.model.history_len();
+        let dt = w.dt;
+        let p = &mut w.particles;
+        let hist_col = self.history;
+        let g = self.header.group;
+        self.force = [0.0; 3];
+        let mut scratch = [0.0f64; 8];
+        for i in 0..p.nlocal {
+            if p.mask[i] & g == 0 {
+                continue;
+            }
+            let x = p.x[i];
+            let r = p.radius[i];
+            let hist: &mut [f64] = match hist_col {
+                Some(c) => &mut p.extra[c.0].data[i * hl..(i + 1) * hl],
+                None => &mut scratch[..0],
+            };
+            let Some((delta, overlap)) = self.wall.contact(x, r) else {
+                hist.iter_mut().for_each(|h| *h = 0.0);
+                continue;
+            };
+            let v_wall = match self.shear {
+                Some((d, v)) => self.wall.shear_velocity(d, v, x),
+                None => [0.0; 3],
+            };
+            let c = WallContact {
+                delta,
+                overlap,
+                radius: r,
+                mass: p.rmass[i],
+                v: p.v[i],
+                omega: p.omega[i],
+                v_wall,
+                typei: p.kind[i] - 1,
+                wall_type: self.wall_type - 1,
+                dt,
+                update_history,
+            };
+            let out = self.model.wall(mat, &c, hist);
+            for d in 0..3 {
+                p.f[i][d] += out.force_i[d];
+                p.torque[i][d] += out.torque_i[d];
+                self.force[d] -= out.force_i[d];
+            }
+        }
+    }
+}
+
+impl Fix for WallGran {
+    fn header(&self) -> &FixHeader {
+        &self.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::POST_FORCE
+    }
+    fn part(&self) -> Part {
+        Part::Walls
+    }
+    fn init(&mut self, w: &mut World) -> Result<()> {
+        if self.wall_type > w.domain.ntypes {
+            return Err(InputError::new(format!(
+                "fix {}: wall type {} is out of range: the box has {} atom type(s)",
+                self.header.id, self.wall_type, w.domain.ntypes
+            )));
+        }
+        let who = format!("fix {} wall/gran", self.header.id);
+        self.material = Some(
+            crate::contact::MaterialTable::build(&self.model, &w.props, w.domain.ntypes).map_err(
+                |mut e| {
+                    e.message = format!("{who}: {}", e.message);
+                    e
+                },
+            )?,
+        );
+        Ok(())
+    }
+    fn setup(&mut self, w: &mut World) {
+        self.apply(w, false);
+    }
+    fn post_force(&mut self, w: &mut World) {
+        self.apply(w, true);
+    }
+    fn vector(&self, _w: &World, index: usize) -> Option<f64> {
+        (1..=3).contains(&index).then(|| self.force[index - 1])
+    }
+}

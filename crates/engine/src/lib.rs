@@ -1,0 +1,44 @@
+//! # granroast-engine
+//!
+//! A discrete element method (DEM) engine for granular flow and heat
+//! transfer that runs LIGGGHTS 3.8.0 input scripts and reproduces its
+//! mechanics (Hertz/Hooke contacts with tangential history, rolling
+//! friction, cohesion, primitive walls) to round-off.
+//!
+//! The parts, and where they live:
+//!
+//! - [`script`]: lexer (comments, `&`, quotes, `${v}`), the argument cursor, formulas, variables
+//! - [`commands`]: the table of script commands
+//! - [`particles`]: structure-of-arrays particle store, registered columns, groups
+//! - [`domain`]: box, boundaries, periodic images, regions
+//! - [`neighbor`]: bins, the pair list, contact history
+//! - [`contact`]: contact models; [`contact_pass`]: the one loop over contacts
+//! - [`fix`], [`compute`]: styles plugged into the step; [`run`]: the step
+//! - [`output`]: thermo, dumps, log
+//!
+//! ```no_run
+//! use granroast_engine::{output::Log, Simulation};
+//! let mut sim = Simulation::new(1, Log::screen_only());
+//! sim.run_file("in.script").unwrap();
+//! ```
+#![warn(missing_docs)]
+
+pub mod commands;
+pub mod compute;
+pub mod contact;
+pub mod contact_pass;
+pub mod domain;
+pub mod error;
+pub mod fix;
+pub mod neighbor;
+pub mod output;
+pub mod particles;
+pub mod properties;
+pub mod run;
+pub mod script;
+pub mod simulation;
+pub mod timing;
+pub mod world;
+
+pub use error::{InputError, Result};
+pub use simulation::Simulation;

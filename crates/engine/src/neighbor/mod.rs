@@ -1,0 +1,176 @@
+//! Neighbor lists: bins, a half list of candidate pairs, and contact history.
+//!
+//! A pair (i, j) is a candidate when `|x_i - x_j| < r_i + r_j + skin`. The list
+//! is rebuilt when some particle has moved more than half the skin since the
+//! last build (`neigh_modify check yes`), subject to `delay` and `every`, so
+//! between builds no contact can be missed.
+//!
+//! Each pair is stored once, lower atom ID first, so the pair's orientation
+//! (and with it the sign of its tangential history) never changes. A pair
+//! with a periodic ghost is kept only on the side of the lower ID. Contact
+//! history lives in one slot per pair and is carried across rebuilds by the
+//! pair's atom IDs, so it survives re-ordering and re-wrapping.
+
+pub mod bins;
+
+use crate::particles::Particles;
+use std::collections::HashMap;
+
+/// `neighbor` and `neigh_modify` settings.
+#[derive(Clone, Debug)]
+pub struct NeighborSettings {
+    /// Extra distance beyond contact included in the list.
+    pub skin: f64,
+    /// Do not rebuild until this many steps after the last build.
+    pub delay: i64,
+    /// Consider rebuilding only every this many steps.
+    pub every: i64,
+    /// Rebuild only if some particle moved more than half the skin.
+    pub check: bool,
+}
+
+impl Default for NeighborSettings {
+    fn default() -> Self {
+        // LIGGGHTS' defaults for si units: skin 0.001, delay 0? (LAMMPS: delay 10); see docs/commands/neigh_modify.md
+        NeighborSettings {
+            skin: 0.001,
+            delay: 0,
+            every: 1,
+            check: true,
+        }
+    }
+}
+
+/// The pair list with one history slot of `hist_len` values per pair.
+#[derive(Clone, Debug, Default)]
+pub struct PairList {
+    /// Particle indices (i, j): `tag[i] < tag[j]`; `i` is local, `j` local or ghost.
+    pub pairs: Vec<[u32; 2]>,
+    /// Contact history, `hist_len` values per pair.
+    pub history: Vec<f64>,
+    /// Values per pair in `history`.
+    pub hist_len: usize,
+    /// Atom IDs of each pair, to carry history across rebuilds.
+    pub ids: Vec<[i64; 2]>,
+}
+
+/// Neighbor list state.
+#[derive(Clone, Debug, Default)]
+pub struct Neighbor {
+    /// Settings.
+    pub settings: NeighborSettings,
+    /// The current list.
+    pub list: PairList,
+    /// Positions of owned particles at the last build.
+    x_at_build: Vec<[f64; 3]>,
+    /// Step of the last build.
+    pub last_build: i64,
+    /// Number of builds in this run.
+    pub builds: u64,
+    /// Builds that happened on the first step allowed by delay/every (the move may have been too large).
+    pub dangerous: u64,
+    /// Whether a build is needed regardless of motion (particles added or removed, first run).
+    pub force_rebuild: bool,
+    bins: bins::Bins,
+}
+
+impl Neighbor {
+    /// Does the list have to be rebuilt at `step`?
+    pub fn decide(&mut self, step: i64, p: &Particles) -> bool {
+        if self.force_rebuild || self.x_at_build.len() != p.nlocal {
+            return true;
+        }
+        let s = &self.settings;
+        let since = step - self.last_build;
+        if since < s.delay || (s.every > 1 && step % s.every != 0) {
+            return false;
+        }
+        if !s.check {
+            return true;
+        }
+        let trigger = 0.25 * s.skin * s.skin;
+        let moved = p.x[..p.nlocal].iter().zip(&self.x_at_build).any(|(x, x0)| {
+            let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
+        });
+        if moved && since == s.delay.max(1) && s.delay > 0 {
+            self.dangerous += 1;
+        }
+        moved
+    }
+
+    /// The largest distance between centres that can be in the list.
+    pub fn cutoff(&self, p: &Particles) -> f64 {
+        2.0 * p.max_radius() + self.settings.skin
+    }
+
+    /// Rebuild the list (ghosts must already exist), carrying contact history by atom IDs.
+    pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize) {
+        let old_keys = self.history_by_ids(hist_len);
+        let skin = self.settings.skin;
+        let mut pairs = std::mem::take(&mut self.list.pairs);
+        pairs.clear();
+        self.bins.setup(p, self.cutoff(p));
+        self.bins.for_each_candidate(p, |i, j| {
+            // i < j as indices; at least i is local
+            let (a, b) = if p.tag[i] < p.tag[j] { (i, j) } else { (j, i) };
+            let nl = p.nlocal;
+            if a >= nl {
+                return; // the lower ID is a ghost: the pair is kept on the other side
+            }
+            if p.tag[a] == p.tag[b] {
+                return; // an image of itself
+            }
+            let d = [
+                p.x[a][0] - p.x[b][0],
+                p.x[a][1] - p.x[b][1],
+                p.x[a][2] - p.x[b][2],
+            ];
+            let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let cut = p.radius[a] + p.radius[b] + skin;
+            if rsq < cut * cut {
+                pairs.push([a as u32, b as u32]);
+            }
+        });
+        pairs.sort_unstable();
+        let mut history = vec![0.0; pairs.len() * hist_len];
+        if hist_len > 0 && !old_keys.is_empty() {
+            for (k, pr) in pairs.iter().enumerate() {
+                let key = (p.tag[pr[0] as usize], p.tag[pr[1] as usize]);
+                if let Some(h) = old_keys.get(&key) {
+                    history[k * hist_len..(k + 1) * hist_len].copy_from_slice(h);
+                }
+            }
+        }
+        let ids = pairs
+            .iter()
+            .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]])
+            .collect();
+        self.list = PairList {
+            pairs,
+            history,
+            hist_len,
+            ids,
+        };
+        self.x_at_build.clear();
+        self.x_at_build.extend_from_slice(&p.x[..p.nlocal]);
+        self.last_build = step;
+        self.builds += 1;
+        self.force_rebuild = false;
+    }
+
+    /// Non-zero history of the current list, keyed by the pair's atom IDs.
+    fn history_by_ids(&self, hist_len: usize) -> HashMap<(i64, i64), Vec<f64>> {
+        let mut map = HashMap::new();
+        if hist_len == 0 || self.list.hist_len != hist_len {
+            return map;
+        }
+        for (k, id) in self.list.ids.iter().enumerate() {
+            let h = &self.list.history[k * hist_len..(k + 1) * hist_len];
+            if h.iter().any(|&v| v != 0.0) {
+                map.insert((id[0], id[1]), h.to_vec());
+            }
+        }
+        map
+    }
+}

@@ -1,0 +1,169 @@
+//! `dump ID group custom N FILE fields...`: LAMMPS text snapshots.
+//!
+//! Each snapshot is
+//!
+//! ```text
+//! ITEM: TIMESTEP
+//! <step>
+//! ITEM: NUMBER OF ATOMS
+//! <n>
+//! ITEM: BOX BOUNDS xx yy zz      (boundary letters, e.g. pp pp ff)
+//! <xlo> <xhi>                    (%g)
+//! <ylo> <yhi>
+//! <zlo> <zhi>
+//! ITEM: ATOMS <fields>
+//! <values>                       (each value followed by one space)
+//! ```
+//!
+//! as OVITO, Pizza.py and the LIGGGHTS post tools read it. Values are printed
+//! with `%d` (integer attributes) or `%g`; `dump_modify ID format "..."` gives
+//! one C format per column (the string is split at blanks, as LAMMPS does).
+//! A `*` in the file name is replaced by the step and gives one file per
+//! snapshot; otherwise all snapshots go to one file.
+
+use super::cformat::{Arg, Format};
+use super::values;
+use crate::simulation::Simulation;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+
+/// A dump.
+pub struct Dump {
+    /// Dump ID.
+    pub id: String,
+    /// Group bit.
+    pub group: u32,
+    /// Write every this many steps.
+    pub every: i64,
+    /// File name (may contain `*`).
+    pub file: String,
+    /// Field names.
+    pub fields: Vec<String>,
+    /// One format per field.
+    pub formats: Vec<Format>,
+    /// `dump_modify sort id`.
+    pub sort: bool,
+    /// Last step written (a step is never written twice).
+    pub last_step: Option<i64>,
+    out: Option<BufWriter<File>>,
+}
+
+impl Dump {
+    /// A new dump with default formats.
+    pub fn new(id: String, group: u32, every: i64, file: String, fields: Vec<String>) -> Self {
+        let formats = fields
+            .iter()
+            .map(|f| {
+                Format::parse(if values::is_integer(f) { "%d" } else { "%g" })
+                    .expect("valid default format")
+            })
+            .collect();
+        Dump {
+            id,
+            group,
+            every,
+            file,
+            fields,
+            formats,
+            sort: false,
+            last_step: None,
+            out: None,
+        }
+    }
+
+    /// Should the dump write at `step`?
+    pub fn due(&self, step: i64) -> bool {
+        self.every > 0 && step % self.every == 0 && self.last_step != Some(step)
+    }
+
+    /// Write one snapshot of the simulation's current state.
+    pub fn write(&mut self, sim: &Simulation) -> std::result::Result<(), String> {
+        let text = snapshot(sim, self.group, &self.fields, &self.formats, self.sort)?;
+        let step = sim.world.step;
+        if self.file.contains('*') {
+            let name = self.file.replace('*', &step.to_string());
+            std::fs::write(&name, text)
+                .map_err(|e| format!("cannot write dump file {name}: {e}"))?;
+        } else {
+            if self.out.is_none() {
+                let f = File::create(&self.file)
+                    .map_err(|e| format!("cannot open dump file {}: {e}", self.file))?;
+                self.out = Some(BufWriter::new(f));
+            }
+            let out = self.out.as_mut().expect("opened above");
+            out.write_all(text.as_bytes())
+                .map_err(|e| format!("cannot write dump file {}: {e}", self.file))?;
+        }
+        self.last_step = Some(step);
+        Ok(())
+    }
+
+    /// Flush buffered output.
+    pub fn flush(&mut self) {
+        if let Some(o) = self.out.as_mut() {
+            let _ = o.flush();
+        }
+    }
+}
+
+/// The text of one snapshot.
+pub fn snapshot(
+    sim: &Simulation,
+    group: u32,
+    fields: &[String],
+    formats: &[Format],
+    sort: bool,
+) -> std::result::Result<String, String> {
+    let w = &sim.world;
+    let p = &w.particles;
+    let cols: Vec<Vec<f64>> = fields
+        .iter()
+        .map(|f| values::per_particle(sim, f))
+        .collect::<std::result::Result<_, _>>()?;
+    let mut rows: Vec<usize> = (0..p.nlocal).filter(|&i| p.mask[i] & group != 0).collect();
+    if sort {
+        rows.sort_by_key(|&i| p.tag[i]);
+    }
+    let mut s = String::with_capacity(64 + rows.len() * fields.len() * 12);
+    s.push_str(&format!(
+        "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n",
+        w.step,
+        rows.len()
+    ));
+    s.push_str(&format!("ITEM: BOX BOUNDS {}\n", w.domain.flags()));
+    let g = Format::parse("%g").expect("valid format");
+    let b = w.domain.bounds.clone().unwrap_or(crate::domain::BoxBounds {
+        lo: [0.0; 3],
+        hi: [0.0; 3],
+    });
+    for d in 0..3 {
+        g.write(&mut s, &[Arg::Float(b.lo[d])])?;
+        s.push(' ');
+        g.write(&mut s, &[Arg::Float(b.hi[d])])?;
+        s.push('\n');
+    }
+    s.push_str("ITEM: ATOMS");
+    for f in fields {
+        s.push(' ');
+        s.push_str(f);
+    }
+    s.push_str(" \n");
+    let int_col: Vec<bool> = formats
+        .iter()
+        .map(|f| f.kinds().first() == Some(&'d'))
+        .collect();
+    for &i in &rows {
+        for (c, fmt) in formats.iter().enumerate() {
+            let v = cols[c][i];
+            let arg = if int_col[c] {
+                Arg::Int(v as i64)
+            } else {
+                Arg::Float(v)
+            };
+            fmt.write(&mut s, &[arg])?;
+            s.push(' ');
+        }
+        s.push('\n');
+    }
+    Ok(s)
+}

@@ -1,0 +1,300 @@
+//! Thermo output: `thermo N`, `thermo_style custom ...`, `thermo_modify ...`.
+//!
+//! Columns are printed as LIGGGHTS 3.8.0 prints them: integers with `%8d`,
+//! floats with `%14.8g` (or the `thermo_modify format` given), each followed by
+//! one space; the header right-aligns the column names to the same widths.
+//! Column names: `Step`, `Atoms`, `KinEng`, `Time`, `Dt`, `Volume`, `CPU`, and
+//! the ID for `c_ID`, `f_ID`, `v_name` (with the index, e.g. `ID[2]`).
+
+use super::cformat::{Arg, Format};
+use super::values::parse_reference;
+use crate::simulation::Simulation;
+
+/// Thermo settings.
+#[derive(Clone, Debug)]
+pub struct Thermo {
+    /// Print every this many steps (0: first and last step of each run only).
+    pub every: i64,
+    /// Keywords of `thermo_style custom`.
+    pub keywords: Vec<String>,
+    /// `thermo_modify norm yes`: extensive values divided by the number of particles.
+    pub norm: bool,
+    /// Format for float columns (`thermo_modify format float`).
+    pub float_format: Format,
+    /// Format for integer columns (`thermo_modify format int`).
+    pub int_format: Format,
+    /// Per-column formats (`thermo_modify format N fmt`), 1-based column.
+    pub column_formats: Vec<(usize, Format)>,
+    /// Wall-clock start of the current run (for `cpu`).
+    pub run_start: Option<std::time::Instant>,
+}
+
+impl Default for Thermo {
+    fn default() -> Self {
+        Thermo {
+            every: 0,
+            keywords: vec!["step".into(), "atoms".into(), "ke".into()],
+            norm: false,
+            float_format: Format::parse("%14.8g").expect("valid default format"),
+            int_format: Format::parse("%8d").expect("valid default format"),
+            column_formats: Vec::new(),
+            run_start: None,
+        }
+    }
+}
+
+/// Keywords that are integers.
+fn is_int_keyword(k: &str) -> bool {
+    matches!(k, "step" | "atoms" | "elapsed")
+}
+
+/// Keywords known to thermo (besides c_, f_, v_ references).
+pub const KEYWORDS: &[&str] = &[
+    "step", "elapsed", "atoms", "ke", "time", "dt", "vol", "cpu", "lx", "ly", "lz", "xlo", "xhi",
+    "ylo", "yhi", "zlo", "zhi",
+];
+
+/// Header name of a keyword.
+pub fn column_name(k: &str) -> String {
+    match k {
+        "step" => "Step".into(),
+        "elapsed" => "Elapsed".into(),
+        "atoms" => "Atoms".into(),
+        "ke" => "KinEng".into(),
+        "time" => "Time".into(),
+        "dt" => "Dt".into(),
+        "vol" => "Volume".into(),
+        "cpu" => "CPU".into(),
+        "lx" => "Lx".into(),
+        "ly" => "Ly".into(),
+        "lz" => "Lz".into(),
+        "xlo" => "Xlo".into(),
+        "xhi" => "Xhi".into(),
+        "ylo" => "Ylo".into(),
+        "yhi" => "Yhi".into(),
+        "zlo" => "Zlo".into(),
+        "zhi" => "Zhi".into(),
+        _ => match parse_reference(k) {
+            Some(Ok(r)) => match r.index {
+                Some(i) => format!("{}[{i}]", r.id),
+                None => r.id.to_string(),
+            },
+            _ => k.to_string(),
+        },
+    }
+}
+
+impl Thermo {
+    /// The header line.
+    pub fn header(&self) -> String {
+        let mut s = String::new();
+        for k in &self.keywords {
+            let name = column_name(k);
+            if is_int_keyword(k) {
+                s.push_str(&format!("{name:>8} "));
+            } else {
+                s.push_str(&format!("{name:>14} "));
+            }
+        }
+        s
+    }
+
+    /// One row of values.
+    pub fn row(&self, sim: &Simulation) -> std::result::Result<String, String> {
+        let mut s = String::new();
+        let natoms = sim.world.particles.nlocal.max(1) as f64;
+        for (c, k) in self.keywords.iter().enumerate() {
+            let v = keyword_value(sim, k, 0)?;
+            let custom = self
+                .column_formats
+                .iter()
+                .find(|(n, _)| *n == c + 1)
+                .map(|(_, f)| f);
+            if is_int_keyword(k) {
+                let f = custom.unwrap_or(&self.int_format);
+                f.write(&mut s, &[Arg::Int(v as i64)])?;
+            } else {
+                let v = if self.norm && matches!(k.as_str(), "ke") {
+                    v / natoms
+                } else {
+                    v
+                };
+                let f = custom.unwrap_or(&self.float_format);
+                f.write(&mut s, &[Arg::Float(v)])?;
+            }
+            s.push(' ');
+        }
+        Ok(s)
+    }
+}
+
+/// Value of a thermo keyword or reference.
+pub fn keyword_value(
+    sim: &Simulation,
+    name: &str,
+    depth: usize,
+) -> std::result::Result<f64, String> {
+    let w = &sim.world;
+    let b = w.domain.bounds.as_ref();
+    let bound = |d: usize, hi: bool| b.map(|b| if hi { b.hi[d] } else { b.lo[d] }).unwrap_or(0.0);
+    Ok(match name {
+        "step" => w.step as f64,
+        "elapsed" => (w.step - w.neighbor.last_build.min(w.step)) as f64,
+        "atoms" => w.particles.nlocal as f64,
+        "ke" => w.kinetic_energy(u32::MAX),
+        "time" => w.time,
+        "dt" => w.dt,
+        "vol" => w.domain.volume(),
+        "cpu" => sim
+            .thermo
+            .run_start
+            .map(|t| t.elapsed().as_secs_f64())
+            .unwrap_or(0.0),
+        "lx" => bound(0, true) - bound(0, false),
+        "ly" => bound(1, true) - bound(1, false),
+        "lz" => bound(2, true) - bound(2, false),
+        "xlo" => bound(0, false),
+        "xhi" => bound(0, true),
+        "ylo" => bound(1, false),
+        "yhi" => bound(1, true),
+        "zlo" => bound(2, false),
+        "zhi" => bound(2, true),
+        _ => {
+            let r = match parse_reference(name) {
+                Some(r) => r?,
+                None => {
+                    return Err(format!(
+                        "unknown thermo keyword '{name}': expected one of {} or c_ID, f_ID, v_name",
+                        KEYWORDS.join(" ")
+                    ))
+                }
+            };
+            match r.kind {
+                'c' => {
+                    let c = sim
+                        .computes
+                        .iter()
+                        .find(|c| c.header().id == r.id)
+                        .ok_or_else(|| format!("unknown compute ID '{}' in {name}", r.id))?;
+                    let v = match r.index {
+                        None => c.scalar(sim, depth),
+                        Some(i) => c.vector(sim, i, depth),
+                    };
+                    v.unwrap_or_else(|| {
+                        Err(match r.index {
+                            None => format!("compute {} has no global scalar: it gives per-particle values (use it in a dump or compute reduce)", r.id),
+                            Some(i) => format!("compute {} has no global vector element {i}", r.id),
+                        })
+                    })?
+                }
+                'f' => {
+                    let f = sim
+                        .fixes
+                        .iter()
+                        .find(|f| f.header().id == r.id)
+                        .ok_or_else(|| format!("unknown fix ID '{}' in {name}", r.id))?;
+                    let v = match r.index {
+                        None => f.scalar(w),
+                        Some(i) => f.vector(w, i),
+                    };
+                    v.ok_or_else(|| match r.index {
+                        None => format!("fix {} ({}) has no global scalar", r.id, f.header().style),
+                        Some(i) => format!(
+                            "fix {} ({}) has no global vector element {i}",
+                            r.id,
+                            f.header().style
+                        ),
+                    })?
+                }
+                _ => {
+                    if r.index.is_some() {
+                        return Err(format!(
+                            "{name}: vector-style variables are not supported yet by granroast"
+                        ));
+                    }
+                    sim.equal_value(r.id, depth + 1).map_err(|e| e.message)?
+                }
+            }
+        }
+    })
+}
+
+/// Group functions in formulas: count, mass, xcm, vcm, bound, ke.
+pub fn group_function(
+    sim: &Simulation,
+    func: &str,
+    args: &[&str],
+) -> std::result::Result<f64, String> {
+    let w = &sim.world;
+    let group = |name: &str| -> std::result::Result<u32, String> {
+        w.groups
+            .bit(name)
+            .ok_or_else(|| format!("unknown group '{name}' in {func}()"))
+    };
+    let dim = |s: &str| -> std::result::Result<usize, String> {
+        match s {
+            "x" => Ok(0),
+            "y" => Ok(1),
+            "z" => Ok(2),
+            _ => Err(format!("{func}(): expected x, y or z, found '{s}'")),
+        }
+    };
+    let nargs = |n: usize| -> std::result::Result<(), String> {
+        if args.len() == n {
+            Ok(())
+        } else {
+            Err(format!(
+                "{func}() takes {n} argument(s), found {}",
+                args.len()
+            ))
+        }
+    };
+    let p = &w.particles;
+    let members = |g: u32| (0..p.nlocal).filter(move |&i| p.mask[i] & g != 0);
+    match func {
+        "count" => {
+            nargs(1)?;
+            Ok(w.count(group(args[0])?) as f64)
+        }
+        "mass" => {
+            nargs(1)?;
+            let g = group(args[0])?;
+            Ok(members(g).map(|i| p.rmass[i]).sum())
+        }
+        "ke" => {
+            nargs(1)?;
+            Ok(w.kinetic_energy(group(args[0])?))
+        }
+        "xcm" | "vcm" => {
+            nargs(2)?;
+            let g = group(args[0])?;
+            let d = dim(args[1])?;
+            let m: f64 = members(g).map(|i| p.rmass[i]).sum();
+            if m == 0.0 {
+                return Ok(0.0);
+            }
+            let s: f64 = members(g)
+                .map(|i| p.rmass[i] * if func == "xcm" { p.x[i][d] } else { p.v[i][d] })
+                .sum();
+            Ok(s / m)
+        }
+        "bound" => {
+            nargs(2)?;
+            let g = group(args[0])?;
+            let (d, hi) = match args[1] {
+                "xmin" => (0, false),
+                "xmax" => (0, true),
+                "ymin" => (1, false),
+                "ymax" => (1, true),
+                "zmin" => (2, false),
+                "zmax" => (2, true),
+                s => return Err(format!("bound(): expected xmin, xmax, ymin, ymax, zmin or zmax, found '{s}'")),
+            };
+            let it = members(g).map(|i| p.x[i][d]);
+            Ok(if hi { it.fold(f64::NEG_INFINITY, f64::max) } else { it.fold(f64::INFINITY, f64::min) })
+        }
+        _ => Err(format!(
+            "unknown function '{func}()': granroast has sqrt exp ln log abs sin cos tan asin acos atan atan2 floor ceil round min max and the group functions count mass ke xcm vcm bound"
+        )),
+    }
+}

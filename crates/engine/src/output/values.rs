@@ -1,0 +1,202 @@
+//! Resolving the names outputs ask for: per-particle attributes and
+//! references (`x`, `vx`, `c_ID[2]`, `f_Temp`) for dumps and reductions, and
+//! global keywords (`step`, `ke`, `c_ID`, `f_ID[3]`, `v_name`) for thermo and
+//! formulas.
+
+use crate::simulation::Simulation;
+
+/// Particle attributes a dump or `compute property/atom` can name.
+pub const ATTRIBUTES: &[&str] = &[
+    "id", "type", "mass", "radius", "diameter", "density", "x", "y", "z", "xu", "yu", "zu", "ix",
+    "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy",
+    "tqz",
+];
+
+/// A reference `c_ID`, `f_ID` or `v_ID`, with an optional index.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Reference<'a> {
+    /// `c`, `f` or `v`.
+    pub kind: char,
+    /// The ID.
+    pub id: &'a str,
+    /// The index in brackets, if any.
+    pub index: Option<usize>,
+}
+
+/// Split `c_ID[N]` into its parts; None if `name` is not a reference.
+pub fn parse_reference(name: &str) -> Option<std::result::Result<Reference<'_>, String>> {
+    let kind = name.chars().next()?;
+    if !matches!(kind, 'c' | 'f' | 'v') || name.as_bytes().get(1) != Some(&b'_') {
+        return None;
+    }
+    let rest = &name[2..];
+    let (id, index) = match rest.find('[') {
+        None => (rest, None),
+        Some(k) => {
+            let Some(inner) = rest[k + 1..].strip_suffix(']') else {
+                return Some(Err(format!(
+                    "'{name}': expected a closing ']' after the index"
+                )));
+            };
+            match inner.parse::<usize>() {
+                Ok(n) => (&rest[..k], Some(n)),
+                Err(_) => {
+                    return Some(Err(format!(
+                        "'{name}': the index in brackets must be a non-negative integer"
+                    )))
+                }
+            }
+        }
+    };
+    if id.is_empty() {
+        return Some(Err(format!("'{name}': missing ID after '{kind}_'")));
+    }
+    Some(Ok(Reference { kind, id, index }))
+}
+
+/// Check that a per-particle name can be resolved (at definition time).
+pub fn check_per_particle(sim: &Simulation, name: &str) -> std::result::Result<(), String> {
+    if ATTRIBUTES.contains(&name) {
+        return Ok(());
+    }
+    match parse_reference(name) {
+        None => Err(format!(
+            "unknown per-particle value '{name}': expected an attribute ({}) or c_ID, f_ID",
+            ATTRIBUTES.join(" ")
+        )),
+        Some(Err(e)) => Err(e),
+        Some(Ok(r)) => match r.kind {
+            'c' => {
+                if sim.computes.iter().any(|c| c.header().id == r.id) {
+                    Ok(())
+                } else {
+                    Err(format!("unknown compute ID '{}' in '{name}'", r.id))
+                }
+            }
+            'f' => column_of(sim, r.id, r.index).map(|_| ()),
+            _ => Err(format!(
+                "'{name}': atom-style variables are not supported yet by granroast"
+            )),
+        },
+    }
+}
+
+/// The registered column (and component) that `f_ID` / `f_ID[N]` refers to.
+fn column_of(
+    sim: &Simulation,
+    id: &str,
+    index: Option<usize>,
+) -> std::result::Result<(crate::particles::PropId, usize), String> {
+    let p = &sim.world.particles;
+    let col = match sim
+        .fixes
+        .iter()
+        .find(|f| f.header().id == id)
+        .and_then(|f| f.per_particle())
+    {
+        Some(crate::fix::PerParticle::Column(c, _)) => Some(c),
+        None => p.find(id),
+    };
+    let Some(col) = col else {
+        return Err(if sim.fixes.iter().any(|f| f.header().id == id) {
+            format!("fix {id} has no per-particle values")
+        } else {
+            format!("unknown fix or per-particle property '{id}' in f_{id}")
+        });
+    };
+    let width = p.column(col).spec.width;
+    match index {
+        None if width == 1 => Ok((col, 0)),
+        None => Err(format!("f_{id} has {width} components per particle: write f_{id}[1] .. f_{id}[{width}]")),
+        Some(0) if width == 1 => Ok((col, 0)),
+        Some(0) => Err(format!(
+            "f_{id}[0] is ambiguous: indices are 1-based here, use f_{id}[1] for the x component (f_{id}[1] .. f_{id}[{width}])"
+        )),
+        Some(k) if width == 1 && k == 1 => Ok((col, 0)),
+        Some(k) if k <= width && width > 1 => Ok((col, k - 1)),
+        Some(k) => Err(format!("f_{id}[{k}] is out of range: f_{id} has {width} component(s) per particle")),
+    }
+}
+
+/// Values of a per-particle name for the owned particles.
+pub fn per_particle(sim: &Simulation, name: &str) -> std::result::Result<Vec<f64>, String> {
+    let p = &sim.world.particles;
+    let n = p.nlocal;
+    let lens = sim
+        .world
+        .domain
+        .bounds
+        .as_ref()
+        .map(|b| [b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]])
+        .unwrap_or([0.0; 3]);
+    let vec3 = |v: &Vec<[f64; 3]>, d: usize| -> Vec<f64> { v[..n].iter().map(|a| a[d]).collect() };
+    let out = match name {
+        "id" => p.tag[..n].iter().map(|&t| t as f64).collect(),
+        "type" => p.kind[..n].iter().map(|&t| t as f64).collect(),
+        "mass" => p.rmass[..n].to_vec(),
+        "radius" => p.radius[..n].to_vec(),
+        "diameter" => p.radius[..n].iter().map(|r| 2.0 * r).collect(),
+        "density" => p.density[..n].to_vec(),
+        "x" => vec3(&p.x, 0),
+        "y" => vec3(&p.x, 1),
+        "z" => vec3(&p.x, 2),
+        "xu" | "yu" | "zu" => {
+            let d = (name.as_bytes()[0] - b'x') as usize;
+            (0..n)
+                .map(|i| p.x[i][d] + p.image[i][d] as f64 * lens[d])
+                .collect()
+        }
+        "ix" | "iy" | "iz" => {
+            let d = (name.as_bytes()[1] - b'x') as usize;
+            (0..n).map(|i| p.image[i][d] as f64).collect()
+        }
+        "vx" => vec3(&p.v, 0),
+        "vy" => vec3(&p.v, 1),
+        "vz" => vec3(&p.v, 2),
+        "fx" => vec3(&p.f, 0),
+        "fy" => vec3(&p.f, 1),
+        "fz" => vec3(&p.f, 2),
+        "omegax" => vec3(&p.omega, 0),
+        "omegay" => vec3(&p.omega, 1),
+        "omegaz" => vec3(&p.omega, 2),
+        "tqx" => vec3(&p.torque, 0),
+        "tqy" => vec3(&p.torque, 1),
+        "tqz" => vec3(&p.torque, 2),
+        _ => {
+            let r = match parse_reference(name) {
+                Some(r) => r?,
+                None => return Err(format!("unknown per-particle value '{name}'")),
+            };
+            match r.kind {
+                'c' => {
+                    let c = sim
+                        .computes
+                        .iter()
+                        .find(|c| c.header().id == r.id)
+                        .ok_or_else(|| format!("unknown compute ID '{}'", r.id))?;
+                    c.per_particle(sim, r.index.unwrap_or(0))
+                        .unwrap_or_else(|| {
+                            Err(format!("compute {} has no per-particle value {name}", r.id))
+                        })?
+                }
+                'f' => {
+                    let (col, k) = column_of(sim, r.id, r.index)?;
+                    let c = p.column(col);
+                    let w = c.spec.width;
+                    (0..n).map(|i| c.data[i * w + k]).collect()
+                }
+                _ => {
+                    return Err(format!(
+                        "'{name}': atom-style variables are not supported yet by granroast"
+                    ))
+                }
+            }
+        }
+    };
+    Ok(out)
+}
+
+/// Integer-valued attributes (printed with %d by default).
+pub fn is_integer(name: &str) -> bool {
+    matches!(name, "id" | "type" | "ix" | "iy" | "iz")
+}

@@ -1,0 +1,265 @@
+//! The time step and the `run` command.
+//!
+//! Setup (once per run): check the settings, build materials, apply the
+//! boundaries, build ghosts and the neighbor list, compute the forces, call
+//! each fix's `setup`, write thermo and dumps for the current step.
+//!
+//! Each step (the order of LAMMPS/LIGGGHTS `Verlet`):
+//!
+//! 1. `step += 1`, fixes `initial_integrate` (nve/sphere: half kick, drift)
+//! 2. neighbor decision: rebuild (wrap, lost particles, ghosts, bins, list)
+//!    or refresh the ghosts from their owners
+//! 3. clear forces and torques; the contact pass (forces, torques, heat) over
+//!    the pair list; ghost contributions added back to their owners
+//! 4. fixes `post_force` (gravity, walls, freeze), in definition order
+//! 5. fixes `final_integrate` (second half kick, temperatures)
+//! 6. fixes `end_of_step`
+//! 7. thermo and dumps when due
+
+use crate::contact::MaterialTable;
+use crate::error::{InputError, Result, Span};
+use crate::simulation::Simulation;
+use crate::timing::Part;
+use crate::world::LostPolicy;
+use std::time::Instant;
+
+/// Options of the `run` command.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Number of steps to take.
+    pub steps: i64,
+    /// Run setup (`pre yes`).
+    pub pre: bool,
+    /// Print the statistics after the run (`post yes`).
+    pub post: bool,
+}
+
+/// Check the settings and prepare a run.
+fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
+    let w = &mut sim.world;
+    if w.domain.bounds.is_none() {
+        return Err(InputError::at(
+            span.clone(),
+            "run before the simulation box exists: use create_box or read_data first",
+        ));
+    }
+    if let Some(pair) = w.pair.as_mut() {
+        if !pair.coeff_set {
+            return Err(InputError::at(
+                span.clone(),
+                "pair_style gran is set but pair_coeff * * is missing",
+            ));
+        }
+        let ntypes = w.domain.ntypes;
+        pair.material =
+            Some(MaterialTable::build(&pair.model, &w.props, ntypes).map_err(|e| e.or_at(span))?);
+    }
+    for f in sim.fixes.iter_mut() {
+        f.init(&mut sim.world).map_err(|e| e.or_at(span))?;
+    }
+    for (i, t) in sim.world.particles.kind.iter().enumerate() {
+        if *t == 0 || *t > sim.world.domain.ntypes {
+            return Err(InputError::at(
+                span.clone(),
+                format!(
+                    "particle {} has type {t}, but the box has {} atom type(s)",
+                    sim.world.particles.tag[i], sim.world.domain.ntypes
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// History values per pair needed by the current pair style.
+fn hist_len(sim: &Simulation) -> usize {
+    sim.world
+        .pair
+        .as_ref()
+        .map(|p| p.model.history_len())
+        .unwrap_or(0)
+}
+
+/// Rebuild: boundaries, lost particles, ghosts, neighbor list.
+fn rebuild(sim: &mut Simulation) -> Result<()> {
+    let t = Instant::now();
+    let hl = hist_len(sim);
+    let w = &mut sim.world;
+    w.particles.clear_ghosts();
+    let lost = w.domain.apply_boundaries(&mut w.particles);
+    if lost.count > 0 {
+        w.lost_total += lost.count;
+        match w.lost_policy {
+            LostPolicy::Error => {
+                return Err(InputError::new(format!(
+                    "{} particle(s) left the box through a fixed boundary at step {} (thermo_modify lost ignore or warn to go on)",
+                    lost.count, w.step
+                )))
+            }
+            LostPolicy::Warn => sim.log.warn(&format!("{} particle(s) lost at step {}", lost.count, w.step)),
+            LostPolicy::Ignore => {}
+        }
+        for f in sim.fixes.iter_mut() {
+            f.particles_changed(&mut sim.world);
+        }
+    }
+    let w = &mut sim.world;
+    let cutoff = w.neighbor.cutoff(&w.particles);
+    w.domain.make_ghosts(&mut w.particles, cutoff);
+    let step = w.step;
+    w.neighbor.build(step, &w.particles, hl);
+    w.timers.add(Part::Neighbor, t);
+    Ok(())
+}
+
+/// Clear forces, compute contacts, add ghost forces back.
+fn forces(sim: &mut Simulation, update_history: bool) {
+    let t = Instant::now();
+    let w = &mut sim.world;
+    for f in w.particles.f.iter_mut() {
+        *f = [0.0; 3];
+    }
+    for f in w.particles.torque.iter_mut() {
+        *f = [0.0; 3];
+    }
+    crate::contact_pass::compute(w, &mut sim.scratch, &sim.pool, update_history);
+    w.particles.reverse();
+    w.timers.add(Part::Pair, t);
+}
+
+fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
+    let t = Instant::now();
+    let step = sim.world.step;
+    let every = sim.thermo.every;
+    if first || last || (every > 0 && step % every == 0) {
+        let row = sim.thermo.row(sim).map_err(InputError::new)?;
+        sim.log.line(&row);
+    }
+    let mut dumps = std::mem::take(&mut sim.dumps);
+    let mut result = Ok(());
+    for d in dumps.iter_mut() {
+        if d.due(step) {
+            if let Err(e) = d.write(sim) {
+                result = Err(InputError::new(e));
+                break;
+            }
+        }
+    }
+    sim.dumps = dumps;
+    sim.world.timers.add(Part::Output, t);
+    result
+}
+
+/// Run the fixes' hook `f` in definition order, timing each under its part.
+fn hook(sim: &mut Simulation, f: fn(&mut dyn crate::fix::Fix, &mut crate::world::World)) {
+    for fix in sim.fixes.iter_mut() {
+        let t = Instant::now();
+        f(fix.as_mut(), &mut sim.world);
+        let part = fix.part();
+        sim.world.timers.add(part, t);
+    }
+}
+
+/// The `run` command.
+pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
+    init(sim, span)?;
+    sim.world.timers.reset();
+    sim.world.neighbor.builds = 0;
+    sim.world.neighbor.dangerous = 0;
+    sim.thermo.run_start = Some(Instant::now());
+    sim.log.line("Setting up run ...");
+    // setup
+    sim.world.neighbor.force_rebuild = true;
+    rebuild(sim).map_err(|e| e.or_at(span))?;
+    forces(sim, false);
+    for fix in sim.fixes.iter_mut() {
+        fix.setup(&mut sim.world);
+    }
+    let header = sim.thermo.header();
+    sim.log.line(&header);
+    output(sim, opts.steps == 0, true).map_err(|e| e.or_at(span))?;
+    let start = Instant::now();
+    let natoms0 = sim.world.particles.nlocal;
+    for n in 0..opts.steps {
+        let w = &mut sim.world;
+        w.step += 1;
+        w.time += w.dt;
+        hook(sim, |f, w| f.initial_integrate(w));
+        let step = sim.world.step;
+        let p = &sim.world.particles;
+        if sim.world.neighbor.decide(step, p) {
+            rebuild(sim).map_err(|e| e.or_at(span))?;
+        } else {
+            let t = Instant::now();
+            sim.world.particles.forward();
+            sim.world.timers.add(Part::Neighbor, t);
+        }
+        forces(sim, true);
+        hook(sim, |f, w| f.post_force(w));
+        hook(sim, |f, w| f.final_integrate(w));
+        hook(sim, |f, w| f.end_of_step(w));
+        output(sim, n + 1 == opts.steps, false).map_err(|e| e.or_at(span))?;
+    }
+    let loop_time = start.elapsed().as_secs_f64();
+    sim.has_run = true;
+    if opts.post {
+        print_stats(sim, loop_time, opts.steps, natoms0);
+    }
+    sim.world.particles.clear_ghosts();
+    sim.world.neighbor.force_rebuild = true;
+    for d in &mut sim.dumps {
+        d.flush();
+    }
+    sim.log.flush();
+    Ok(())
+}
+
+fn print_stats(sim: &mut Simulation, loop_time: f64, steps: i64, natoms0: usize) {
+    let w = &sim.world;
+    let n = w.particles.nlocal;
+    let mut lines = vec![format!(
+        "Loop time of {} on 1 procs for {steps} steps with {n} atoms",
+        crate::simulation::fmt_g6(loop_time)
+    )];
+    let rate = if loop_time > 0.0 {
+        natoms0.max(n) as f64 * steps as f64 / loop_time
+    } else {
+        0.0
+    };
+    lines.push(format!(
+        "Performance: {} particle-steps/s with {} thread(s)",
+        crate::simulation::fmt_g6(rate),
+        w.threads
+    ));
+    lines.push(String::new());
+    let parts = [
+        ("Pair  ", Part::Pair),
+        ("Neigh ", Part::Neighbor),
+        ("Walls ", Part::Walls),
+        ("Outpt ", Part::Output),
+        ("Other ", Part::Other),
+    ];
+    for (name, part) in parts {
+        let s = w.timers.seconds(part);
+        let pct = if loop_time > 0.0 {
+            100.0 * s / loop_time
+        } else {
+            0.0
+        };
+        lines.push(format!(
+            "{name}time (%) = {} ({})",
+            crate::simulation::fmt_g6(s),
+            crate::simulation::fmt_g6(pct)
+        ));
+    }
+    lines.push(String::new());
+    lines.push(format!("Neighbor list builds = {}", w.neighbor.builds));
+    lines.push(format!("Dangerous builds = {}", w.neighbor.dangerous));
+    lines.push(format!(
+        "Contacts in the pair list = {}",
+        w.neighbor.list.pairs.len()
+    ));
+    for l in lines {
+        sim.log.line(&l);
+    }
+}

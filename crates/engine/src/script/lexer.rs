@@ -1,0 +1,338 @@
+//! From script text to words.
+//!
+//! The rules are those of LAMMPS/LIGGGHTS input scripts:
+//!
+//! 1. A line whose last non-blank character is `&` continues on the next line
+//!    (the `&` is replaced by a space).
+//! 2. `#` starts a comment unless it is inside quotes.
+//! 3. `$x` (one character), `${name}` and `$(expression)` outside quotes are
+//!    replaced by the variable's value *before* the line is split into words,
+//!    so a substituted value may hold several words.
+//! 4. Words are separated by blanks; `"..."`, `'...'` and `"""..."""` group
+//!    blanks into one word and the quotes are removed.
+//!
+//! Every word remembers the column where it was written, so errors can point at
+//! it even after substitution shifted the text.
+
+use crate::error::{InputError, Result, Span};
+use std::sync::Arc;
+
+/// One logical line of a script (continuations joined), not yet split.
+#[derive(Clone, Debug)]
+pub struct RawLine {
+    /// File name as given by the user.
+    pub file: Arc<str>,
+    /// 1-based number of the first physical line.
+    pub line: usize,
+    /// The text, continuation lines joined by a space.
+    pub text: Arc<str>,
+}
+
+/// A word of a command line with its location.
+#[derive(Clone, Debug)]
+pub struct Word {
+    /// The word after substitution and quote removal.
+    pub text: String,
+    /// Where the word was written.
+    pub span: Span,
+}
+
+/// A parsed command line: the words and the raw line they came from.
+#[derive(Clone, Debug)]
+pub struct Line {
+    /// The line as written.
+    pub raw: RawLine,
+    /// Words after substitution; the first is the command name.
+    pub words: Vec<Word>,
+}
+
+impl RawLine {
+    /// Span covering `len` characters from 1-based column `col`.
+    pub fn span(&self, col: usize, len: usize) -> Span {
+        Span {
+            file: self.file.clone(),
+            line: self.line,
+            col: col.max(1),
+            len: len.max(1),
+            text: self.text.clone(),
+        }
+    }
+
+    /// Span of the whole line (used when no word is to blame).
+    pub fn whole(&self) -> Span {
+        let n = self.text.trim_end().chars().count();
+        let lead = self.text.chars().take_while(|c| c.is_whitespace()).count();
+        self.span(lead + 1, n.saturating_sub(lead))
+    }
+}
+
+/// Split script text into logical lines, joining `&` continuations.
+pub fn logical_lines(file: &str, src: &str) -> Vec<RawLine> {
+    let file: Arc<str> = file.into();
+    let mut out = Vec::new();
+    let mut pending: Option<(usize, String)> = None;
+    for (i, phys) in src.lines().enumerate() {
+        let phys = phys.strip_suffix('\r').unwrap_or(phys);
+        let trimmed = phys.trim_end();
+        let (body, cont) = match trimmed.strip_suffix('&') {
+            Some(b) => (b, true),
+            None => (phys, false),
+        };
+        match pending.as_mut() {
+            Some((_, acc)) => {
+                acc.push(' ');
+                acc.push_str(body);
+            }
+            None => pending = Some((i + 1, body.to_string())),
+        }
+        if !cont {
+            let (line, text) = pending.take().unwrap_or_default();
+            out.push(RawLine {
+                file: file.clone(),
+                line,
+                text: text.into(),
+            });
+        }
+    }
+    if let Some((line, text)) = pending {
+        out.push(RawLine {
+            file,
+            line,
+            text: text.into(),
+        });
+    }
+    out
+}
+
+/// What a `$` refers to: a variable name or an immediate expression `$(...)`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Substitution<'a> {
+    /// `$x` or `${name}`.
+    Variable(&'a str),
+    /// `$(expression)`, evaluated now.
+    Expression(&'a str),
+}
+
+/// Strip the comment, substitute variables and split into words.
+///
+/// `subst` is asked for the text of each `$` reference; its error gets the
+/// location of the reference.
+pub fn parse_line(
+    raw: &RawLine,
+    subst: &mut dyn FnMut(Substitution<'_>) -> Result<String>,
+) -> Result<Line> {
+    let chars: Vec<char> = raw.text.chars().collect();
+    // Expanded text with, for each char, the 1-based column it came from.
+    let mut text: Vec<char> = Vec::with_capacity(chars.len());
+    let mut cols: Vec<usize> = Vec::with_capacity(chars.len());
+    let mut quote: Option<char> = None;
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        match quote {
+            Some(q) => {
+                if c == q {
+                    quote = None;
+                }
+            }
+            None => {
+                if c == '#' {
+                    break;
+                }
+                if c == '"' || c == '\'' {
+                    quote = Some(c);
+                } else if c == '$' {
+                    let (sub, end) = substitution_at(raw, &chars, i)?;
+                    let name: String = sub.1.clone();
+                    let reference = match sub.0 {
+                        SubKind::Var => Substitution::Variable(&name),
+                        SubKind::Expr => Substitution::Expression(&name),
+                    };
+                    let value = subst(reference).map_err(|e| e.or_at(&raw.span(i + 1, end - i)))?;
+                    for vc in value.chars() {
+                        text.push(vc);
+                        cols.push(i + 1);
+                    }
+                    i = end;
+                    continue;
+                }
+            }
+        }
+        text.push(c);
+        cols.push(i + 1);
+        i += 1;
+    }
+    if let Some(q) = quote {
+        return Err(InputError::at(
+            raw.whole(),
+            format!("unterminated quote {q}: every opening quote needs a closing one"),
+        ));
+    }
+    let words = split_words(raw, &text, &cols)?;
+    Ok(Line {
+        raw: raw.clone(),
+        words,
+    })
+}
+
+enum SubKind {
+    Var,
+    Expr,
+}
+
+/// Parse the reference starting at `chars[i] == '$'`; returns it and the index after it.
+fn substitution_at(raw: &RawLine, chars: &[char], i: usize) -> Result<((SubKind, String), usize)> {
+    let next = chars.get(i + 1).copied();
+    match next {
+        Some('{') => {
+            let close = chars[i + 2..]
+                .iter()
+                .position(|&c| c == '}')
+                .ok_or_else(|| InputError::at(raw.span(i + 1, 2), "'${' without a closing '}'"))?;
+            let name: String = chars[i + 2..i + 2 + close].iter().collect();
+            if name.is_empty() {
+                return Err(InputError::at(
+                    raw.span(i + 1, 3),
+                    "empty variable name in '${}'",
+                ));
+            }
+            Ok(((SubKind::Var, name), i + 3 + close))
+        }
+        Some('(') => {
+            let mut depth = 0usize;
+            for (k, &c) in chars.iter().enumerate().skip(i + 1) {
+                if c == '(' {
+                    depth += 1;
+                } else if c == ')' {
+                    depth -= 1;
+                    if depth == 0 {
+                        let expr: String = chars[i + 2..k].iter().collect();
+                        return Ok(((SubKind::Expr, expr), k + 1));
+                    }
+                }
+            }
+            Err(InputError::at(
+                raw.span(i + 1, 2),
+                "'$(' without a matching ')'",
+            ))
+        }
+        Some(c) if !c.is_whitespace() => Ok(((SubKind::Var, c.to_string()), i + 2)),
+        _ => Err(InputError::at(
+            raw.span(i + 1, 1),
+            "'$' must be followed by a variable name: $x, ${name} or $(expression)",
+        )),
+    }
+}
+
+fn split_words(raw: &RawLine, text: &[char], cols: &[usize]) -> Result<Vec<Word>> {
+    let mut words = Vec::new();
+    let mut i = 0;
+    let n = text.len();
+    while i < n {
+        if text[i].is_whitespace() {
+            i += 1;
+            continue;
+        }
+        let start_col = cols[i];
+        let mut word = String::new();
+        let mut last_col = start_col;
+        while i < n && !text[i].is_whitespace() {
+            let c = text[i];
+            if c == '"' || c == '\'' {
+                let triple = c == '"' && i + 2 < n && text[i + 1] == '"' && text[i + 2] == '"';
+                let (open_len, close): (usize, &[char]) = if triple {
+                    (3, &['"', '"', '"'])
+                } else if c == '"' {
+                    (1, &['"'])
+                } else {
+                    (1, &['\''])
+                };
+                let mut k = i + open_len;
+                let end = loop {
+                    if k + close.len() > n {
+                        return Err(InputError::at(
+                            raw.span(cols[i], 1),
+                            "unterminated quote: every opening quote needs a closing one",
+                        ));
+                    }
+                    if &text[k..k + close.len()] == close {
+                        break k;
+                    }
+                    k += 1;
+                };
+                word.extend(&text[i + open_len..end]);
+                last_col = cols[end + close.len() - 1];
+                i = end + close.len();
+            } else {
+                word.push(c);
+                last_col = cols[i];
+                i += 1;
+            }
+        }
+        let len = last_col + 1 - start_col;
+        words.push(Word {
+            text: word,
+            span: raw.span(start_col, len),
+        });
+    }
+    Ok(words)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn words(src: &str) -> Vec<String> {
+        let lines = logical_lines("t", src);
+        let mut none = |_s: Substitution<'_>| -> Result<String> { Ok("SUB".into()) };
+        parse_line(&lines[0], &mut none)
+            .unwrap()
+            .words
+            .into_iter()
+            .map(|w| w.text)
+            .collect()
+    }
+
+    #[test]
+    fn comments_quotes_continuation() {
+        assert_eq!(words("fix a all  # comment"), ["fix", "a", "all"]);
+        assert_eq!(words("print \"a # b\" 'c d'"), ["print", "a # b", "c d"]);
+        assert_eq!(words("a b &\n c"), ["a", "b", "c"]);
+        assert_eq!(words("x \"\"\"tri ple\"\"\""), ["x", "tri ple"]);
+        assert_eq!(words("x ab\"c d\"e"), ["x", "abc de"]);
+    }
+
+    #[test]
+    fn substitution_forms() {
+        let lines = logical_lines("t", "a $x ${long} $(1+2) '$y'");
+        let mut seen = Vec::new();
+        let mut s = |r: Substitution<'_>| -> Result<String> {
+            seen.push(format!("{r:?}"));
+            Ok("v w".into())
+        };
+        let l = parse_line(&lines[0], &mut s).unwrap();
+        let texts: Vec<_> = l.words.iter().map(|w| w.text.as_str()).collect();
+        assert_eq!(texts, ["a", "v", "w", "v", "w", "v", "w", "$y"]);
+        assert_eq!(seen.len(), 3);
+        // the words of a substitution point at the '$'
+        assert_eq!(l.words[1].span.col, 3);
+        assert_eq!(l.words[3].span.col, 6);
+    }
+
+    #[test]
+    fn columns_are_one_based() {
+        let lines = logical_lines("t", "  units   si");
+        let mut s = |_r: Substitution<'_>| -> Result<String> { Ok(String::new()) };
+        let l = parse_line(&lines[0], &mut s).unwrap();
+        assert_eq!(l.words[0].span.col, 3);
+        assert_eq!(l.words[1].span.col, 11);
+        assert_eq!(l.words[1].span.len, 2);
+    }
+
+    #[test]
+    fn unterminated_quote_is_an_error() {
+        let lines = logical_lines("t", "print \"abc");
+        let mut s = |_r: Substitution<'_>| -> Result<String> { Ok(String::new()) };
+        assert!(parse_line(&lines[0], &mut s).is_err());
+    }
+}

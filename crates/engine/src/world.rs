@@ -1,0 +1,136 @@
+//! The state a time step works on: particles, box, neighbor list, contact
+//! model, materials, time. Fixes, computes and outputs live beside it in
+//! [`crate::Simulation`] and get `&mut World` at their hook points, so the
+//! borrows are explicit and no global state exists.
+
+use crate::contact::{ContactModel, MaterialTable};
+use crate::domain::{Domain, Region};
+use crate::neighbor::Neighbor;
+use crate::particles::{Groups, Particles};
+use crate::properties::GlobalProperties;
+use crate::timing::Timers;
+
+/// Unit system. Only SI and CGS make sense for granular flow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Units {
+    /// kg, m, s, N, J, K.
+    Si,
+    /// g, cm, s, dyne, erg, K.
+    Cgs,
+}
+
+/// `pair_style gran`: the contact model between particles and its material table.
+#[derive(Clone, Debug)]
+pub struct PairStyle {
+    /// The model as parsed.
+    pub model: ContactModel,
+    /// Set by `pair_coeff * *`.
+    pub coeff_set: bool,
+    /// Built at the start of each run from the material database.
+    pub material: Option<MaterialTable>,
+}
+
+/// Everything the time step needs that is not a fix, compute or output.
+pub struct World {
+    /// Unit system (set by `units`).
+    pub units: Units,
+    /// `atom_style` was given.
+    pub atom_style: Option<String>,
+    /// The particles.
+    pub particles: Particles,
+    /// The box.
+    pub domain: Domain,
+    /// Group names.
+    pub groups: Groups,
+    /// Regions by definition order.
+    pub regions: Vec<Region>,
+    /// Material database.
+    pub props: GlobalProperties,
+    /// Time step size.
+    pub dt: f64,
+    /// Current step number.
+    pub step: i64,
+    /// Simulated time at `step` (sum of the time steps taken).
+    pub time: f64,
+    /// Neighbor settings and list.
+    pub neighbor: Neighbor,
+    /// Particle-particle contact model.
+    pub pair: Option<PairStyle>,
+    /// Group bits of `fix freeze` groups (their particles have infinite mass in contacts).
+    pub frozen_bits: u32,
+    /// Worker threads for the contact pass.
+    pub threads: usize,
+    /// Time spent per part of the step.
+    pub timers: Timers,
+    /// `thermo_modify lost`: what to do when particles leave through a fixed face.
+    pub lost_policy: LostPolicy,
+    /// Total particles lost so far.
+    pub lost_total: usize,
+}
+
+/// What to do when particles leave the box through a fixed boundary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LostPolicy {
+    /// Stop with an error (default).
+    Error,
+    /// Warn and go on.
+    Warn,
+    /// Go on silently.
+    Ignore,
+}
+
+impl World {
+    /// A fresh world, as after `clear`.
+    pub fn new(threads: usize) -> Self {
+        World {
+            units: Units::Si,
+            atom_style: None,
+            particles: Particles::default(),
+            domain: Domain::default(),
+            groups: Groups::default(),
+            regions: Vec::new(),
+            props: GlobalProperties::default(),
+            dt: 1e-5,
+            step: 0,
+            time: 0.0,
+            neighbor: Neighbor::default(),
+            pair: None,
+            frozen_bits: 0,
+            threads: threads.max(1),
+            timers: Timers::default(),
+            lost_policy: LostPolicy::Error,
+            lost_total: 0,
+        }
+    }
+
+    /// A region by ID.
+    pub fn region(&self, id: &str) -> Option<&Region> {
+        self.regions.iter().find(|r| r.id == id)
+    }
+
+    /// Total translational kinetic energy of owned particles in `group`.
+    pub fn kinetic_energy(&self, group: u32) -> f64 {
+        let p = &self.particles;
+        (0..p.nlocal)
+            .filter(|&i| p.mask[i] & group != 0)
+            .map(|i| {
+                let v = p.v[i];
+                0.5 * p.rmass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            })
+            .sum()
+    }
+
+    /// Number of owned particles in `group`.
+    pub fn count(&self, group: u32) -> usize {
+        let p = &self.particles;
+        p.mask[..p.nlocal]
+            .iter()
+            .filter(|&&m| m & group != 0)
+            .count()
+    }
+
+    /// Whether particle `i` is frozen (`fix freeze`).
+    pub fn is_frozen(&self, i: usize) -> bool {
+        self.particles.mask[i] & self.frozen_bits != 0
+    }
+}

@@ -1,0 +1,150 @@
+//! `granroast`: runs a LIGGGHTS-style input script.
+//!
+//! ```text
+//! granroast -in in.script [-var NAME VALUE...] [-log FILE|none] [-echo none|screen|log|both]
+//!           [-screen none] [-threads N]
+//! granroast < in.script
+//! ```
+//!
+//! Options are spelt as in LIGGGHTS (one dash); the two-dash forms work too.
+//! Exit status: 0 on success, 1 on an input error (message on stderr and in the log).
+
+use clap::{ArgAction, CommandFactory, FromArgMatches, Parser};
+use granroast_engine::output::Log;
+use granroast_engine::script::variables::VarKind;
+use granroast_engine::simulation::Echo;
+use granroast_engine::Simulation;
+use std::io::Read;
+use std::process::ExitCode;
+
+/// Command-line options.
+#[derive(Parser, Debug)]
+#[command(
+    name = "granroast",
+    version,
+    about = "DEM engine for granular heat transfer and roasting; runs LIGGGHTS input scripts",
+    after_help = "Options may be written with one dash as in LIGGGHTS: granroast -in in.script -var n 10"
+)]
+struct Cli {
+    /// Input script (default: read from standard input).
+    #[arg(long = "in", short = 'i', value_name = "FILE")]
+    input: Option<String>,
+    /// Define an index variable before the script runs: NAME VALUE... (an empty VALUE is allowed).
+    #[arg(long = "var", short = 'v', num_args = 1.., value_names = ["NAME", "VALUE"], action = ArgAction::Append, allow_negative_numbers = true)]
+    var: Vec<String>,
+    /// Log file, or none.
+    #[arg(
+        long = "log",
+        short = 'l',
+        value_name = "FILE",
+        default_value = "log.granroast"
+    )]
+    log: String,
+    /// Echo the input lines: none, screen, log or both.
+    #[arg(long = "echo", short = 'e', value_name = "WHERE", value_parser = ["none", "screen", "log", "both"])]
+    echo: Option<String>,
+    /// Screen output: none to silence it.
+    #[arg(long = "screen", value_name = "none")]
+    screen: Option<String>,
+    /// Number of threads (default: all cores). Results do not depend on it.
+    #[arg(long = "threads", value_name = "N")]
+    threads: Option<usize>,
+}
+
+/// LIGGGHTS writes options with one dash; clap wants two for long names.
+fn normalise(args: impl Iterator<Item = String>) -> Vec<String> {
+    const LONG: &[&str] = &[
+        "in", "var", "log", "echo", "screen", "threads", "help", "version",
+    ];
+    args.map(|a| match a.strip_prefix('-') {
+        Some(rest) if !rest.starts_with('-') && LONG.contains(&rest) => format!("--{rest}"),
+        Some("sc") => "--screen".to_string(),
+        Some("h") => "--help".to_string(),
+        _ => a,
+    })
+    .collect()
+}
+
+fn main() -> ExitCode {
+    let matches = Cli::command().get_matches_from(normalise(std::env::args()));
+    let vars: Vec<Vec<String>> = matches
+        .get_occurrences::<String>("var")
+        .map(|occ| occ.map(|o| o.cloned().collect()).collect())
+        .unwrap_or_default();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
+    let threads = cli.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if threads == 0 {
+        eprintln!("ERROR: -threads must be at least 1");
+        return ExitCode::from(1);
+    }
+    let mut log = Log::screen_only();
+    if cli.screen.as_deref() == Some("none") {
+        log.screen = false;
+    } else if let Some(s) = cli.screen.as_deref() {
+        eprintln!(
+            "ERROR: -screen takes 'none' (screen output to a file is not supported), found '{s}'"
+        );
+        return ExitCode::from(1);
+    }
+    if cli.log != "none" {
+        if let Err(e) = log.open_file(&cli.log, false) {
+            eprintln!("ERROR: cannot open log file {}: {e}", cli.log);
+            return ExitCode::from(1);
+        }
+    }
+    let mut sim = Simulation::new(threads, log);
+    sim.echo = match cli.echo.as_deref() {
+        Some("none") => Echo::None,
+        Some("screen") => Echo::Screen,
+        Some("both") => Echo::Both,
+        _ => Echo::Log,
+    };
+    sim.log.line(&format!(
+        "granroast {} ({} thread(s))",
+        env!("CARGO_PKG_VERSION"),
+        threads
+    ));
+    for v in &vars {
+        let (name, values) = v.split_first().expect("clap gives at least one value");
+        let values = if values.is_empty() {
+            vec![String::new()]
+        } else {
+            values.to_vec()
+        };
+        sim.variables
+            .define(name, VarKind::Index { values, pos: 0 });
+    }
+    let result = match &cli.input {
+        Some(path) => sim.run_file(path),
+        None => {
+            let mut text = String::new();
+            match std::io::stdin().read_to_string(&mut text) {
+                Ok(_) => sim.run_script("<stdin>", &text),
+                Err(e) => Err(granroast_engine::InputError::new(format!(
+                    "cannot read standard input: {e}"
+                ))),
+            }
+        }
+    };
+    match result {
+        Ok(()) => {
+            sim.log.line("Total wall time: done");
+            sim.log.flush();
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            let text = e.to_string();
+            eprintln!("{text}");
+            sim.log.log_only(&text);
+            sim.log.flush();
+            ExitCode::from(1)
+        }
+    }
+}
