@@ -24,8 +24,16 @@ pub struct PairResult {
     pub torque_i: [f64; 3],
     /// Torque on the second particle.
     pub torque_j: [f64; 3],
+    /// Heat flow into the first particle (W); the second gets the negative.
+    pub heat: f64,
+    /// Contact area used for conduction (store_contact_data).
+    pub area: f64,
+    /// Conductance of the contact (W/K).
+    pub conductance: f64,
     /// Whether the pair touches.
     pub touching: bool,
+    /// Whether the pair conducted heat.
+    pub conducting: bool,
 }
 
 /// Scratch space of the contact pass, kept between steps (no allocation in the step).
@@ -58,6 +66,8 @@ pub fn compute(
     let dt = w.dt;
     let hl = list.hist_len;
     let pairs = &list.pairs;
+    let cond = w.conduction.as_ref().filter(|c| c.enabled && update_history);
+    let temp = cond.map(|c| p.values(c.temp));
     let eval = |k: usize, hist: &mut [f64]| -> PairResult {
         let [i, j] = pairs[k];
         let (i, j) = (i as usize, j as usize);
@@ -66,7 +76,8 @@ pub fn compute(
         let rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
         let radsum = p.radius[i] + p.radius[j];
         if rsq >= radsum * radsum {
-            hist.iter_mut().for_each(|h| *h = 0.0);
+            // LIGGGHTS 3.8.0 keeps the history of a pair that separated until the
+            // next neighbor rebuild (see neighbor::Neighbor::build)
             return PairResult::default();
         }
         let c = PairContact {
@@ -93,12 +104,25 @@ pub fn compute(
             torque_j,
             ..
         } = model.pair(mat, &c, hist);
-        PairResult {
+        let mut res = PairResult {
             force: force_i,
             torque_i,
             torque_j,
             touching: true,
+            ..PairResult::default()
+        };
+        if let (Some(cond), Some(temp)) = (cond, temp) {
+            if (p.mask[i] | p.mask[j]) & cond.group != 0 {
+                let r = rsq.sqrt();
+                let area = cond.pair_area(r, p.radius[i], p.radius[j], c.typei, c.typej);
+                let hc = cond.pair_conductance(area, c.typei, c.typej);
+                res.heat = hc * (temp[j] - temp[i]);
+                res.area = area;
+                res.conductance = hc;
+                res.conducting = true;
+            }
         }
+        res
     };
     let results = &mut scratch.results;
     if w.threads > 1 && npairs > 4 * CHUNK {
@@ -130,6 +154,11 @@ pub fn compute(
         }
     }
     let p = &mut w.particles;
+    let heat_cols = w
+        .conduction
+        .as_ref()
+        .filter(|c| c.enabled && update_history)
+        .map(|c| (c.flux, c.dirflux, c.conductance, c.contact_data));
     for (k, r) in scratch.results.iter().enumerate() {
         if !r.touching {
             continue;
@@ -141,6 +170,27 @@ pub fn compute(
             p.f[j][d] -= r.force[d];
             p.torque[i][d] += r.torque_i[d];
             p.torque[j][d] += r.torque_j[d];
+        }
+        if let (true, Some((flux, dirflux, conductance, data))) = (r.conducting, heat_cols) {
+            let q = r.heat;
+            p.extra[flux.0].data[i] += q;
+            p.extra[flux.0].data[j] -= q;
+            let (xi, xj) = (p.x[i], p.x[j]);
+            let dir = &mut p.extra[dirflux.0].data;
+            for d in 0..3 {
+                let v = 0.5 * q * (xi[d] - xj[d]);
+                dir[3 * i + d] += v;
+                dir[3 * j + d] += v;
+            }
+            let g = &mut p.extra[conductance.0].data;
+            g[i] += r.conductance;
+            g[j] += r.conductance;
+            if let Some((count, area)) = data {
+                p.extra[count.0].data[i] += 1.0;
+                p.extra[count.0].data[j] += 1.0;
+                p.extra[area.0].data[i] += r.area;
+                p.extra[area.0].data[j] += r.area;
+            }
         }
     }
 }

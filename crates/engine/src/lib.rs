@@ -30,6 +30,7 @@ pub mod contact_pass;
 pub mod domain;
 pub mod error;
 pub mod fix;
+pub mod heat;
 pub mod neighbor;
 pub mod output;
 pub mod particles;

@@ -122,6 +122,20 @@ fn forces(sim: &mut Simulation, update_history: bool) {
     for f in w.particles.torque.iter_mut() {
         *f = [0.0; 3];
     }
+    if let Some(c) = w.conduction.as_ref() {
+        let data = c.contact_data;
+        let cols = [
+            Some(c.flux),
+            Some(c.dirflux),
+            Some(c.conductance),
+            data.map(|d| d.0),
+            data.map(|d| d.1),
+            c.wall_data,
+        ];
+        for col in cols.into_iter().flatten() {
+            w.particles.values_mut(col).iter_mut().for_each(|v| *v = 0.0);
+        }
+    }
     crate::contact_pass::compute(w, &mut sim.scratch, &sim.pool, update_history);
     w.particles.reverse();
     w.timers.add(Part::Pair, t);
@@ -198,6 +212,9 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
         hook(sim, |f, w| f.post_force(w));
         hook(sim, |f, w| f.final_integrate(w));
         hook(sim, |f, w| f.end_of_step(w));
+        for msg in std::mem::take(&mut sim.world.warnings) {
+            sim.log.warn(&msg);
+        }
         output(sim, n + 1 == opts.steps, false).map_err(|e| e.or_at(span))?;
     }
     let loop_time = start.elapsed().as_secs_f64();

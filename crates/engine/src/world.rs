@@ -66,6 +66,12 @@ pub struct World {
     pub lost_policy: LostPolicy,
     /// Total particles lost so far.
     pub lost_total: usize,
+    /// Heat conduction set-up of the active heat fix (set at run start).
+    pub conduction: Option<crate::heat::Conduction>,
+    /// ID of the fix that owns the particle temperature (only one heat fix may).
+    pub heat_owner: Option<String>,
+    /// Warnings raised inside the step, printed by the run loop.
+    pub warnings: Vec<String>,
 }
 
 /// What to do when particles leave the box through a fixed boundary.
@@ -100,6 +106,9 @@ impl World {
             timers: Timers::default(),
             lost_policy: LostPolicy::Error,
             lost_total: 0,
+            conduction: None,
+            heat_owner: None,
+            warnings: Vec::new(),
         }
     }
 

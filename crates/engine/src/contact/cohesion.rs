@@ -18,7 +18,7 @@
 //! rolling models read it (so cohesion lowers the Coulomb limit `mu |F_n|`).
 
 use super::material::PairCoeffs;
-use super::Kinematics;
+use super::surface::Kinematics;
 use std::f64::consts::PI;
 
 /// The (negative) cohesion force magnitude along `en`.

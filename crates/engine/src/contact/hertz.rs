@@ -32,7 +32,7 @@
 
 use super::material::PairCoeffs;
 use super::model::Options;
-use super::{Kinematics, NormalOut};
+use super::surface::{Kinematics, NormalOut};
 
 /// The Hertz normal force and the stiffness/damping handed to the
 /// tangential and rolling models.

@@ -27,7 +27,7 @@
 
 use super::material::PairCoeffs;
 use super::model::Options;
-use super::{Kinematics, NormalOut};
+use super::surface::{Kinematics, NormalOut};
 use std::f64::consts::PI;
 
 /// The Hooke normal force and the stiffness/damping handed on.

@@ -47,9 +47,15 @@
 //! * **Contact test.** A pair is in contact when `rsq < (R_i + R_j)^2`
 //!   (strict); a primitive wall touches when the (negative) gap LIGGGHTS
 //!   computes is `<= 0` (see [`primitive`]).
-//! * **History reset.** A wall contact's history is zeroed whenever the
-//!   particle is in the wall's neighbour list and not touching. Shear history
-//!   starts at zero for a new contact.
+//! * **History reset.** A new contact starts with zero history. For pairs,
+//!   LIGGGHTS 3.8.0 does *not* clear the history when two particles
+//!   separate: it is kept (and reused if they touch again) until the next
+//!   neighbour-list rebuild, which keeps the history only of pairs that were
+//!   touching in the last force computation (verified against LIGGGHTS with a
+//!   sphere bouncing repeatedly on a frozen one). For a primitive wall the
+//!   history is zeroed at once whenever the particle is in the wall's
+//!   neighbour list but not touching (see [`primitive`]); a particle outside
+//!   that list is not tested at all, even if it overlaps the wall.
 //! * **Effective mass.** `m_eff = m_i m_j / (m_i + m_j)`, replaced by `m_j`
 //!   if i is in the group of the first `fix freeze`, and then by `m_i` if j
 //!   is (so two frozen particles get `m_i`). Walls always use the particle
@@ -66,11 +72,13 @@ pub mod material;
 pub mod model;
 pub mod primitive;
 pub mod rolling;
+mod surface;
 pub mod tangential;
 
 pub use material::MaterialTable;
 pub use model::{CohesionKind, ContactModel, NormalKind, RollingKind, TangentialKind};
 pub use primitive::PrimitiveWall;
+use surface::Kinematics;
 
 /// One particle-particle contact, as the pair style sees it.
 ///
@@ -160,62 +168,6 @@ pub struct ContactForces {
     pub r: f64,
 }
 
-/// Contact geometry and relative motion: what LIGGGHTS' default surface
-/// model computes before the force models run.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Kinematics {
-    /// Unit normal, pointing from j (or the wall) to i.
-    pub en: [f64; 3],
-    /// Centre distance.
-    pub r: f64,
-    /// Overlap.
-    pub deltan: f64,
-    /// Normal relative velocity (negative while approaching).
-    pub vn: f64,
-    /// Relative tangential velocity at the contact point.
-    pub vtr: [f64; 3],
-    /// Scaled relative rotation `(c_i w_i + c_j w_j) / r` (used by the
-    /// rolling models at walls).
-    pub wr: [f64; 3],
-    /// Contact-point radius of i.
-    pub cri: f64,
-    /// Contact-point radius of j (0 for walls).
-    pub crj: f64,
-    /// Effective radius.
-    pub reff: f64,
-    /// Effective mass.
-    pub meff: f64,
-    /// Radius of i.
-    pub radi: f64,
-    /// Radius of j (0 for walls).
-    pub radj: f64,
-    /// Relative angular velocity `w_i - w_j` (pairs; the cdt and epsd2
-    /// rolling models use it).
-    pub w_rel: [f64; 3],
-    /// Index `typei * ntypes + typej` into the material table.
-    pub pair_index: usize,
-    /// Time step.
-    pub dt: f64,
-    /// Whether the history is updated.
-    pub update_history: bool,
-    /// True for a wall contact.
-    pub is_wall: bool,
-}
-
-/// What the normal model hands to the later models.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct NormalOut {
-    /// Normal force magnitude `F_n` (after limitForce; cohesion with
-    /// `tangential_reduce` adds to it).
-    pub fn_: f64,
-    /// Normal stiffness.
-    pub kn: f64,
-    /// Tangential stiffness.
-    pub kt: f64,
-    /// Tangential damping coefficient.
-    pub gammat: f64,
-}
-
 #[inline(always)]
 fn add3(a: &mut [f64; 3], b: [f64; 3]) {
     a[0] += b[0];
@@ -228,115 +180,6 @@ fn sub3(a: &mut [f64; 3], b: [f64; 3]) {
     a[0] -= b[0];
     a[1] -= b[1];
     a[2] -= b[2];
-}
-
-impl Kinematics {
-    /// The surface model for a particle pair.
-    #[inline(always)]
-    pub(crate) fn pair(c: &PairContact, ntypes: usize) -> Kinematics {
-        let r = c.rsq.sqrt();
-        let rinv = 1.0 / r;
-        let [dx, dy, dz] = c.delta;
-        let en = [dx * rinv, dy * rinv, dz * rinv];
-        let mut meff = c.massi * c.massj / (c.massi + c.massj);
-        if c.frozen_i {
-            meff = c.massj;
-        }
-        if c.frozen_j {
-            meff = c.massi;
-        }
-        let vr = [c.vi[0] - c.vj[0], c.vi[1] - c.vj[1], c.vi[2] - c.vj[2]];
-        let vn = vr[0] * en[0] + vr[1] * en[1] + vr[2] * en[2];
-        let vt = [vr[0] - vn * en[0], vr[1] - vn * en[1], vr[2] - vn * en[2]];
-        let deltan = (c.radi + c.radj) - r;
-        let cri = c.radi - 0.5 * deltan;
-        let crj = c.radj - 0.5 * deltan;
-        let wr = [
-            (cri * c.omegai[0] + crj * c.omegaj[0]) * rinv,
-            (cri * c.omegai[1] + crj * c.omegaj[1]) * rinv,
-            (cri * c.omegai[2] + crj * c.omegaj[2]) * rinv,
-        ];
-        Kinematics {
-            en,
-            r,
-            deltan,
-            vn,
-            vtr: tangential_velocity(vt, c.delta, wr),
-            wr,
-            cri,
-            crj,
-            reff: c.radi * c.radj / (c.radi + c.radj),
-            meff,
-            radi: c.radi,
-            radj: c.radj,
-            w_rel: [
-                c.omegai[0] - c.omegaj[0],
-                c.omegai[1] - c.omegaj[1],
-                c.omegai[2] - c.omegaj[2],
-            ],
-            pair_index: c.typei * ntypes + c.typej,
-            dt: c.dt,
-            update_history: c.update_history,
-            is_wall: false,
-        }
-    }
-
-    /// The surface model for a particle-wall contact.
-    ///
-    /// LIGGGHTS recomputes the distance as `r = R - overlap`, the overlap
-    /// again as `R - r`, and uses the wall's own overlap for the torque arm;
-    /// the rounding of each step is kept.
-    #[inline(always)]
-    pub(crate) fn wall(w: &WallContact, ntypes: usize) -> Kinematics {
-        let r = w.radius - w.overlap;
-        let rinv = 1.0 / r;
-        let [dx, dy, dz] = w.delta;
-        let en = [dx * rinv, dy * rinv, dz * rinv];
-        let vr = [
-            w.v[0] - w.v_wall[0],
-            w.v[1] - w.v_wall[1],
-            w.v[2] - w.v_wall[2],
-        ];
-        let vn = vr[0] * en[0] + vr[1] * en[1] + vr[2] * en[2];
-        let vt = [vr[0] - vn * en[0], vr[1] - vn * en[1], vr[2] - vn * en[2]];
-        let deltan = w.radius - r;
-        let cri = w.radius - 0.5 * w.overlap;
-        let wr = [
-            cri * w.omega[0] * rinv,
-            cri * w.omega[1] * rinv,
-            cri * w.omega[2] * rinv,
-        ];
-        Kinematics {
-            en,
-            r,
-            deltan,
-            vn,
-            vtr: tangential_velocity(vt, w.delta, wr),
-            wr,
-            cri,
-            crj: 0.0,
-            reff: w.radius,
-            meff: w.mass,
-            radi: w.radius,
-            radj: 0.0,
-            w_rel: [0.0; 3],
-            pair_index: w.typei * ntypes + w.wall_type,
-            dt: w.dt,
-            update_history: w.update_history,
-            is_wall: true,
-        }
-    }
-}
-
-/// `v_t - delta x w_r`, component by component as LIGGGHTS writes it.
-#[inline(always)]
-fn tangential_velocity(vt: [f64; 3], d: [f64; 3], wr: [f64; 3]) -> [f64; 3] {
-    let [dx, dy, dz] = d;
-    [
-        vt[0] - (dz * wr[1] - dy * wr[2]),
-        vt[1] - (dx * wr[2] - dz * wr[0]),
-        vt[2] - (dy * wr[0] - dx * wr[1]),
-    ]
 }
 
 impl ContactModel {
@@ -454,4 +297,183 @@ pub(crate) fn parse_model(src: &str) -> ContactModel {
     let mut s = |_r: Substitution<'_>| -> crate::error::Result<String> { Ok(String::new()) };
     let l = parse_line(&raw[0], &mut s).unwrap();
     ContactModel::parse(&mut crate::script::Args::new(&l, 0)).unwrap()
+}
+
+#[cfg(test)]
+#[allow(clippy::excessive_precision)] // dump values kept as LIGGGHTS printed them (%.17g)
+mod tests {
+    use super::material::tests::reference_props;
+    use super::*;
+
+    /// Integrates the two_spheres reference case (tests/data/reference/
+    /// two_spheres: oblique impact with spin, velocity Verlet as LIGGGHTS'
+    /// nve/sphere) for 1000 steps and returns (x, v, omega, f) of both atoms.
+    fn two_spheres(model: &str) -> [[[f64; 3]; 4]; 2] {
+        let m = parse_model(model);
+        let t = MaterialTable::build(&m, &reference_props(), 2).unwrap();
+        let dt = 1e-6;
+        let pi = std::f64::consts::PI;
+        let rad = [0.005, 0.004];
+        let mass = [
+            4.0 * pi / 3.0 * rad[0] * rad[0] * rad[0] * 2500.0,
+            4.0 * pi / 3.0 * rad[1] * rad[1] * rad[1] * 7800.0,
+        ];
+        let mut x = [[0.0, 0.0, 0.0], [0.0095, 0.001, 0.0005]];
+        let mut v = [[1.0, 0.2, 0.0], [-0.5, 0.0, 0.1]];
+        let mut w = [[0.0, 0.0, 10.0], [5.0, 0.0, 0.0]];
+        let mut f = [[0.0; 3]; 2];
+        let mut tq = [[0.0; 3]; 2];
+        let mut hist = vec![0.0; m.history_len()];
+        let mut forces = |x: &[[f64; 3]; 2], v: &[[f64; 3]; 2], w: &[[f64; 3]; 2], update: bool| {
+            let d = [x[0][0] - x[1][0], x[0][1] - x[1][1], x[0][2] - x[1][2]];
+            let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let mut f = [[0.0; 3]; 2];
+            let mut tq = [[0.0; 3]; 2];
+            if rsq < (rad[0] + rad[1]) * (rad[0] + rad[1]) {
+                let c = PairContact {
+                    delta: d,
+                    rsq,
+                    radi: rad[0],
+                    radj: rad[1],
+                    massi: mass[0],
+                    massj: mass[1],
+                    vi: v[0],
+                    vj: v[1],
+                    omegai: w[0],
+                    omegaj: w[1],
+                    typei: 0,
+                    typej: 1,
+                    dt,
+                    update_history: update,
+                    ..Default::default()
+                };
+                let r = m.pair(&t, &c, &mut hist);
+                for k in 0..3 {
+                    f[0][k] += r.force_i[k];
+                    f[1][k] += -r.force_i[k];
+                    tq[0][k] += r.torque_i[k];
+                    tq[1][k] += r.torque_j[k];
+                }
+            } else {
+                hist.iter_mut().for_each(|h| *h = 0.0);
+            }
+            (f, tq)
+        };
+        let dtf = 0.5 * dt;
+        let dtfrot = dtf / 0.4;
+        for _ in 0..1000 {
+            for a in 0..2 {
+                let dtfm = dtf / mass[a];
+                let dtir = dtfrot / (rad[a] * rad[a] * mass[a]);
+                for k in 0..3 {
+                    v[a][k] += dtfm * f[a][k];
+                    x[a][k] += dt * v[a][k];
+                    w[a][k] += dtir * tq[a][k];
+                }
+            }
+            (f, tq) = forces(&x, &v, &w, true);
+            for a in 0..2 {
+                let dtfm = dtf / mass[a];
+                let dtir = dtfrot / (rad[a] * rad[a] * mass[a]);
+                for k in 0..3 {
+                    v[a][k] += dtfm * f[a][k];
+                    w[a][k] += dtir * tq[a][k];
+                }
+            }
+        }
+        [[x[0], v[0], w[0], f[0]], [x[1], v[1], w[1], f[1]]]
+    }
+
+    fn check(got: [[[f64; 3]; 4]; 2], want: [[f64; 12]; 2]) {
+        for q in 0..4 {
+            for k in 0..3 {
+                let scale = want[0][3 * q + k].abs().max(want[1][3 * q + k].abs());
+                for a in 0..2 {
+                    let e = (got[a][q][k] - want[a][3 * q + k]).abs();
+                    assert!(
+                        e <= 1e-13 * scale,
+                        "atom {a} quantity {q} comp {k}: {} vs {}",
+                        got[a][q][k],
+                        want[a][3 * q + k]
+                    );
+                }
+            }
+        }
+    }
+
+    /// LIGGGHTS 3.8.0 dump at step 1000 (x, v, omega, f), in the middle of
+    /// the impact.
+    #[test]
+    fn two_spheres_hertz_matches_liggghts() {
+        check(
+            two_spheres("model hertz tangential history"),
+            [
+                [
+                    0.00069825879180279303,
+                    0.00015845399403331486,
+                    2.2902403414816482e-06,
+                    -0.15269297259275982,
+                    0.05479048225716257,
+                    -0.019602815505947942,
+                    3.672705554377595,
+                    -27.547111020143149,
+                    -3.0925345397664943,
+                    -2.5382808858606096,
+                    -0.22976871893607057,
+                    -0.23503921429354691,
+                ],
+                [
+                    0.0091888904798909082,
+                    0.0010260078663152851,
+                    0.00059856630587595502,
+                    0.22158764810744735,
+                    0.090901390814577002,
+                    0.112271393921492,
+                    7.8517163932893803,
+                    -21.38901475244873,
+                    -10.166921639778831,
+                    2.5382808858606096,
+                    0.22976871893607057,
+                    0.23503921429354691,
+                ],
+            ],
+        );
+    }
+
+    #[test]
+    fn two_spheres_hooke_matches_liggghts() {
+        check(
+            two_spheres("model hooke tangential history"),
+            [
+                [
+                    0.0006905826018461309,
+                    0.00015783829694718664,
+                    1.4841816524154498e-06,
+                    -0.09006213629309108,
+                    0.063782774161655093,
+                    -0.020619787388459859,
+                    3.319032245079903,
+                    -24.924266900367282,
+                    -1.8580656246525813,
+                    -2.2913156327563846,
+                    -0.21725587422134479,
+                    -0.1915905222015484,
+                ],
+                [
+                    0.0091936957871053479,
+                    0.0010263932936778895,
+                    0.00059907089990707252,
+                    0.1823806442139243,
+                    0.085272201671639819,
+                    0.11290801994970698,
+                    7.5805477401655903,
+                    -19.37828380492348,
+                    -9.2208072528419471,
+                    2.2913156327563846,
+                    0.21725587422134479,
+                    0.1915905222015484,
+                ],
+            ],
+        );
+    }
 }

@@ -35,7 +35,7 @@
 
 use super::material::PairCoeffs;
 use super::model::Options;
-use super::{Kinematics, NormalOut};
+use super::surface::{Kinematics, NormalOut};
 
 /// The relative rotation the rolling models use (see the module doc).
 #[inline(always)]

@@ -34,7 +34,7 @@
 //! caller in [`super`]).
 
 use super::material::PairCoeffs;
-use super::{Kinematics, NormalOut};
+use super::surface::{Kinematics, NormalOut};
 
 /// Tangential force with shear history; updates `shear` if the contact's
 /// history is to be updated.

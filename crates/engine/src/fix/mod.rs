@@ -19,6 +19,7 @@
 
 pub mod freeze;
 pub mod gravity;
+pub mod heat_gran;
 pub mod nve_sphere;
 pub mod property_global;
 pub mod wall_gran;
@@ -130,6 +131,8 @@ pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
 pub const STYLES: &[(&str, Create)] = &[
     ("freeze", freeze::create),
     ("gravity", gravity::create),
+    ("heat/gran", heat_gran::create),
+    ("heat/gran/conduction", heat_gran::create),
     ("nve/sphere", nve_sphere::create),
     ("property/global", property_global::create),
     ("wall/gran", wall_gran::create),
@@ -146,8 +149,6 @@ pub const NOT_YET: &[&str] = &[
     "deform",
     "efield",
     "enforce2d",
-    "heat/gran",
-    "heat/gran/conduction",
     "heat/gran/radiation",
     "insert/pack",
     "insert/rate/region",

@@ -155,6 +155,10 @@ impl WallGran {
         };
         let hl = self.model.history_len();
         let dt = w.dt;
+        let heat = match (self.temperature, w.conduction.as_ref()) {
+            (Some(tw), Some(c)) if c.enabled => Some((tw, c)),
+            _ => None,
+        };
         let p = &mut w.particles;
         let hist_col = self.history;
         let g = self.header.group;
@@ -192,6 +196,14 @@ impl WallGran {
                 update_history,
             };
             let out = self.model.wall(mat, &c, hist);
+            if let Some((tw, cond)) = heat {
+                let hc = cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1);
+                let t = p.extra[cond.temp.0].data[i];
+                p.extra[cond.flux.0].data[i] += hc * (tw - t);
+                if let Some(col) = cond.wall_data {
+                    p.extra[col.0].data[i] += hc;
+                }
+            }
             for d in 0..3 {
                 p.f[i][d] += out.force_i[d];
                 p.torque[i][d] += out.torque_i[d];
@@ -232,6 +244,7 @@ impl Fix for WallGran {
     fn setup(&mut self, w: &mut World) {
         self.apply(w, false);
     }
+    fn particles_changed(&mut self, _w: &mut World) {}
     fn post_force(&mut self, w: &mut World) {
         self.apply(w, true);
     }

@@ -1,0 +1,373 @@
+//! `fix ID group heat/gran initial_temperature T0 [contact_area overlap|constant A|projection]
+//! [area_correction yes|no] [store_contact_data yes|no]` (also spelt `heat/gran/conduction`):
+//! heat conduction between particles in contact and with walls at a
+//! temperature, and the explicit Euler update of the particle temperatures.
+//!
+//! Per step: the contact pass sums `Q_i` (see [`crate::heat`]) from the
+//! temperatures at the start of the step, walls add their terms in
+//! `post_force`, and `final_integrate` applies, for particles of the group,
+//!
+//! ```text
+//! T_i += dt (Q_i + S_i) / (m_i cp_i)
+//! ```
+//!
+//! with `S_i` the heat source. Particles outside the group exchange heat with
+//! members but keep their temperature. As in LIGGGHTS 3.8.0 the setup before
+//! the first step computes only the wall terms.
+//!
+//! Explicit Euler is stable only for `dt < m cp / sum(hc)`; the fix checks this
+//! at the start of each run and after each neighbor rebuild and warns with
+//! the particle's ID and the largest stable step.
+
+use super::{Fix, FixHeader, Hooks, PerParticle};
+use crate::error::{InputError, Result, Span};
+use crate::heat::{AreaMode, Conduction};
+use crate::particles::{PropId, PropSpec};
+use crate::script::Args;
+use crate::world::World;
+
+/// Options shared with `fix heat/gran/roasting`.
+#[derive(Clone, Debug)]
+pub struct HeatOptions {
+    /// Initial temperature of every particle.
+    pub initial_temperature: f64,
+    /// Contact area mode.
+    pub area: AreaMode,
+    /// Scale overlaps by (Y*/Y*orig)^(2/3).
+    pub area_correction: bool,
+    /// Keep per-particle contact counts, areas and wall coefficients.
+    pub store_contact_data: bool,
+}
+
+/// Parse one of the heat/gran keywords at the cursor; Ok(false) if the word is not one.
+pub fn parse_heat_keyword(args: &mut Args, opts: &mut HeatOptions, seen_t0: &mut bool) -> Result<bool> {
+    let Some(k) = args.peek_str() else {
+        return Ok(false);
+    };
+    match k {
+        "initial_temperature" => {
+            args.word("keyword")?;
+            opts.initial_temperature = args.f64_where("initial_temperature", ">= 0 K", |v| v >= 0.0)?;
+            *seen_t0 = true;
+        }
+        "contact_area" => {
+            args.word("keyword")?;
+            opts.area = match args.choice("contact_area mode", &["overlap", "constant", "projection"])? {
+                "overlap" => AreaMode::Overlap,
+                "projection" => AreaMode::Projection,
+                _ => AreaMode::Constant(args.f64_where("contact area", "positive", |v| v > 0.0)?),
+            };
+        }
+        "area_correction" => {
+            args.word("keyword")?;
+            opts.area_correction = args.yes_no("area_correction")?;
+        }
+        "store_contact_data" => {
+            args.word("keyword")?;
+            opts.store_contact_data = args.yes_no("store_contact_data")?;
+        }
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+/// The columns a heat fix owns.
+#[derive(Clone, Copy, Debug)]
+pub struct HeatColumns {
+    /// `Temp`.
+    pub temp: PropId,
+    /// `heatFlux`.
+    pub flux: PropId,
+    /// `heatSource`.
+    pub source: PropId,
+    /// `directionalHeatFlux` (3 values).
+    pub dirflux: PropId,
+    /// Sum of contact conductances (internal).
+    pub conductance: PropId,
+    /// `nContactsConduction`, `contactAreaConduction` with store_contact_data.
+    pub contact_data: Option<(PropId, PropId)>,
+    /// `wallHeattransferCoeff` with store_contact_data.
+    pub wall_data: Option<PropId>,
+}
+
+fn column(w: &mut World, name: &str, width: usize, default: f64, forward: bool, reverse: bool) -> PropId {
+    w.particles.register(PropSpec {
+        name: name.into(),
+        width,
+        default,
+        forward,
+        reverse,
+    })
+}
+
+/// Register the heat columns (they exist from the fix line on, so `set` works before the first run).
+pub fn register_columns(w: &mut World, header: &FixHeader, opts: &HeatOptions, span: &Span) -> Result<HeatColumns> {
+    if let Some(owner) = w.heat_owner.as_ref().filter(|o| **o != header.id) {
+        let _ = owner;
+        return Err(InputError::at(
+            span.clone(),
+            format!(
+                "fix {}: another heat fix already defines the particle temperature: only one of heat/gran, heat/gran/conduction and heat/gran/roasting may be used (heat would be counted twice)",
+                header.id
+            ),
+        ));
+    }
+    w.heat_owner = Some(header.id.clone());
+    let temp = column(w, "Temp", 1, opts.initial_temperature, true, false);
+    let flux = column(w, "heatFlux", 1, 0.0, false, true);
+    let source = column(w, "heatSource", 1, 0.0, false, false);
+    let dirflux = column(w, "directionalHeatFlux", 3, 0.0, false, true);
+    let conductance = column(w, "heatConductanceSum", 1, 0.0, false, true);
+    let (contact_data, wall_data) = if opts.store_contact_data {
+        (
+            Some((
+                column(w, "nContactsConduction", 1, 0.0, false, true),
+                column(w, "contactAreaConduction", 1, 0.0, false, true),
+            )),
+            Some(column(w, "wallHeattransferCoeff", 1, 0.0, false, false)),
+        )
+    } else {
+        (None, None)
+    };
+    // wallTemp exists in LIGGGHTS with store_contact_data and stays 0 for primitive walls
+    if opts.store_contact_data {
+        column(w, "wallTemp", 1, 0.0, false, false);
+    }
+    Ok(HeatColumns {
+        temp,
+        flux,
+        source,
+        dirflux,
+        conductance,
+        contact_data,
+        wall_data,
+    })
+}
+
+/// Per-type material values a heat fix needs, with range checks.
+pub fn heat_materials(w: &World, who: &str, need_conductivity: bool) -> Result<(Vec<f64>, Vec<f64>)> {
+    let n = w.domain.ntypes;
+    let cp = w.props.per_type("thermalCapacity", n, who)?;
+    check_positive(w, "thermalCapacity", &cp)?;
+    let k = if need_conductivity {
+        let k = w.props.per_type("thermalConductivity", n, who)?;
+        check_positive(w, "thermalConductivity", &k)?;
+        k
+    } else {
+        vec![0.0; n]
+    };
+    Ok((k, cp))
+}
+
+fn check_positive(w: &World, name: &str, vals: &[f64]) -> Result<()> {
+    for (t, v) in vals.iter().enumerate() {
+        if *v <= 0.0 {
+            let p = w.props.get(name).expect("looked up before");
+            let span = p.value_spans.get(t).cloned().unwrap_or_else(|| p.span.clone());
+            return Err(InputError::at(span, format!("{name} of type {} must be positive, found {v}", t + 1)));
+        }
+    }
+    Ok(())
+}
+
+/// The overlap scale factors of area_correction, per type pair.
+pub fn area_factors(w: &World, who: &str) -> Result<Vec<f64>> {
+    let n = w.domain.ntypes;
+    let y = w.props.per_type("youngsModulus", n, who)?;
+    let nu = w.props.per_type("poissonsRatio", n, who)?;
+    let y0 = w.props.per_type("youngsModulusOriginal", n, who)?;
+    check_positive(w, "youngsModulusOriginal", &y0)?;
+    let hooke = matches!(
+        w.pair.as_ref().map(|p| p.model.normal),
+        Some(crate::contact::NormalKind::Hooke)
+    );
+    let mut f = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            let yeff = 1.0 / ((1.0 - nu[i] * nu[i]) / y[i] + (1.0 - nu[j] * nu[j]) / y[j]);
+            let yorig = 1.0 / ((1.0 - nu[i] * nu[i]) / y0[i] + (1.0 - nu[j] * nu[j]) / y0[j]);
+            let ratio = yeff / yorig;
+            f[i * n + j] = if hooke { ratio } else { ratio.powf(2.0 / 3.0) };
+        }
+    }
+    Ok(f)
+}
+
+/// The conduction fix.
+pub struct HeatGran {
+    header: FixHeader,
+    opts: HeatOptions,
+    cols: HeatColumns,
+    capacity: Vec<f64>,
+    last_checked_build: u64,
+    warned: bool,
+}
+
+/// Parse `fix ID group heat/gran ...`.
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let span = args.line().words[0].span.clone();
+    let mut opts = HeatOptions {
+        initial_temperature: 0.0,
+        area: AreaMode::Overlap,
+        area_correction: false,
+        store_contact_data: false,
+    };
+    let mut seen = false;
+    while !args.is_done() {
+        if !parse_heat_keyword(args, &mut opts, &mut seen)? {
+            let k = args.peek_str().unwrap_or("");
+            let msg = if k == "conduction" || k == "time_scale" || k == "delete_below" || k == "parameters" {
+                format!("keyword '{k}' belongs to fix heat/gran/roasting, not {}", header.style)
+            } else {
+                format!(
+                    "unknown keyword '{k}' for fix {}: expected initial_temperature, contact_area, area_correction or store_contact_data",
+                    header.style
+                )
+            };
+            return Err(args.error_next(msg));
+        }
+    }
+    if !seen {
+        return Err(args.error_next(format!("fix {} needs 'initial_temperature T0'", header.style)));
+    }
+    if opts.area_correction && opts.area != AreaMode::Overlap {
+        return Err(args.error_last("area_correction yes works only with contact_area overlap"));
+    }
+    let cols = register_columns(w, &header, &opts, &span)?;
+    Ok(Box::new(HeatGran {
+        header,
+        opts,
+        cols,
+        capacity: Vec::new(),
+        last_checked_build: u64::MAX,
+        warned: false,
+    }))
+}
+
+/// Build the conduction set-up of a heat fix for the contact pass and walls.
+pub fn conduction_setup(
+    w: &World,
+    header: &FixHeader,
+    opts: &HeatOptions,
+    cols: &HeatColumns,
+    conductivity: Vec<f64>,
+    enabled: bool,
+) -> Result<Conduction> {
+    let who = format!("fix {} {}", header.id, header.style);
+    let area_factor = if opts.area_correction && enabled { Some(area_factors(w, &who)?) } else { None };
+    Ok(Conduction {
+        fix_id: header.id.clone(),
+        group: header.group,
+        enabled,
+        conductivity,
+        area: opts.area,
+        area_factor,
+        ntypes: w.domain.ntypes,
+        temp: cols.temp,
+        flux: cols.flux,
+        dirflux: cols.dirflux,
+        conductance: cols.conductance,
+        contact_data: cols.contact_data,
+        wall_data: cols.wall_data,
+    })
+}
+
+/// Warn if explicit Euler is unstable for some particle of the group: dt > m cp / sum(hc).
+pub fn stability_check(w: &World, group: u32, temp_capacity: &[f64], cols: &HeatColumns) -> Option<String> {
+    let p = &w.particles;
+    let g = p.values(cols.conductance);
+    let mut worst: Option<(usize, f64)> = None;
+    for i in 0..p.nlocal {
+        if p.mask[i] & group == 0 || g[i] <= 0.0 {
+            continue;
+        }
+        let limit = p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i];
+        if worst.is_none_or(|(_, l)| limit < l) {
+            worst = Some((i, limit));
+        }
+    }
+    let (i, limit) = worst?;
+    (w.dt > limit).then(|| {
+        format!(
+            "heat conduction is unstable: particle {} has m cp / sum(hc) = {:.4e} s < timestep {:.4e} s; use a timestep below {:.4e} s",
+            p.tag[i], limit, w.dt, limit
+        )
+    })
+}
+
+/// The temperature update `T += dt (Q + S) / (m cp)` for particles of `group`.
+pub fn integrate_temperature(w: &mut World, group: u32, capacity: &[f64], cols: &HeatColumns) {
+    let dt = w.dt;
+    let p = &mut w.particles;
+    let n = p.nlocal;
+    for i in 0..n {
+        if p.mask[i] & group == 0 {
+            continue;
+        }
+        let cp = capacity[p.kind[i] - 1];
+        let q = p.extra[cols.flux.0].data[i] + p.extra[cols.source.0].data[i];
+        let m = p.rmass[i];
+        p.extra[cols.temp.0].data[i] += q * dt / (m * cp);
+    }
+}
+
+/// Total thermal energy `sum m cp T` of the group.
+pub fn thermal_energy(w: &World, group: u32, capacity: &[f64], temp: PropId) -> f64 {
+    let p = &w.particles;
+    let t = p.values(temp);
+    (0..p.nlocal)
+        .filter(|&i| p.mask[i] & group != 0)
+        .map(|i| p.rmass[i] * capacity.get(p.kind[i] - 1).copied().unwrap_or(0.0) * t[i])
+        .sum()
+}
+
+impl HeatGran {
+    fn check(&mut self, w: &World) -> Option<String> {
+        if self.warned || w.neighbor.builds == self.last_checked_build {
+            return None;
+        }
+        self.last_checked_build = w.neighbor.builds;
+        let msg = stability_check(w, self.header.group, &self.capacity, &self.cols);
+        if msg.is_some() {
+            self.warned = true;
+        }
+        msg
+    }
+}
+
+impl Fix for HeatGran {
+    fn header(&self) -> &FixHeader {
+        &self.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::FINAL_INTEGRATE | Hooks::END_OF_STEP
+    }
+    fn init(&mut self, w: &mut World) -> Result<()> {
+        let who = format!("fix {} {}", self.header.id, self.header.style);
+        let (k, cp) = heat_materials(w, &who, true)?;
+        self.capacity = cp;
+        w.conduction = Some(conduction_setup(w, &self.header, &self.opts, &self.cols, k, true)?);
+        self.last_checked_build = u64::MAX;
+        self.warned = false;
+        Ok(())
+    }
+    fn setup(&mut self, _w: &mut World) {}
+    fn final_integrate(&mut self, w: &mut World) {
+        integrate_temperature(w, self.header.group, &self.capacity, &self.cols);
+    }
+    fn end_of_step(&mut self, w: &mut World) {
+        if let Some(msg) = self.check(w) {
+            w.warnings.push(msg);
+        }
+    }
+    fn scalar(&self, w: &World) -> Option<f64> {
+        Some(thermal_energy(w, self.header.group, &self.capacity, self.cols.temp))
+    }
+    fn per_particle(&self) -> Option<PerParticle> {
+        Some(PerParticle::Column(self.cols.temp, 1))
+    }
+    fn remove(&mut self, w: &mut World) {
+        w.conduction = None;
+        w.heat_owner = None;
+    }
+}

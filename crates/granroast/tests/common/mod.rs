@@ -1,0 +1,123 @@
+//! Shared helpers of the script-level tests: run granroast on a case folder
+//! copied to a temporary directory, read LAMMPS text dumps, compare columns.
+#![allow(dead_code)]
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The repository's tests/data folder.
+pub fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data")
+}
+
+/// Copy `tests/data/<case>` into a fresh temporary directory.
+pub fn copy_case(case: &str) -> tempfile::TempDir {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let src = data_dir().join(case);
+    for e in std::fs::read_dir(&src).unwrap_or_else(|e| panic!("{}: {e}", src.display())) {
+        let e = e.expect("dir entry");
+        if e.path().is_file() {
+            std::fs::copy(e.path(), tmp.path().join(e.file_name())).expect("copy");
+        }
+    }
+    tmp
+}
+
+/// Run the granroast binary in `dir` with `args`.
+pub fn granroast(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_granroast"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("run granroast")
+}
+
+/// Run and require success; returns stdout.
+pub fn granroast_ok(dir: &Path, args: &[&str]) -> String {
+    let out = granroast(dir, args);
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        out.status.success(),
+        "granroast {args:?} failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+/// One snapshot: column names and rows.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    /// Column names from `ITEM: ATOMS`.
+    pub cols: Vec<String>,
+    /// Rows of values.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Read a LAMMPS text dump: step -> snapshot.
+pub fn read_dump(path: &Path) -> BTreeMap<i64, Snapshot> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = BTreeMap::new();
+    let mut i = 0;
+    while i < lines.len() {
+        if lines[i].starts_with("ITEM: TIMESTEP") {
+            let step: i64 = lines[i + 1].trim().parse().expect("step");
+            let n: usize = lines[i + 3].trim().parse().expect("count");
+            let cols: Vec<String> = lines[i + 8].split_whitespace().skip(2).map(String::from).collect();
+            let rows = lines[i + 9..i + 9 + n]
+                .iter()
+                .map(|l| l.split_whitespace().map(|v| v.parse::<f64>().expect("number")).collect())
+                .collect();
+            out.insert(step, Snapshot { cols, rows });
+            i += 9 + n;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Compare `ours` with `reference` at every reference step up to `max_step`:
+/// every column must agree to `tol` relative to the column's largest magnitude
+/// (columns named in `loose` use `loose_tol`). Returns the worst relative error.
+pub fn compare_dumps(
+    reference: &Path,
+    ours: &Path,
+    tol: f64,
+    max_step: Option<i64>,
+    loose: &[&str],
+    loose_tol: f64,
+) -> f64 {
+    let a = read_dump(reference);
+    let b = read_dump(ours);
+    assert!(!a.is_empty(), "no snapshots in {}", reference.display());
+    let mut worst: f64 = 0.0;
+    for (step, sa) in &a {
+        if max_step.is_some_and(|m| *step > m) {
+            continue;
+        }
+        let sb = b.get(step).unwrap_or_else(|| panic!("step {step} missing in {}", ours.display()));
+        assert_eq!(sa.cols, sb.cols, "columns differ at step {step}");
+        assert_eq!(sa.rows.len(), sb.rows.len(), "particle count differs at step {step}");
+        for (c, name) in sa.cols.iter().enumerate() {
+            let scale = sa.rows.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+            let scale = if scale == 0.0 { 1.0 } else { scale };
+            let err = sa
+                .rows
+                .iter()
+                .zip(&sb.rows)
+                .map(|(x, y)| (x[c] - y[c]).abs())
+                .fold(0.0, f64::max)
+                / scale;
+            let t = if loose.contains(&name.as_str()) { loose_tol } else { tol };
+            assert!(
+                err <= t,
+                "{}: step {step}, column {name}: relative error {err:.3e} > {t:.1e}",
+                ours.display()
+            );
+            worst = worst.max(err);
+        }
+    }
+    worst
+}

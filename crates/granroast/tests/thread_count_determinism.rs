@@ -1,0 +1,31 @@
+//! Results do not depend on the number of threads, to the bit: the
+//! benchmark bed (10648 spheres, tens of thousands of contacts, so the
+//! parallel contact pass is used) run with 1 and 2 threads gives identical dumps.
+
+mod common;
+use common::*;
+
+#[test]
+fn one_and_two_threads_give_identical_dumps() {
+    let dir = copy_case("bench");
+    let script = std::fs::read_to_string(dir.path().join("in.bench_bed")).unwrap();
+    // the benchmark script plus a dump of everything at the end
+    let script = script.replace(
+        "run ${nsteps}",
+        "dump d all custom 20 dump.${tag} id x y z vx vy vz omegax omegay omegaz fx fy fz\ndump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\nrun ${nsteps}",
+    );
+    std::fs::write(dir.path().join("in.det"), script).unwrap();
+    for (tag, threads) in [("t1", "1"), ("t2", "2")] {
+        granroast_ok(
+            dir.path(),
+            &[
+                "-in", "in.det", "-var", "datafile", "data.bed10k", "-var", "L", "0.0924", "-var", "nsteps", "40",
+                "-var", "tag", tag, "-threads", threads, "-log", "none", "-screen", "none",
+            ],
+        );
+    }
+    let a = std::fs::read(dir.path().join("dump.t1")).unwrap();
+    let b = std::fs::read(dir.path().join("dump.t2")).unwrap();
+    assert!(a.len() > 100_000);
+    assert!(a == b, "dumps with 1 and 2 threads differ");
+}
