@@ -66,7 +66,10 @@ pub fn compute(
     let dt = w.dt;
     let hl = list.hist_len;
     let pairs = &list.pairs;
-    let cond = w.conduction.as_ref().filter(|c| c.enabled && update_history);
+    let cond = w
+        .conduction
+        .as_ref()
+        .filter(|c| c.enabled && update_history);
     let temp = cond.map(|c| p.values(c.temp));
     let eval = |k: usize, hist: &mut [f64]| -> PairResult {
         let [i, j] = pairs[k];

@@ -100,7 +100,8 @@ impl Conduction {
                     let m = ri.min(rj);
                     PI * m * m
                 } else {
-                    -PI / 4.0 * (d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj) / (d * d)
+                    -PI / 4.0 * (d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)
+                        / (d * d)
                 }
             }
         }

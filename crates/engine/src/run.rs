@@ -133,11 +133,24 @@ fn forces(sim: &mut Simulation, update_history: bool) {
             c.wall_data,
         ];
         for col in cols.into_iter().flatten() {
-            w.particles.values_mut(col).iter_mut().for_each(|v| *v = 0.0);
+            w.particles
+                .values_mut(col)
+                .iter_mut()
+                .for_each(|v| *v = 0.0);
         }
     }
     crate::contact_pass::compute(w, &mut sim.scratch, &sim.pool, update_history);
     w.particles.reverse();
+    // store_contact_data: contactAreaConduction is the mean area of the particle's contacts
+    if let Some((count, area)) = w.conduction.as_ref().and_then(|c| c.contact_data) {
+        let n = w.particles.nlocal;
+        for i in 0..n {
+            let c = w.particles.extra[count.0].data[i];
+            if c > 0.0 {
+                w.particles.extra[area.0].data[i] /= c;
+            }
+        }
+    }
     w.timers.add(Part::Pair, t);
 }
 

@@ -8,7 +8,20 @@ use common::*;
 
 fn reference_case(case: &str, model: &str, reference_dump: &str) {
     let dir = copy_case(&format!("reference/{case}"));
-    granroast_ok(dir.path(), &["-in", "in.liggghts", "-var", "model", model, "-log", "none", "-screen", "none"]);
+    granroast_ok(
+        dir.path(),
+        &[
+            "-in",
+            "in.liggghts",
+            "-var",
+            "model",
+            model,
+            "-log",
+            "none",
+            "-screen",
+            "none",
+        ],
+    );
     let worst = compare_dumps(
         &dir.path().join(reference_dump),
         &dir.path().join("dump.ref"),
@@ -39,11 +52,28 @@ fn walls_hertz_matches_liggghts() {
 fn thermo_matches_liggghts_log() {
     // the thermo lines of the two-sphere run are those of the LIGGGHTS log, digit for digit
     let dir = copy_case("reference/two_spheres");
-    let out = granroast_ok(dir.path(), &["-in", "in.liggghts", "-var", "model", "hertz", "-log", "none"]);
+    let out = granroast_ok(
+        dir.path(),
+        &[
+            "-in",
+            "in.liggghts",
+            "-var",
+            "model",
+            "hertz",
+            "-log",
+            "none",
+        ],
+    );
     let log = std::fs::read_to_string(dir.path().join("log.hertz")).unwrap();
     let rows = |t: &str| -> Vec<String> {
         t.lines()
-            .filter(|l| l.split_whitespace().count() == 4 && l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit()))
+            .filter(|l| {
+                l.split_whitespace().count() == 4
+                    && l.trim_start()
+                        .chars()
+                        .next()
+                        .is_some_and(|c| c.is_ascii_digit())
+            })
             .map(|l| l.to_string())
             .collect()
     };

@@ -19,8 +19,26 @@ fn one_and_two_threads_give_identical_dumps() {
         granroast_ok(
             dir.path(),
             &[
-                "-in", "in.det", "-var", "datafile", "data.bed10k", "-var", "L", "0.0924", "-var", "nsteps", "40",
-                "-var", "tag", tag, "-threads", threads, "-log", "none", "-screen", "none",
+                "-in",
+                "in.det",
+                "-var",
+                "datafile",
+                "data.bed10k",
+                "-var",
+                "L",
+                "0.0924",
+                "-var",
+                "nsteps",
+                "40",
+                "-var",
+                "tag",
+                tag,
+                "-threads",
+                threads,
+                "-log",
+                "none",
+                "-screen",
+                "none",
             ],
         );
     }

@@ -23,24 +23,25 @@ fn before_box(sim: &Simulation, args: &Args, cmd: &str) -> Result<()> {
 pub fn units(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     before_box(sim, args, "units")?;
     let w = args.word("unit style (si or cgs)")?;
-    sim.world.units =
-        match w.text.as_str() {
-            "si" => Units::Si,
-            "cgs" => Units::Cgs,
-            "lj" | "real" | "metal" | "electron" | "micro" | "nano" => return Err(InputError::at(
+    sim.world.units = match w.text.as_str() {
+        "si" => Units::Si,
+        "cgs" => Units::Cgs,
+        "lj" | "real" | "metal" | "electron" | "micro" | "nano" => {
+            return Err(InputError::at(
                 w.span.clone(),
                 format!(
                     "units {} is not supported by granroast: granular simulations use si or cgs",
                     w.text
                 ),
-            )),
-            other => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!("unknown unit style '{other}': expected si or cgs"),
-                ))
-            }
-        };
+            ))
+        }
+        other => {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!("unknown unit style '{other}': expected si or cgs"),
+            ))
+        }
+    };
     args.finish()
 }
 

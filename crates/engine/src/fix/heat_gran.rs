@@ -40,19 +40,26 @@ pub struct HeatOptions {
 }
 
 /// Parse one of the heat/gran keywords at the cursor; Ok(false) if the word is not one.
-pub fn parse_heat_keyword(args: &mut Args, opts: &mut HeatOptions, seen_t0: &mut bool) -> Result<bool> {
+pub fn parse_heat_keyword(
+    args: &mut Args,
+    opts: &mut HeatOptions,
+    seen_t0: &mut bool,
+) -> Result<bool> {
     let Some(k) = args.peek_str() else {
         return Ok(false);
     };
     match k {
         "initial_temperature" => {
             args.word("keyword")?;
-            opts.initial_temperature = args.f64_where("initial_temperature", ">= 0 K", |v| v >= 0.0)?;
+            opts.initial_temperature =
+                args.f64_where("initial_temperature", ">= 0 K", |v| v >= 0.0)?;
             *seen_t0 = true;
         }
         "contact_area" => {
             args.word("keyword")?;
-            opts.area = match args.choice("contact_area mode", &["overlap", "constant", "projection"])? {
+            opts.area = match args
+                .choice("contact_area mode", &["overlap", "constant", "projection"])?
+            {
                 "overlap" => AreaMode::Overlap,
                 "projection" => AreaMode::Projection,
                 _ => AreaMode::Constant(args.f64_where("contact area", "positive", |v| v > 0.0)?),
@@ -90,7 +97,14 @@ pub struct HeatColumns {
     pub wall_data: Option<PropId>,
 }
 
-fn column(w: &mut World, name: &str, width: usize, default: f64, forward: bool, reverse: bool) -> PropId {
+fn column(
+    w: &mut World,
+    name: &str,
+    width: usize,
+    default: f64,
+    forward: bool,
+    reverse: bool,
+) -> PropId {
     w.particles.register(PropSpec {
         name: name.into(),
         width,
@@ -101,7 +115,12 @@ fn column(w: &mut World, name: &str, width: usize, default: f64, forward: bool, 
 }
 
 /// Register the heat columns (they exist from the fix line on, so `set` works before the first run).
-pub fn register_columns(w: &mut World, header: &FixHeader, opts: &HeatOptions, span: &Span) -> Result<HeatColumns> {
+pub fn register_columns(
+    w: &mut World,
+    header: &FixHeader,
+    opts: &HeatOptions,
+    span: &Span,
+) -> Result<HeatColumns> {
     if let Some(owner) = w.heat_owner.as_ref().filter(|o| **o != header.id) {
         let _ = owner;
         return Err(InputError::at(
@@ -145,7 +164,11 @@ pub fn register_columns(w: &mut World, header: &FixHeader, opts: &HeatOptions, s
 }
 
 /// Per-type material values a heat fix needs, with range checks.
-pub fn heat_materials(w: &World, who: &str, need_conductivity: bool) -> Result<(Vec<f64>, Vec<f64>)> {
+pub fn heat_materials(
+    w: &World,
+    who: &str,
+    need_conductivity: bool,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = w.domain.ntypes;
     let cp = w.props.per_type("thermalCapacity", n, who)?;
     check_positive(w, "thermalCapacity", &cp)?;
@@ -163,8 +186,15 @@ fn check_positive(w: &World, name: &str, vals: &[f64]) -> Result<()> {
     for (t, v) in vals.iter().enumerate() {
         if *v <= 0.0 {
             let p = w.props.get(name).expect("looked up before");
-            let span = p.value_spans.get(t).cloned().unwrap_or_else(|| p.span.clone());
-            return Err(InputError::at(span, format!("{name} of type {} must be positive, found {v}", t + 1)));
+            let span = p
+                .value_spans
+                .get(t)
+                .cloned()
+                .unwrap_or_else(|| p.span.clone());
+            return Err(InputError::at(
+                span,
+                format!("{name} of type {} must be positive, found {v}", t + 1),
+            ));
         }
     }
     Ok(())
@@ -216,8 +246,15 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     while !args.is_done() {
         if !parse_heat_keyword(args, &mut opts, &mut seen)? {
             let k = args.peek_str().unwrap_or("");
-            let msg = if k == "conduction" || k == "time_scale" || k == "delete_below" || k == "parameters" {
-                format!("keyword '{k}' belongs to fix heat/gran/roasting, not {}", header.style)
+            let msg = if k == "conduction"
+                || k == "time_scale"
+                || k == "delete_below"
+                || k == "parameters"
+            {
+                format!(
+                    "keyword '{k}' belongs to fix heat/gran/roasting, not {}",
+                    header.style
+                )
             } else {
                 format!(
                     "unknown keyword '{k}' for fix {}: expected initial_temperature, contact_area, area_correction or store_contact_data",
@@ -228,7 +265,10 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         }
     }
     if !seen {
-        return Err(args.error_next(format!("fix {} needs 'initial_temperature T0'", header.style)));
+        return Err(args.error_next(format!(
+            "fix {} needs 'initial_temperature T0'",
+            header.style
+        )));
     }
     if opts.area_correction && opts.area != AreaMode::Overlap {
         return Err(args.error_last("area_correction yes works only with contact_area overlap"));
@@ -254,7 +294,11 @@ pub fn conduction_setup(
     enabled: bool,
 ) -> Result<Conduction> {
     let who = format!("fix {} {}", header.id, header.style);
-    let area_factor = if opts.area_correction && enabled { Some(area_factors(w, &who)?) } else { None };
+    let area_factor = if opts.area_correction && enabled {
+        Some(area_factors(w, &who)?)
+    } else {
+        None
+    };
     Ok(Conduction {
         fix_id: header.id.clone(),
         group: header.group,
@@ -273,7 +317,12 @@ pub fn conduction_setup(
 }
 
 /// Warn if explicit Euler is unstable for some particle of the group: dt > m cp / sum(hc).
-pub fn stability_check(w: &World, group: u32, temp_capacity: &[f64], cols: &HeatColumns) -> Option<String> {
+pub fn stability_check(
+    w: &World,
+    group: u32,
+    temp_capacity: &[f64],
+    cols: &HeatColumns,
+) -> Option<String> {
     let p = &w.particles;
     let g = p.values(cols.conductance);
     let mut worst: Option<(usize, f64)> = None;
@@ -346,7 +395,14 @@ impl Fix for HeatGran {
         let who = format!("fix {} {}", self.header.id, self.header.style);
         let (k, cp) = heat_materials(w, &who, true)?;
         self.capacity = cp;
-        w.conduction = Some(conduction_setup(w, &self.header, &self.opts, &self.cols, k, true)?);
+        w.conduction = Some(conduction_setup(
+            w,
+            &self.header,
+            &self.opts,
+            &self.cols,
+            k,
+            true,
+        )?);
         self.last_checked_build = u64::MAX;
         self.warned = false;
         Ok(())
@@ -361,7 +417,12 @@ impl Fix for HeatGran {
         }
     }
     fn scalar(&self, w: &World) -> Option<f64> {
-        Some(thermal_energy(w, self.header.group, &self.capacity, self.cols.temp))
+        Some(thermal_energy(
+            w,
+            self.header.group,
+            &self.capacity,
+            self.cols.temp,
+        ))
     }
     fn per_particle(&self) -> Option<PerParticle> {
         Some(PerParticle::Column(self.cols.temp, 1))

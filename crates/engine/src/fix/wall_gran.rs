@@ -43,7 +43,7 @@ fn dim_of(c: u8) -> usize {
 
 /// Parse the wall line.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
-    let model = ContactModel::parse(args)?;
+    let mut model = ContactModel::parse(args)?;
     let kw = args.word("primitive")?;
     if kw.text != "primitive" {
         let msg = if kw.text == "mesh" {
@@ -98,7 +98,12 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     };
     let mut shear = None;
     let mut temperature = None;
-    while !args.is_done() {
+    loop {
+        // model options (tangential_damping off, ...) may also follow the wall geometry
+        model.parse_options(args)?;
+        if args.is_done() {
+            break;
+        }
         match args.choice(
             "wall keyword",
             &[

@@ -139,7 +139,11 @@ impl Neighbor {
                 let (a, b) = (pr[0] as usize, pr[1] as usize);
                 let key = (p.tag[a], p.tag[b]);
                 // as LIGGGHTS 3.8.0: history survives a rebuild only for pairs touching now
-                let d = [p.x[a][0] - p.x[b][0], p.x[a][1] - p.x[b][1], p.x[a][2] - p.x[b][2]];
+                let d = [
+                    p.x[a][0] - p.x[b][0],
+                    p.x[a][1] - p.x[b][1],
+                    p.x[a][2] - p.x[b][2],
+                ];
                 let radsum = p.radius[a] + p.radius[b];
                 if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= radsum * radsum {
                     continue;

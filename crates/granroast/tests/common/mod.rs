@@ -64,10 +64,18 @@ pub fn read_dump(path: &Path) -> BTreeMap<i64, Snapshot> {
         if lines[i].starts_with("ITEM: TIMESTEP") {
             let step: i64 = lines[i + 1].trim().parse().expect("step");
             let n: usize = lines[i + 3].trim().parse().expect("count");
-            let cols: Vec<String> = lines[i + 8].split_whitespace().skip(2).map(String::from).collect();
+            let cols: Vec<String> = lines[i + 8]
+                .split_whitespace()
+                .skip(2)
+                .map(String::from)
+                .collect();
             let rows = lines[i + 9..i + 9 + n]
                 .iter()
-                .map(|l| l.split_whitespace().map(|v| v.parse::<f64>().expect("number")).collect())
+                .map(|l| {
+                    l.split_whitespace()
+                        .map(|v| v.parse::<f64>().expect("number"))
+                        .collect()
+                })
                 .collect();
             out.insert(step, Snapshot { cols, rows });
             i += 9 + n;
@@ -97,9 +105,15 @@ pub fn compare_dumps(
         if max_step.is_some_and(|m| *step > m) {
             continue;
         }
-        let sb = b.get(step).unwrap_or_else(|| panic!("step {step} missing in {}", ours.display()));
+        let sb = b
+            .get(step)
+            .unwrap_or_else(|| panic!("step {step} missing in {}", ours.display()));
         assert_eq!(sa.cols, sb.cols, "columns differ at step {step}");
-        assert_eq!(sa.rows.len(), sb.rows.len(), "particle count differs at step {step}");
+        assert_eq!(
+            sa.rows.len(),
+            sb.rows.len(),
+            "particle count differs at step {step}"
+        );
         for (c, name) in sa.cols.iter().enumerate() {
             let scale = sa.rows.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
             let scale = if scale == 0.0 { 1.0 } else { scale };
@@ -110,7 +124,11 @@ pub fn compare_dumps(
                 .map(|(x, y)| (x[c] - y[c]).abs())
                 .fold(0.0, f64::max)
                 / scale;
-            let t = if loose.contains(&name.as_str()) { loose_tol } else { tol };
+            let t = if loose.contains(&name.as_str()) {
+                loose_tol
+            } else {
+                tol
+            };
             assert!(
                 err <= t,
                 "{}: step {step}, column {name}: relative error {err:.3e} > {t:.1e}",
