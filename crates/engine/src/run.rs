@@ -187,6 +187,18 @@ fn hook(sim: &mut Simulation, f: fn(&mut dyn crate::fix::Fix, &mut crate::world:
     }
 }
 
+/// Fixes that add or delete particles, before the neighbor decision.
+fn pre_exchange(sim: &mut Simulation) -> Result<()> {
+    for fix in sim.fixes.iter_mut() {
+        if fix.hooks().has(crate::fix::Hooks::PRE_EXCHANGE) {
+            let t = Instant::now();
+            fix.pre_exchange(&mut sim.world)?;
+            sim.world.timers.add(fix.part(), t);
+        }
+    }
+    Ok(())
+}
+
 /// The `run` command.
 pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     init(sim, span)?;
@@ -196,6 +208,7 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     sim.thermo.run_start = Some(Instant::now());
     sim.log.line("Setting up run ...");
     // setup
+    pre_exchange(sim).map_err(|e| e.or_at(span))?;
     sim.world.neighbor.force_rebuild = true;
     rebuild(sim).map_err(|e| e.or_at(span))?;
     forces(sim, false);
@@ -212,6 +225,7 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
         w.step += 1;
         w.time += w.dt;
         hook(sim, |f, w| f.initial_integrate(w));
+        pre_exchange(sim).map_err(|e| e.or_at(span))?;
         let step = sim.world.step;
         let p = &sim.world.particles;
         if sim.world.neighbor.decide(step, p) {

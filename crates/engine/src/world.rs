@@ -138,6 +138,22 @@ impl World {
             .count()
     }
 
+    /// Add an owned particle (in group `all` plus `extra_groups`); ghosts are dropped and the
+    /// neighbor list is rebuilt before the next contact pass. Returns its index.
+    pub fn add_particle(&mut self, p: crate::particles::NewParticle, extra_groups: u32) -> usize {
+        self.particles.clear_ghosts();
+        self.particles.push_local(p, 1 | extra_groups);
+        self.neighbor.force_rebuild = true;
+        self.particles.nlocal - 1
+    }
+
+    /// Delete owned particles for which `keep[i]` is false (ghosts are dropped first).
+    pub fn delete_particles(&mut self, keep: &[bool]) {
+        self.particles.clear_ghosts();
+        self.particles.retain_local(keep);
+        self.neighbor.force_rebuild = true;
+    }
+
     /// Whether particle `i` is frozen (`fix freeze`).
     pub fn is_frozen(&self, i: usize) -> bool {
         self.particles.mask[i] & self.frozen_bits != 0

@@ -23,10 +23,17 @@
 //! outside (rho >  R_c): g = rho - R_c - R,  delta =  d (rho - R_c)/rho
 //! ```
 //!
-//! A particle within `1e-13` of the axis gets `g = 0` and `delta = 0` (so it
-//! "touches" with a zero normal, as in LIGGGHTS). Each formula keeps
-//! LIGGGHTS' rounding, including the sign flip it applies to `delta` (so a
-//! zero component is `-0.0`).
+//! A particle within `1e-13` of a cylinder's axis gets `g = 0` and
+//! `delta = 0` from LIGGGHTS, i.e. a "contact" with a zero normal, which
+//! with model hooke gives a spurious tangential damping force. LIGGGHTS only
+//! evaluates it if the particle is in the wall's neighbour list, which for a
+//! particle on the axis needs a cylinder narrower than `R + skin`; in every
+//! other geometry the particle is not listed and feels nothing (this happens
+//! in the `walls` reference case at step 0). [`PrimitiveWall::resolve`]
+//! returns LIGGGHTS' values; [`PrimitiveWall::contact`] reports no contact
+//! on the axis, which is what LIGGGHTS does unless the cylinder is that
+//! narrow. Each formula keeps LIGGGHTS' rounding, including the sign flip it
+//! applies to `delta` (so a zero component is `-0.0`).
 //!
 //! `shear DIM V` gives the wall a velocity: `V` along DIM for planes and for
 //! a cylinder sheared along its own axis; a cylinder sheared along another
@@ -118,11 +125,14 @@ impl PrimitiveWall {
         (gap, [-d[0], -d[1], -d[2]])
     }
 
-    /// `Some((delta, overlap))` if the particle touches the wall (gap <= 0).
+    /// `Some((delta, overlap))` if the particle touches the wall (gap <= 0),
+    /// `None` otherwise and for a particle on a cylinder's axis (see the
+    /// module doc).
     #[inline]
     pub fn contact(&self, x: [f64; 3], r: f64) -> Option<([f64; 3], f64)> {
         let (gap, delta) = self.resolve(x, r);
-        if gap <= 0.0 {
+        let on_axis = matches!(self, PrimitiveWall::Cylinder { .. }) && delta == [0.0; 3];
+        if gap <= 0.0 && !on_axis {
             Some((delta, -gap))
         } else {
             None

@@ -44,6 +44,8 @@ impl Hooks {
     pub const FINAL_INTEGRATE: Hooks = Hooks(4);
     /// `end_of_step`.
     pub const END_OF_STEP: Hooks = Hooks(8);
+    /// `pre_exchange`: may add or delete particles (insertion, deletion).
+    pub const PRE_EXCHANGE: Hooks = Hooks(16);
 
     /// True if all of `other` is set.
     pub fn has(self, other: Hooks) -> bool {
@@ -100,6 +102,11 @@ pub trait Fix: Send {
     }
     /// Start of the step.
     fn initial_integrate(&mut self, _w: &mut World) {}
+    /// Before the neighbor decision; particles may be added or deleted here.
+    /// Also called once during setup, before the first neighbor build.
+    fn pre_exchange(&mut self, _w: &mut World) -> Result<()> {
+        Ok(())
+    }
     /// After the contact pass.
     fn post_force(&mut self, _w: &mut World) {}
     /// After all forces.
