@@ -110,16 +110,23 @@ impl GlobalProperties {
         let p = self.require(name, Wanted::PerType, ntypes, who)?;
         match &p.value {
             GlobalValue::PerType(v) => {
-                if v.len() < ntypes {
+                if v.len() != ntypes {
+                    // too many: point at the first value no type uses; too few: at the last one
+                    let at = p.value_spans.get(ntypes.min(v.len()).min(v.len().saturating_sub(1)));
+                    let at = if v.len() > ntypes {
+                        p.value_spans.get(ntypes)
+                    } else {
+                        at
+                    };
                     return Err(InputError::at(
-                        p.span.clone(),
+                        at.unwrap_or(&p.span).clone(),
                         format!(
-                            "{name} has {} value(s) but the simulation has {ntypes} atom type(s): give one value per type",
+                            "{name} has {} value(s) but the simulation has {ntypes} atom type(s): give exactly one value per type ({who} needs it)",
                             v.len()
                         ),
                     ));
                 }
-                Ok(v[..ntypes].to_vec())
+                Ok(v.clone())
             }
             _ => Err(self.wrong_style(p, Wanted::PerType, who)),
         }
@@ -130,11 +137,11 @@ impl GlobalProperties {
         let p = self.require(name, Wanted::PerTypePair, ntypes, who)?;
         match &p.value {
             GlobalValue::PerTypePair { n, values } => {
-                if *n < ntypes {
+                if *n != ntypes {
                     return Err(InputError::at(
                         p.span.clone(),
                         format!(
-                            "{name} is given for {n} atom type(s) but the simulation has {ntypes}: give an {ntypes} x {ntypes} table"
+                            "{name} is given for {n} atom type(s) but the simulation has {ntypes}: give 'peratomtypepair {ntypes}' and an {ntypes} x {ntypes} table ({who} needs it)"
                         ),
                     ));
                 }
@@ -159,7 +166,7 @@ impl GlobalProperties {
     ) -> Result<&GlobalProperty> {
         self.map.get(name).ok_or_else(|| {
             InputError::new(format!(
-                "{who} needs the material property {name}, which is not defined: add\n  {}",
+                "{who} needs the material property {name}, which is not defined: add the line '{}' before this command",
                 example_line(name, wanted, ntypes)
             ))
         })
@@ -182,30 +189,38 @@ impl GlobalProperties {
     }
 }
 
+/// Most atom types for which [`example_line`] spells every value out.
+const EXAMPLE_TYPES: usize = 4;
+
 /// The `fix property/global` line a user should add for a missing property.
+/// With more than a few atom types the values are abbreviated (`V1 ... V12 (12 values)`).
 pub fn example_line(name: &str, wanted: Wanted, ntypes: usize) -> String {
     let n = ntypes.max(1);
     let id = format!("m_{name}");
     match wanted {
         Wanted::Scalar => format!("fix {id} all property/global {name} scalar VALUE"),
         Wanted::PerType => {
-            let vals: Vec<String> = (1..=n).map(|t| format!("VALUE_TYPE{t}")).collect();
-            format!(
-                "fix {id} all property/global {name} peratomtype {}",
-                vals.join(" ")
-            )
+            let vals = if n <= EXAMPLE_TYPES {
+                let v: Vec<String> = (1..=n).map(|t| format!("VALUE_TYPE{t}")).collect();
+                v.join(" ")
+            } else {
+                format!("VALUE_TYPE1 ... VALUE_TYPE{n} ({n} values)")
+            };
+            format!("fix {id} all property/global {name} peratomtype {vals}")
         }
         Wanted::PerTypePair => {
-            let mut vals = Vec::new();
-            for i in 1..=n {
-                for j in 1..=n {
-                    vals.push(format!("V{i}{j}"));
+            let vals = if n <= EXAMPLE_TYPES {
+                let mut v = Vec::new();
+                for i in 1..=n {
+                    for j in 1..=n {
+                        v.push(format!("V{i}{j}"));
+                    }
                 }
-            }
-            format!(
-                "fix {id} all property/global {name} peratomtypepair {n} {}",
-                vals.join(" ")
-            )
+                v.join(" ")
+            } else {
+                format!("V1_1 V1_2 ... V{n}_{n} ({} values, row by row)", n * n)
+            };
+            format!("fix {id} all property/global {name} peratomtypepair {n} {vals}")
         }
     }
 }

@@ -242,6 +242,9 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
         for msg in std::mem::take(&mut sim.world.warnings) {
             sim.log.warn(&msg);
         }
+        for msg in std::mem::take(&mut sim.world.notes) {
+            sim.log.line(&msg);
+        }
         output(sim, n + 1 == opts.steps, false).map_err(|e| e.or_at(span))?;
     }
     let loop_time = start.elapsed().as_secs_f64();

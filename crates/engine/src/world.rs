@@ -72,6 +72,8 @@ pub struct World {
     pub heat_owner: Option<String>,
     /// Warnings raised inside the step, printed by the run loop.
     pub warnings: Vec<String>,
+    /// Informational messages raised inside the step, printed by the run loop.
+    pub notes: Vec<String>,
 }
 
 /// What to do when particles leave the box through a fixed boundary.
@@ -109,6 +111,7 @@ impl World {
             conduction: None,
             heat_owner: None,
             warnings: Vec::new(),
+            notes: Vec::new(),
         }
     }
 

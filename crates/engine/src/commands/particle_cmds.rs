@@ -281,6 +281,9 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 for k in 0..width {
                     vals.push(args.f64(&format!("value {} of {}", k + 1, nw.text))?);
                 }
+                if let Some(msg) = property_range_error(&nw.text, vals[0]) {
+                    return Err(args.error_last(msg));
+                }
                 let data = p.values_mut(col);
                 for &i in &sel {
                     data[i * width..(i + 1) * width].copy_from_slice(&vals);
@@ -441,4 +444,13 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     sim.world.neighbor.force_rebuild = true;
     Ok(())
+}
+
+/// Range rules of per-particle properties set by `set ... property/atom`.
+fn property_range_error(name: &str, v: f64) -> Option<String> {
+    match name {
+        "roastDegree" if !(0.0..=1.0).contains(&v) => Some(format!("roastDegree must be between 0 and 1, found {v}")),
+        "Temp" if v < 0.0 => Some(format!("Temp must be >= 0 K, found {v}")),
+        _ => None,
+    }
 }

@@ -20,6 +20,7 @@
 pub mod freeze;
 pub mod gravity;
 pub mod heat_gran;
+pub mod heat_gran_roasting;
 pub mod nve_sphere;
 pub mod property_global;
 pub mod wall_gran;
@@ -140,6 +141,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("gravity", gravity::create),
     ("heat/gran", heat_gran::create),
     ("heat/gran/conduction", heat_gran::create),
+    ("heat/gran/roasting", heat_gran_roasting::create),
     ("nve/sphere", nve_sphere::create),
     ("property/global", property_global::create),
     ("wall/gran", wall_gran::create),
