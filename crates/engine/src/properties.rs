@@ -105,19 +105,19 @@ impl GlobalProperties {
         }
     }
 
-    /// A per-type property with at least `ntypes` values (index 0 is type 1).
+    /// A per-type property with exactly `ntypes` values (index 0 is type 1).
     pub fn per_type(&self, name: &str, ntypes: usize, who: &str) -> Result<Vec<f64>> {
         let p = self.require(name, Wanted::PerType, ntypes, who)?;
         match &p.value {
             GlobalValue::PerType(v) => {
                 if v.len() != ntypes {
                     // too many: point at the first value no type uses; too few: at the last one
-                    let at = p.value_spans.get(ntypes.min(v.len()).min(v.len().saturating_sub(1)));
-                    let at = if v.len() > ntypes {
-                        p.value_spans.get(ntypes)
+                    let k = if v.len() > ntypes {
+                        ntypes
                     } else {
-                        at
+                        v.len().saturating_sub(1)
                     };
+                    let at = p.value_spans.get(k);
                     return Err(InputError::at(
                         at.unwrap_or(&p.span).clone(),
                         format!(
@@ -141,7 +141,7 @@ impl GlobalProperties {
                     return Err(InputError::at(
                         p.span.clone(),
                         format!(
-                            "{name} is given for {n} atom type(s) but the simulation has {ntypes}: give 'peratomtypepair {ntypes}' and an {ntypes} x {ntypes} table ({who} needs it)"
+                            "{name} is given for {n} atom type(s) but the simulation has {ntypes}: give 'peratomtypepair {ntypes}' and a {ntypes} x {ntypes} table ({who} needs it)"
                         ),
                     ));
                 }

@@ -14,7 +14,7 @@ use crate::output::dump::Dump;
 use crate::output::thermo::Thermo;
 use crate::output::Log;
 use crate::script::expr::{Expr, ExprContext, ExprError};
-use crate::script::lexer::{self, Line, RawLine, Substitution};
+use crate::script::lexer::{self, Line, RawLine, Substitution, Word};
 use crate::script::variables::{VarKind, Variables};
 use crate::world::World;
 
@@ -144,8 +144,8 @@ impl Simulation {
     /// Substitute, split and execute one logical line.
     pub fn execute_raw(&mut self, raw: &RawLine) -> Result<()> {
         let line = {
-            let mut subst = |s: Substitution<'_>| self.substitute(s);
-            lexer::parse_line(raw, &mut subst)?
+            let mut subst = |s: Substitution<'_>, at: &Span| self.substitute(s, at);
+            lexer::parse_line_spanned(raw, &mut subst)?
         };
         if line.words.is_empty() {
             return Ok(());
@@ -168,11 +168,12 @@ impl Simulation {
         Ok(())
     }
 
-    fn substitute(&self, s: Substitution<'_>) -> Result<String> {
+    /// The text of a `$` reference; `at` is the span of its name or expression.
+    fn substitute(&self, s: Substitution<'_>, at: &Span) -> Result<String> {
         match s {
             Substitution::Variable(name) => self.variable_text(name),
             Substitution::Expression(text) => {
-                let v = self.evaluate(text, None)?;
+                let v = self.evaluate(text, Some(at))?;
                 Ok(crate::output::cformat::format_one(
                     "%.20g",
                     crate::output::cformat::Arg::Float(v),
@@ -248,28 +249,74 @@ pub fn fmt_g15(v: f64) -> String {
         .unwrap_or_else(|_| v.to_string())
 }
 
-/// Turn a formula error into an input error pointing at the formula word.
-pub fn expr_error(text: &str, e: ExprError, span: Option<&Span>) -> InputError {
-    match span {
-        Some(s) => InputError::at(
-            s.clone(),
-            format!(
-                "{} in formula '{text}' (at character {})",
-                e.message,
-                e.offset + 1
-            ),
-        ),
-        None => InputError::new(format!(
-            "{} in formula '{text}' (at character {})",
-            e.message,
-            e.offset + 1
-        )),
+/// The message of a formula error, naming the formula: `Divide by 0 in formula '1/0'`.
+fn formula_message(text: &str, e: &ExprError) -> String {
+    const PHRASE: &str = " in variable formula";
+    let here = format!(" in formula '{text}'");
+    if e.message.contains(PHRASE) {
+        e.message.replacen(PHRASE, &here, 1)
+    } else {
+        format!("{}{here}", e.message)
     }
 }
 
-/// Parses a formula once (for `variable equal`); errors point at `span`.
+/// Turn a formula error into an input error. `span` is where the formula
+/// text was written (a word, or the inside of `$(...)`); the caret goes under
+/// the offending token when the text was written as is or in quotes.
+pub fn expr_error(text: &str, e: ExprError, span: Option<&Span>) -> InputError {
+    let msg = formula_message(text, &e);
+    let at_char = format!(" (at character {})", e.offset + 1);
+    match span {
+        Some(s) => {
+            let inner = lexer::inner_span(s, text, e.offset, e.len);
+            let exact = inner != *s || text.chars().count() <= 1;
+            InputError::at(inner, if exact { msg } else { msg + &at_char })
+        }
+        None => InputError::new(msg + &at_char),
+    }
+}
+
+/// Parses a formula once (for `variable equal`); errors point into `span`.
 pub fn parse_formula(text: &str, span: &Span) -> Result<Expr> {
     Expr::parse(text).map_err(|e| expr_error(text, e, Some(span)))
+}
+
+/// Parses a formula written as one or more words (joined by one blank, as
+/// `variable NAME equal 2 * v_a` is); errors point at the offending token.
+pub fn parse_formula_words(words: &[Word]) -> Result<(String, Expr)> {
+    let parts: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
+    let text = parts.join(" ");
+    match Expr::parse(&text) {
+        Ok(expr) => Ok((text, expr)),
+        Err(e) => Err(formula_error_in_words(&text, e, words)),
+    }
+}
+
+/// A formula error located in the word that holds its offset.
+fn formula_error_in_words(text: &str, e: ExprError, words: &[Word]) -> InputError {
+    let Some(first) = words.first() else {
+        return expr_error(text, e, None);
+    };
+    if words.len() == 1 {
+        return expr_error(text, e, Some(&first.span));
+    }
+    let mut start = 0;
+    for (k, w) in words.iter().enumerate() {
+        let n = w.text.chars().count();
+        if e.offset <= start + n || k + 1 == words.len() {
+            let local = e.offset.saturating_sub(start);
+            let span = w.span_of(local, e.len);
+            let exact = span != w.span || n <= 1;
+            let msg = formula_message(text, &e);
+            return if exact {
+                InputError::at(span, msg)
+            } else {
+                InputError::at(span, format!("{msg} (at character {})", e.offset + 1))
+            };
+        }
+        start += n + 1;
+    }
+    expr_error(text, e, Some(&first.span))
 }
 
 /// Gives formulas access to the simulation.
@@ -289,7 +336,10 @@ impl ExprContext for EvalContext<'_> {
 
 /// Convenience for commands: the span of word `i` of a line.
 pub fn word_span(line: &Line, i: usize) -> Span {
-    line.words[i.min(line.words.len() - 1)].span.clone()
+    match line.words.get(i).or(line.words.last()) {
+        Some(w) => w.span.clone(),
+        None => line.raw.whole(),
+    }
 }
 
 /// `%g` formatting (six significant digits), as LAMMPS prints timings.

@@ -449,7 +449,9 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 /// Range rules of per-particle properties set by `set ... property/atom`.
 fn property_range_error(name: &str, v: f64) -> Option<String> {
     match name {
-        "roastDegree" if !(0.0..=1.0).contains(&v) => Some(format!("roastDegree must be between 0 and 1, found {v}")),
+        "roastDegree" if !(0.0..=1.0).contains(&v) => {
+            Some(format!("roastDegree must be between 0 and 1, found {v}"))
+        }
         "Temp" if v < 0.0 => Some(format!("Temp must be >= 0 K, found {v}")),
         _ => None,
     }

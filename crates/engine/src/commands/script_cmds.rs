@@ -4,8 +4,8 @@
 use crate::error::{InputError, Result};
 use crate::script::lexer;
 use crate::script::variables::VarKind;
-use crate::script::Args;
-use crate::simulation::{parse_formula, Echo, Simulation, Source};
+use crate::script::{Args, Word};
+use crate::simulation::{parse_formula_words, Echo, Simulation, Source};
 
 /// `variable NAME index|loop|string|equal|delete ...`.
 pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
@@ -46,10 +46,28 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             let a = args.i64("loop count or first value")?;
             let (first, last) = match args.peek_str() {
                 Some(s) if s.parse::<i64>().is_ok() => (a, args.i64("last value")?),
-                _ => (1, a),
+                _ => {
+                    if a < 1 {
+                        return Err(args.error_last(format!(
+                            "a loop variable needs a count of at least 1, found {a}"
+                        )));
+                    }
+                    (1, a)
+                }
             };
             if last < first {
-                return Err(args.error_last("the loop's last value is below its first"));
+                return Err(args.error_last(format!(
+                    "the loop's last value {last} is below its first value {first}"
+                )));
+            }
+            if let Some(w) = args.peek().filter(|w| w.text != "pad") {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!(
+                        "unexpected extra argument '{}': a loop variable takes N, or N1 N2, and optionally pad",
+                        w.text
+                    ),
+                ));
             }
             let pad = args.eat("pad");
             args.finish()?;
@@ -66,17 +84,14 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             VarKind::Str(s)
         }
         "equal" => {
-            let mut parts = Vec::new();
-            let first = args.peek().map(|w| w.span.clone());
+            let mut words = Vec::new();
             while !args.is_done() {
-                parts.push(args.str("formula")?.to_string());
+                words.push(args.word("formula")?.clone());
             }
-            if parts.is_empty() {
+            if words.is_empty() {
                 return Err(args.error_next("missing argument: expected a formula"));
             }
-            let text = parts.join(" ");
-            let span = first.unwrap_or_else(|| nw.span.clone());
-            let expr = parse_formula(&text, &span)?;
+            let (text, expr) = parse_formula_words(&words)?;
             VarKind::Equal {
                 text,
                 expr: Box::new(expr),
@@ -97,7 +112,16 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let w = args.word("text to print")?;
     let mut screen = true;
     let mut file: Option<(String, bool)> = None;
-    while !args.is_done() {
+    while let Some(k) = args.peek() {
+        if !["screen", "file", "append", "universe"].contains(&k.text.as_str()) {
+            return Err(InputError::at(
+                k.span.clone(),
+                format!(
+                    "unknown print keyword '{}': expected screen, file, append or universe (to print several words, quote them: print \"a b\")",
+                    k.text
+                ),
+            ));
+        }
         match args.choice("print keyword", &["screen", "file", "append", "universe"])? {
             "screen" => screen = args.yes_no("screen")?,
             "file" => file = Some((args.str("file name")?.to_string(), false)),
@@ -107,13 +131,8 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
         }
     }
-    let raw = lexer::RawLine {
-        file: w.span.file.clone(),
-        line: w.span.line,
-        text: w.text.as_str().into(),
-    };
     // substitute variables in the text (quotes kept literally)
-    let text = substitute_text(sim, &raw).map_err(|e| e.or_at(&w.span))?;
+    let text = substitute_text(sim, w)?;
     if screen {
         sim.log.line(&text);
     } else {
@@ -134,9 +153,10 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
-/// Substitute `$x`, `${name}`, `$(expr)` in free text (for `print`).
-fn substitute_text(sim: &Simulation, raw: &lexer::RawLine) -> Result<String> {
-    let chars: Vec<char> = raw.text.chars().collect();
+/// Substitute `$x`, `${name}`, `$(expr)` in free text (for `print`); errors
+/// point at the reference inside the word.
+fn substitute_text(sim: &Simulation, w: &Word) -> Result<String> {
+    let chars: Vec<char> = w.text.chars().collect();
     let mut out = String::new();
     let mut i = 0;
     while i < chars.len() {
@@ -147,12 +167,18 @@ fn substitute_text(sim: &Simulation, raw: &lexer::RawLine) -> Result<String> {
         }
         match chars.get(i + 1) {
             Some('{') => {
-                let close = chars[i + 2..]
-                    .iter()
-                    .position(|&c| c == '}')
-                    .ok_or_else(|| InputError::new("'${' without a closing '}'"))?;
+                let Some(close) = chars[i + 2..].iter().position(|&c| c == '}') else {
+                    return Err(InputError::at(
+                        w.span_of(i, 2),
+                        "'${' without a closing '}'",
+                    ));
+                };
                 let name: String = chars[i + 2..i + 2 + close].iter().collect();
-                out.push_str(&sim.variable_text(&name)?);
+                let at = w.span_of(i, close + 3);
+                if name.is_empty() {
+                    return Err(InputError::at(at, "empty variable name in '${}'"));
+                }
+                out.push_str(&sim.variable_text(&name).map_err(|e| e.or_at(&at))?);
                 i += 3 + close;
             }
             Some('(') => {
@@ -169,9 +195,19 @@ fn substitute_text(sim: &Simulation, raw: &lexer::RawLine) -> Result<String> {
                         }
                     }
                 }
-                let end = end.ok_or_else(|| InputError::new("'$(' without a matching ')'"))?;
+                let Some(end) = end else {
+                    return Err(InputError::at(
+                        w.span_of(i, 2),
+                        "'$(' without a matching ')'",
+                    ));
+                };
                 let expr: String = chars[i + 2..end].iter().collect();
-                let v = sim.evaluate(&expr, None)?;
+                let inner = w.span_of(i + 2, end - i - 2);
+                let v = if inner == w.span {
+                    sim.evaluate(&expr, None).map_err(|e| e.or_at(&w.span))?
+                } else {
+                    sim.evaluate(&expr, Some(&inner))?
+                };
                 out.push_str(
                     &crate::output::cformat::format_one(
                         "%.20g",
@@ -182,7 +218,11 @@ fn substitute_text(sim: &Simulation, raw: &lexer::RawLine) -> Result<String> {
                 i = end + 1;
             }
             Some(c) if !c.is_whitespace() => {
-                out.push_str(&sim.variable_text(&c.to_string())?);
+                let at = w.span_of(i, 2);
+                out.push_str(
+                    &sim.variable_text(&c.to_string())
+                        .map_err(|e| e.or_at(&at))?,
+                );
                 i += 2;
             }
             _ => {

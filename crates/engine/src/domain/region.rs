@@ -72,22 +72,41 @@ impl BoxBounds {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// Axis-aligned box; bounds may be infinite.
-    Block { lo: [f64; 3], hi: [f64; 3] },
-    /// Cylinder along dimension `axis` (0, 1, 2); `c1`, `c2` are the axis
-    /// position in the other two dimensions in increasing order; `lo`, `hi`
-    /// bound it along `axis` and may be infinite.
+    Block {
+        /// Lower corner.
+        lo: [f64; 3],
+        /// Upper corner.
+        hi: [f64; 3],
+    },
+    /// Cylinder along dimension `axis`.
     Cylinder {
+        /// The dimension of the axis (0, 1, 2).
         axis: usize,
+        /// Axis position in the lower of the two other dimensions.
         c1: f64,
+        /// Axis position in the higher of the two other dimensions.
         c2: f64,
+        /// Radius.
         radius: f64,
+        /// Lower bound along `axis` (may be infinite).
         lo: f64,
+        /// Upper bound along `axis` (may be infinite).
         hi: f64,
     },
     /// Ball.
-    Sphere { center: [f64; 3], radius: f64 },
-    /// Half-space `(p - point) . normal >= 0`; `normal` has unit length.
-    Plane { point: [f64; 3], normal: [f64; 3] },
+    Sphere {
+        /// Centre.
+        center: [f64; 3],
+        /// Radius.
+        radius: f64,
+    },
+    /// Half-space `(p - point) . normal >= 0`.
+    Plane {
+        /// A point on the plane.
+        point: [f64; 3],
+        /// The normal, of unit length, pointing into the region.
+        normal: [f64; 3],
+    },
 }
 
 /// A named region: a shape and which side of it counts.

@@ -29,8 +29,8 @@
 //! particles outside the group (J), so that [1] = initial + [4] + [5].
 
 use super::heat_gran::{
-    conduction_setup, heat_materials, parse_heat_keyword, register_columns, stability_check, thermal_energy,
-    HeatColumns, HeatOptions,
+    conduction_setup, heat_materials, parse_heat_keyword, register_columns, stability_check,
+    thermal_energy, HeatColumns, HeatOptions,
 };
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
@@ -115,7 +115,10 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         return Err(args.error_next("fix heat/gran/roasting needs 'initial_temperature T0'"));
     }
     if opts.area_correction && opts.area != AreaMode::Overlap {
-        return Err(InputError::at(span, "area_correction yes works only with contact_area overlap"));
+        return Err(InputError::at(
+            span,
+            "area_correction yes works only with contact_area overlap",
+        ));
     }
     let time_scale = match (time_scale, parameters) {
         (Some(_), Some((_, pspan))) => {
@@ -167,7 +170,18 @@ pub struct RoastStep {
 
 /// The roasting update of one particle (see the module doc); `q` is the heat flow of the step.
 #[allow(clippy::too_many_arguments)]
-pub fn roast_step(t: f64, rd: f64, q: f64, m: f64, cp: f64, d: f64, dt: f64, lh: f64, tr: f64, ts: Option<f64>) -> RoastStep {
+pub fn roast_step(
+    t: f64,
+    rd: f64,
+    q: f64,
+    m: f64,
+    cp: f64,
+    d: f64,
+    dt: f64,
+    lh: f64,
+    tr: f64,
+    ts: Option<f64>,
+) -> RoastStep {
     let mut mdot = 0.0;
     let mut rd_new = rd;
     if t > tr && rd < 1.0 {
@@ -226,13 +240,26 @@ impl Fix for HeatGranRoasting {
         let n = w.domain.ntypes;
         let (k, cp) = heat_materials(w, &who, self.conduction).map_err(|e| e.or_at(&self.span))?;
         self.capacity = cp;
-        self.roast_heat = w.props.per_type("roastHeat", n, &who).map_err(|e| e.or_at(&self.span))?;
-        self.roast_temp = w.props.per_type("roastTemp", n, &who).map_err(|e| e.or_at(&self.span))?;
+        self.roast_heat = w
+            .props
+            .per_type("roastHeat", n, &who)
+            .map_err(|e| e.or_at(&self.span))?;
+        self.roast_temp = w
+            .props
+            .per_type("roastTemp", n, &who)
+            .map_err(|e| e.or_at(&self.span))?;
         for (t, tr) in self.roast_temp.iter().enumerate() {
             if *tr < 0.0 {
                 let p = w.props.get("roastTemp").expect("looked up");
-                let span = p.value_spans.get(t).cloned().unwrap_or_else(|| p.span.clone());
-                return Err(InputError::at(span, format!("roastTemp of type {} must be >= 0 K, found {tr}", t + 1)));
+                let span = p
+                    .value_spans
+                    .get(t)
+                    .cloned()
+                    .unwrap_or_else(|| p.span.clone());
+                return Err(InputError::at(
+                    span,
+                    format!("roastTemp of type {} must be >= 0 K, found {tr}", t + 1),
+                ));
             }
         }
         if self.time_scale.is_none() {
@@ -249,7 +276,8 @@ impl Fix for HeatGranRoasting {
             }
         }
         w.conduction = Some(
-            conduction_setup(w, &self.header, &self.opts, &self.cols, k, self.conduction).map_err(|e| e.or_at(&self.span))?,
+            conduction_setup(w, &self.header, &self.opts, &self.cols, k, self.conduction)
+                .map_err(|e| e.or_at(&self.span))?,
         );
         self.last_checked_build = u64::MAX;
         self.warned = false;
@@ -260,7 +288,12 @@ impl Fix for HeatGranRoasting {
         let dt = w.dt;
         let g = self.header.group;
         let p = &mut w.particles;
-        let (flux, source, temp, roast) = (self.cols.flux.0, self.cols.source.0, self.cols.temp.0, self.roast.0);
+        let (flux, source, temp, roast) = (
+            self.cols.flux.0,
+            self.cols.source.0,
+            self.cols.temp.0,
+            self.roast.0,
+        );
         let mut released = 0.0;
         let mut heat_in = 0.0;
         for i in 0..p.nlocal {
@@ -302,7 +335,9 @@ impl Fix for HeatGranRoasting {
         if let Some(r0) = self.delete_below {
             let p = &w.particles;
             let g = self.header.group;
-            let doomed: Vec<usize> = (0..p.nlocal).filter(|&i| p.mask[i] & g != 0 && p.radius[i] < r0).collect();
+            let doomed: Vec<usize> = (0..p.nlocal)
+                .filter(|&i| p.mask[i] & g != 0 && p.radius[i] < r0)
+                .collect();
             if !doomed.is_empty() {
                 let t = p.values(self.cols.temp);
                 let energy: f64 = doomed
@@ -326,10 +361,17 @@ impl Fix for HeatGranRoasting {
         }
     }
     fn scalar(&self, w: &World) -> Option<f64> {
-        Some(thermal_energy(w, self.header.group, &self.capacity, self.cols.temp))
+        Some(thermal_energy(
+            w,
+            self.header.group,
+            &self.capacity,
+            self.cols.temp,
+        ))
     }
     fn vector(&self, w: &World, index: usize) -> Option<f64> {
-        (1..=5).contains(&index).then(|| self.vector_values(w)[index - 1])
+        (1..=5)
+            .contains(&index)
+            .then(|| self.vector_values(w)[index - 1])
     }
     fn per_particle(&self) -> Option<PerParticle> {
         Some(PerParticle::Column(self.cols.temp, 1))
@@ -347,19 +389,27 @@ mod tests {
     #[test]
     fn endothermic_holds_roast_temperature() {
         // a particle at Tr + 5 is pulled back to Tr in one step (term 2)
-        let s = roast_step(405.0, 0.0, 0.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None);
+        let s = roast_step(
+            405.0, 0.0, 0.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None,
+        );
         assert!((s.temperature - 400.0).abs() < 1e-9);
         assert!(s.roast_degree > 0.0);
         // heat flowing in is absorbed (term 1) as well
-        let s = roast_step(400.5, 0.0, 2.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None);
+        let s = roast_step(
+            400.5, 0.0, 2.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None,
+        );
         assert!((s.temperature - 400.0).abs() < 1e-9);
     }
 
     #[test]
     fn capped_at_one() {
-        let s = roast_step(500.0, 0.999, 10.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None);
+        let s = roast_step(
+            500.0, 0.999, 10.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None,
+        );
         assert_eq!(s.roast_degree, 1.0);
-        let s2 = roast_step(500.0, 1.0, 10.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None);
+        let s2 = roast_step(
+            500.0, 1.0, 10.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None,
+        );
         assert_eq!(s2.mdot, 0.0);
         assert_eq!(s2.temperature, 500.0 + 1e-3 * 10.0 / 1.0);
     }
@@ -377,11 +427,15 @@ mod tests {
 
     #[test]
     fn below_roast_temperature_nothing_happens() {
-        let s = roast_step(399.0, 0.2, 1.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None);
+        let s = roast_step(
+            399.0, 0.2, 1.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None,
+        );
         assert_eq!(s.mdot, 0.0);
         assert_eq!(s.roast_degree, 0.2);
         // equal is not above: strict comparison
-        let s = roast_step(400.0, 0.2, 1.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None);
+        let s = roast_step(
+            400.0, 0.2, 1.0, 1e-3, 1000.0, 0.006, 1e-3, -2e5, 400.0, None,
+        );
         assert_eq!(s.mdot, 0.0);
     }
 }

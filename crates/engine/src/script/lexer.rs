@@ -46,6 +46,45 @@ pub struct Line {
     pub words: Vec<Word>,
 }
 
+impl Word {
+    /// The span of `len` characters from char `offset` of the word's text,
+    /// where the word was written as is or inside one pair of quotes; else
+    /// (a substituted or partly quoted word) the span of the whole word.
+    pub fn span_of(&self, offset: usize, len: usize) -> Span {
+        inner_span(&self.span, &self.text, offset, len)
+    }
+}
+
+/// The span of chars `offset..offset + len` of `text`, which was written at
+/// `span` as is or inside one pair of quotes (`"`, `'` or `"""`); the whole
+/// `span` when the written form is anything else.
+pub fn inner_span(span: &Span, text: &str, offset: usize, len: usize) -> Span {
+    let written: String = span
+        .text
+        .chars()
+        .skip(span.col.saturating_sub(1))
+        .take(span.len)
+        .collect();
+    let n = text.chars().count();
+    let open = if written == text {
+        Some(0)
+    } else {
+        ["\"\"\"", "\"", "'"].iter().find_map(|q| {
+            let inner = written.strip_prefix(q)?.strip_suffix(q)?;
+            (inner == text).then_some(q.len())
+        })
+    };
+    match open {
+        Some(k) if offset <= n => {
+            let mut s = span.clone();
+            s.col += k + offset;
+            s.len = len.min(n - offset).max(1);
+            s
+        }
+        _ => span.clone(),
+    }
+}
+
 impl RawLine {
     /// Span covering `len` characters from 1-based column `col`.
     pub fn span(&self, col: usize, len: usize) -> Span {
@@ -121,7 +160,18 @@ pub fn parse_line(
     raw: &RawLine,
     subst: &mut dyn FnMut(Substitution<'_>) -> Result<String>,
 ) -> Result<Line> {
+    parse_line_spanned(raw, &mut |s, _| subst(s))
+}
+
+/// [`parse_line`] whose `subst` also gets the span of the reference's name or
+/// expression text (inside `${...}` or `$(...)`), so an error can point at
+/// the exact character of a formula.
+pub fn parse_line_spanned(
+    raw: &RawLine,
+    subst: &mut dyn FnMut(Substitution<'_>, &Span) -> Result<String>,
+) -> Result<Line> {
     let chars: Vec<char> = raw.text.chars().collect();
+    let mut quote_col = 0;
     // Expanded text with, for each char, the 1-based column it came from.
     let mut text: Vec<char> = Vec::with_capacity(chars.len());
     let mut cols: Vec<usize> = Vec::with_capacity(chars.len());
@@ -141,14 +191,19 @@ pub fn parse_line(
                 }
                 if c == '"' || c == '\'' {
                     quote = Some(c);
+                    quote_col = i + 1;
                 } else if c == '$' {
                     let (sub, end) = substitution_at(raw, &chars, i)?;
                     let name: String = sub.1.clone();
+                    // `$x` names start one character after the `$`, `${x}` and `$(x)` two
+                    let skip = if end - i == 2 { 1 } else { 2 };
+                    let inner = raw.span(i + 1 + skip, name.chars().count());
                     let reference = match sub.0 {
                         SubKind::Var => Substitution::Variable(&name),
                         SubKind::Expr => Substitution::Expression(&name),
                     };
-                    let value = subst(reference).map_err(|e| e.or_at(&raw.span(i + 1, end - i)))?;
+                    let value =
+                        subst(reference, &inner).map_err(|e| e.or_at(&raw.span(i + 1, end - i)))?;
                     for vc in value.chars() {
                         text.push(vc);
                         cols.push(i + 1);
@@ -164,8 +219,8 @@ pub fn parse_line(
     }
     if let Some(q) = quote {
         return Err(InputError::at(
-            raw.whole(),
-            format!("unterminated quote {q}: every opening quote needs a closing one"),
+            raw.span(quote_col, 1),
+            format!("unterminated quote: the {q} here has no closing {q}"),
         ));
     }
     let words = split_words(raw, &text, &cols)?;
