@@ -10,6 +10,9 @@ use std::sync::Arc;
 /// `region ID style args [side in|out] [units box]`.
 pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let id_word = args.peek().cloned();
+    if let Some(w) = &id_word {
+        super::check_id(w, "region ID")?;
+    }
     let bounds = sim.world.domain.bounds.clone();
     let region = Region::parse(args, bounds.as_ref())?;
     if sim.world.region(&region.id).is_some() {
@@ -30,11 +33,14 @@ fn set_box(sim: &mut Simulation, bounds: BoxBounds, ntypes: usize, span: &Span) 
             "the simulation box already exists (use clear to start again)",
         ));
     }
-    for d in 0..3 {
+    for (d, x) in ["x", "y", "z"].iter().enumerate() {
         if bounds.hi[d] <= bounds.lo[d] {
             return Err(InputError::at(
                 span.clone(),
-                "the box must have hi > lo in every dimension",
+                format!(
+                    "the box must have {x}hi > {x}lo, found {x}lo = {} and {x}hi = {}",
+                    bounds.lo[d], bounds.hi[d]
+                ),
             ));
         }
     }
@@ -140,6 +146,12 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             format!("cannot read data file {}: {e}", fw.text),
         )
     })?;
+    if sim.world.domain.bounds.is_some() {
+        return Err(InputError::at(
+            args.line().words[0].span.clone(),
+            "the simulation box already exists: read_data must create it (use clear to start again)",
+        ));
+    }
     let lines = data_lines(&fw.text, &text);
     let mut natoms: Option<i64> = None;
     let mut ntypes: Option<usize> = None;
@@ -155,7 +167,16 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         }
         let kw: Vec<&str> = ws.iter().skip(1).map(|w| w.0.as_str()).collect();
         match kw.as_slice() {
-            ["atoms"] => natoms = Some(int(&ws[0], "number of atoms")?),
+            ["atoms"] => {
+                let n = int(&ws[0], "number of atoms")?;
+                if n < 0 {
+                    return Err(InputError::at(
+                        ws[0].1.clone(),
+                        format!("the number of atoms must not be negative, found {n}"),
+                    ));
+                }
+                natoms = Some(n);
+            }
             ["atom", "types"] => {
                 let n = int(&ws[0], "number of atom types")?;
                 if n < 1 {
@@ -168,8 +189,18 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
             [_, "xlo", "xhi"] | [_, "ylo", "yhi"] | [_, "zlo", "zhi"] => {
                 let d = (ws[2].0.as_bytes()[0] - b'x') as usize;
-                lo[d] = num(&ws[0], "box lower bound")?;
-                hi[d] = num(&ws[1], "box upper bound")?;
+                let name = &ws[2].0[..1];
+                lo[d] = num(&ws[0], &format!("{name}lo"))?;
+                hi[d] = num(&ws[1], &format!("{name}hi"))?;
+                if hi[d] <= lo[d] {
+                    return Err(InputError::at(
+                        ws[1].1.clone(),
+                        format!(
+                            "the box must have {name}hi > {name}lo, found {name}lo = {} and {name}hi = {}",
+                            lo[d], hi[d]
+                        ),
+                    ));
+                }
             }
             ["bonds"]
             | ["angles"]
@@ -193,7 +224,16 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     "triclinic boxes are not supported yet by granroast",
                 ));
             }
-            _ => break,
+            _ if ws[0].0.starts_with(|c: char| c.is_ascii_uppercase()) => break,
+            _ => {
+                let mut span = ws[0].1.clone();
+                let last = &ws[ws.len() - 1].1;
+                span.len = last.col + last.len - span.col;
+                return Err(InputError::at(
+                    span,
+                    "unrecognised data file header line: expected 'N atoms', 'N atom types', 'LO HI xlo xhi' (ylo yhi, zlo zhi) or a section name (Atoms, Velocities)",
+                ));
+            }
         }
         k += 1;
     }
@@ -212,17 +252,12 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ),
         ));
     };
-    if sim.world.domain.bounds.is_none() {
-        set_box(sim, BoxBounds { lo, hi }, ntypes, &fw.span)?;
-    } else {
-        return Err(InputError::at(
-            fw.span.clone(),
-            "the simulation box already exists: read_data must create it",
-        ));
-    }
+    set_box(sim, BoxBounds { lo, hi }, ntypes, &fw.span)?;
     let first_new = sim.world.particles.nlocal;
     let mut read_atoms = 0i64;
     let mut velocities: Vec<(usize, Span)> = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
+    let mut atoms_span: Option<Span> = None;
     while k < lines.len() {
         let ws = &lines[k].words;
         if ws.is_empty() {
@@ -232,8 +267,18 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         let section = ws[0].0.as_str();
         let span = ws[0].1.clone();
         k += 1;
+        if matches!(section, "Atoms" | "Velocities") {
+            if seen.contains(&section) {
+                return Err(InputError::at(
+                    span,
+                    format!("a second {section} section: the data file may have only one"),
+                ));
+            }
+            seen.push(section);
+        }
         match section {
             "Atoms" => {
+                atoms_span = Some(span.clone());
                 while k < lines.len() && read_atoms < natoms {
                     let ws = &lines[k].words;
                     k += 1;
@@ -337,11 +382,24 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     velocities.push((i, ws[0].1.clone()));
                     count += 1;
                 }
+                if count < natoms {
+                    return Err(InputError::at(
+                        span,
+                        format!("the Velocities section has {count} lines but the header says {natoms} atoms: give one line per atom"),
+                    ));
+                }
             }
             "Masses" | "Bonds" | "Angles" | "Dihedrals" | "Impropers" | "Pair" => {
                 return Err(InputError::at(
                     span,
                     format!("data file section '{section}' is not supported by granroast"),
+                ));
+            }
+            _ if section.parse::<f64>().is_ok() => {
+                let prev = seen.last().copied().unwrap_or("Atoms");
+                return Err(InputError::at(
+                    span,
+                    format!("a line of numbers after the {prev} section ended: it already has the {natoms} lines the header's '{natoms} atoms' asks for"),
                 ));
             }
             _ => {
@@ -351,6 +409,15 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 ));
             }
         }
+    }
+    if read_atoms < natoms && atoms_span.is_none() {
+        return Err(InputError::at(
+            fw.span.clone(),
+            format!(
+                "data file {}: the header says {natoms} atoms but there is no Atoms section",
+                fw.text
+            ),
+        ));
     }
     let msg = format!(
         "  read_data {}: {} atoms, {} velocities, {} atom types",

@@ -107,6 +107,26 @@ pub const NOT_YET: &[&str] = &[
     "write_restart_mesh",
 ];
 
+/// Check a user ID (fix, compute, group, region): letters, digits and `_`,
+/// as LIGGGHTS requires.
+pub(crate) fn check_id(w: &crate::script::Word, what: &str) -> Result<()> {
+    let ok = !w.text.is_empty()
+        && w.text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "bad {what} '{}': an ID may hold only letters, digits and _",
+                w.text
+            ),
+        ))
+    }
+}
+
 /// Look a command up.
 pub fn find(name: &str) -> Option<Command> {
     COMMANDS.iter().find(|(n, _)| *n == name).map(|(_, c)| *c)

@@ -46,6 +46,7 @@ fn int_range(w: &Word, what: &str) -> Result<(i64, i64)> {
 /// `group ID region R | type T... | id I... | subtract A B... | union A... | intersect A B... | delete`.
 pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("group ID")?;
+    super::check_id(idw, "group ID")?;
     let id = idw.text.as_str();
     let style = args.choice(
         "group style",

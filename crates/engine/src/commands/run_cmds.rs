@@ -137,6 +137,7 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 /// `fix ID GROUP STYLE args...`.
 pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("fix ID")?;
+    super::check_id(idw, "fix ID")?;
     let gw = args.word("group ID")?;
     let sw = args.word("fix style")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;
@@ -204,6 +205,7 @@ pub fn unfix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 /// `compute ID GROUP STYLE args...`.
 pub fn compute(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("compute ID")?;
+    super::check_id(idw, "compute ID")?;
     let gw = args.word("group ID")?;
     let sw = args.word("compute style")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;

@@ -2,6 +2,7 @@
 
 pub mod cformat;
 pub mod dump;
+pub mod dump_vtk;
 pub mod log;
 pub mod thermo;
 pub mod values;
