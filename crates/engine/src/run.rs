@@ -105,6 +105,9 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
     }
     let w = &mut sim.world;
     let cutoff = w.neighbor.cutoff(&w.particles);
+    if w.spatial_sort {
+        crate::neighbor::sort::spatial_sort(&mut w.particles, cutoff);
+    }
     w.domain.make_ghosts(&mut w.particles, cutoff);
     let step = w.step;
     w.neighbor.build(step, &w.particles, hl);
@@ -196,6 +199,13 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
             sim.world.timers.add(fix.part(), t);
         }
     }
+    // what insertion reported, before the thermo line of this step
+    for msg in std::mem::take(&mut sim.world.notes) {
+        sim.log.line(&msg);
+    }
+    for msg in std::mem::take(&mut sim.world.warnings) {
+        sim.log.warn(&msg);
+    }
     Ok(())
 }
 
@@ -203,7 +213,7 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
 pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     init(sim, span)?;
     sim.world.timers.reset();
-    sim.world.neighbor.builds = 0;
+    let builds_before = sim.world.neighbor.builds;
     sim.world.neighbor.dangerous = 0;
     sim.thermo.run_start = Some(Instant::now());
     sim.log.line("Setting up run ...");
@@ -250,7 +260,7 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     let loop_time = start.elapsed().as_secs_f64();
     sim.has_run = true;
     if opts.post {
-        print_stats(sim, loop_time, opts.steps, natoms0);
+        print_stats(sim, loop_time, opts.steps, natoms0, builds_before);
     }
     sim.world.particles.clear_ghosts();
     sim.world.neighbor.force_rebuild = true;
@@ -261,7 +271,7 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     Ok(())
 }
 
-fn print_stats(sim: &mut Simulation, loop_time: f64, steps: i64, natoms0: usize) {
+fn print_stats(sim: &mut Simulation, loop_time: f64, steps: i64, natoms0: usize, builds_before: u64) {
     let w = &sim.world;
     let n = w.particles.nlocal;
     let mut lines = vec![format!(
@@ -300,7 +310,7 @@ fn print_stats(sim: &mut Simulation, loop_time: f64, steps: i64, natoms0: usize)
         ));
     }
     lines.push(String::new());
-    lines.push(format!("Neighbor list builds = {}", w.neighbor.builds));
+    lines.push(format!("Neighbor list builds = {}", w.neighbor.builds - builds_before));
     lines.push(format!("Dangerous builds = {}", w.neighbor.dangerous));
     lines.push(format!(
         "Contacts in the pair list = {}",

@@ -254,8 +254,13 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     };
     set_box(sim, BoxBounds { lo, hi }, ntypes, &fw.span)?;
     let first_new = sim.world.particles.nlocal;
+    let mut seen_ids: std::collections::HashSet<i64> = sim.world.particles.tag[..first_new]
+        .iter()
+        .copied()
+        .collect();
     let mut read_atoms = 0i64;
     let mut velocities: Vec<(usize, Span)> = Vec::new();
+    let mut index_of: std::collections::HashMap<i64, usize> = std::collections::HashMap::new();
     let mut seen: Vec<&str> = Vec::new();
     let mut atoms_span: Option<Span> = None;
     while k < lines.len() {
@@ -321,7 +326,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         }
                     }
                     let p = &mut sim.world.particles;
-                    if p.tag[..p.nlocal].contains(&tag) {
+                    if !seen_ids.insert(tag) {
                         return Err(InputError::at(
                             ws[0].1.clone(),
                             format!("duplicate atom ID {tag}"),
@@ -369,7 +374,10 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     }
                     let tag = int(&ws[0], "atom ID")?;
                     let p = &mut sim.world.particles;
-                    let Some(i) = (first_new..p.nlocal).find(|&i| p.tag[i] == tag) else {
+                    if index_of.is_empty() {
+                        index_of = (first_new..p.nlocal).map(|i| (p.tag[i], i)).collect();
+                    }
+                    let Some(&i) = index_of.get(&tag) else {
                         return Err(InputError::at(
                             ws[0].1.clone(),
                             format!("Velocities for unknown atom ID {tag}"),

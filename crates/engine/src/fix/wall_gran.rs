@@ -35,6 +35,11 @@ pub struct WallGran {
     history: Option<PropId>,
     /// Total force the wall received from the particles (global vector 1..3).
     force: [f64; 3],
+    /// Particles of the group within `radius + skin` of the wall at the last neighbor
+    /// build: only they can touch it before the next build (they move less than skin/2).
+    near: Vec<u32>,
+    /// `neighbor.builds` when `near` was made.
+    near_build: Option<u64>,
 }
 
 fn dim_of(c: u8) -> usize {
@@ -150,6 +155,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         temperature,
         history,
         force: [0.0; 3],
+        near: Vec::new(),
+        near_build: None,
     }))
 }
 
@@ -164,15 +171,24 @@ impl WallGran {
             (Some(tw), Some(c)) if c.enabled => Some((tw, c)),
             _ => None,
         };
+        let skin = w.neighbor.settings.skin;
+        let builds = w.neighbor.builds;
         let p = &mut w.particles;
         let hist_col = self.history;
         let g = self.header.group;
+        if self.near_build != Some(builds) {
+            self.near.clear();
+            for i in 0..p.nlocal {
+                if p.mask[i] & g != 0 && self.wall.near(p.x[i], p.radius[i], skin) {
+                    self.near.push(i as u32);
+                }
+            }
+            self.near_build = Some(builds);
+        }
         self.force = [0.0; 3];
         let mut scratch = [0.0f64; 8];
-        for i in 0..p.nlocal {
-            if p.mask[i] & g == 0 {
-                continue;
-            }
+        for &i in &self.near {
+            let i = i as usize;
             let x = p.x[i];
             let r = p.radius[i];
             let hist: &mut [f64] = match hist_col {
