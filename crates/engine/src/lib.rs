@@ -22,6 +22,8 @@
 //! sim.run_file("in.script").unwrap();
 //! ```
 #![warn(missing_docs)]
+// Vector components are written `for d in 0..3 { a[d] += b[d] }` throughout, as in the equations.
+#![allow(clippy::needless_range_loop)]
 
 pub mod commands;
 pub mod compute;

@@ -148,7 +148,27 @@ impl GlobalProperties {
                 let mut out = Vec::with_capacity(ntypes * ntypes);
                 for i in 0..ntypes {
                     for j in 0..ntypes {
-                        out.push(values[i * n + j]);
+                        let (a, b) = (values[i * n + j], values[j * n + i]);
+                        if a != b {
+                            // as LIGGGHTS: a pair's value cannot depend on which particle is which
+                            let k = j * n + i;
+                            let span = p
+                                .value_spans
+                                .get(k)
+                                .cloned()
+                                .unwrap_or_else(|| p.span.clone());
+                            return Err(InputError::at(
+                                span,
+                                format!(
+                                    "{name} must be symmetric: the value for types {} and {} is {a} but for types {} and {} it is {b}",
+                                    i + 1,
+                                    j + 1,
+                                    j + 1,
+                                    i + 1
+                                ),
+                            ));
+                        }
+                        out.push(a);
                     }
                 }
                 Ok(out)

@@ -216,6 +216,7 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     let builds_before = sim.world.neighbor.builds;
     sim.world.neighbor.dangerous = 0;
     sim.thermo.run_start = Some(Instant::now());
+    sim.thermo.run_first_step = sim.world.step;
     sim.log.line("Setting up run ...");
     // setup
     pre_exchange(sim).map_err(|e| e.or_at(span))?;
@@ -271,7 +272,13 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     Ok(())
 }
 
-fn print_stats(sim: &mut Simulation, loop_time: f64, steps: i64, natoms0: usize, builds_before: u64) {
+fn print_stats(
+    sim: &mut Simulation,
+    loop_time: f64,
+    steps: i64,
+    natoms0: usize,
+    builds_before: u64,
+) {
     let w = &sim.world;
     let n = w.particles.nlocal;
     let mut lines = vec![format!(
@@ -310,7 +317,10 @@ fn print_stats(sim: &mut Simulation, loop_time: f64, steps: i64, natoms0: usize,
         ));
     }
     lines.push(String::new());
-    lines.push(format!("Neighbor list builds = {}", w.neighbor.builds - builds_before));
+    lines.push(format!(
+        "Neighbor list builds = {}",
+        w.neighbor.builds - builds_before
+    ));
     lines.push(format!("Dangerous builds = {}", w.neighbor.dangerous));
     lines.push(format!(
         "Contacts in the pair list = {}",

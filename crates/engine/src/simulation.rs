@@ -151,7 +151,8 @@ impl Simulation {
             return Ok(());
         }
         match self.echo {
-            Echo::Screen => println!("{}", raw.text),
+            Echo::Screen if self.log.screen => println!("{}", raw.text),
+            Echo::Screen => {}
             Echo::Log => self.log.log_only(&raw.text),
             Echo::Both => self.log.line(&raw.text),
             Echo::None => {}

@@ -74,6 +74,10 @@ pub struct World {
     pub warnings: Vec<String>,
     /// Informational messages raised inside the step, printed by the run loop.
     pub notes: Vec<String>,
+    /// Particle templates and distributions of the insertion fixes, by fix ID.
+    pub insertion: crate::fix::insertion::Registry,
+    /// Sort particles along the bins at each neighbor rebuild (memory locality).
+    pub spatial_sort: bool,
 }
 
 /// What to do when particles leave the box through a fixed boundary.
@@ -98,7 +102,7 @@ impl World {
             groups: Groups::default(),
             regions: Vec::new(),
             props: GlobalProperties::default(),
-            dt: 1e-5,
+            dt: 1e-8,
             step: 0,
             time: 0.0,
             neighbor: Neighbor::default(),
@@ -106,12 +110,14 @@ impl World {
             frozen_bits: 0,
             threads: threads.max(1),
             timers: Timers::default(),
-            lost_policy: LostPolicy::Error,
+            lost_policy: LostPolicy::Warn,
             lost_total: 0,
             conduction: None,
             heat_owner: None,
             warnings: Vec::new(),
             notes: Vec::new(),
+            insertion: Default::default(),
+            spatial_sort: true,
         }
     }
 

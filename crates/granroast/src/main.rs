@@ -65,23 +65,103 @@ fn normalise(args: impl Iterator<Item = String>) -> Vec<String> {
     .collect()
 }
 
+/// LIGGGHTS command-line options granroast does not have.
+const LIGGGHTS_ONLY: &[&str] = &[
+    "-cite",
+    "-c",
+    "-cuda",
+    "-k",
+    "-kokkos",
+    "-nc",
+    "-nocite",
+    "-p",
+    "-partition",
+    "-pk",
+    "-package",
+    "-pl",
+    "-plog",
+    "-ps",
+    "-pscreen",
+    "-r",
+    "-restart",
+    "-ro",
+    "-reorder",
+    "-sf",
+    "-suffix",
+];
+
+/// Print a command-line error as `ERROR: ...` and give the exit status 1
+/// (help and version go to standard output with status 0).
+fn cli_error(e: clap::Error, args: &[String]) -> ExitCode {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let msg = match (e.kind(), e.get(ContextKind::InvalidArg)) {
+        (ErrorKind::UnknownArgument, Some(ContextValue::String(bad))) => {
+            // clap splits an unknown `-foo` into short flags: name the word as written
+            let word = args
+                .iter()
+                .skip(1)
+                .find(|a| *a == bad || (a.starts_with(bad.as_str()) && !a.starts_with("--")))
+                .unwrap_or(bad);
+            if word.starts_with('-') {
+                format!("unknown option '{word}'")
+            } else {
+                format!("unexpected argument '{word}' (an input script is given as -in {word})")
+            }
+        }
+        _ => {
+            let text = e.render().to_string();
+            let lines: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            lines.join(" ").trim_start_matches("error: ").to_string()
+        }
+    };
+    eprintln!(
+        "ERROR: {msg}\n  granroast takes -in FILE, -var NAME VALUE..., -log FILE|none, -echo none|screen|log|both, -screen none, -threads N, -h (granroast -h explains them)"
+    );
+    ExitCode::from(1)
+}
+
+/// Most worker threads accepted, unless the machine has more cores.
+const MAX_THREADS: usize = 256;
+
 fn main() -> ExitCode {
-    let matches = Cli::command().get_matches_from(normalise(std::env::args()));
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(o) = args
+        .iter()
+        .skip(1)
+        .find(|a| LIGGGHTS_ONLY.contains(&a.as_str()))
+    {
+        eprintln!("ERROR: the LIGGGHTS command-line option {o} is not supported by granroast");
+        return ExitCode::from(1);
+    }
+    let matches = match Cli::command().try_get_matches_from(normalise(args.iter().cloned())) {
+        Ok(m) => m,
+        Err(e) => return cli_error(e, &args),
+    };
     let vars: Vec<Vec<String>> = matches
         .get_occurrences::<String>("var")
         .map(|occ| occ.map(|o| o.cloned().collect()).collect())
         .unwrap_or_default();
     let cli = match Cli::from_arg_matches(&matches) {
         Ok(c) => c,
-        Err(e) => e.exit(),
+        Err(e) => return cli_error(e, &args),
     };
-    let threads = cli.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    if threads == 0 {
-        eprintln!("ERROR: -threads must be at least 1");
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let threads = cli.threads.unwrap_or(cores);
+    let max_threads = MAX_THREADS.max(cores);
+    if threads == 0 || threads > max_threads {
+        eprintln!(
+            "ERROR: -threads must be between 1 and {max_threads} (this machine has {cores} core(s)), found {threads}"
+        );
         return ExitCode::from(1);
     }
     let mut log = Log::screen_only();

@@ -3,7 +3,7 @@
 
 use crate::error::{InputError, Result};
 use crate::output::cformat::Format;
-use crate::output::dump::{self, Dump};
+use crate::output::dump::{self, Dump, Style};
 use crate::output::{thermo, values};
 use crate::script::{Args, Word};
 use crate::simulation::Simulation;
@@ -163,20 +163,21 @@ fn read_fields(sim: &Simulation, args: &mut Args) -> Result<Vec<String>> {
     Ok(fields)
 }
 
-/// `dump ID group custom N FILE fields...`.
+/// `dump ID group custom|custom/vtk N FILE fields...`.
 pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("dump ID")?;
     let gw = args.word("group ID")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;
-    let sw = args.word("dump style (custom)")?;
-    match sw.text.as_str() {
-        "custom" => {}
-        "custom/vtk" | "atom/vtk" | "mesh/stl" | "mesh/vtk" | "atom" | "xyz" | "local"
-        | "image" | "movie" | "cfg" | "dcd" | "xtc" => {
+    let sw = args.word("dump style (custom or custom/vtk)")?;
+    let vtk = match sw.text.as_str() {
+        "custom" => false,
+        "custom/vtk" => true,
+        "atom/vtk" | "mesh/stl" | "mesh/vtk" | "atom" | "xyz" | "local" | "local/gran/vtk"
+        | "image" | "movie" | "cfg" | "dcd" | "xtc" | "euler/vtk" | "decomposition/vtk" => {
             return Err(InputError::at(
                 sw.span.clone(),
                 format!(
-                    "dump style {} is not supported yet by granroast: use custom",
+                    "dump style {} is not supported yet by granroast: use custom or custom/vtk",
                     sw.text
                 ),
             ))
@@ -184,12 +185,13 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         o => {
             return Err(InputError::at(
                 sw.span.clone(),
-                format!("unknown dump style '{o}': expected custom"),
+                format!("unknown dump style '{o}': expected custom or custom/vtk"),
             ))
         }
-    }
+    };
     let every = args.positive("dump interval N")? as i64;
-    let file = args.str("dump file name")?.to_string();
+    let fw = args.word("dump file name")?;
+    let file = fw.text.clone();
     let fields = read_fields(sim, args)?;
     args.finish()?;
     if sim.dumps.iter().any(|d| d.id == idw.text) {
@@ -198,12 +200,18 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             format!("dump {} already exists: undump it first", idw.text),
         ));
     }
-    sim.dumps
-        .push(Dump::new(idw.text.clone(), group, every, file, fields));
+    let d = if vtk {
+        Dump::new_vtk(idw.text.clone(), group, every, file, fields)
+            .map_err(|m| InputError::at(fw.span.clone(), m))?
+    } else {
+        Dump::new(idw.text.clone(), group, every, file, fields)
+    };
+    sim.dumps.push(d);
     Ok(())
 }
 
-/// `dump_modify ID format "..." | sort id|off | first yes|no`.
+/// `dump_modify ID keyword value ...`: `format`, `sort`, `every`, `first`,
+/// `pad`, and for custom/vtk `label` and `binary no`.
 pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("dump ID")?;
     let Some(k) = sim.dumps.iter().position(|d| d.id == idw.text) else {
@@ -213,24 +221,42 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         ));
     };
     if args.is_done() {
-        return Err(args.error_next("missing argument: expected a keyword (format, sort)"));
+        return Err(args.error_next(
+            "missing argument: expected a keyword (format, sort, every, first, pad, label)",
+        ));
     }
+    let vtk = sim.dumps[k].is_vtk();
     while !args.is_done() {
         match args.choice(
             "dump_modify keyword",
-            &["format", "sort", "first", "pad", "every", "append", "label"],
+            &[
+                "format",
+                "sort",
+                "first",
+                "pad",
+                "every",
+                "append",
+                "label",
+                "binary",
+                "region",
+                "thresh",
+                "element",
+                "nfile",
+                "fileper",
+                "compressor",
+            ],
         )? {
+            "format" if vtk => {
+                return Err(args.error_last(
+                    "dump custom/vtk takes no format strings (nor does LIGGGHTS): \
+                     numbers are written in full precision",
+                ))
+            }
             "format" => {
                 let fw = args.word("C format string (one conversion per column)")?;
                 let d = &mut sim.dumps[k];
                 if fw.text == "none" {
-                    *d = Dump::new(
-                        d.id.clone(),
-                        d.group,
-                        d.every,
-                        d.file.clone(),
-                        d.fields.clone(),
-                    );
+                    d.reset_formats();
                     continue;
                 }
                 let parts: Vec<&str> = fw.text.split_whitespace().collect();
@@ -272,6 +298,27 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 };
             }
             "every" => sim.dumps[k].every = args.positive("dump interval")? as i64,
+            "first" => sim.dumps[k].first = args.yes_no("first")?,
+            "pad" => sim.dumps[k].pad = args.usize("pad (digits of the step in file names)")?,
+            "label" if vtk => {
+                let w = args.word("label (header line of legacy VTK files)")?;
+                if let Style::Vtk(v) = &mut sim.dumps[k].style {
+                    v.label = w.text.clone();
+                }
+            }
+            "binary" if vtk => {
+                if args.yes_no("binary")? {
+                    return Err(args.error_last(
+                        "dump_modify binary yes is not supported yet by granroast: \
+                         custom/vtk files are ASCII",
+                    ));
+                }
+            }
+            kw @ ("label" | "binary") => {
+                return Err(
+                    args.error_last(format!("dump_modify {kw} applies to custom/vtk dumps only"))
+                )
+            }
             kw => {
                 return Err(args.error_last(format!(
                     "dump_modify {kw} is not supported yet by granroast"
@@ -297,16 +344,39 @@ pub fn undump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
-/// `write_dump group custom FILE fields... [modify format "..." sort id]`.
+/// `write_dump group custom FILE fields... [modify format "..." sort id]`
+/// (or `custom/vtk FILE fields... [modify sort id pad N label L]`).
 pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let gw = args.word("group ID")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;
-    let sw = args.word("dump style (custom)")?;
+    let sw = args.word("dump style (custom or custom/vtk)")?;
+    if sw.text == "custom/vtk" {
+        let fw = args.word("file name")?;
+        let fields = read_fields(sim, args)?;
+        let mut d = Dump::new_vtk("write_dump".into(), group, 1, fw.text.clone(), fields)
+            .map_err(|m| InputError::at(fw.span.clone(), m))?;
+        if args.eat("modify") {
+            while !args.is_done() {
+                match args.choice("modify keyword", &["sort", "pad", "label"])? {
+                    "sort" => d.sort = args.choice("sort", &["id", "off"])? == "id",
+                    "pad" => d.pad = args.usize("pad")?,
+                    _ => {
+                        let w = args.word("label")?;
+                        if let Style::Vtk(v) = &mut d.style {
+                            v.label = w.text.clone();
+                        }
+                    }
+                }
+            }
+        }
+        args.finish()?;
+        return d.write(sim).map_err(|e| InputError::at(gw.span.clone(), e));
+    }
     if sw.text != "custom" {
         return Err(InputError::at(
             sw.span.clone(),
             format!(
-                "write_dump style {} is not supported yet by granroast: use custom",
+                "write_dump style {} is not supported yet by granroast: use custom or custom/vtk",
                 sw.text
             ),
         ));

@@ -344,7 +344,7 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
         }
         "zero" => {
-            let what = args.choice("what to zero", &["linear", "angular"])?;
+            let what = args.choice("velocity zero mode", &["linear", "angular"])?;
             args.finish()?;
             let p = &mut sim.world.particles;
             let m: f64 = sel.iter().map(|&i| p.rmass[i]).sum();

@@ -183,6 +183,13 @@ pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     let new = create(&mut sim.world, header, args)?;
     sim.fixes.push(new);
+    // what the fix reported when created (e.g. a distribution's table)
+    for msg in std::mem::take(&mut sim.world.notes) {
+        sim.log.line(&msg);
+    }
+    for msg in std::mem::take(&mut sim.world.warnings) {
+        sim.log.warn(&msg);
+    }
     Ok(())
 }
 
@@ -290,20 +297,39 @@ pub fn pair_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 
 /// `pair_coeff * *` (materials come from fix property/global).
 pub fn pair_coeff(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let name = args.line().words[0].span.clone();
+    if sim.world.domain.bounds.is_none() {
+        return Err(InputError::at(
+            name,
+            "pair_coeff before the simulation box exists: use create_box or read_data first",
+        ));
+    }
+    let ntypes = sim.world.domain.ntypes;
     let Some(pair) = sim.world.pair.as_mut() else {
         return Err(InputError::at(
-            args.line().words[0].span.clone(),
-            "pair_coeff before pair_style",
+            name,
+            "pair_coeff before pair_style: set pair_style gran model ... first",
         ));
     };
     for what in ["first atom type (*)", "second atom type (*)"] {
         let w = args.word(what)?;
-        let ok = w.text == "*" || w.text.parse::<usize>().is_ok_and(|t| t >= 1);
-        if !ok {
-            return Err(InputError::at(
-                w.span.clone(),
-                format!("expected an atom type or * for {what}, found '{}'", w.text),
-            ));
+        if w.text == "*" {
+            continue;
+        }
+        match w.text.parse::<usize>() {
+            Ok(t) if (1..=ntypes).contains(&t) => {}
+            Ok(t) => {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!("atom type {t} is out of range: the box has {ntypes} atom type(s)"),
+                ))
+            }
+            Err(_) => {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!("expected an atom type or * for {what}, found '{}'", w.text),
+                ))
+            }
         }
     }
     if let Some(w) = args.peek() {

@@ -23,6 +23,7 @@ fn before_box(sim: &Simulation, args: &Args, cmd: &str) -> Result<()> {
 pub fn units(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     before_box(sim, args, "units")?;
     let w = args.word("unit style (si or cgs)")?;
+    // as LAMMPS/LIGGGHTS, `units` also resets the time step and skin to the style's defaults
     sim.world.units = match w.text.as_str() {
         "si" => Units::Si,
         "cgs" => Units::Cgs,
@@ -42,7 +43,14 @@ pub fn units(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ))
         }
     };
-    args.finish()
+    args.finish()?;
+    sim.world.dt = 1e-8;
+    sim.world.neighbor.settings.skin = if sim.world.units == Units::Cgs {
+        0.1
+    } else {
+        0.001
+    };
+    Ok(())
 }
 
 /// `atom_style granular|sphere`.
@@ -83,8 +91,10 @@ pub fn atom_modify(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 args.choice("map style", &["array", "hash", "yes"])?;
             }
             "sort" => {
-                args.usize("sort frequency")?;
+                // granroast sorts particles spatially at every neighbor rebuild; `sort 0 ...` turns it off
+                let every = args.usize("sort frequency")?;
                 args.f64_where("sort bin size", ">= 0", |v| v >= 0.0)?;
+                _sim.world.spatial_sort = every > 0;
             }
             "id" => {
                 args.yes_no("id")?;

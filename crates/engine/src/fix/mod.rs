@@ -17,11 +17,17 @@
 //! Adding a fix style: one file in this folder with a `create` function,
 //! and one line in [`STYLES`].
 
+pub mod check_timestep_gran;
 pub mod freeze;
 pub mod gravity;
 pub mod heat_gran;
 pub mod heat_gran_roasting;
+pub mod insert_pack;
+pub mod insert_rate_region;
+pub mod insertion;
 pub mod nve_sphere;
+pub mod particledistribution_discrete;
+pub mod particletemplate_sphere;
 pub mod property_global;
 pub mod wall_gran;
 
@@ -137,12 +143,28 @@ pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
 
 /// Every fix style granroast has. Keep sorted by name; each has a page in docs/commands/.
 pub const STYLES: &[(&str, Create)] = &[
+    ("check/timestep/gran", check_timestep_gran::create),
     ("freeze", freeze::create),
     ("gravity", gravity::create),
     ("heat/gran", heat_gran::create),
     ("heat/gran/conduction", heat_gran::create),
     ("heat/gran/roasting", heat_gran_roasting::create),
+    ("insert/pack", insert_pack::create),
+    ("insert/rate/region", insert_rate_region::create),
     ("nve/sphere", nve_sphere::create),
+    (
+        "particledistribution/discrete",
+        particledistribution_discrete::create,
+    ),
+    (
+        "particledistribution/discrete/massbased",
+        particledistribution_discrete::create,
+    ),
+    (
+        "particledistribution/discrete/numberbased",
+        particledistribution_discrete::create,
+    ),
+    ("particletemplate/sphere", particletemplate_sphere::create),
     ("property/global", property_global::create),
     ("wall/gran", wall_gran::create),
 ];
@@ -154,13 +176,10 @@ pub const NOT_YET: &[&str] = &[
     "ave/atom",
     "ave/euler",
     "ave/time",
-    "check/timestep/gran",
     "deform",
     "efield",
     "enforce2d",
     "heat/gran/radiation",
-    "insert/pack",
-    "insert/rate/region",
     "insert/stream",
     "mesh/surface",
     "mesh/surface/stress",
@@ -169,9 +188,7 @@ pub const NOT_YET: &[&str] = &[
     "multisphere",
     "nve",
     "nve/limit",
-    "particledistribution/discrete",
     "particletemplate/multisphere",
-    "particletemplate/sphere",
     "print",
     "property/atom",
     "recenter",

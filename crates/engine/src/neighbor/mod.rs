@@ -32,10 +32,10 @@ pub struct NeighborSettings {
 
 impl Default for NeighborSettings {
     fn default() -> Self {
-        // LIGGGHTS' defaults for si units: skin 0.001, delay 0? (LAMMPS: delay 10); see docs/commands/neigh_modify.md
+        // LIGGGHTS 3.8.0 defaults: skin 0.001 m (si), delay 10, every 1, check yes
         NeighborSettings {
             skin: 0.001,
-            delay: 0,
+            delay: 10,
             every: 1,
             check: true,
         }

@@ -222,14 +222,14 @@ pub fn format_one(fmt: &str, arg: Arg) -> Result<String, String> {
 /// zeros between prefix and body when `zeros`, else spaces on the left.
 fn pad(out: &mut String, s: &Spec, prefix: &str, body: &str, zeros: bool) {
     let fill = s.width.saturating_sub(prefix.len() + body.len());
-    let spaces = |out: &mut String| out.extend(std::iter::repeat(' ').take(fill));
+    let spaces = |out: &mut String| out.extend(std::iter::repeat_n(' ', fill));
     if s.left {
         out.push_str(prefix);
         out.push_str(body);
         spaces(out);
     } else if zeros {
         out.push_str(prefix);
-        out.extend(std::iter::repeat('0').take(fill));
+        out.extend(std::iter::repeat_n('0', fill));
         out.push_str(body);
     } else {
         spaces(out);

@@ -18,14 +18,29 @@
 //! as OVITO, Pizza.py and the LIGGGHTS post tools read it. Values are printed
 //! with `%d` (integer attributes) or `%g`; `dump_modify ID format "..."` gives
 //! one C format per column (the string is split at blanks, as LAMMPS does).
-//! A `*` in the file name is replaced by the step and gives one file per
-//! snapshot; otherwise all snapshots go to one file.
+//! A `*` in the file name is replaced by the step (zero-padded to
+//! `dump_modify pad` digits) and gives one file per snapshot; otherwise all
+//! snapshots go to one file. Missing folders of the file name are created,
+//! as LIGGGHTS does.
+//!
+//! `custom/vtk` dumps are the same [`Dump`] with [`Style::Vtk`]; the VTK
+//! writer is [`super::dump_vtk`].
 
 use super::cformat::{Arg, Format};
+use super::dump_vtk;
 use super::values;
 use crate::simulation::Simulation;
 use std::fs::File;
 use std::io::{BufWriter, Write};
+
+/// What a dump writes.
+#[derive(Clone, Debug)]
+pub enum Style {
+    /// `custom`: LAMMPS text snapshots.
+    Custom,
+    /// `custom/vtk`: VTK files, one per snapshot.
+    Vtk(dump_vtk::Vtk),
+}
 
 /// A dump.
 pub struct Dump {
@@ -45,6 +60,12 @@ pub struct Dump {
     pub sort: bool,
     /// Last step written (a step is never written twice).
     pub last_step: Option<i64>,
+    /// `custom` or `custom/vtk`.
+    pub style: Style,
+    /// `dump_modify pad`: digits of the step in the file name (0: as is).
+    pub pad: usize,
+    /// `dump_modify first yes`: write at the first output after the definition.
+    pub first: bool,
     out: Option<BufWriter<File>>,
 }
 
@@ -67,25 +88,81 @@ impl Dump {
             formats,
             sort: false,
             last_step: None,
+            style: Style::Custom,
+            pad: 0,
+            first: false,
             out: None,
         }
     }
 
+    /// A new `custom/vtk` dump; the file name's ending picks the format.
+    pub fn new_vtk(
+        id: String,
+        group: u32,
+        every: i64,
+        file: String,
+        fields: Vec<String>,
+    ) -> std::result::Result<Self, String> {
+        let vtk = dump_vtk::Vtk::new(&file, &fields)?;
+        let mut d = Dump::new(id, group, every, file, fields);
+        d.style = Style::Vtk(vtk);
+        Ok(d)
+    }
+
+    /// Is this a `custom/vtk` dump?
+    pub fn is_vtk(&self) -> bool {
+        matches!(self.style, Style::Vtk(_))
+    }
+
+    /// The default formats again (`dump_modify format none`).
+    pub fn reset_formats(&mut self) {
+        let fresh = Dump::new(String::new(), 0, 1, String::new(), self.fields.clone());
+        self.formats = fresh.formats;
+    }
+
     /// Should the dump write at `step`?
     pub fn due(&self, step: i64) -> bool {
-        self.every > 0 && step % self.every == 0 && self.last_step != Some(step)
+        if self.last_step == Some(step) {
+            return false;
+        }
+        (self.first && self.last_step.is_none()) || (self.every > 0 && step % self.every == 0)
+    }
+
+    /// The step as it goes into file names (zero-padded to `pad` digits).
+    pub fn step_text(&self, step: i64) -> String {
+        format!("{step:0width$}", width = self.pad)
+    }
+
+    /// The file name for `step`: the first `*` replaced by the step text.
+    pub fn file_name(&self, step: i64) -> String {
+        self.file.replacen('*', &self.step_text(step), 1)
     }
 
     /// Write one snapshot of the simulation's current state.
     pub fn write(&mut self, sim: &Simulation) -> std::result::Result<(), String> {
-        let text = snapshot(sim, self.group, &self.fields, &self.formats, self.sort)?;
         let step = sim.world.step;
+        if let Style::Vtk(v) = &self.style {
+            let name = self.file_name(step);
+            v.write(
+                sim,
+                self.group,
+                self.sort,
+                &self.file,
+                &name,
+                &self.step_text(step),
+            )?;
+            self.last_step = Some(step);
+            return Ok(());
+        }
+        let text = snapshot(sim, self.group, &self.fields, &self.formats, self.sort)?;
         if self.file.contains('*') {
-            let name = self.file.replace('*', &step.to_string());
+            let name = self.file_name(step);
+            dump_vtk::ensure_dir(&name)?;
             std::fs::write(&name, text)
                 .map_err(|e| format!("cannot write dump file {name}: {e}"))?;
         } else {
             if self.out.is_none() {
+                dump_vtk::ensure_dir(&self.file)?;
                 let f = File::create(&self.file)
                     .map_err(|e| format!("cannot open dump file {}: {e}", self.file))?;
                 self.out = Some(BufWriter::new(f));

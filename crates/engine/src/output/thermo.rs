@@ -27,6 +27,8 @@ pub struct Thermo {
     pub column_formats: Vec<(usize, Format)>,
     /// Wall-clock start of the current run (for `cpu`).
     pub run_start: Option<std::time::Instant>,
+    /// Step at which the current run started (for `elapsed`).
+    pub run_first_step: i64,
 }
 
 impl Default for Thermo {
@@ -39,6 +41,7 @@ impl Default for Thermo {
             int_format: Format::parse("%8d").expect("valid default format"),
             column_formats: Vec::new(),
             run_start: None,
+            run_first_step: 0,
         }
     }
 }
@@ -139,7 +142,7 @@ pub fn keyword_value(
     let bound = |d: usize, hi: bool| b.map(|b| if hi { b.hi[d] } else { b.lo[d] }).unwrap_or(0.0);
     Ok(match name {
         "step" => w.step as f64,
-        "elapsed" => (w.step - w.neighbor.last_build.min(w.step)) as f64,
+        "elapsed" => (w.step - sim.thermo.run_first_step) as f64,
         "atoms" => w.particles.nlocal as f64,
         "ke" => w.kinetic_energy(u32::MAX),
         "time" => w.time,

@@ -175,6 +175,8 @@ pub fn parse_line_spanned(
     // Expanded text with, for each char, the 1-based column it came from.
     let mut text: Vec<char> = Vec::with_capacity(chars.len());
     let mut cols: Vec<usize> = Vec::with_capacity(chars.len());
+    // for each char, the last column of what it came from (a whole `${...}` for substituted text)
+    let mut ends: Vec<usize> = Vec::with_capacity(chars.len());
     let mut quote: Option<char> = None;
     let mut i = 0;
     while i < chars.len() {
@@ -207,6 +209,7 @@ pub fn parse_line_spanned(
                     for vc in value.chars() {
                         text.push(vc);
                         cols.push(i + 1);
+                        ends.push(end);
                     }
                     i = end;
                     continue;
@@ -215,6 +218,7 @@ pub fn parse_line_spanned(
         }
         text.push(c);
         cols.push(i + 1);
+        ends.push(i + 1);
         i += 1;
     }
     if let Some(q) = quote {
@@ -223,7 +227,7 @@ pub fn parse_line_spanned(
             format!("unterminated quote: the {q} here has no closing {q}"),
         ));
     }
-    let words = split_words(raw, &text, &cols)?;
+    let words = split_words(raw, &text, &cols, &ends)?;
     Ok(Line {
         raw: raw.clone(),
         words,
@@ -279,7 +283,7 @@ fn substitution_at(raw: &RawLine, chars: &[char], i: usize) -> Result<((SubKind,
     }
 }
 
-fn split_words(raw: &RawLine, text: &[char], cols: &[usize]) -> Result<Vec<Word>> {
+fn split_words(raw: &RawLine, text: &[char], cols: &[usize], ends: &[usize]) -> Result<Vec<Word>> {
     let mut words = Vec::new();
     let mut i = 0;
     let n = text.len();
@@ -316,11 +320,11 @@ fn split_words(raw: &RawLine, text: &[char], cols: &[usize]) -> Result<Vec<Word>
                     k += 1;
                 };
                 word.extend(&text[i + open_len..end]);
-                last_col = cols[end + close.len() - 1];
+                last_col = ends[end + close.len() - 1];
                 i = end + close.len();
             } else {
                 word.push(c);
-                last_col = cols[i];
+                last_col = ends[i];
                 i += 1;
             }
         }

@@ -1,0 +1,331 @@
+#!/usr/bin/env python3
+"""Run the benchmark cases with granroast and, when it is on PATH, LIGGGHTS
+3.8.0, one after the other in this one invocation, and print a Markdown table.
+
+    python3 bench/run.py                         # bed10k and bed3x3, 1 and 2 threads
+    python3 bench/run.py --cases bed10k --steps 200 --threads 1
+    python3 bench/run.py --large                 # adds bed10x10 (1.06 million spheres; slow)
+    python3 bench/run.py --tutorial              # adds LIGGGHTS' heatTransfer_1 tutorial
+    python3 bench/run.py --out docs/bench.md     # append the table and the machine
+
+Cases (see bench/in.bench_bed):
+
+    bed10k     in.bench_bed on tests/data/bench/data.bed10k (10648 spheres, L 0.0924)
+    bed3x3     in.bench_bed on the 3 x 3 tiling (95832 spheres, L 0.2772)
+    bed10x10   in.bench_bed on the 10 x 10 tiling (1064800 spheres, L 0.924)
+    heat1      Tutorials_public/heatTransfer_1/in.heatGran, its dump line removed
+
+The figure is the `Loop time` line: particle-steps/s = particles x steps /
+loop time. LIGGGHTS runs serially (1 MPI process); granroast with each count
+given by --threads. Peak resident memory comes from /usr/bin/time -v when it
+exists, else from the kernel's rusage of the child (os.wait4). Only the
+Python standard library is used. Tilings are written to bench/.cache/.
+"""
+import argparse
+import datetime
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+CACHE = os.path.join(HERE, ".cache")
+BED10K = os.path.join(ROOT, "tests", "data", "bench", "data.bed10k")
+SCRIPT = os.path.join(HERE, "in.bench_bed")
+TUTORIAL = "/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public/heatTransfer_1"
+SIDE = 0.0924
+
+# name: (tiling n or None for the tutorial, default steps)
+CASES = {
+    "bed10k": (1, 1000),
+    "bed3x3": (3, 200),
+    "bed10x10": (10, 20),
+    "heat1": (None, None),
+}
+DEFAULT_CASES = ["bed10k", "bed3x3"]
+
+LOOP_RE = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+def data_file(n):
+    """The data file of an n x n tiling (generated once into the cache)."""
+    if n == 1:
+        return BED10K
+    path = os.path.join(CACHE, "data.bed%dx%d" % (n, n))
+    if not os.path.exists(path):
+        os.makedirs(CACHE, exist_ok=True)
+        tmp = path + ".tmp"
+        subprocess.run([sys.executable, os.path.join(HERE, "tile.py"), str(n), tmp, BED10K], check=True)
+        os.replace(tmp, path)
+    return path
+
+
+def tutorial_dir(src):
+    """A copy of the heatTransfer_1 tutorial with its VTK dump removed, in the cache."""
+    script = os.path.join(src, "in.heatGran")
+    if not os.path.exists(script):
+        return None
+    d = os.path.join(CACHE, "heatTransfer_1")
+    os.makedirs(os.path.join(d, "post"), exist_ok=True)
+    lines = open(script).read().split("\n")
+    out = [("# (removed by bench/run.py) " + l) if l.split()[:1] == ["dump"] else l for l in lines]
+    with open(os.path.join(d, "in.heatGran"), "w") as f:
+        f.write("\n".join(out))
+    return d
+
+
+def run_measured(cmd, cwd):
+    """Run cmd; return (stdout+stderr text, exit code, peak RSS in KiB, user+sys CPU s, wall s)."""
+    timev = "/usr/bin/time" if os.path.exists("/usr/bin/time") else None
+    t0 = datetime.datetime.now()
+    if timev:
+        fd, tf = tempfile.mkstemp(prefix="time-", suffix=".txt")
+        os.close(fd)
+        p = subprocess.run([timev, "-v", "-o", tf] + cmd, cwd=cwd, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, errors="replace")
+        wall = (datetime.datetime.now() - t0).total_seconds()
+        rep = open(tf).read()
+        os.unlink(tf)
+        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", rep)
+        u = re.search(r"User time \(seconds\): ([0-9.]+)", rep)
+        s = re.search(r"System time \(seconds\): ([0-9.]+)", rep)
+        rss = int(m.group(1)) if m else None
+        cpu = float(u.group(1)) + float(s.group(1)) if u and s else None
+        return p.stdout, p.returncode, rss, cpu, wall
+    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    out = p.stdout.read().decode(errors="replace")
+    _, status, ru = os.wait4(p.pid, 0)
+    p.returncode = os.waitstatus_to_exitcode(status)
+    wall = (datetime.datetime.now() - t0).total_seconds()
+    # ru_maxrss is in KiB on Linux
+    return out, p.returncode, ru.ru_maxrss, ru.ru_utime + ru.ru_stime, wall
+
+
+def parse_loop(text):
+    """The last `Loop time` line: (seconds, steps, atoms), or None."""
+    m = list(LOOP_RE.finditer(text))
+    if not m:
+        return None
+    g = m[-1]
+    return float(g.group(1)), int(g.group(3)), int(g.group(4))
+
+
+def last_thermo(text):
+    """The last thermo row before the last Loop line (to check both programs agree)."""
+    head = text[: list(LOOP_RE.finditer(text))[-1].start()] if LOOP_RE.search(text) else text
+    rows = [l.split() for l in head.split("\n") if l.strip()]
+    for r in reversed(rows):
+        if r and re.fullmatch(r"-?\d+", r[0]):
+            return r
+    return None
+
+
+def one(program, exe_args, cwd, label):
+    out, rc, rss, cpu, wall = run_measured(exe_args, cwd)
+    loop = parse_loop(out)
+    if rc != 0 or loop is None:
+        tail = "\n".join(out.strip().split("\n")[-6:])
+        print("  %s %s failed (exit %s):\n%s" % (program, label, rc, tail), file=sys.stderr)
+        return {"ok": False, "error": tail, "rc": rc}
+    secs, steps, atoms = loop
+    rate = atoms * steps / secs if secs > 0 else float("nan")
+    print("  %-9s %-8s %8.3f s loop, %8.3f s CPU, %s KiB peak, %.4g particle-steps/s"
+          % (program, label, secs, cpu or float("nan"), rss, rate), file=sys.stderr)
+    return {"ok": True, "loop": secs, "steps": steps, "atoms": atoms, "rate": rate,
+            "rss": rss, "cpu": cpu, "wall": wall, "thermo": last_thermo(out)}
+
+
+def best(runs):
+    """Of repeated runs, the one with the shortest loop time (peak memory: the largest)."""
+    ok = [r for r in runs if r["ok"]]
+    if not ok:
+        return runs[-1]
+    b = dict(min(ok, key=lambda r: r["loop"]))
+    b["rss"] = max(r["rss"] or 0 for r in ok) or None
+    b["repeats"] = len(ok)
+    return b
+
+
+def machine_info(commit=""):
+    info = {}
+    try:
+        lscpu = subprocess.run(["lscpu"], stdout=subprocess.PIPE, text=True).stdout
+        for key in ("Model name", "CPU(s)", "Thread(s) per core", "Core(s) per socket", "Socket(s)", "Hypervisor vendor"):
+            m = re.search(r"^%s:\s*(.+)$" % re.escape(key), lscpu, re.M)
+            if m:
+                info[key] = m.group(1).strip()
+    except OSError:
+        pass
+    if commit:
+        info["commit"] = commit
+    else:
+        try:
+            info["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                            text=True).stdout.strip() or "?"
+            dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+                                   stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True).stdout.strip()
+            if dirty:
+                info["commit"] += " (with uncommitted changes)"
+        except OSError:
+            pass
+    info["date"] = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    try:
+        info["load"] = open("/proc/loadavg").read().split()[0]
+    except OSError:
+        pass
+    return info
+
+
+def fmt_rate(r):
+    return "%.3g M" % (r / 1e6) if r >= 1e6 else "%.3g k" % (r / 1e3)
+
+
+def mib(kib):
+    return "%.1f" % (kib / 1024.0) if kib else "?"
+
+
+def per_particle(kib, n):
+    return "%.0f" % (kib * 1024.0 / n) if kib and n else "?"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", default="",
+                    help="steps: one number for every bed case, or CASE=N,... (defaults bed10k=1000, bed3x3=200, bed10x10=20)")
+    ap.add_argument("--threads", default="1,2", help="granroast thread counts, comma-separated (default 1,2)")
+    ap.add_argument("--cases", default="", help="comma-separated case names (default bed10k,bed3x3; see --help)")
+    ap.add_argument("--large", action="store_true", help="also run bed10x10 (1.06 million spheres; slow)")
+    ap.add_argument("--tutorial", action="store_true", help="also run LIGGGHTS' heatTransfer_1 tutorial (heat1)")
+    ap.add_argument("--tutorial-dir", default=TUTORIAL, help="where heatTransfer_1/in.heatGran is")
+    ap.add_argument("--repeat", type=int, default=1, help="run each program this many times per case and keep the fastest")
+    ap.add_argument("--granroast", default=os.path.join(ROOT, "target", "release", "granroast"),
+                    help="granroast executable (default target/release/granroast)")
+    ap.add_argument("--liggghts", default=shutil.which("liggghts") or "",
+                    help="LIGGGHTS executable (default: liggghts on PATH; empty: skip it)")
+    ap.add_argument("--no-liggghts", action="store_true", help="run granroast only")
+    ap.add_argument("--commit", default="",
+                    help="label for the measured source (default: git rev-parse --short HEAD, marked when the tree has changes)")
+    ap.add_argument("--out", default="", help="append the table and the machine info to this file")
+    a = ap.parse_args()
+
+    cases = [c for c in a.cases.split(",") if c] or list(DEFAULT_CASES)
+    if a.large and "bed10x10" not in cases:
+        cases.append("bed10x10")
+    if a.tutorial and "heat1" not in cases:
+        cases.append("heat1")
+    for c in cases:
+        if c not in CASES:
+            ap.error("unknown case %s (known: %s)" % (c, ", ".join(CASES)))
+    steps = {k: v[1] for k, v in CASES.items()}
+    if a.steps:
+        if "=" in a.steps:
+            for kv in a.steps.split(","):
+                k, v = kv.split("=")
+                steps[k] = int(v)
+        else:
+            for k in ("bed10k", "bed3x3", "bed10x10"):
+                steps[k] = int(a.steps)
+    threads = [int(t) for t in a.threads.split(",") if t]
+    gr = os.path.abspath(a.granroast)
+    if not os.path.exists(gr):
+        sys.exit("no granroast at %s: build it with cargo build --release" % gr)
+    lg = "" if a.no_liggghts else a.liggghts
+
+    rows, notes = [], []
+    for case in cases:
+        n, _ = CASES[case]
+        if n is None:
+            d = tutorial_dir(a.tutorial_dir)
+            if d is None:
+                notes.append("heat1: skipped, no in.heatGran under %s" % a.tutorial_dir)
+                continue
+            cwd, args, label = d, ["-in", "in.heatGran", "-log", "none"], "heat1"
+        else:
+            data = data_file(n)
+            os.makedirs(CACHE, exist_ok=True)
+            cwd = CACHE
+            args = ["-in", SCRIPT, "-var", "datafile", data, "-var", "L", "%g" % (n * SIDE),
+                    "-var", "nsteps", str(steps[case]), "-log", "none"]
+            label = case
+        print("%s:" % label, file=sys.stderr)
+        g_runs = {t: [] for t in threads}
+        l_runs = []
+        for _ in range(max(1, a.repeat)):
+            for t in threads:
+                g_runs[t].append(one("granroast", [gr] + args + ["-threads", str(t)], cwd, "%d thr" % t))
+            if lg:
+                l_runs.append(one("LIGGGHTS", [lg] + args, cwd, "1 proc"))
+        lb = best(l_runs) if l_runs else None
+        for t in threads:
+            gb = best(g_runs[t])
+            if not gb["ok"]:
+                if case == "heat1":
+                    notes.append("heat1: skipped, granroast rejects the script: %s"
+                                 % gb["error"].strip().split("\n")[-1])
+                    break
+                notes.append("%s: granroast failed with %d thread(s): %s" % (case, t, gb["error"].strip().split("\n")[-1]))
+                continue
+            rows.append((case, t, gb, lb))
+        if lb is not None and not lb["ok"]:
+            notes.append("%s: LIGGGHTS failed: %s" % (case, lb["error"].strip().split("\n")[-1]))
+
+    info = machine_info(a.commit)
+    out = []
+    out.append("| case | particles | steps | threads | granroast particle-steps/s | LIGGGHTS particle-steps/s (1 proc) "
+               "| ratio granroast/LIGGGHTS | granroast loop s | LIGGGHTS loop s | granroast process CPU s | LIGGGHTS process CPU s | granroast peak RSS MiB "
+               "| LIGGGHTS peak RSS MiB | granroast B/particle | LIGGGHTS B/particle | final thermo equal |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|")
+    for case, t, g, l in rows:
+        lok = l is not None and l["ok"]
+        same = "n/a"
+        if lok and g.get("thermo") and l.get("thermo"):
+            same = "yes" if g["thermo"] == l["thermo"] else "no"
+        out.append("| %s | %d | %d | %d | %s | %s | %s | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            case, g["atoms"], g["steps"], t, fmt_rate(g["rate"]),
+            fmt_rate(l["rate"]) if lok else "-",
+            "%.2f" % (g["rate"] / l["rate"]) if lok else "-",
+            g["loop"], "%.3f" % l["loop"] if lok else "-",
+            "%.2f" % g["cpu"] if g.get("cpu") is not None else "?",
+            ("%.2f" % l["cpu"] if l.get("cpu") is not None else "?") if lok else "-",
+            mib(g["rss"]), mib(l["rss"]) if lok else "-",
+            per_particle(g["rss"], g["atoms"]), per_particle(l["rss"], l["atoms"]) if lok else "-",
+            same))
+    # marginal memory per particle between the smallest and the largest bed case
+    beds = {}
+    for case, t, g, l in rows:
+        if case.startswith("bed"):
+            beds.setdefault(case, (g, l))
+    if len(beds) >= 2:
+        ks = sorted(beds, key=lambda k: beds[k][0]["atoms"])
+        (g0, l0), (g1, l1) = beds[ks[0]], beds[ks[-1]]
+        dn = g1["atoms"] - g0["atoms"]
+        if g0["rss"] and g1["rss"] and dn > 0:
+            s = "Marginal memory per particle (%s -> %s): granroast %.0f B" % (
+                ks[0], ks[-1], (g1["rss"] - g0["rss"]) * 1024.0 / dn)
+            if l0 and l1 and l0["ok"] and l1["ok"] and l0["rss"] and l1["rss"]:
+                s += ", LIGGGHTS %.0f B" % ((l1["rss"] - l0["rss"]) * 1024.0 / dn)
+            notes.append(s)
+    for case, t, g, l in rows:
+        notes.append("%s, %d thread(s): granroast %.1f ns/particle-step%s" % (
+            case, t, 1e9 / g["rate"],
+            (", LIGGGHTS %.1f ns/particle-step" % (1e9 / l["rate"])) if l and l["ok"] else ""))
+    rep = max([r[2].get("repeats", 1) for r in rows] or [1])
+    machine = "Machine: %s, %s CPU(s) (%s core(s)/socket, %s socket(s))%s; load average at the end %s; %s; commit %s; " \
+              "best of %d run(s) per program; granroast and LIGGGHTS measured one after the other in this one run of bench/run.py." % (
+                  info.get("Model name", "?"), info.get("CPU(s)", "?"), info.get("Core(s) per socket", "?"),
+                  info.get("Socket(s)", "?"),
+                  (", %s guest" % info["Hypervisor vendor"]) if "Hypervisor vendor" in info else "",
+                  info.get("load", "?"), info.get("date", "?"), info.get("commit", "?"), rep)
+    text = "\n".join(out) + "\n\n" + machine + "\n" + "".join("\n- " + s for s in notes) + "\n"
+    print(text)
+    if a.out:
+        with open(a.out, "a") as f:
+            f.write("\n" + text)
+
+
+if __name__ == "__main__":
+    main()

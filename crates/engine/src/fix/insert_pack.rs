@@ -1,0 +1,335 @@
+//! `fix ID group insert/pack seed S distributiontemplate D ... region R
+//! volumefraction_region F | particles_in_region N | mass_in_region M`:
+//! fills a region up to a target, once or every N steps.
+//!
+//! At each insertion step (the step after the fix line, or `start`, then
+//! every `insert_every` steps) the fix counts the particles whose centre is
+//! in the region and inserts what is missing: `N - n_region` particles, or
+//! `(F V - V_region) / v_expect` (resp. `(M - m_region) / m_expect`) rounded
+//! down after adding a uniform random number in [0, 1), so the expectation is
+//! exact. `V` is the exact region volume. Particles are placed as described in
+//! [`super::insertion`]. The common keywords are parsed by
+//! [`super::insertion::parse_common`].
+//!
+//! Global vector: `f_ID[1]` particles inserted so far, `f_ID[2]` their mass.
+
+use super::insertion::{self, Common, Kw, Rand};
+use super::{Fix, FixHeader, Hooks};
+use crate::error::{InputError, Result};
+use crate::script::Args;
+use crate::world::World;
+
+/// What the region is filled to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// `volumefraction_region F`
+    VolumeFraction(f64),
+    /// `particles_in_region N`
+    Particles(usize),
+    /// `mass_in_region M`
+    Mass(f64),
+}
+
+/// Fills a region.
+pub struct InsertPack {
+    c: Common,
+    target: Target,
+    rng: Rand,
+    next: Option<i64>,
+    setup_pending: bool,
+    announced: bool,
+    total: usize,
+    total_mass: f64,
+}
+
+/// Parse the fix line.
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let mut target: Option<(Target, crate::error::Span)> = None;
+    let mut dup = None;
+    let c = insertion::parse_common(
+        w,
+        header,
+        args,
+        true,
+        "volumefraction_region, particles_in_region, mass_in_region",
+        |kw, args| {
+            let t = match kw {
+                "volumefraction_region" => Target::VolumeFraction(args.f64_where(
+                    "volumefraction_region",
+                    "between 0 and 1 (exclusive)",
+                    |v| v > 0.0 && v < 1.0,
+                )?),
+                "particles_in_region" => Target::Particles(args.positive("particles_in_region")?),
+                "mass_in_region" => {
+                    Target::Mass(args.f64_where("mass_in_region", "positive", |v| v > 0.0)?)
+                }
+                _ => return Ok(Kw::Unknown),
+            };
+            if target.is_some() && dup.is_none() {
+                dup = Some(args.last().span.clone());
+            }
+            target = Some((t, args.last().span.clone()));
+            Ok(Kw::Taken)
+        },
+    )?;
+    if let Some(span) = dup {
+        return Err(InputError::at(
+            span,
+            "give exactly one of volumefraction_region, particles_in_region and mass_in_region",
+        ));
+    }
+    let Some((target, tspan)) = target else {
+        return Err(args.error_next(format!(
+            "fix {} needs one of volumefraction_region F, particles_in_region N and mass_in_region M",
+            c.header.style
+        )));
+    };
+    // a target no packing without overlaps can reach is an error
+    let region = w.region(&c.region).expect("checked by parse_common");
+    let rmax = c.dist.r_max();
+    let space = if c.all_in {
+        region.volume().expect("bounded")
+    } else {
+        let b = region.bounding_box().expect("bounded");
+        (0..3).map(|k| b.hi[k] - b.lo[k] + 2.0 * rmax).product()
+    };
+    let wanted = match target {
+        Target::VolumeFraction(_) => 0.0,
+        Target::Particles(n) => n as f64 * c.dist.volume_expect(),
+        Target::Mass(m) => m / c.dist.mass_expect() * c.dist.volume_expect(),
+    };
+    if c.overlapcheck && wanted >= space {
+        let what = if c.all_in {
+            format!("the volume of region {}", c.region)
+        } else {
+            format!(
+                "the volume that spheres centred in region {} can fill",
+                c.region
+            )
+        };
+        return Err(InputError::at(
+            tspan,
+            format!(
+                "region {} cannot hold the requested particles: they need a volume of {}, more than {what} ({})",
+                c.region,
+                insertion::fmt_e(wanted),
+                insertion::fmt_e(space)
+            ),
+        ));
+    }
+    let rng = insertion::rng(c.seed, 0);
+    let next = Some(c.start);
+    Ok(Box::new(InsertPack {
+        c,
+        target,
+        rng,
+        next,
+        setup_pending: false,
+        announced: false,
+        total: 0,
+        total_mass: 0.0,
+    }))
+}
+
+impl InsertPack {
+    /// How many particles this insertion step should add.
+    fn missing(&mut self, w: &World) -> usize {
+        let region = w.region(&self.c.region).expect("region exists");
+        let p = &w.particles;
+        let (mut n, mut vol, mut mass) = (0usize, 0.0, 0.0);
+        for i in 0..p.nlocal {
+            if region.contains(p.x[i]) {
+                n += 1;
+                vol += 4.0 / 3.0 * std::f64::consts::PI * p.radius[i].powi(3);
+                mass += p.rmass[i];
+            }
+        }
+        let rounded = |x: f64, rng: &mut Rand| -> usize {
+            let v = (x + insertion::uniform(rng)).trunc();
+            if v > 0.0 {
+                v as usize
+            } else {
+                0
+            }
+        };
+        match self.target {
+            Target::Particles(t) => t.saturating_sub(n),
+            Target::VolumeFraction(f) => {
+                let v = region.volume().expect("bounded");
+                rounded((f * v - vol) / self.c.dist.volume_expect(), &mut self.rng)
+            }
+            Target::Mass(m) => rounded((m - mass) / self.c.dist.mass_expect(), &mut self.rng),
+        }
+    }
+}
+
+impl Fix for InsertPack {
+    fn header(&self) -> &FixHeader {
+        &self.c.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::PRE_EXCHANGE
+    }
+    fn init(&mut self, w: &mut World) -> Result<()> {
+        insertion::check_types(&self.c, w)?;
+        self.setup_pending = true;
+        Ok(())
+    }
+    fn pre_exchange(&mut self, w: &mut World) -> Result<()> {
+        if self.setup_pending {
+            self.setup_pending = false;
+            if !self.announced {
+                self.announced = true;
+                w.notes.push(format!(
+                    "INFO: Particle insertion {}: inserting every {} steps",
+                    self.c.header.id,
+                    self.c.every.unwrap_or(0)
+                ));
+            }
+            return Ok(());
+        }
+        let Some(next) = self.next else {
+            return Ok(());
+        };
+        if w.step < next {
+            return Ok(());
+        }
+        self.next = self.c.every.map(|e| w.step + e);
+        let n = self.missing(w);
+        let b = insertion::insert_batch(&mut self.c, &mut self.rng, w, n)?;
+        self.total += b.inserted;
+        self.total_mass += b.mass;
+        if self.c.verbose {
+            let lines =
+                insertion::report(&self.c.header.id, &b, w.step, self.total, self.total_mass);
+            w.notes.extend(lines);
+        }
+        if b.inserted < b.requested {
+            let msg = insertion::short_warning(&self.c.header.id, &b, w.step, self.c.maxattempt);
+            w.warnings.push(msg);
+        }
+        Ok(())
+    }
+    fn vector(&self, _w: &World, index: usize) -> Option<f64> {
+        match index {
+            1 => Some(self.total as f64),
+            2 => Some(self.total_mass),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::output::Log;
+    use crate::Simulation;
+
+    const SETUP: &str = "
+units si
+region reg block 0 0.1 0 0.1 0 0.1 units box
+create_box 1 reg
+neighbor 0.002 bin
+fix m1 all property/global youngsModulus peratomtype 5.e6
+fix m2 all property/global poissonsRatio peratomtype 0.45
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.7
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.05
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-5
+fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.01
+fix pts2 all particletemplate/sphere 15485867 atom_type 1 density constant 2500 radius constant 0.005
+fix pdd1 all particledistribution/discrete 15485867 2 pts1 0.5 pts2 0.5
+region ins block 0 0.1 0 0.1 0 0.1
+";
+
+    fn sim(extra: &str) -> Result<Simulation, crate::InputError> {
+        let mut s = Simulation::new(1, Log::capture());
+        s.run_script("in.t", &format!("{SETUP}{extra}"))?;
+        Ok(s)
+    }
+
+    fn no_overlaps(s: &Simulation) {
+        let p = &s.world.particles;
+        for i in 0..p.nlocal {
+            for j in 0..i {
+                let d = (0..3)
+                    .map(|k| (p.x[i][k] - p.x[j][k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(d >= p.radius[i] + p.radius[j] - 1e-15, "{i} {j} overlap");
+            }
+        }
+    }
+
+    #[test]
+    fn fills_to_the_volume_fraction_without_overlaps() {
+        let s = sim("fix ins all insert/pack seed 32452843 distributiontemplate pdd1 insert_every once overlapcheck yes all_in yes volumefraction_region 0.3 region ins\nrun 1\n").unwrap();
+        let p = &s.world.particles;
+        let vol: f64 = (0..p.nlocal)
+            .map(|i| 4.0 / 3.0 * std::f64::consts::PI * p.radius[i].powi(3))
+            .sum();
+        // one particle of the largest kind at most off the target
+        assert!((vol / 1e-3 - 0.3).abs() < 4.2e-6 / 1e-3, "{}", vol / 1e-3);
+        no_overlaps(&s);
+        let r = s.world.region("ins").unwrap();
+        assert!((0..p.nlocal).all(|i| r.contains_sphere(p.x[i], p.radius[i])));
+        // tags 1..n
+        let mut tags: Vec<i64> = p.tag[..p.nlocal].to_vec();
+        tags.sort();
+        assert_eq!(tags, (1..=p.nlocal as i64).collect::<Vec<_>>());
+        let log = s.log.captured.as_deref().unwrap();
+        assert!(
+            log.contains("INFO: Particle insertion ins: inserting every 0 steps"),
+            "{log}"
+        );
+        assert!(
+            log.contains(&format!("inserted {} particle templates", p.nlocal)),
+            "{log}"
+        );
+    }
+
+    #[test]
+    fn tops_up_and_warns_when_full() {
+        let s = sim("fix ins all insert/pack seed 32452843 distributiontemplate pdd1 insert_every 5 particles_in_region 20 region ins\nthermo 1\nrun 12\n").unwrap();
+        assert_eq!(s.world.particles.nlocal, 20);
+        let s = sim("fix ins all insert/pack seed 32452843 distributiontemplate pdd1 insert_every once maxattempt 5 all_in yes volumefraction_region 0.6 region ins\nrun 1\n").unwrap();
+        let log = s.log.captured.as_deref().unwrap();
+        assert!(
+            log.contains("WARNING: Particle insertion ins: less insertions than requested"),
+            "{log}"
+        );
+        no_overlaps(&s);
+    }
+
+    /// Message part ; lines, with `@` before the word the error must point at
+    /// (`|` separates lines; the error is on the last).
+    const ERRORS: &str = "
+        'pddx' is not the ID of a fix particledistribution/discrete (defined: pdd1) ; fix ins all insert/pack seed 5 distributiontemplate @pddx insert_every once region ins volumefraction_region 0.3
+        volumefraction_region must be between 0 and 1 ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region ins volumefraction_region @1.2
+        volumefraction_region must be between 0 and 1 ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region ins volumefraction_region @0
+        give exactly one of ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region ins mass_in_region 1 particles_in_region @3
+        needs one of volumefraction_region ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region ins @
+        unknown fix insert/pack keyword 'foo' ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region ins @foo 3
+        unknown region ID 'nowhere' ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region @nowhere volumefraction_region 0.3
+        region ins cannot hold the requested particles ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once all_in yes region ins particles_in_region @5000
+        needs 'insert_every once or N' ; fix ins all insert/pack seed 5 distributiontemplate pdd1 region ins volumefraction_region 0.3 @
+        needs 'seed S' ; fix ins all insert/pack distributiontemplate pdd1 insert_every once region ins volumefraction_region 0.3 @
+        start (0) must be after the current step ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once start @0 region ins volumefraction_region 0.3
+        unknown vel style 'random' ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once vel @random 0 0 0 region ins volumefraction_region 0.3
+        insert_every must be positive ; fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every @-3 region ins volumefraction_region 0.3
+        region tiny cannot hold ; region tiny block 0 0.02 0 0.02 0 0.02|fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region tiny particles_in_region @300
+        with all_in yes no particle of radius 0.01 fits in region tiny ; region tiny block 0 0.015 0 0.1 0 0.1|fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region @tiny all_in yes particles_in_region 3
+        region out is unbounded ; region out block 0 0.015 0 0.1 0 0.1 side out|fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region @out particles_in_region 3";
+
+    #[test]
+    fn errors_point_at_the_word() {
+        for row in ERRORS.lines().filter(|l| !l.trim().is_empty()) {
+            let (msg, src) = row.trim().split_once(" ; ").unwrap();
+            let last = src.rsplit('|').next().unwrap();
+            let col = last.find('@').unwrap() + 1;
+            let e = sim(&src.replace('@', "").replace('|', "\n")).err().unwrap();
+            assert!(e.message.contains(msg), "{row}: {}", e.message);
+            assert_eq!(e.span.unwrap().col, col, "{row}: {}", e.message);
+        }
+    }
+}

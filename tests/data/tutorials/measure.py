@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""One CSV line from a tutorial run: seed, particles inserted, bed height
+(largest centre z, largest z + r, mean centre z), kinetic energy (thermo `ke`,
+total translational) at the end and at the end of the second run (settled
+bed of heatTransfer_1 at step 20000; grown packing at step 50001).
+
+usage: measure.py LOG FINAL_DUMP SEED
+(works on LIGGGHTS and granroast logs: reads the thermo tables and the
+'inserted N particle templates' line)"""
+import re
+import sys
+
+log, dump, seed = sys.argv[1:4]
+inserted = 0
+ke_by_run = []  # last KinEng of each thermo table
+cols = None
+for line in open(log, errors="replace"):
+    m = re.search(r"inserted (\d+) particle templates", line)
+    if m:
+        inserted += int(m.group(1))
+    w = line.split()
+    if w[:1] == ["Step"]:
+        cols = w
+        ke_by_run.append(None)
+        continue
+    if cols and len(w) == len(cols):
+        try:
+            vals = [float(v) for v in w]
+        except ValueError:
+            cols = None
+            continue
+        for k in ("KinEng", "ke"):
+            if k in cols:
+                ke_by_run[-1] = vals[cols.index(k)]
+    elif cols and w and not re.match(r"^-?[0-9]", w[0]):
+        cols = None
+lines = open(dump).read().split("ITEM: TIMESTEP")[-1].strip().split("\n")
+head = lines[7].split()[2:]
+rows = [dict(zip(head, map(float, l.split()))) for l in lines[8:]]
+zs = [r["z"] for r in rows]
+top = max(r["z"] + r["radius"] for r in rows)
+ke = [k for k in ke_by_run if k is not None]
+# runs: insertion (1 step), settling (heatTransfer_1, to step 20000) or growing
+# (packing, to step 50001), the last run, and the appended run 0
+settled = ke[1]
+print(f"{seed},{inserted},{max(zs):.6g},{top:.6g},{sum(zs)/len(zs):.6g},{ke[-1]:.6g},{settled:.6g}")

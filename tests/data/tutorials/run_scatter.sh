@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Runs a LIGGGHTS tutorial (as installed by the Debian package liggghts 3.8.0)
+# once per insertion seed, with LIGGGHTS or granroast, and writes
+# <tutorial>/<program>_scatter.csv (one line per seed, see measure.py).
+#
+# Only the seed of the insert fix is changed; after the last run the lines
+#   dump fin all custom 1 final.dump id type radius x y z vx vy vz
+#   run 0
+# are appended so the final state can be measured (they do not change it).
+#
+# usage: tests/data/tutorials/run_scatter.sh liggghts|granroast heatTransfer_1|packing [GRANROAST_BINARY]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+prog=$1
+name=$2
+bin=${3:-$here/../../../target/release/granroast}
+tut=/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public/$name
+case $name in
+heatTransfer_1) script=in.heatGran; seed=32452843 ;;
+packing) script=in.packing; seed=32452867 ;;
+*) echo "unknown tutorial $name" >&2; exit 1 ;;
+esac
+# primes > 10000 that differ from the other seeds of the scripts (LIGGGHTS requires both)
+seeds="$seed 49979687 49979693 67867967 67867979"
+work=$(mktemp -d)
+out=$here/$name/${prog}_scatter.csv
+echo "seed,inserted,max_z,top_z,mean_z,ke_final,ke_run2" > "$out"
+for s in $seeds; do
+    d=$work/$s
+    mkdir -p "$d/post"
+    sed "s/seed $seed /seed $s /" "$tut/$script" > "$d/$script"
+    grep -q "seed $s " "$d/$script"
+    printf '\ndump fin all custom 1 final.dump id type radius x y z vx vy vz\nrun 0\n' >> "$d/$script"
+    case $prog in
+    liggghts) (cd "$d" && liggghts -in "$script" -log log.run > /dev/null 2>&1) ;;
+    granroast) (cd "$d" && "$bin" -in "$script" -log log.run > /dev/null 2>&1) ;;
+    *) echo "unknown program $prog" >&2; exit 1 ;;
+    esac
+    python3 "$here/measure.py" "$d/log.run" "$d/final.dump" "$s" >> "$out"
+done
+cat "$out"
+rm -rf "$work"
