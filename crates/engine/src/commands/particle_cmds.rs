@@ -366,11 +366,7 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 }
             }
         }
-        "create" => {
-            return Err(args.error_last(
-                "velocity create (a temperature for granular particles) is not supported yet by granroast: use velocity set",
-            ));
-        }
+        "create" => velocity_create(sim, args, &sel)?,
         _ => {
             return Err(args.error_last(format!(
                 "velocity {style} is not supported yet by granroast"
@@ -456,4 +452,113 @@ fn property_range_error(name: &str, v: f64) -> Option<String> {
         "Temp" if v < 0.0 => Some(format!("Temp must be >= 0 K, found {v}")),
         _ => None,
     }
+}
+
+/// Boltzmann constant in the unit system (J/K for si, erg/K for cgs), as LAMMPS.
+fn boltzmann(units: crate::world::Units) -> f64 {
+    match units {
+        crate::world::Units::Si => 1.3806504e-23,
+        crate::world::Units::Cgs => 1.3806504e-16,
+    }
+}
+
+/// `velocity G create T SEED [dist uniform|gaussian] [mom yes|no] [rot no] [sum yes|no] [loop all|local|geom]`:
+/// random velocities scaled to the temperature T (LAMMPS semantics: each particle's draw is
+/// divided by sqrt(m); with `mom yes` the group's momentum is removed; T counts 3N-3 degrees
+/// of freedom). Particles are visited in atom-ID order, so the result does not depend on
+/// their storage order; the random numbers are not those of LAMMPS.
+fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Result<()> {
+    use rand::{Rng, SeedableRng};
+    let t_target = args.f64_where("temperature", ">= 0", |v| v >= 0.0)?;
+    let seed = args.i64("random seed")?;
+    if seed <= 0 {
+        return Err(args.error_last("the random seed must be a positive integer"));
+    }
+    let (mut gaussian, mut mom, mut sum) = (false, true, false);
+    while !args.is_done() {
+        match args.choice(
+            "velocity create keyword",
+            &["dist", "mom", "rot", "sum", "loop", "units", "temp", "bias"],
+        )? {
+            "dist" => {
+                gaussian = args.choice("distribution", &["uniform", "gaussian"])? == "gaussian"
+            }
+            "mom" => mom = args.yes_no("mom")?,
+            "rot" => {
+                if args.yes_no("rot")? {
+                    return Err(args
+                        .error_last("velocity create rot yes is not supported yet by granroast"));
+                }
+            }
+            "sum" => sum = args.yes_no("sum")?,
+            "loop" => {
+                args.choice("loop style", &["all", "local", "geom"])?;
+            }
+            "units" => {
+                args.choice("units", &["box"])?;
+            }
+            kw => {
+                return Err(args.error_last(format!(
+                    "velocity create keyword '{kw}' is not supported yet by granroast"
+                )))
+            }
+        }
+    }
+    let kb = boltzmann(sim.world.units);
+    let p = &mut sim.world.particles;
+    let mut order: Vec<usize> = sel.to_vec();
+    order.sort_by_key(|&i| p.tag[i]);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed as u64);
+    let draw = |rng: &mut rand_chacha::ChaCha8Rng| -> f64 {
+        if gaussian {
+            // Box-Muller
+            let u1: f64 = 1.0 - rng.random::<f64>();
+            let u2: f64 = rng.random::<f64>();
+            (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+        } else {
+            rng.random::<f64>() - 0.5
+        }
+    };
+    let mut vnew: Vec<[f64; 3]> = Vec::with_capacity(order.len());
+    for &i in &order {
+        let f = 1.0 / p.rmass[i].sqrt();
+        vnew.push([draw(&mut rng) * f, draw(&mut rng) * f, draw(&mut rng) * f]);
+    }
+    if mom && !order.is_empty() {
+        let mut pm = [0.0; 3];
+        let mut m = 0.0;
+        for (k, &i) in order.iter().enumerate() {
+            m += p.rmass[i];
+            for d in 0..3 {
+                pm[d] += p.rmass[i] * vnew[k][d];
+            }
+        }
+        for v in vnew.iter_mut() {
+            for d in 0..3 {
+                v[d] -= pm[d] / m;
+            }
+        }
+    }
+    let dof = (3 * order.len()) as f64 - 3.0;
+    let mv2: f64 = order
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            p.rmass[i]
+                * (vnew[k][0] * vnew[k][0] + vnew[k][1] * vnew[k][1] + vnew[k][2] * vnew[k][2])
+        })
+        .sum();
+    let t_now = if dof > 0.0 { mv2 / (dof * kb) } else { 0.0 };
+    let scale = if t_now > 0.0 {
+        (t_target / t_now).sqrt()
+    } else {
+        0.0
+    };
+    for (k, &i) in order.iter().enumerate() {
+        for d in 0..3 {
+            let v = vnew[k][d] * scale;
+            p.v[i][d] = if sum { p.v[i][d] + v } else { v };
+        }
+    }
+    Ok(())
 }

@@ -32,7 +32,10 @@
 //!
 //! `id type ix iy iz` are 32-bit integers; everything else, points included,
 //! is written as doubles in the shortest form that reads back to the same
-//! bits (`%g`-like, `1e-07` style exponents outside `1e-5 .. 1e16`).
+//! bits (plain decimals, exponents such as `1e-7` outside `1e-5 .. 1e16`).
+//! (LIGGGHTS writes its points as 32-bit floats and legacy arrays with 11
+//! digits; its VTK 9 build writes legacy version 5.1, which VTK < 9 cannot
+//! read, so the classic 4.2 layout is used here.)
 //!
 //! Legacy layout (for an empty group the file ends after `POINTS 0 double`,
 //! as LIGGGHTS's does: VTK's legacy reader rejects `VERTICES 0 0`; it warns
@@ -52,6 +55,14 @@
 //! <name> <components> <n> int|double
 //! <one tuple per line>
 //! ```
+//!
+//! The XML files hold the same data as `<DataArray format="ascii">`
+//! elements: `<PointData>` (one per array, `NumberOfComponents="3"` for
+//! vectors), `<Points>` (`Float64`, 3 components), then `<Cells>`
+//! (`connectivity` 0..n-1, `offsets` 1..n, `types` all 1 = `VTK_VERTEX`) for
+//! `.vtu` or `<Verts>` (`connectivity`, `offsets`) for `.vtp`; version
+//! `0.1`, `Int64` cell arrays. A parallel file declares the arrays
+//! (`<PPointData>`, `<PPoints>`) and names its piece by its file name.
 //!
 //! The box goes to a second file per snapshot: a 2x2x2 rectilinear grid whose
 //! coordinates are `xlo xhi`, `ylo yhi`, `zlo zhi` (`DATASET
@@ -642,8 +653,11 @@ pub fn piece_name(name: &str, piece_ending: &str) -> String {
     format!("{}_0{piece_ending}", &name[..dot])
 }
 
-fn file_part(path: &str) -> &str {
-    path.rsplit('/').next().unwrap_or(path)
+fn file_part(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.to_string())
 }
 
 /// Create the folder of `path` if it is missing.
@@ -708,7 +722,7 @@ impl Vtk {
                 let poly = self.kind == Kind::Pvtp;
                 let piece = piece_name(name, if poly { ".vtp" } else { ".vtu" });
                 put(&piece, &xml(&fr, poly))?;
-                put(name, &parallel(&fr, poly, file_part(&piece)))?;
+                put(name, &parallel(&fr, poly, &file_part(&piece)))?;
             }
         }
         let (lo, hi) = sim
@@ -725,7 +739,7 @@ impl Vtk {
             Kind::Pvtu | Kind::Pvtp => {
                 let piece = piece_name(&bname, ".vtr");
                 put(&piece, &box_vtr(lo, hi))?;
-                put(&bname, &box_pvtr(file_part(&piece)))
+                put(&bname, &box_pvtr(&file_part(&piece)))
             }
         }
     }
