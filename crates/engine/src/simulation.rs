@@ -200,7 +200,7 @@ impl Simulation {
     pub fn equal_value(&self, name: &str, depth: usize) -> Result<f64> {
         if depth > 64 {
             return Err(InputError::new(format!(
-                "variable {name} refers to itself (directly or through others)"
+                "{CYCLE} variable {name} refers to itself (directly or through other variables)"
             )));
         }
         match self.variables.get(name) {
@@ -211,6 +211,10 @@ impl Simulation {
                     depth: depth + 1,
                 };
                 expr.eval(&mut ctx).map_err(|e| {
+                    if e.message.starts_with(CYCLE) {
+                        // one line for the whole cycle, not one per level
+                        return InputError::new(e.message);
+                    }
                     InputError::new(format!(
                         "in variable {name} = {text}: {} (at character {})",
                         e.message,
@@ -244,6 +248,9 @@ impl Simulation {
     }
 }
 
+/// How the error about a variable that refers to itself starts.
+const CYCLE: &str = "circular reference:";
+
 /// Formats an equal-style value for substitution as LAMMPS does (`%.15g`).
 pub fn fmt_g15(v: f64) -> String {
     crate::output::cformat::format_one("%.15g", crate::output::cformat::Arg::Float(v))
@@ -268,11 +275,10 @@ pub fn expr_error(text: &str, e: ExprError, span: Option<&Span>) -> InputError {
     let msg = formula_message(text, &e);
     let at_char = format!(" (at character {})", e.offset + 1);
     match span {
-        Some(s) => {
-            let inner = lexer::inner_span(s, text, e.offset, e.len);
-            let exact = inner != *s || text.chars().count() <= 1;
-            InputError::at(inner, if exact { msg } else { msg + &at_char })
-        }
+        Some(s) => match lexer::inner_span(s, text, e.offset, e.len) {
+            Some(inner) => InputError::at(inner, msg),
+            None => InputError::at(s.clone(), msg + &at_char),
+        },
         None => InputError::new(msg + &at_char),
     }
 }
@@ -306,13 +312,13 @@ fn formula_error_in_words(text: &str, e: ExprError, words: &[Word]) -> InputErro
         let n = w.text.chars().count();
         if e.offset <= start + n || k + 1 == words.len() {
             let local = e.offset.saturating_sub(start);
-            let span = w.span_of(local, e.len);
-            let exact = span != w.span || n <= 1;
             let msg = formula_message(text, &e);
-            return if exact {
-                InputError::at(span, msg)
-            } else {
-                InputError::at(span, format!("{msg} (at character {})", e.offset + 1))
+            return match lexer::inner_span(&w.span, &w.text, local, e.len) {
+                Some(span) => InputError::at(span, msg),
+                None => InputError::at(
+                    w.span.clone(),
+                    format!("{msg} (at character {})", e.offset + 1),
+                ),
             };
         }
         start += n + 1;

@@ -135,7 +135,8 @@ impl World {
                 let v = p.v[i];
                 0.5 * p.rmass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
             })
-            .sum()
+            // fold from +0.0: an empty f64 sum is -0.0, which thermo would print as "-0"
+            .fold(0.0, |a, b| a + b)
     }
 
     /// Number of owned particles in `group`.

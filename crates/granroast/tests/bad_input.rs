@@ -160,6 +160,11 @@ const CASES: &[Case] = &[
     case("pair_style unknown", "{P}\npair_style ⟦lj/cut⟧ 2.5", "unknown pair style 'lj/cut': expected gran"),
     case("pair_style unknown model", "{P}\npair_style gran model ⟦hertzz⟧", "'hertzz': expected one of hertz, hooke"),
     case("pair_style option value", "{P}\npair_style gran model hertz tangential history limitForce ⟦maybe⟧", "expected 'on' or 'off' after 'limitForce'"),
+    case("fix before the box", "⟦fix⟧ m1 all property/global youngsModulus peratomtype 5e6", "fix before the simulation box exists"),
+    case("compute before the box", "⟦compute⟧ k all ke", "compute before the simulation box exists"),
+    case("group before the box", "⟦group⟧ g type 1", "group before the simulation box exists"),
+    case("set before the box", "⟦set⟧ atom 1 vx 1", "set before the simulation box exists"),
+    case("velocity before the box", "⟦velocity⟧ all set 1 0 0", "velocity before the simulation box exists"),
     case("read_data twice", "{P}\n⟦read_data⟧ data.two", "the simulation box already exists"),
     // ---- IDs
     case("unknown group", "{P}\nfix i ⟦nogroup⟧ nve/sphere", "unknown group 'nogroup'"),
@@ -225,11 +230,25 @@ const CASES: &[Case] = &[
     case("index without values", "variable i index ⟦⟧", "an index variable needs at least one value"),
     case("next unknown variable", "next ⟦nov⟧", "unknown variable 'nov'"),
     case("next a string variable", "variable s string a\nnext ⟦s⟧", "variable s is not an index or loop variable"),
+    case("variable refers to itself", "variable a equal v_a+1\nprint ⟦$a⟧", "circular reference: variable a refers to itself"),
+    case("variables refer to each other", "variable a equal v_b\nvariable b equal 2*v_a\nprint $(1+⟦v_a⟧)", "circular reference"),
+    case_with(
+        "file includes itself",
+        "include inc.x",
+        &[("inc.x", "include ⟦inc.x⟧\n")],
+        "does inc.x include itself?",
+    ),
     case("print several words", "print hello ⟦world⟧", "quote them"),
     case("print keyword value", "print \"x\" screen ⟦maybe⟧", "expected yes or no for screen"),
     case("include missing file", "include ⟦nofile.in⟧", "cannot open nofile.in"),
     case("jump to a missing label", "jump SELF ⟦nolabel⟧", "label nolabel not found"),
     case("label missing name", "label ⟦⟧", "missing argument: expected label name"),
+    case_with(
+        "log file cannot be opened",
+        "log ⟦afile/log⟧",
+        &[("afile", "")],
+        "cannot open log file afile/log",
+    ),
     case("clear with argument", "clear ⟦all⟧", "unexpected extra argument 'all'"),
     case_with(
         "error in an included file",
@@ -323,6 +342,18 @@ const CASES: &[Case] = &[
         "read_data data.x",
         &[("data.x", "bad data\n\n2 atoms\n1 atom types\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n⟦1⟧ 1 0.01 2500 0.1 0 0\n")],
         "duplicate atom ID 1",
+    ),
+    case_with(
+        "data file: short Velocities section",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n2 atoms\n1 atom types\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n2 1 0.01 2500 0.1 0 0\n\n⟦Velocities⟧\n\n1 0 0 0 0 0 0\n")],
+        "the Velocities section has 1 lines but the header says 2 atoms",
+    ),
+    case_with(
+        "data file: two Atoms sections",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n1 atoms\n1 atom types\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n\n⟦Atoms⟧\n\n2 1 0.01 2500 0 0 0\n")],
+        "a second Atoms section",
     ),
     // ---- materials
     case("Poisson ratio 0.7", "{P}\n{M}\nfix m2 all property/global poissonsRatio peratomtype ⟦0.7⟧ 0.3\nrun 1", "poissonsRatio must be in (-1, 0.5]"),
@@ -578,6 +609,8 @@ fn every_bad_input_names_its_word() {
 #[test]
 fn command_line_errors() {
     let dir = tempfile::tempdir().expect("temp dir");
+    // a plain file, so that afile/log cannot be created
+    std::fs::write(dir.path().join("afile"), "").expect("write afile");
     let cases: &[(&[&str], &str)] = &[
         (&["-foo"], "unknown option '-foo'"),
         (&["in.x"], "unexpected argument 'in.x'"),
@@ -592,7 +625,7 @@ fn command_line_errors() {
             &["-suffix", "omp"],
             "option -suffix is not supported by granroast",
         ),
-        (&["-log", "/nonexistent/dir/log"], "cannot open log file"),
+        (&["-log", "afile/log"], "cannot open log file afile/log"),
     ];
     for (args, msg) in cases {
         let mut all = vec!["-log", "none"];

@@ -128,7 +128,7 @@ fn heat_transfer_1_settles_like_liggghts() {
     let max_z = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mean_z = zs.iter().sum::<f64>() / zs.len() as f64;
     // bed height: mean within 0.5 mm of the LIGGGHTS range (its spread is 0.25 mm),
-    // top particle within one radius (4 mm)
+    // top particle within one diameter (8 mm: one particle resting on the surface or not)
     let (lo, hi) = range(&lig, |r| r.mean_z);
     assert!(
         mean_z > lo - 5e-4 && mean_z < hi + 5e-4,
@@ -136,7 +136,7 @@ fn heat_transfer_1_settles_like_liggghts() {
     );
     let (lo, hi) = range(&lig, |r| r.max_z);
     assert!(
-        max_z > lo - 4e-3 && max_z < hi + 4e-3,
+        max_z > lo - 8e-3 && max_z < hi + 8e-3,
         "max z {max_z}, LIGGGHTS {lo}..{hi}"
     );
 

@@ -107,6 +107,17 @@ pub const NOT_YET: &[&str] = &[
     "write_restart_mesh",
 ];
 
+/// Fail unless the simulation box exists (as LIGGGHTS: "X command before simulation box is defined").
+pub(crate) fn require_box(sim: &Simulation, args: &Args, cmd: &str) -> Result<()> {
+    if sim.world.domain.bounds.is_some() {
+        return Ok(());
+    }
+    Err(InputError::at(
+        args.line().words[0].span.clone(),
+        format!("{cmd} before the simulation box exists: use create_box or read_data first"),
+    ))
+}
+
 /// Check a user ID (fix, compute, group, region): letters, digits and `_`,
 /// as LIGGGHTS requires.
 pub(crate) fn check_id(w: &crate::script::Word, what: &str) -> Result<()> {

@@ -43,8 +43,27 @@ fn int_range(w: &Word, what: &str) -> Result<(i64, i64)> {
     }
 }
 
+/// A type selection from [`int_range`] must name types of the box (open ends are fine).
+fn check_types(w: &Word, a: i64, b: i64, ntypes: usize) -> Result<()> {
+    let n = ntypes as i64;
+    let bad = |t: i64| t != i64::MIN && t != i64::MAX && !(1..=n).contains(&t);
+    if bad(a) || bad(b) {
+        let what = if a == b {
+            format!("atom type {a}")
+        } else {
+            format!("atom types '{}'", w.text)
+        };
+        return Err(InputError::at(
+            w.span.clone(),
+            format!("{what} out of range: the box has {ntypes} atom type(s)"),
+        ));
+    }
+    Ok(())
+}
+
 /// `group ID region R | type T... | id I... | subtract A B... | union A... | intersect A B... | delete`.
 pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "group")?;
     let idw = args.word("group ID")?;
     super::check_id(idw, "group ID")?;
     let id = idw.text.as_str();
@@ -114,14 +133,8 @@ pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             while !args.is_done() {
                 let v = args.word(style)?;
                 let (a, b) = int_range(v, style)?;
-                if style == "type" && (a > w.domain.ntypes as i64 || b < 1) && a == b {
-                    return Err(InputError::at(
-                        v.span.clone(),
-                        format!(
-                            "atom type {a} is out of range: the box has {} type(s)",
-                            w.domain.ntypes
-                        ),
-                    ));
+                if style == "type" {
+                    check_types(v, a, b, w.domain.ntypes)?;
                 }
                 ranges.push((a, b));
             }
@@ -183,6 +196,7 @@ fn selection(sim: &Simulation, style: &str, idw: &Word) -> Result<Vec<usize>> {
         }
         "type" => {
             let (a, b) = int_range(idw, "atom types")?;
+            check_types(idw, a, b, w.domain.ntypes)?;
             (0..n)
                 .filter(|&i| (p.kind[i] as i64) >= a && (p.kind[i] as i64) <= b)
                 .collect()
@@ -202,6 +216,7 @@ fn selection(sim: &Simulation, style: &str, idw: &Word) -> Result<Vec<usize>> {
 
 /// `set atom|type|group|region ID keyword value ...`.
 pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "set")?;
     let style = args.choice("set style", &["atom", "type", "group", "region", "mol"])?;
     if style == "mol" {
         return Err(args.error_last("set mol is not supported by granroast (no molecules)"));
@@ -307,6 +322,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 
 /// `velocity GROUP set vx vy vz | zero linear|angular | create T SEED` (+ `sum`, `units box`).
 pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "velocity")?;
     let gw = args.word("group ID")?;
     let bit = sim.world.groups.require(&gw.text, &gw.span)?;
     let style = args.choice(
@@ -378,6 +394,7 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 
 /// `delete_atoms group G | region R`.
 pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "delete_atoms")?;
     let style = args.choice(
         "delete_atoms style",
         &["group", "region", "overlap", "porosity"],
@@ -414,6 +431,7 @@ pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 
 /// `displace_atoms group move dx dy dz [units box]`.
 pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "displace_atoms")?;
     let gw = args.word("group ID")?;
     let bit = sim.world.groups.require(&gw.text, &gw.span)?;
     let style = args.word("displacement style (move)")?;

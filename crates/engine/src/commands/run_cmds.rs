@@ -136,6 +136,7 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 
 /// `fix ID GROUP STYLE args...`.
 pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "fix")?;
     let idw = args.word("fix ID")?;
     super::check_id(idw, "fix ID")?;
     let gw = args.word("group ID")?;
@@ -179,10 +180,10 @@ pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         old.remove(&mut sim.world);
         let new = create(&mut sim.world, header, args)?;
         sim.fixes.insert(k, new);
-        return Ok(());
+    } else {
+        let new = create(&mut sim.world, header, args)?;
+        sim.fixes.push(new);
     }
-    let new = create(&mut sim.world, header, args)?;
-    sim.fixes.push(new);
     // what the fix reported when created (e.g. a distribution's table)
     for msg in std::mem::take(&mut sim.world.notes) {
         sim.log.line(&msg);
@@ -211,6 +212,7 @@ pub fn unfix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 
 /// `compute ID GROUP STYLE args...`.
 pub fn compute(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "compute")?;
     let idw = args.word("compute ID")?;
     super::check_id(idw, "compute ID")?;
     let gw = args.word("group ID")?;

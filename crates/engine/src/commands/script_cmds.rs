@@ -202,11 +202,9 @@ fn substitute_text(sim: &Simulation, w: &Word) -> Result<String> {
                     ));
                 };
                 let expr: String = chars[i + 2..end].iter().collect();
-                let inner = w.span_of(i + 2, end - i - 2);
-                let v = if inner == w.span {
-                    sim.evaluate(&expr, None).map_err(|e| e.or_at(&w.span))?
-                } else {
-                    sim.evaluate(&expr, Some(&inner))?
+                let v = match lexer::inner_span(&w.span, &w.text, i + 2, end - i - 2) {
+                    Some(inner) => sim.evaluate(&expr, Some(&inner))?,
+                    None => sim.evaluate(&expr, None).map_err(|e| e.or_at(&w.span))?,
                 };
                 out.push_str(
                     &crate::output::cformat::format_one(
@@ -234,10 +232,22 @@ fn substitute_text(sim: &Simulation, w: &Word) -> Result<String> {
     Ok(out)
 }
 
+/// Most files open at once through `include`.
+const MAX_INCLUDE_DEPTH: usize = 64;
+
 /// `include FILE`.
 pub fn include(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let fw = args.word("file name")?;
     args.finish()?;
+    if sim.sources.len() >= MAX_INCLUDE_DEPTH {
+        return Err(InputError::at(
+            fw.span.clone(),
+            format!(
+                "include nested {MAX_INCLUDE_DEPTH} files deep: does {} include itself?",
+                fw.text
+            ),
+        ));
+    }
     let text = std::fs::read_to_string(&fw.text)
         .map_err(|e| InputError::at(fw.span.clone(), format!("cannot open {}: {e}", fw.text)))?;
     sim.sources.push(Source {

@@ -367,7 +367,7 @@ pub fn thermal_energy(w: &World, group: u32, capacity: &[f64], temp: PropId) -> 
     (0..p.nlocal)
         .filter(|&i| p.mask[i] & group != 0)
         .map(|i| p.rmass[i] * capacity.get(p.kind[i] - 1).copied().unwrap_or(0.0) * t[i])
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }
 
 impl HeatGran {

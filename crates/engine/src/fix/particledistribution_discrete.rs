@@ -119,12 +119,13 @@ pub fn parse(
     ))
 }
 
-/// The mass% and number% tables, as LIGGGHTS prints them (number% only for `/numberbased`).
+/// The mass% and number% tables, as LIGGGHTS prints them (number% only for
+/// `/numberbased`; LIGGGHTS names the style `particledistribution/discrete` for all three).
 pub fn table(d: &Distribution, style: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut part = |basis: &str, f: &dyn Fn(&Component) -> f64| {
         out.push(format!(
-            "Fix {style} (id {}): distribution based on {basis}%:",
+            "Fix particledistribution/discrete (id {}): distribution based on {basis}%:",
             d.id
         ));
         for c in &d.components {
@@ -217,6 +218,9 @@ Fix particledistribution/discrete (id pdd1): distribution based on number%:
         )
         .unwrap();
         assert_eq!(w.notes.len(), 3);
+        // LIGGGHTS names the base style in the table of every variant
+        let head = "Fix particledistribution/discrete (id pdd2): distribution based on number%:";
+        assert_eq!(w.notes[0], head);
         assert!(w.notes[1].ends_with("number%=50.000000%"), "{:?}", w.notes);
         assert!(w.warnings[0].contains("add up to 2"), "{:?}", w.warnings);
         let d = w.insertion.distribution("pdd2").unwrap();

@@ -262,7 +262,7 @@ pub fn group_function(
         "mass" => {
             nargs(1)?;
             let g = group(args[0])?;
-            Ok(members(g).map(|i| p.rmass[i]).sum())
+            Ok(members(g).map(|i| p.rmass[i]).fold(0.0, |a, b| a + b))
         }
         "ke" => {
             nargs(1)?;

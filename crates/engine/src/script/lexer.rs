@@ -51,14 +51,14 @@ impl Word {
     /// where the word was written as is or inside one pair of quotes; else
     /// (a substituted or partly quoted word) the span of the whole word.
     pub fn span_of(&self, offset: usize, len: usize) -> Span {
-        inner_span(&self.span, &self.text, offset, len)
+        inner_span(&self.span, &self.text, offset, len).unwrap_or_else(|| self.span.clone())
     }
 }
 
 /// The span of chars `offset..offset + len` of `text`, which was written at
-/// `span` as is or inside one pair of quotes (`"`, `'` or `"""`); the whole
-/// `span` when the written form is anything else.
-pub fn inner_span(span: &Span, text: &str, offset: usize, len: usize) -> Span {
+/// `span` as is or inside one pair of quotes (`"`, `'` or `"""`); None when
+/// the written form is anything else (a substitution, a partly quoted word).
+pub fn inner_span(span: &Span, text: &str, offset: usize, len: usize) -> Option<Span> {
     let written: String = span
         .text
         .chars()
@@ -79,9 +79,9 @@ pub fn inner_span(span: &Span, text: &str, offset: usize, len: usize) -> Span {
             let mut s = span.clone();
             s.col += k + offset;
             s.len = len.min(n - offset).max(1);
-            s
+            Some(s)
         }
-        _ => span.clone(),
+        _ => None,
     }
 }
 
