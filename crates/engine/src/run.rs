@@ -229,6 +229,8 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     let header = sim.thermo.header();
     sim.log.line(&header);
     output(sim, opts.steps == 0, true).map_err(|e| e.or_at(span))?;
+    // the breakdown covers the loop only, like the loop time
+    sim.world.timers.reset();
     let start = Instant::now();
     let natoms0 = sim.world.particles.nlocal;
     for n in 0..opts.steps {
@@ -303,8 +305,17 @@ fn print_stats(
         ("Outpt ", Part::Output),
         ("Other ", Part::Other),
     ];
+    let measured: f64 = parts[..4]
+        .iter()
+        .map(|(_, part)| w.timers.seconds(*part))
+        .sum();
     for (name, part) in parts {
-        let s = w.timers.seconds(part);
+        // as LAMMPS, "Other" is what the named parts leave of the loop time
+        let s = if part == Part::Other {
+            (loop_time - measured).max(0.0)
+        } else {
+            w.timers.seconds(part)
+        };
         let pct = if loop_time > 0.0 {
             100.0 * s / loop_time
         } else {

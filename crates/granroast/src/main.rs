@@ -192,7 +192,13 @@ fn main() -> ExitCode {
         threads
     ));
     for v in &vars {
-        let (name, values) = v.split_first().expect("clap gives at least one value");
+        let Some((name, values)) = v.split_first() else {
+            continue;
+        };
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            eprintln!("ERROR: -var {name}: bad variable name: use letters, digits and _");
+            return ExitCode::from(1);
+        }
         let values = if values.is_empty() {
             vec![String::new()]
         } else {

@@ -26,6 +26,14 @@ pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
+/// Most atom types a box may have (per-type-pair tables grow as the square).
+pub const MAX_TYPES: usize = 1000;
+
+fn too_many_types(n: i64) -> Option<String> {
+    (n > MAX_TYPES as i64)
+        .then(|| format!("{n} atom types are too many: granroast allows at most {MAX_TYPES}"))
+}
+
 fn set_box(sim: &mut Simulation, bounds: BoxBounds, ntypes: usize, span: &Span) -> Result<()> {
     if sim.world.domain.bounds.is_some() {
         return Err(InputError::at(
@@ -53,6 +61,9 @@ fn set_box(sim: &mut Simulation, bounds: BoxBounds, ntypes: usize, span: &Span) 
 /// `create_box N REGION`.
 pub fn create_box(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let ntypes = args.positive("number of atom types")?;
+    if let Some(msg) = too_many_types(ntypes as i64) {
+        return Err(args.error_last(msg));
+    }
     let w = args.word("region ID")?;
     let region = sim
         .world
@@ -184,6 +195,9 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         ws[0].1.clone(),
                         "the number of atom types must be at least 1",
                     ));
+                }
+                if let Some(msg) = too_many_types(n) {
+                    return Err(InputError::at(ws[0].1.clone(), msg));
                 }
                 ntypes = Some(n as usize);
             }

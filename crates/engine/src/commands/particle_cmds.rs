@@ -49,9 +49,9 @@ fn check_types(w: &Word, a: i64, b: i64, ntypes: usize) -> Result<()> {
     let bad = |t: i64| t != i64::MIN && t != i64::MAX && !(1..=n).contains(&t);
     if bad(a) || bad(b) {
         let what = if a == b {
-            format!("atom type {a}")
+            format!("atom type {a} is")
         } else {
-            format!("atom types '{}'", w.text)
+            format!("atom types '{}' are", w.text)
         };
         return Err(InputError::at(
             w.span.clone(),

@@ -57,7 +57,7 @@
 //!   neighbour list but not touching (see [`primitive`]); a particle outside
 //!   that list is not tested at all, even if it overlaps the wall.
 //! * **Effective mass.** `m_eff = m_i m_j / (m_i + m_j)`, replaced by `m_j`
-//!   if i is in the group of the first `fix freeze`, and then by `m_i` if j
+//!   if i is in the group of a `fix freeze`, and then by `m_i` if j
 //!   is (so two frozen particles get `m_i`). Walls always use the particle
 //!   mass, frozen or not.
 //! * **Force order.** Forces are cleared, the pair style adds its forces
@@ -98,9 +98,9 @@ pub struct PairContact {
     pub massi: f64,
     /// Mass of j.
     pub massj: f64,
-    /// i is in the group of the (first) `fix freeze`.
+    /// i is in the group of a `fix freeze`.
     pub frozen_i: bool,
-    /// j is in the group of the (first) `fix freeze`.
+    /// j is in the group of a `fix freeze`.
     pub frozen_j: bool,
     /// Velocity of i.
     pub vi: [f64; 3],

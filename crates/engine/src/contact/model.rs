@@ -166,6 +166,15 @@ struct Slot {
 
 impl Slot {
     /// Read the name after `keyword` (already consumed).
+    /// How the slot is named in messages: "model" or "tangential model", ...
+    fn label(&self) -> String {
+        if self.keyword == "model" {
+            "model".to_string()
+        } else {
+            format!("{} model", self.keyword)
+        }
+    }
+
     fn read<'a>(&self, args: &mut Args<'a>) -> Result<&'a str> {
         let what = format!("{} model ({})", self.keyword, self.ok.join(", "));
         let name = args.str(&what)?;
@@ -174,14 +183,14 @@ impl Slot {
         }
         if self.liggghts.contains(&name) {
             return Err(args.error_last(format!(
-                "{} model '{name}' is not supported yet by granroast: supported are {}",
-                self.keyword,
+                "{} '{name}' is not supported yet by granroast: supported are {}",
+                self.label(),
                 self.ok.join(", ")
             )));
         }
         Err(args.error_last(format!(
-            "unknown {} model '{name}': expected one of {}",
-            self.keyword,
+            "unknown {} '{name}': expected one of {}",
+            self.label(),
             self.ok.join(", ")
         )))
     }

@@ -2,7 +2,8 @@
 //! a primitive wall (plane or cylinder) the particles of the group collide with.
 //!
 //! Styles: `xplane|yplane|zplane POS` and `xcylinder|ycylinder|zcylinder R C1 C2`
-//! (the axis through (C1, C2) in the other two dimensions, in order).
+//! (the axis through (C1, C2) in the other two dimensions in cyclic order: y z for
+//! xcylinder, z x for ycylinder, x y for zcylinder, as LIGGGHTS 3.8.0 reads them).
 //! The contact model is the same as between particles (see [`crate::contact`]),
 //! with the wall as a body of infinite mass and radius: `reff = r`,
 //! `meff = m`, and the material of atom type `T`. The contact history of each
@@ -121,6 +122,14 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         )? {
             "shear" => {
                 let d = args.choice("shear direction", &["x", "y", "z"])?;
+                if let PrimitiveWall::Plane { axis, .. } = wall {
+                    if dim_of(d.as_bytes()[0]) == axis {
+                        return Err(args.error_last(format!(
+                            "a {} cannot be sheared along its own normal: shear moves the wall surface within its plane",
+                            sw.text
+                        )));
+                    }
+                }
                 let v = args.f64("shear velocity")?;
                 shear = Some((dim_of(d.as_bytes()[0]), v));
             }

@@ -115,8 +115,10 @@ impl Neighbor {
             return true;
         }
         let s = &self.settings;
+        // as LAMMPS: consider a build only `delay` steps or more after the last one, and
+        // then every `every` steps counted from it
         let since = step - self.last_build;
-        if since < s.delay || (s.every > 1 && step % s.every != 0) {
+        if since < s.delay || since % s.every != 0 {
             return false;
         }
         if !s.check {
@@ -127,7 +129,8 @@ impl Neighbor {
             let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
         });
-        if moved && since == s.delay.max(1) && s.delay > 0 {
+        // a build on the first step it was allowed may have come too late (LAMMPS "dangerous")
+        if moved && since == s.delay.max(s.every) {
             self.dangerous += 1;
         }
         moved
