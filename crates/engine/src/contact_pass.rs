@@ -3,18 +3,18 @@
 //! flow, from the same geometry.
 //!
 //! With one thread the pairs are evaluated and added to the particles in list
-//! order. With several, the pairs are evaluated in parallel into a per-pair
-//! result buffer, and then every particle sums the results of its pairs, in
-//! list order, from its incidence list (built with the neighbor list). Each
-//! particle thus receives the same additions in the same order either way,
-//! so the result is the same to the bit for any number of threads.
+//! order. With several, the pairs (the expensive part) are evaluated in
+//! parallel into a per-pair result buffer, which is then added to the
+//! particles in list order. Each particle thus receives the same additions
+//! in the same order either way, so the result is the same to the bit for
+//! any number of threads.
 
 use crate::contact::{ContactForces, ContactModel, MaterialTable, PairContact};
 use crate::heat::Conduction;
-use crate::neighbor::SECOND;
 use crate::particles::{Particles, PropId};
 use crate::world::World;
-use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Pairs (or particles) handed to one task.
 const CHUNK: usize = 2048;
@@ -314,24 +314,17 @@ pub fn compute(
             w.dt,
             update_history,
         );
+        let mut out = Accumulator {
+            f: &mut f,
+            torque: &mut torque,
+            heat: heat.as_mut(),
+            data,
+            x: ev.x,
+        };
         for k in 0..npairs {
             let pr = list.pairs[k];
             let r = ev.eval(pr, &mut list.history[k * hl..(k + 1) * hl]);
-            if !r.touching {
-                continue;
-            }
-            let (i, j) = (pr[0] as usize, pr[1] as usize);
-            add_force(&r, false, &mut f[i], &mut torque[i]);
-            add_force(&r, true, &mut f[j], &mut torque[j]);
-            if let (true, Some(h)) = (r.conducting, heat.as_mut()) {
-                let x = ev.x;
-                let dx = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
-                for (a, second) in [(i, false), (j, true)] {
-                    let mut sums = HeatSums::load(h, a, data);
-                    sums.add(&r, second, &dx);
-                    sums.store(h, a, data);
-                }
-            }
+            out.add(pr, &r);
         }
         p.f = f;
         p.torque = torque;
@@ -340,11 +333,19 @@ pub fn compute(
         }
         return;
     }
-    // several threads: evaluate in parallel ...
-    scratch.results.clear();
-    scratch.results.resize(npairs, PairResult::default());
+    // several threads: chunks of pairs are evaluated by whichever thread takes them
+    // next, into the result buffer; this thread adds the chunks to the particles
+    // strictly in list order (evaluating chunks itself while it waits), so the
+    // additions are those of the one-thread path, in the same order.
+    if scratch.results.len() != npairs {
+        scratch.results.resize(npairs, PairResult::default());
+    }
+    let p = &mut w.particles;
+    let mut heat = HeatData::take(p, heat_cols);
+    let data = heat_cols.is_some_and(|h| h.data.is_some());
+    let mut f = std::mem::take(&mut p.f);
+    let mut torque = std::mem::take(&mut p.torque);
     {
-        let p = &w.particles;
         let temp = cond.map(|c| p.values(c.temp));
         let ev = PairEval::new(
             p,
@@ -357,99 +358,109 @@ pub fn compute(
             update_history,
         );
         let pairs = &list.pairs;
-        let results = &mut scratch.results;
-        let history = &mut list.history;
-        pool.install(|| {
-            if hl > 0 {
-                results
-                    .par_chunks_mut(CHUNK)
-                    .zip(history.par_chunks_mut(CHUNK * hl))
-                    .enumerate()
-                    .for_each(|(c, (res, hist))| {
-                        for (o, r) in res.iter_mut().enumerate() {
-                            *r = ev.eval(pairs[c * CHUNK + o], &mut hist[o * hl..(o + 1) * hl]);
-                        }
-                    });
+        let hist_chunk = CHUNK * hl;
+        let mut hist_chunks: Vec<&mut [f64]> = if hl > 0 {
+            list.history.chunks_mut(hist_chunk).collect()
+        } else {
+            Vec::new()
+        };
+        let slots: Vec<Mutex<Slot<'_>>> = scratch
+            .results
+            .chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(c, res)| {
+                let hist = if hl > 0 {
+                    std::mem::take(&mut hist_chunks[c])
+                } else {
+                    &mut [][..]
+                };
+                Mutex::new(Slot { res, hist })
+            })
+            .collect();
+        let done: Vec<AtomicBool> = (0..slots.len()).map(|_| AtomicBool::new(false)).collect();
+        let next = AtomicUsize::new(0);
+        let work = |c: usize| {
+            let mut slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
+            let Slot { res, hist } = &mut *slot;
+            for (o, r) in res.iter_mut().enumerate() {
+                let k = c * CHUNK + o;
+                *r = ev.eval(pairs[k], &mut hist[o * hl..(o + 1) * hl]);
+            }
+            done[c].store(true, Ordering::Release);
+        };
+        let take_one = || {
+            let c = next.fetch_add(1, Ordering::Relaxed);
+            if c < slots.len() {
+                work(c);
+                true
             } else {
-                results
-                    .par_chunks_mut(CHUNK)
-                    .enumerate()
-                    .for_each(|(c, res)| {
-                        for (o, r) in res.iter_mut().enumerate() {
-                            *r = ev.eval(pairs[c * CHUNK + o], &mut []);
-                        }
-                    });
+                false
+            }
+        };
+        let mut out = Accumulator {
+            f: &mut f,
+            torque: &mut torque,
+            heat: heat.as_mut(),
+            data,
+            x: ev.x,
+        };
+        let helpers = pool.current_num_threads().saturating_sub(1).max(1);
+        pool.in_place_scope(|scope| {
+            for _ in 0..helpers {
+                scope.spawn(|_| while take_one() {});
+            }
+            for c in 0..slots.len() {
+                while !done[c].load(Ordering::Acquire) {
+                    if !take_one() {
+                        std::hint::spin_loop();
+                    }
+                }
+                let slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
+                for (o, r) in slot.res.iter().enumerate() {
+                    out.add(pairs[c * CHUNK + o], r);
+                }
             }
         });
     }
-    // ... then every particle sums its pairs in list order
-    gather(w, &scratch.results, heat_cols, pool);
-}
-
-/// Sum each particle's pair results, in pair order, in parallel over particles.
-fn gather(
-    w: &mut World,
-    results: &[PairResult],
-    heat_cols: Option<HeatCols>,
-    pool: &rayon::ThreadPool,
-) {
-    let list = &w.neighbor.list;
-    let p = &mut w.particles;
-    let data = heat_cols.is_some_and(|h| h.data.is_some());
-    let mut heat = HeatData::take(p, heat_cols);
-    let x = &p.x;
-    let pairs = &list.pairs;
-    let start = &list.incidence_start;
-    let inc = &list.incidence;
-    // the sums of particle a: its force, torque and (with heat) heat terms
-    let sum = |a: usize, f: &mut [f64; 3], t: &mut [f64; 3], mut h: Option<&mut HeatSums>| {
-        for &e in &inc[start[a] as usize..start[a + 1] as usize] {
-            let k = (e & !SECOND) as usize;
-            let r = &results[k];
-            if !r.touching {
-                continue;
-            }
-            let second = e & SECOND != 0;
-            add_force(r, second, f, t);
-            if let (true, Some(h)) = (r.conducting, h.as_deref_mut()) {
-                let [i, j] = pairs[k];
-                let (i, j) = (i as usize, j as usize);
-                let dx = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
-                h.add(r, second, &dx);
-            }
-        }
-    };
-    let f = &mut p.f;
-    let t = &mut p.torque;
-    pool.install(|| match heat.as_mut() {
-        None => f
-            .par_chunks_mut(CHUNK)
-            .zip(t.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(c, (fc, tc))| {
-                for (o, (fa, ta)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
-                    sum(c * CHUNK + o, fa, ta, None);
-                }
-            }),
-        Some(h) => {
-            // heat sums are computed into a per-particle buffer, then stored
-            let n = f.len();
-            let mut sums: Vec<HeatSums> = (0..n).map(|a| HeatSums::load(h, a, data)).collect();
-            f.par_chunks_mut(CHUNK)
-                .zip(t.par_chunks_mut(CHUNK))
-                .zip(sums.par_chunks_mut(CHUNK))
-                .enumerate()
-                .for_each(|(c, ((fc, tc), sc))| {
-                    for o in 0..fc.len() {
-                        sum(c * CHUNK + o, &mut fc[o], &mut tc[o], Some(&mut sc[o]));
-                    }
-                });
-            for (a, s) in sums.iter().enumerate() {
-                s.store(h, a, data);
-            }
-        }
-    });
+    p.f = f;
+    p.torque = torque;
     if let (Some(h), Some(cols)) = (heat, heat_cols) {
         h.put(p, cols);
+    }
+}
+
+/// One chunk of the result buffer and of the contact history.
+struct Slot<'a> {
+    res: &'a mut [PairResult],
+    hist: &'a mut [f64],
+}
+
+/// Adds pair results to the particles, in the order it is given them.
+struct Accumulator<'a> {
+    f: &'a mut [[f64; 3]],
+    torque: &'a mut [[f64; 3]],
+    heat: Option<&'a mut HeatData>,
+    data: bool,
+    x: &'a [[f64; 3]],
+}
+
+impl Accumulator<'_> {
+    #[inline]
+    fn add(&mut self, pr: [u32; 2], r: &PairResult) {
+        if !r.touching {
+            return;
+        }
+        let (i, j) = (pr[0] as usize, pr[1] as usize);
+        add_force(r, false, &mut self.f[i], &mut self.torque[i]);
+        add_force(r, true, &mut self.f[j], &mut self.torque[j]);
+        if let (true, Some(h)) = (r.conducting, self.heat.as_deref_mut()) {
+            let x = self.x;
+            let dx = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
+            for (a, second) in [(i, false), (j, true)] {
+                let mut sums = HeatSums::load(h, a, self.data);
+                sums.add(r, second, &dx);
+                sums.store(h, a, self.data);
+            }
+        }
     }
 }

@@ -249,6 +249,12 @@ const CASES: &[Case] = &[
     ),
     case("print several words", "print hello ⟦world⟧", "quote them"),
     case("print keyword value", "print \"x\" screen ⟦maybe⟧", "expected yes or no for screen"),
+    case_with(
+        "print file cannot be opened",
+        "print \"x\" file ⟦afile/out.txt⟧",
+        &[("afile", "")],
+        "cannot open afile/out.txt",
+    ),
     case("include missing file", "include ⟦nofile.in⟧", "cannot open nofile.in"),
     case("jump to a missing label", "jump SELF ⟦nolabel⟧", "label nolabel not found"),
     case("label missing name", "label ⟦⟧", "missing argument: expected label name"),

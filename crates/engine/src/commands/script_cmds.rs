@@ -111,7 +111,7 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let w = args.word("text to print")?;
     let mut screen = true;
-    let mut file: Option<(String, bool)> = None;
+    let mut file: Option<(&Word, bool)> = None;
     while let Some(k) = args.peek() {
         if !["screen", "file", "append", "universe"].contains(&k.text.as_str()) {
             return Err(InputError::at(
@@ -124,8 +124,8 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         }
         match args.choice("print keyword", &["screen", "file", "append", "universe"])? {
             "screen" => screen = args.yes_no("screen")?,
-            "file" => file = Some((args.str("file name")?.to_string(), false)),
-            "append" => file = Some((args.str("file name")?.to_string(), true)),
+            "file" => file = Some((args.word("file name")?, false)),
+            "append" => file = Some((args.word("file name")?, true)),
             _ => {
                 args.yes_no("universe")?;
             }
@@ -138,17 +138,18 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     } else {
         sim.log.log_only(&text);
     }
-    if let Some((f, append)) = file {
+    if let Some((fw, append)) = file {
         use std::io::Write;
+        let f = &fw.text;
         let mut h = std::fs::OpenOptions::new()
             .create(true)
             .write(true)
             .append(append)
             .truncate(!append)
-            .open(&f)
-            .map_err(|e| InputError::at(w.span.clone(), format!("cannot open {f}: {e}")))?;
+            .open(f)
+            .map_err(|e| InputError::at(fw.span.clone(), format!("cannot open {f}: {e}")))?;
         writeln!(h, "{text}")
-            .map_err(|e| InputError::at(w.span.clone(), format!("cannot write {f}: {e}")))?;
+            .map_err(|e| InputError::at(fw.span.clone(), format!("cannot write {f}: {e}")))?;
     }
     Ok(())
 }

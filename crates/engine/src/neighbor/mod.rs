@@ -53,39 +53,6 @@ pub struct PairList {
     pub hist_len: usize,
     /// Atom IDs of each pair, to carry history across rebuilds.
     pub ids: Vec<[i64; 2]>,
-    /// For particle p, `incidence[incidence_start[p]..incidence_start[p+1]]` are the pairs it
-    /// belongs to, in increasing pair order; the top bit marks the pairs where it is second.
-    pub incidence_start: Vec<u32>,
-    /// See `incidence_start`.
-    pub incidence: Vec<u32>,
-}
-
-/// Marks, in [`PairList::incidence`], a pair where the particle is the second one.
-pub const SECOND: u32 = 1 << 31;
-
-impl PairList {
-    /// Build the per-particle incidence lists for `n` particles (local and ghost).
-    fn build_incidence(&mut self, n: usize) {
-        let mut start = vec![0u32; n + 1];
-        for pr in &self.pairs {
-            start[pr[0] as usize + 1] += 1;
-            start[pr[1] as usize + 1] += 1;
-        }
-        for k in 0..n {
-            start[k + 1] += start[k];
-        }
-        let mut fill: Vec<u32> = start[..n].to_vec();
-        let mut inc = vec![0u32; 2 * self.pairs.len()];
-        for (k, pr) in self.pairs.iter().enumerate() {
-            let (a, b) = (pr[0] as usize, pr[1] as usize);
-            inc[fill[a] as usize] = k as u32;
-            fill[a] += 1;
-            inc[fill[b] as usize] = k as u32 | SECOND;
-            fill[b] += 1;
-        }
-        self.incidence_start = start;
-        self.incidence = inc;
-    }
 }
 
 /// Neighbor list state.
@@ -199,10 +166,7 @@ impl Neighbor {
             history,
             hist_len,
             ids,
-            incidence_start: Vec::new(),
-            incidence: Vec::new(),
         };
-        self.list.build_incidence(p.len());
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&p.x[..p.nlocal]);
         self.last_build = step;
