@@ -404,7 +404,8 @@ pub fn compute(
             data,
             x: ev.x,
         };
-        let helpers = pool.current_num_threads().saturating_sub(1).max(1);
+        // the pool has threads - 1 workers: with this thread, `threads` in all
+        let helpers = pool.current_num_threads();
         pool.in_place_scope(|scope| {
             for _ in 0..helpers {
                 scope.spawn(|_| while take_one() {});

@@ -65,7 +65,7 @@ pub struct Simulation {
     pub threads: usize,
     /// Set when the script has run at least once (for `clear`).
     pub has_run: bool,
-    /// Worker threads of the contact pass.
+    /// Helper threads of the contact pass: `threads - 1` (the calling thread is the other one).
     pub pool: rayon::ThreadPool,
     /// Scratch buffers of the contact pass.
     pub scratch: crate::contact_pass::ContactScratch,
@@ -87,7 +87,7 @@ impl Simulation {
             threads,
             has_run: false,
             pool: rayon::ThreadPoolBuilder::new()
-                .num_threads(threads.max(1))
+                .num_threads(threads.saturating_sub(1).max(1))
                 .build()
                 .expect("thread pool"),
             scratch: Default::default(),
