@@ -33,6 +33,11 @@ fn check_keyword(sim: &Simulation, w: &Word) -> Result<()> {
             'c' if !sim.computes.iter().any(|c| c.header().id == r.id) => bad(format!("unknown compute ID '{}'", r.id)),
             'f' if !sim.fixes.iter().any(|f| f.header().id == r.id) => bad(format!("unknown fix ID '{}'", r.id)),
             'v' if !sim.variables.contains(r.id) => bad(format!("unknown variable '{}'", r.id)),
+            'c' | 'f' => match thermo::keyword_value(sim, k, 0) {
+                // a compute or fix without that global value: say so here, not at `run`
+                Err(m) if m.contains("has no global") => bad(m),
+                _ => Ok(()),
+            },
             _ => Ok(()),
         },
     }
@@ -69,7 +74,29 @@ pub fn thermo_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 }
 
 fn parse_format(w: &Word) -> Result<Format> {
-    Format::parse(&w.text).map_err(|e| InputError::at(w.span.clone(), format!("bad format: {e}")))
+    numeric_format(w, &w.text)
+}
+
+/// One C conversion for a number (`%d`, `%g`, `%.8e`, ...), checked when the command is read.
+fn numeric_format(w: &Word, text: &str) -> Result<Format> {
+    let f = Format::parse(text)
+        .map_err(|e| InputError::at(w.span.clone(), format!("bad format: {e}")))?;
+    if f.conversions() != 1 {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "format '{text}' must hold exactly one conversion, found {}",
+                f.conversions()
+            ),
+        ));
+    }
+    if f.kinds()[0] == 's' {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!("format '{text}' converts a string: thermo and dump values are numbers (use %d, %g, %e or %f)"),
+        ));
+    }
+    Ok(f)
 }
 
 /// `thermo_modify lost ignore|warn|error | norm yes|no | format int|float|line|N fmt | flush yes|no`.
@@ -114,11 +141,15 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     "line" => {
                         let parts: Vec<&str> = fw.text.split_whitespace().collect();
                         let mut formats = Vec::new();
+                        let ncols = sim.thermo.keywords.len();
+                        if parts.len() != ncols {
+                            return Err(InputError::at(
+                                fw.span.clone(),
+                                format!("the line format has {} conversions but thermo has {ncols} columns", parts.len()),
+                            ));
+                        }
                         for (k, part) in parts.iter().enumerate() {
-                            let f = Format::parse(part).map_err(|e| {
-                                InputError::at(fw.span.clone(), format!("bad format: {e}"))
-                            })?;
-                            formats.push((k + 1, f));
+                            formats.push((k + 1, numeric_format(fw, part)?));
                         }
                         sim.thermo.column_formats = formats;
                     }
@@ -131,6 +162,13 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                                 ),
                             )
                         })?;
+                        let ncols = sim.thermo.keywords.len();
+                        if n > ncols {
+                            return Err(InputError::at(
+                                which.span.clone(),
+                                format!("column {n} does not exist: thermo has {ncols} columns (set thermo_style first)"),
+                            ));
+                        }
                         let f = parse_format(fw)?;
                         sim.thermo.column_formats.retain(|(c, _)| *c != n);
                         sim.thermo.column_formats.push((n, f));
@@ -161,6 +199,40 @@ fn read_fields(sim: &Simulation, args: &mut Args) -> Result<Vec<String>> {
         return Err(args.error_next("missing argument: expected dump fields (id type x y z ...)"));
     }
     Ok(fields)
+}
+
+/// Fail at the file name if the dump file (one without `*`) cannot be created.
+fn check_writable(fw: &Word) -> Result<()> {
+    if fw.text.contains('*') {
+        return Ok(());
+    }
+    let path = std::path::Path::new(&fw.text);
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if dir.exists() && !dir.is_dir() {
+            return Err(InputError::at(
+                fw.span.clone(),
+                format!(
+                    "cannot create dump file {}: {} is not a folder",
+                    fw.text,
+                    dir.display()
+                ),
+            ));
+        }
+        if !dir.exists() {
+            return Ok(()); // created when the first snapshot is written
+        }
+    }
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map(|_| ())
+        .map_err(|e| {
+            InputError::at(
+                fw.span.clone(),
+                format!("cannot create dump file {}: {e}", fw.text),
+            )
+        })
 }
 
 /// `dump ID group custom|custom/vtk N FILE fields...`.
@@ -194,6 +266,8 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let file = fw.text.clone();
     let fields = read_fields(sim, args)?;
     args.finish()?;
+    super::require_box(sim, args, "dump")?;
+    check_writable(fw)?;
     if sim.dumps.iter().any(|d| d.id == idw.text) {
         return Err(InputError::at(
             idw.span.clone(),
@@ -272,15 +346,7 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 }
                 let mut formats = Vec::new();
                 for p in parts {
-                    let f = Format::parse(p)
-                        .map_err(|e| InputError::at(fw.span.clone(), format!("bad format: {e}")))?;
-                    if f.conversions() != 1 {
-                        return Err(InputError::at(
-                            fw.span.clone(),
-                            format!("'{p}' must hold exactly one conversion"),
-                        ));
-                    }
-                    formats.push(f);
+                    formats.push(numeric_format(fw, p)?);
                 }
                 d.formats = formats;
             }
@@ -404,7 +470,7 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     }
                     d.formats = parts
                         .iter()
-                        .map(|p| Format::parse(p).map_err(|e| InputError::at(fw.span.clone(), e)))
+                        .map(|p| numeric_format(fw, p))
                         .collect::<Result<_>>()?;
                 }
                 _ => d.sort = args.choice("sort", &["id", "off"])? == "id",

@@ -89,6 +89,21 @@ pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ));
         }
         let bit = w.groups.require(id, &idw.span)?;
+        if let Some(c) = sim.computes.iter().find(|c| c.header().group == bit) {
+            return Err(InputError::at(
+                idw.span.clone(),
+                format!(
+                    "group {id} is used by compute {} and cannot be deleted",
+                    c.header().id
+                ),
+            ));
+        }
+        if let Some(d) = sim.dumps.iter().find(|d| d.group == bit) {
+            return Err(InputError::at(
+                idw.span.clone(),
+                format!("group {id} is used by dump {} and cannot be deleted", d.id),
+            ));
+        }
         if let Some(f) = sim.fixes.iter().find(|f| f.header().group == bit) {
             return Err(InputError::at(
                 idw.span.clone(),
@@ -248,6 +263,8 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 let m = args.f64_where("mass", "positive", |v| v > 0.0)?;
                 for &i in &sel {
                     p.rmass[i] = m;
+                    // keep the density consistent, so a later `set diameter` keeps this mass density
+                    p.density[i] = m / sphere_mass(p.radius[i], 1.0);
                 }
             }
             "type" => {
@@ -273,6 +290,13 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 let w = [args.f64("omega x")?, args.f64("omega y")?, args.f64("omega z")?];
                 for &i in &sel {
                     p.omega[i] = w;
+                }
+            }
+            "omegax" | "omegay" | "omegaz" => {
+                let d = (kw.text.as_bytes()[5] - b'x') as usize;
+                let v = args.f64(&kw.text)?;
+                for &i in &sel {
+                    p.omega[i][d] = v;
                 }
             }
             "property/atom" | "property/peratom" => {
@@ -308,7 +332,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             other => {
                 return Err(InputError::at(
                     kw.span.clone(),
-                    format!("unknown set keyword '{other}': expected diameter, density, mass, type, vx, vy, vz, omega or property/atom"),
+                    format!("unknown set keyword '{other}': expected diameter, density, mass, type, vx, vy, vz, omega, omegax, omegay, omegaz or property/atom"),
                 ))
             }
         }
