@@ -296,48 +296,7 @@ pub fn compute(
     let hl = list.hist_len;
     let npairs = list.pairs.len();
     let parallel = w.threads > 1 && npairs > 2 * CHUNK;
-    if !parallel {
-        // one thread: evaluate and add in list order
-        let p = &mut w.particles;
-        let mut heat = HeatData::take(p, heat_cols);
-        let data = heat_cols.is_some_and(|h| h.data.is_some());
-        let mut f = std::mem::take(&mut p.f);
-        let mut torque = std::mem::take(&mut p.torque);
-        let temp = cond.map(|c| p.values(c.temp));
-        let ev = PairEval::new(
-            p,
-            &pair.model,
-            mat,
-            cond,
-            temp,
-            w.frozen_bits,
-            w.dt,
-            update_history,
-        );
-        let mut out = Accumulator {
-            f: &mut f,
-            torque: &mut torque,
-            heat: heat.as_mut(),
-            data,
-            x: ev.x,
-        };
-        for k in 0..npairs {
-            let pr = list.pairs[k];
-            let r = ev.eval(pr, &mut list.history[k * hl..(k + 1) * hl]);
-            out.add(pr, &r);
-        }
-        p.f = f;
-        p.torque = torque;
-        if let (Some(h), Some(cols)) = (heat, heat_cols) {
-            h.put(p, cols);
-        }
-        return;
-    }
-    // several threads: chunks of pairs are evaluated by whichever thread takes them
-    // next, into the result buffer; this thread adds the chunks to the particles
-    // strictly in list order (evaluating chunks itself while it waits), so the
-    // additions are those of the one-thread path, in the same order.
-    if scratch.results.len() != npairs {
+    if parallel && scratch.results.len() != npairs {
         scratch.results.resize(npairs, PairResult::default());
     }
     let p = &mut w.particles;
@@ -357,46 +316,6 @@ pub fn compute(
             w.dt,
             update_history,
         );
-        let pairs = &list.pairs;
-        let hist_chunk = CHUNK * hl;
-        let mut hist_chunks: Vec<&mut [f64]> = if hl > 0 {
-            list.history.chunks_mut(hist_chunk).collect()
-        } else {
-            Vec::new()
-        };
-        let slots: Vec<Mutex<Slot<'_>>> = scratch
-            .results
-            .chunks_mut(CHUNK)
-            .enumerate()
-            .map(|(c, res)| {
-                let hist = if hl > 0 {
-                    std::mem::take(&mut hist_chunks[c])
-                } else {
-                    &mut [][..]
-                };
-                Mutex::new(Slot { res, hist })
-            })
-            .collect();
-        let done: Vec<AtomicBool> = (0..slots.len()).map(|_| AtomicBool::new(false)).collect();
-        let next = AtomicUsize::new(0);
-        let work = |c: usize| {
-            let mut slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
-            let Slot { res, hist } = &mut *slot;
-            for (o, r) in res.iter_mut().enumerate() {
-                let k = c * CHUNK + o;
-                *r = ev.eval(pairs[k], &mut hist[o * hl..(o + 1) * hl]);
-            }
-            done[c].store(true, Ordering::Release);
-        };
-        let take_one = || {
-            let c = next.fetch_add(1, Ordering::Relaxed);
-            if c < slots.len() {
-                work(c);
-                true
-            } else {
-                false
-            }
-        };
         let mut out = Accumulator {
             f: &mut f,
             torque: &mut torque,
@@ -404,30 +323,97 @@ pub fn compute(
             data,
             x: ev.x,
         };
-        // the pool has threads - 1 workers: with this thread, `threads` in all
-        let helpers = pool.current_num_threads();
-        pool.in_place_scope(|scope| {
-            for _ in 0..helpers {
-                scope.spawn(|_| while take_one() {});
+        if parallel {
+            pipelined(
+                &ev,
+                &mut out,
+                &list.pairs,
+                &mut list.history,
+                hl,
+                &mut scratch.results,
+                pool,
+            );
+        } else {
+            // one thread: evaluate and add in list order
+            for (k, &pr) in list.pairs.iter().enumerate() {
+                let r = ev.eval(pr, &mut list.history[k * hl..(k + 1) * hl]);
+                out.add(pr, &r);
             }
-            for c in 0..slots.len() {
-                while !done[c].load(Ordering::Acquire) {
-                    if !take_one() {
-                        std::hint::spin_loop();
-                    }
-                }
-                let slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
-                for (o, r) in slot.res.iter().enumerate() {
-                    out.add(pairs[c * CHUNK + o], r);
-                }
-            }
-        });
+        }
     }
     p.f = f;
     p.torque = torque;
     if let (Some(h), Some(cols)) = (heat, heat_cols) {
         h.put(p, cols);
     }
+}
+
+/// Several threads: chunks of pairs are evaluated by whichever thread takes them
+/// next, into the result buffer; this thread adds the chunks to the particles
+/// strictly in list order (evaluating chunks itself while it waits), so the
+/// additions are those of the one-thread path, in the same order.
+fn pipelined(
+    ev: &PairEval<'_>,
+    out: &mut Accumulator<'_>,
+    pairs: &[[u32; 2]],
+    history: &mut [f64],
+    hl: usize,
+    results: &mut [PairResult],
+    pool: &rayon::ThreadPool,
+) {
+    let mut hist_chunks: Vec<&mut [f64]> = if hl > 0 {
+        history.chunks_mut(CHUNK * hl).collect()
+    } else {
+        Vec::new()
+    };
+    let slots: Vec<Mutex<Slot<'_>>> = results
+        .chunks_mut(CHUNK)
+        .enumerate()
+        .map(|(c, res)| {
+            let hist = if hl > 0 {
+                std::mem::take(&mut hist_chunks[c])
+            } else {
+                &mut [][..]
+            };
+            Mutex::new(Slot { res, hist })
+        })
+        .collect();
+    let done: Vec<AtomicBool> = (0..slots.len()).map(|_| AtomicBool::new(false)).collect();
+    let next = AtomicUsize::new(0);
+    let work = |c: usize| {
+        let mut slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
+        let Slot { res, hist } = &mut *slot;
+        for (o, r) in res.iter_mut().enumerate() {
+            *r = ev.eval(pairs[c * CHUNK + o], &mut hist[o * hl..(o + 1) * hl]);
+        }
+        done[c].store(true, Ordering::Release);
+    };
+    let take_one = || {
+        let c = next.fetch_add(1, Ordering::Relaxed);
+        let any = c < slots.len();
+        if any {
+            work(c);
+        }
+        any
+    };
+    // the pool has threads - 1 workers: with this thread, `threads` in all
+    let helpers = pool.current_num_threads();
+    pool.in_place_scope(|scope| {
+        for _ in 0..helpers {
+            scope.spawn(|_| while take_one() {});
+        }
+        for c in 0..slots.len() {
+            while !done[c].load(Ordering::Acquire) {
+                if !take_one() {
+                    std::hint::spin_loop();
+                }
+            }
+            let slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
+            for (o, r) in slot.res.iter().enumerate() {
+                out.add(pairs[c * CHUNK + o], r);
+            }
+        }
+    });
 }
 
 /// One chunk of the result buffer and of the contact history.

@@ -39,6 +39,49 @@ pub struct HeatOptions {
     pub store_contact_data: bool,
 }
 
+impl Default for HeatOptions {
+    /// The defaults of the keywords (initial_temperature is required, so 0 here).
+    fn default() -> Self {
+        HeatOptions {
+            initial_temperature: 0.0,
+            area: AreaMode::Overlap,
+            area_correction: false,
+            store_contact_data: false,
+        }
+    }
+}
+
+/// Runs the explicit-Euler stability check once after each neighbor rebuild and
+/// reports the first violation of a run only.
+#[derive(Clone, Debug)]
+pub struct StabilityWatch {
+    last_checked_build: u64,
+    warned: bool,
+}
+
+impl Default for StabilityWatch {
+    fn default() -> Self {
+        StabilityWatch {
+            last_checked_build: u64::MAX,
+            warned: false,
+        }
+    }
+}
+
+impl StabilityWatch {
+    /// Queue a warning in `w.warnings` if the step is unstable for a particle of `group`.
+    pub fn check(&mut self, w: &mut World, group: u32, capacity: &[f64], cols: &HeatColumns) {
+        if self.warned || w.neighbor.builds == self.last_checked_build {
+            return;
+        }
+        self.last_checked_build = w.neighbor.builds;
+        if let Some(msg) = stability_check(w, group, capacity, cols) {
+            self.warned = true;
+            w.warnings.push(msg);
+        }
+    }
+}
+
 /// Parse one of the heat/gran keywords at the cursor; Ok(false) if the word is not one.
 pub fn parse_heat_keyword(
     args: &mut Args,
@@ -229,19 +272,13 @@ pub struct HeatGran {
     opts: HeatOptions,
     cols: HeatColumns,
     capacity: Vec<f64>,
-    last_checked_build: u64,
-    warned: bool,
+    stability: StabilityWatch,
 }
 
 /// Parse `fix ID group heat/gran ...`.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let span = args.line().words[0].span.clone();
-    let mut opts = HeatOptions {
-        initial_temperature: 0.0,
-        area: AreaMode::Overlap,
-        area_correction: false,
-        store_contact_data: false,
-    };
+    let mut opts = HeatOptions::default();
     let mut seen = false;
     while !args.is_done() {
         if !parse_heat_keyword(args, &mut opts, &mut seen)? {
@@ -279,8 +316,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         opts,
         cols,
         capacity: Vec::new(),
-        last_checked_build: u64::MAX,
-        warned: false,
+        stability: StabilityWatch::default(),
     }))
 }
 
@@ -370,20 +406,6 @@ pub fn thermal_energy(w: &World, group: u32, capacity: &[f64], temp: PropId) -> 
         .fold(0.0, |a, b| a + b)
 }
 
-impl HeatGran {
-    fn check(&mut self, w: &World) -> Option<String> {
-        if self.warned || w.neighbor.builds == self.last_checked_build {
-            return None;
-        }
-        self.last_checked_build = w.neighbor.builds;
-        let msg = stability_check(w, self.header.group, &self.capacity, &self.cols);
-        if msg.is_some() {
-            self.warned = true;
-        }
-        msg
-    }
-}
-
 impl Fix for HeatGran {
     fn header(&self) -> &FixHeader {
         &self.header
@@ -403,8 +425,7 @@ impl Fix for HeatGran {
             k,
             true,
         )?);
-        self.last_checked_build = u64::MAX;
-        self.warned = false;
+        self.stability = StabilityWatch::default();
         Ok(())
     }
     fn setup(&mut self, _w: &mut World) {}
@@ -412,9 +433,8 @@ impl Fix for HeatGran {
         integrate_temperature(w, self.header.group, &self.capacity, &self.cols);
     }
     fn end_of_step(&mut self, w: &mut World) {
-        if let Some(msg) = self.check(w) {
-            w.warnings.push(msg);
-        }
+        self.stability
+            .check(w, self.header.group, &self.capacity, &self.cols);
     }
     fn scalar(&self, w: &World) -> Option<f64> {
         Some(thermal_energy(

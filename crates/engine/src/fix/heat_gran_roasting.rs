@@ -29,8 +29,8 @@
 //! particles outside the group (J), so that [1] = initial + [4] + [5].
 
 use super::heat_gran::{
-    conduction_setup, heat_materials, parse_heat_keyword, register_columns, stability_check,
-    thermal_energy, HeatColumns, HeatOptions,
+    conduction_setup, heat_materials, parse_heat_keyword, register_columns, thermal_energy,
+    HeatColumns, HeatOptions, StabilityWatch,
 };
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
@@ -57,19 +57,13 @@ pub struct HeatGranRoasting {
     released: f64,
     /// Heat that entered the group so far (J).
     heat_in: f64,
-    last_checked_build: u64,
-    warned: bool,
+    stability: StabilityWatch,
 }
 
 /// Parse the fix line.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let span = args.line().words[0].span.clone();
-    let mut opts = HeatOptions {
-        initial_temperature: 0.0,
-        area: AreaMode::Overlap,
-        area_correction: false,
-        store_contact_data: false,
-    };
+    let mut opts = HeatOptions::default();
     let mut seen_t0 = false;
     let mut conduction = true;
     let mut time_scale: Option<(f64, Span)> = None;
@@ -152,8 +146,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         roast_temp: Vec::new(),
         released: 0.0,
         heat_in: 0.0,
-        last_checked_build: u64::MAX,
-        warned: false,
+        stability: StabilityWatch::default(),
     }))
 }
 
@@ -279,8 +272,7 @@ impl Fix for HeatGranRoasting {
             conduction_setup(w, &self.header, &self.opts, &self.cols, k, self.conduction)
                 .map_err(|e| e.or_at(&self.span))?,
         );
-        self.last_checked_build = u64::MAX;
-        self.warned = false;
+        self.stability = StabilityWatch::default();
         Ok(())
     }
     fn setup(&mut self, _w: &mut World) {}
@@ -325,13 +317,8 @@ impl Fix for HeatGranRoasting {
         self.heat_in += heat_in;
     }
     fn end_of_step(&mut self, w: &mut World) {
-        if !self.warned && w.neighbor.builds != self.last_checked_build {
-            self.last_checked_build = w.neighbor.builds;
-            if let Some(msg) = stability_check(w, self.header.group, &self.capacity, &self.cols) {
-                self.warned = true;
-                w.warnings.push(msg);
-            }
-        }
+        self.stability
+            .check(w, self.header.group, &self.capacity, &self.cols);
         if let Some(r0) = self.delete_below {
             let p = &w.particles;
             let g = self.header.group;
