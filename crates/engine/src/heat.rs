@@ -16,8 +16,9 @@
 //! Q_ij = hc (T_j - T_i)                              heat flow into i; j gets -Q_ij
 //! ```
 //!
-//! Walls with a temperature: `A = pi (r^2 - (r - dn)^2)` whatever the mode (as
-//! LIGGGHTS 3.8.0 does), scaled overlap with area_correction,
+//! Walls with a temperature: `A = pi (r^2 - (r - dn)^2)` whatever the heat fix's
+//! mode (as LIGGGHTS 3.8.0 does), scaled overlap with area_correction; a wall's
+//! own `contact_area constant A|projection` (a granroast keyword) replaces it;
 //! `hc = 4 kp kw / (kp + kw) sqrt(A)`, `Q = hc (T_w - T_p)`.
 //!
 //! The pair terms are computed in the contact pass ([`crate::contact_pass`]),
@@ -113,14 +114,21 @@ impl Conduction {
         conductivity_factor(self.conductivity[ti], self.conductivity[tj]) * a.sqrt()
     }
 
-    /// Conductance of a particle of type `tp` and radius `r` overlapping a wall of type `tw` by `dn`.
+    /// Conductance of a particle of type `tp` and radius `r` overlapping a wall of type `tw` by `dn`,
+    /// with the wall's own contact-area mode (`Overlap`, LIGGGHTS 3.8.0's, unless the wall says otherwise).
     #[inline]
-    pub fn wall_conductance(&self, r: f64, dn: f64, tp: usize, tw: usize) -> f64 {
-        let dn = match &self.area_factor {
-            Some(f) => dn * f[tp * self.ntypes + tw],
-            None => dn,
+    pub fn wall_conductance(&self, r: f64, dn: f64, tp: usize, tw: usize, mode: AreaMode) -> f64 {
+        let a = match mode {
+            AreaMode::Constant(a) => a,
+            AreaMode::Projection => PI * r * r,
+            AreaMode::Overlap => {
+                let dn = match &self.area_factor {
+                    Some(f) => dn * f[tp * self.ntypes + tw],
+                    None => dn,
+                };
+                PI * (r * r - (r - dn) * (r - dn))
+            }
         };
-        let a = PI * (r * r - (r - dn) * (r - dn));
         conductivity_factor(self.conductivity[tp], self.conductivity[tw]) * a.max(0.0).sqrt()
     }
 }

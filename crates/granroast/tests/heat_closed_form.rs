@@ -207,3 +207,39 @@ fn unstable_timestep_is_reported() {
     );
     assert!(out.contains("use a timestep below 1.69"), "{out}");
 }
+
+#[test]
+fn wall_contact_area_modes() {
+    // one sphere (r = 5 mm, k = 10) resting 0.1 mm into a floor at 400 K; the first step's
+    // wall flux is hc (Tw - T) with hc = 4 kp kw / (kp + kw) sqrt(A)
+    let (r, dn) = (0.005f64, 1e-4f64);
+    for (kw, area) in [
+        ("", PI * (r * r - (r - dn) * (r - dn))),
+        ("contact_area projection", PI * r * r),
+        ("contact_area constant 2e-6", 2e-6),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        write_data(
+            dir.path(),
+            "data.one",
+            &[(0.0, 0.0, r - dn)],
+            r,
+            [-0.02, -0.02, -0.001],
+            [0.02, 0.02, 0.03],
+        );
+        let script = header("data.one")
+            + &format!(
+                "timestep 1e-3\nfix ht all heat/gran initial_temperature 300\n\
+                 fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0 temperature 400 {kw}\n\
+                 dump d all custom 1 dump.w id f_heatFlux\ndump_modify d format \"%d %.17g\"\nrun 1\n"
+            );
+        std::fs::write(dir.path().join("in.w"), script).unwrap();
+        granroast_ok(
+            dir.path(),
+            &["-in", "in.w", "-log", "none", "-screen", "none"],
+        );
+        let q = temps(dir.path(), "dump.w")[1].1[0];
+        let expect = 2.0 * 10.0 * area.sqrt() * 100.0;
+        assert!((q - expect).abs() < 1e-9 * expect, "{kw}: {q} vs {expect}");
+    }
+}

@@ -17,6 +17,7 @@
 use super::{Fix, FixHeader, Hooks};
 use crate::contact::{ContactModel, PrimitiveWall, WallContact};
 use crate::error::{InputError, Result};
+use crate::heat::AreaMode;
 use crate::particles::{PropId, PropSpec};
 use crate::script::Args;
 use crate::timing::Part;
@@ -33,6 +34,8 @@ pub struct WallGran {
     shear: Option<(usize, f64)>,
     /// Wall temperature for heat conduction, if given.
     pub temperature: Option<f64>,
+    /// Contact area of wall conduction (`contact_area`, default overlap as LIGGGHTS).
+    area: AreaMode,
     history: Option<PropId>,
     /// Total force the wall received from the particles (global vector 1..3).
     force: [f64; 3],
@@ -104,6 +107,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     };
     let mut shear = None;
     let mut temperature = None;
+    let mut area = AreaMode::Overlap;
+    let mut area_word = None;
     loop {
         // model options (tangential_damping off, ...) may also follow the wall geometry
         model.parse_options(args)?;
@@ -137,12 +142,31 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 let t = args.f64_where("wall temperature", ">= 0 K", |v| v >= 0.0)?;
                 temperature = Some(t);
             }
+            "contact_area" => {
+                area_word = Some(args.last().span.clone());
+                area = match args.choice(
+                    "wall contact_area mode",
+                    &["overlap", "constant", "projection"],
+                )? {
+                    "overlap" => AreaMode::Overlap,
+                    "projection" => AreaMode::Projection,
+                    _ => {
+                        AreaMode::Constant(args.f64_where("contact area", "positive", |v| v > 0.0)?)
+                    }
+                };
+            }
             kw => {
                 return Err(args.error_last(format!(
                     "fix wall/gran keyword '{kw}' is not supported yet by granroast"
                 )));
             }
         }
+    }
+    if let (Some(span), None) = (area_word, temperature) {
+        return Err(InputError::at(
+            span,
+            "contact_area sets how this wall conducts heat, but the wall has no 'temperature TW'",
+        ));
     }
     let hl = model.history_len();
     let history = (hl > 0).then(|| {
@@ -162,6 +186,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         wall_type,
         shear,
         temperature,
+        area,
         history,
         force: [0.0; 3],
         near: Vec::new(),
@@ -227,7 +252,8 @@ impl WallGran {
             };
             let out = self.model.wall(mat, &c, hist);
             if let Some((tw, cond)) = heat {
-                let hc = cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1);
+                let hc =
+                    cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
                 let t = p.extra[cond.temp.0].data[i];
                 p.extra[cond.flux.0].data[i] += hc * (tw - t);
                 if let Some(col) = cond.wall_data {
