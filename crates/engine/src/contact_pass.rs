@@ -65,7 +65,7 @@ struct PairEval<'a> {
 }
 
 impl PairEval<'_> {
-    #[inline]
+    #[inline(always)]
     fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> PairResult {
         let p = self;
         let (i, j) = (pr[0] as usize, pr[1] as usize);
@@ -198,55 +198,6 @@ impl HeatData {
         if let Some((c, a)) = h.data {
             p.extra[c.0].data = self.count;
             p.extra[a.0].data = self.area;
-        }
-    }
-}
-
-/// Running sums of one particle's heat terms.
-#[derive(Clone, Copy, Default)]
-struct HeatSums {
-    flux: f64,
-    dir: [f64; 3],
-    g: f64,
-    count: f64,
-    area: f64,
-}
-
-impl HeatSums {
-    #[inline]
-    fn add(&mut self, r: &PairResult, second: bool, dx: &[f64; 3]) {
-        if second {
-            self.flux -= r.heat;
-        } else {
-            self.flux += r.heat;
-        }
-        for d in 0..3 {
-            self.dir[d] += 0.5 * r.heat * dx[d];
-        }
-        self.g += r.conductance;
-        self.count += 1.0;
-        self.area += r.area;
-    }
-
-    #[inline]
-    fn load(h: &HeatData, a: usize, data: bool) -> HeatSums {
-        HeatSums {
-            flux: h.flux[a],
-            dir: [h.dir[3 * a], h.dir[3 * a + 1], h.dir[3 * a + 2]],
-            g: h.g[a],
-            count: if data { h.count[a] } else { 0.0 },
-            area: if data { h.area[a] } else { 0.0 },
-        }
-    }
-
-    #[inline]
-    fn store(&self, h: &mut HeatData, a: usize, data: bool) {
-        h.flux[a] = self.flux;
-        h.dir[3 * a..3 * a + 3].copy_from_slice(&self.dir);
-        h.g[a] = self.g;
-        if data {
-            h.count[a] = self.count;
-            h.area[a] = self.area;
         }
     }
 }
@@ -432,7 +383,7 @@ struct Accumulator<'a> {
 }
 
 impl Accumulator<'_> {
-    #[inline]
+    #[inline(always)]
     fn add(&mut self, pr: [u32; 2], r: &PairResult) {
         if !r.touching {
             return;
@@ -442,11 +393,22 @@ impl Accumulator<'_> {
         add_force(r, true, &mut self.f[j], &mut self.torque[j]);
         if let (true, Some(h)) = (r.conducting, self.heat.as_deref_mut()) {
             let x = self.x;
-            let dx = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
-            for (a, second) in [(i, false), (j, true)] {
-                let mut sums = HeatSums::load(h, a, self.data);
-                sums.add(r, second, &dx);
-                sums.store(h, a, self.data);
+            let q = r.heat;
+            h.flux[i] += q;
+            h.flux[j] -= q;
+            let half = 0.5 * q;
+            for d in 0..3 {
+                let v = half * (x[i][d] - x[j][d]);
+                h.dir[3 * i + d] += v;
+                h.dir[3 * j + d] += v;
+            }
+            h.g[i] += r.conductance;
+            h.g[j] += r.conductance;
+            if self.data {
+                h.count[i] += 1.0;
+                h.count[j] += 1.0;
+                h.area[i] += r.area;
+                h.area[j] += r.area;
             }
         }
     }

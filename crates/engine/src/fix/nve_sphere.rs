@@ -36,21 +36,36 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
 }
 
 impl NveSphere {
-    fn kick(&self, w: &mut World) {
+    /// The half kick `v += dtf f / m`, `omega += dtf T / I` (and with `drift`, `x += dt v`
+    /// between them, in LIGGGHTS' order), over the particles of the group.
+    #[inline]
+    fn step(&self, w: &mut World, drift: bool) {
+        let dtv = w.dt;
         let dtf = 0.5 * w.dt;
         let dtfrotate = dtf / SPHERE_INERTIA;
-        let p = &mut w.particles;
         let g = self.header.group;
-        for i in 0..p.nlocal {
-            if p.mask[i] & g == 0 {
+        let p = &mut w.particles;
+        let n = p.nlocal;
+        let rows = p.x[..n]
+            .iter_mut()
+            .zip(&mut p.v[..n])
+            .zip(&mut p.omega[..n])
+            .zip(p.f[..n].iter().zip(&p.torque[..n]))
+            .zip(p.rmass[..n].iter().zip(&p.radius[..n]).zip(&p.mask[..n]));
+        for ((((x, v), omega), (f, t)), ((&m, &r), &mask)) in rows {
+            if mask & g == 0 {
                 continue;
             }
-            let dtfm = dtf / p.rmass[i];
-            let r = p.radius[i];
-            let dtirotate = dtfrotate / (r * r * p.rmass[i]);
+            let dtfm = dtf / m;
             for d in 0..3 {
-                p.v[i][d] += dtfm * p.f[i][d];
-                p.omega[i][d] += dtirotate * p.torque[i][d];
+                v[d] += dtfm * f[d];
+                if drift {
+                    x[d] += dtv * v[d];
+                }
+            }
+            let dtirotate = dtfrotate / (r * r * m);
+            for d in 0..3 {
+                omega[d] += dtirotate * t[d];
             }
         }
     }
@@ -65,28 +80,9 @@ impl Fix for NveSphere {
     }
     fn setup(&mut self, _w: &mut World) {}
     fn initial_integrate(&mut self, w: &mut World) {
-        let dtv = w.dt;
-        let dtf = 0.5 * w.dt;
-        let dtfrotate = dtf / SPHERE_INERTIA;
-        let p = &mut w.particles;
-        let g = self.header.group;
-        for i in 0..p.nlocal {
-            if p.mask[i] & g == 0 {
-                continue;
-            }
-            let dtfm = dtf / p.rmass[i];
-            for d in 0..3 {
-                p.v[i][d] += dtfm * p.f[i][d];
-                p.x[i][d] += dtv * p.v[i][d];
-            }
-            let r = p.radius[i];
-            let dtirotate = dtfrotate / (r * r * p.rmass[i]);
-            for d in 0..3 {
-                p.omega[i][d] += dtirotate * p.torque[i][d];
-            }
-        }
+        self.step(w, true);
     }
     fn final_integrate(&mut self, w: &mut World) {
-        self.kick(w);
+        self.step(w, false);
     }
 }
