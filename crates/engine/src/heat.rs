@@ -18,7 +18,7 @@
 //!
 //! Walls with a temperature: `A = pi (r^2 - (r - dn)^2)` whatever the heat fix's
 //! mode (as LIGGGHTS 3.8.0 does), scaled overlap with area_correction; a wall's
-//! own `contact_area constant A|projection` (a granroast keyword) replaces it;
+//! own `contact_area constant A|projection` replaces it;
 //! `hc = 4 kp kw / (kp + kw) sqrt(A)`, `Q = hc (T_w - T_p)`.
 //!
 //! The pair terms are computed in the contact pass ([`crate::contact_pass`]),

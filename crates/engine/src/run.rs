@@ -334,7 +334,7 @@ fn print_stats(
     ));
     lines.push(format!("Dangerous builds = {}", w.neighbor.dangerous));
     lines.push(format!(
-        "Contacts in the pair list = {}",
+        "Pairs in the neighbor list = {}",
         w.neighbor.list.pairs.len()
     ));
     for l in lines {

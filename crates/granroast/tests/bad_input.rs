@@ -230,7 +230,7 @@ const CASES: &[Case] = &[
     case("formula trailing text", "variable a equal count(all) ⟦count⟧(all)", "Unexpected 'count'"),
     case("formula missing", "variable a equal ⟦⟧", "missing argument: expected a formula"),
     case("variable style", "variable a ⟦equals⟧ 1", "unknown variable style 'equals'"),
-    case("variable style not yet", "variable a ⟦atom⟧ x", "variable style atom is not supported yet"),
+    case("variable style not yet", "variable a ⟦world⟧ x", "variable style world is not supported yet"),
     case("variable name", "variable ⟦a%b⟧ equal 1", "bad variable name 'a%b'"),
     case("string variable extra", "variable s string a ⟦b⟧", "unexpected extra argument 'b'"),
     case("loop count 0", "variable i loop ⟦0⟧", "a loop variable needs a count of at least 1"),

@@ -413,6 +413,7 @@ pub fn undump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 /// `write_dump group custom FILE fields... [modify format "..." sort id]`
 /// (or `custom/vtk FILE fields... [modify sort id pad N label L]`).
 pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    super::require_box(sim, args, "write_dump")?;
     let gw = args.word("group ID")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;
     let sw = args.word("dump style (custom or custom/vtk)")?;
