@@ -67,7 +67,13 @@ pub fn thermo_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 return Err(args
                     .error_next("missing argument: expected thermo keywords (step atoms ke ...)"));
             }
-            sim.thermo.keywords = keys;
+            // as LAMMPS/LIGGGHTS, a new thermo_style drops earlier thermo_modify formats and norm
+            let every = sim.thermo.every;
+            sim.thermo = crate::output::thermo::Thermo {
+                every,
+                keywords: keys,
+                ..Default::default()
+            };
         }
     }
     Ok(())

@@ -256,6 +256,8 @@ impl WallGran {
                     cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
                 let t = p.extra[cond.temp.0].data[i];
                 p.extra[cond.flux.0].data[i] += hc * (tw - t);
+                // the wall's conductance counts in the explicit-Euler stability limit too
+                p.extra[cond.conductance.0].data[i] += hc;
                 if let Some(col) = cond.wall_data {
                     p.extra[col.0].data[i] += hc;
                 }
