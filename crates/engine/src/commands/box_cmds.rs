@@ -82,38 +82,49 @@ pub fn create_box(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     set_box(sim, b, ntypes, &w.span)
 }
 
-/// A line of a data file with its words and their spans.
-struct DataLine {
-    words: Vec<(String, Span)>,
+/// The lines of a data file; each is split into words (with their spans) only when read,
+/// so a million-particle file is never held as words all at once.
+struct DataLines<'a> {
+    file: Arc<str>,
+    lines: Vec<&'a str>,
 }
 
-fn data_lines(file: &str, text: &str) -> Vec<DataLine> {
-    let file: Arc<str> = file.into();
-    text.lines()
-        .enumerate()
-        .map(|(i, raw)| {
-            let body = raw.split('#').next().unwrap_or("");
-            let text: Arc<str> = raw.into();
-            let mut words = Vec::new();
-            let mut col = 0;
-            for part in body.split(|c: char| c.is_whitespace()) {
-                if !part.is_empty() {
-                    words.push((
-                        part.to_string(),
-                        Span {
-                            file: file.clone(),
-                            line: i + 1,
-                            col: col + 1,
-                            len: part.chars().count(),
-                            text: text.clone(),
-                        },
-                    ));
-                }
-                col += part.chars().count() + 1;
+impl<'a> DataLines<'a> {
+    fn new(file: &str, text: &'a str) -> Self {
+        DataLines {
+            file: file.into(),
+            lines: text.lines().collect(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// The words of line `i` (0-based), comments removed.
+    fn words(&self, i: usize) -> Vec<(String, Span)> {
+        let raw = self.lines[i];
+        let body = raw.split('#').next().unwrap_or("");
+        let text: Arc<str> = raw.into();
+        let mut words = Vec::new();
+        let mut col = 0;
+        for part in body.split(|c: char| c.is_whitespace()) {
+            if !part.is_empty() {
+                words.push((
+                    part.to_string(),
+                    Span {
+                        file: self.file.clone(),
+                        line: i + 1,
+                        col: col + 1,
+                        len: part.chars().count(),
+                        text: text.clone(),
+                    },
+                ));
             }
-            DataLine { words }
-        })
-        .collect()
+            col += part.chars().count() + 1;
+        }
+        words
+    }
 }
 
 fn num(w: &(String, Span), what: &str) -> Result<f64> {
@@ -163,7 +174,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             "the simulation box already exists: read_data must create it (use clear to start again)",
         ));
     }
-    let lines = data_lines(&fw.text, &text);
+    let lines = DataLines::new(&fw.text, &text);
     let mut natoms: Option<i64> = None;
     let mut ntypes: Option<usize> = None;
     let mut lo = [-0.5; 3];
@@ -171,7 +182,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let mut k = 1; // first line is the title
                    // header
     while k < lines.len() {
-        let ws = &lines[k].words;
+        let ws = &lines.words(k);
         if ws.is_empty() {
             k += 1;
             continue;
@@ -275,10 +286,10 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let mut read_atoms = 0i64;
     let mut velocities: Vec<(usize, Span)> = Vec::new();
     let mut index_of: std::collections::HashMap<i64, usize> = std::collections::HashMap::new();
-    let mut seen: Vec<&str> = Vec::new();
+    let mut seen: Vec<String> = Vec::new();
     let mut atoms_span: Option<Span> = None;
     while k < lines.len() {
-        let ws = &lines[k].words;
+        let ws = &lines.words(k);
         if ws.is_empty() {
             k += 1;
             continue;
@@ -287,19 +298,19 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         let span = ws[0].1.clone();
         k += 1;
         if matches!(section, "Atoms" | "Velocities") {
-            if seen.contains(&section) {
+            if seen.iter().any(|s| s == section) {
                 return Err(InputError::at(
                     span,
                     format!("a second {section} section: the data file may have only one"),
                 ));
             }
-            seen.push(section);
+            seen.push(section.to_string());
         }
         match section {
             "Atoms" => {
                 atoms_span = Some(span.clone());
                 while k < lines.len() && read_atoms < natoms {
-                    let ws = &lines[k].words;
+                    let ws = &lines.words(k);
                     k += 1;
                     if ws.is_empty() {
                         continue;
@@ -372,7 +383,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             "Velocities" => {
                 let mut count = 0;
                 while k < lines.len() && count < natoms {
-                    let ws = &lines[k].words;
+                    let ws = &lines.words(k);
                     k += 1;
                     if ws.is_empty() {
                         continue;
@@ -418,7 +429,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 ));
             }
             _ if section.parse::<f64>().is_ok() => {
-                let prev = seen.last().copied().unwrap_or("Atoms");
+                let prev = seen.last().map(String::as_str).unwrap_or("Atoms");
                 return Err(InputError::at(
                     span,
                     format!("a line of numbers after the {prev} section ended: it already has the {natoms} lines the header's '{natoms} atoms' asks for"),
