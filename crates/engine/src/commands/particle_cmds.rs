@@ -301,8 +301,13 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
             "property/atom" | "property/peratom" => {
                 let nw = args.word("property name (e.g. Temp, heatSource)")?;
-                let Some(col) = p.find(&nw.text) else {
-                    let names: Vec<&str> = p.extra.iter().map(|c| c.spec.name.as_str()).collect();
+                let Some(col) = p.find(&nw.text).filter(|_| !nw.text.starts_with('_')) else {
+                    let names: Vec<&str> = p
+                        .extra
+                        .iter()
+                        .map(|c| c.spec.name.as_str())
+                        .filter(|n| !n.starts_with('_'))
+                        .collect();
                     return Err(InputError::at(
                         nw.span.clone(),
                         format!(

@@ -179,7 +179,7 @@ pub fn register_columns(
     let flux = column(w, "heatFlux", 1, 0.0, false, true);
     let source = column(w, "heatSource", 1, 0.0, false, false);
     let dirflux = column(w, "directionalHeatFlux", 3, 0.0, false, true);
-    let conductance = column(w, "heatConductanceSum", 1, 0.0, false, true);
+    let conductance = column(w, "_heatConductanceSum", 1, 0.0, false, true);
     let (contact_data, wall_data) = if opts.store_contact_data {
         (
             Some((

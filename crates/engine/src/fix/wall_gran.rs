@@ -171,7 +171,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let hl = model.history_len();
     let history = (hl > 0).then(|| {
         w.particles.register(PropSpec {
-            name: format!("wall_history_{}", header.id),
+            name: format!("_wall_history_{}", header.id),
             width: hl,
             default: 0.0,
             forward: false,

@@ -1,8 +1,9 @@
 //! Resolving the names outputs ask for: per-particle attributes and
-//! references (`x`, `vx`, `c_ID[2]`, `f_Temp`) for dumps and reductions, and
-//! global keywords (`step`, `ke`, `c_ID`, `f_ID[3]`, `v_name`) for thermo and
-//! formulas.
+//! references (`x`, `vx`, `c_ID[2]`, `f_Temp`, `v_name` of an atom-style
+//! variable) for dumps and reductions, and global keywords (`step`, `ke`,
+//! `c_ID`, `f_ID[3]`, `v_name`) for thermo and formulas.
 
+use crate::script::variables::VarKind;
 use crate::simulation::Simulation;
 
 /// Particle attributes a dump or `compute property/atom` can name.
@@ -61,7 +62,7 @@ pub fn check_per_particle(sim: &Simulation, name: &str) -> std::result::Result<(
     }
     match parse_reference(name) {
         None => Err(format!(
-            "unknown per-particle value '{name}': expected an attribute ({}) or c_ID, f_ID",
+            "unknown per-particle value '{name}': expected an attribute ({}) or c_ID, f_ID, v_name",
             ATTRIBUTES.join(" ")
         )),
         Some(Err(e)) => Err(e),
@@ -74,9 +75,69 @@ pub fn check_per_particle(sim: &Simulation, name: &str) -> std::result::Result<(
                 }
             }
             'f' => column_of(sim, r.id, r.index).map(|_| ()),
-            _ => Err(format!(
-                "'{name}': atom-style variables are not supported yet by granroast"
-            )),
+            _ => atom_variable(sim, name, r.id, r.index).map(|_| ()),
+        },
+    }
+}
+
+/// The atom-style variable `v_ID` names (checks only; `index` must be None).
+fn atom_variable<'a>(
+    sim: &'a Simulation,
+    name: &str,
+    id: &'a str,
+    index: Option<usize>,
+) -> std::result::Result<&'a str, String> {
+    if index.is_some() {
+        return Err(format!(
+            "'{name}': per-particle output takes the whole atom-style variable, v_{id}, without an index"
+        ));
+    }
+    match sim.variables.get(id) {
+        Some(VarKind::Atom { .. }) => Ok(id),
+        Some(other) => Err(format!(
+            "variable {id} is {}-style: per-particle output (dump custom, compute reduce) needs an atom-style variable (variable {id} atom ...)",
+            other.style()
+        )),
+        None => Err(format!(
+            "unknown variable '{id}' in '{name}': define it (variable {id} atom ...) before it is used here"
+        )),
+    }
+}
+
+/// Per-particle values of a reference `c_ID`, `f_ID`, `v_NAME` (with index) for
+/// the owned particles, as atom-style formulas read them: None when the
+/// reference exists but has no per-particle values (a global compute or fix
+/// value, an equal-style variable) or `name` is not a reference.
+pub fn per_particle_reference(
+    sim: &Simulation,
+    name: &str,
+) -> Option<std::result::Result<Vec<f64>, String>> {
+    let r = match parse_reference(name)? {
+        Ok(r) => r,
+        Err(e) => return Some(Err(e)),
+    };
+    match r.kind {
+        'c' => match sim.computes.iter().find(|c| c.header().id == r.id) {
+            Some(c) => c.per_particle(sim, r.index.unwrap_or(0)),
+            None => Some(Err(format!("unknown compute ID '{}' in {name}", r.id))),
+        },
+        'f' => {
+            let fix = sim.fixes.iter().find(|f| f.header().id == r.id);
+            let column = sim.world.particles.find(r.id).is_some();
+            if fix.is_some_and(|f| f.per_particle().is_none()) && !column {
+                return None;
+            }
+            if fix.is_none() && !column {
+                return Some(Err(format!(
+                    "unknown fix or per-particle property '{}' in {name}",
+                    r.id
+                )));
+            }
+            Some(per_particle(sim, name))
+        }
+        _ => match sim.variables.get(r.id) {
+            Some(VarKind::Atom { .. }) if r.index.is_none() => Some(sim.atom_values(r.id)),
+            _ => None,
         },
     }
 }
@@ -95,6 +156,8 @@ fn column_of(
         .and_then(|f| f.per_particle())
     {
         Some(crate::fix::PerParticle::Column(c, _)) => Some(c),
+        // columns whose name starts with '_' are internal (contact history, conductance sums)
+        None if id.starts_with('_') => None,
         None => p.find(id),
     };
     let Some(col) = col else {
@@ -185,11 +248,7 @@ pub fn per_particle(sim: &Simulation, name: &str) -> std::result::Result<Vec<f64
                     let w = c.spec.width;
                     (0..n).map(|i| c.data[i * w + k]).collect()
                 }
-                _ => {
-                    return Err(format!(
-                        "'{name}': atom-style variables are not supported yet by granroast"
-                    ))
-                }
+                _ => sim.atom_values(atom_variable(sim, name, r.id, r.index)?)?,
             }
         }
     };

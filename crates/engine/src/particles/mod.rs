@@ -26,7 +26,8 @@ pub struct PropId(pub usize);
 /// How a registered column behaves.
 #[derive(Clone, Debug)]
 pub struct PropSpec {
-    /// Name users see, e.g. `Temp`.
+    /// Name users see, e.g. `Temp`; a name starting with `_` marks an internal column
+    /// that outputs (`f_NAME`) and `set property/atom` do not offer.
     pub name: String,
     /// Values per particle (1 for a scalar, 3 for a vector, n for history).
     pub width: usize,
