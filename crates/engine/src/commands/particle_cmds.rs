@@ -435,13 +435,17 @@ pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     let idw = args.word(&format!("{style} ID"))?;
     let sel = selection(sim, style, idw)?;
-    if let Some(k) = args.peek() {
-        if k.text == "compress" || k.text == "mol" {
-            args.word("keyword")?;
-            args.yes_no(&k.text)?;
+    let mut compress = true;
+    while !args.is_done() {
+        match args.choice("delete_atoms keyword", &["compress", "mol"])? {
+            "compress" => compress = args.yes_no("compress")?,
+            _ => {
+                if args.yes_no("mol")? {
+                    return Err(args.error_last("delete_atoms mol yes: granroast has no molecules"));
+                }
+            }
         }
     }
-    args.finish()?;
     let p = &mut sim.world.particles;
     p.clear_ghosts();
     let mut keep = vec![true; p.nlocal];
@@ -449,6 +453,9 @@ pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         keep[i] = false;
     }
     p.retain_local(&keep);
+    if compress {
+        renumber_ids(&mut sim.world);
+    }
     sim.world.neighbor.force_rebuild = true;
     sim.log.line(&format!(
         "  deleted {} atoms, new total = {}",
@@ -456,6 +463,27 @@ pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         sim.world.particles.nlocal
     ));
     Ok(())
+}
+
+/// `compress yes` (the default, as LIGGGHTS): give the remaining particles the IDs 1..N in
+/// the order of their old IDs, and carry the contact history keys over to the new IDs.
+fn renumber_ids(w: &mut crate::world::World) {
+    let p = &mut w.particles;
+    let mut order: Vec<usize> = (0..p.nlocal).collect();
+    order.sort_by_key(|&i| p.tag[i]);
+    let mut new_id = std::collections::HashMap::with_capacity(order.len());
+    for (k, &i) in order.iter().enumerate() {
+        let t = k as i64 + 1;
+        new_id.insert(p.tag[i], t);
+        p.tag[i] = t;
+    }
+    for ids in w.neighbor.list.ids.iter_mut() {
+        // pairs with a deleted particle keep an ID no particle has, so their history is dropped
+        *ids = match (new_id.get(&ids[0]), new_id.get(&ids[1])) {
+            (Some(&a), Some(&b)) => [a, b],
+            _ => [0, 0],
+        };
+    }
 }
 
 /// `displace_atoms group move dx dy dz [units box]`.
