@@ -132,6 +132,7 @@ fn cli_error(e: clap::Error, args: &[String]) -> ExitCode {
 const MAX_THREADS: usize = 256;
 
 fn main() -> ExitCode {
+    let started = std::time::Instant::now();
     let args: Vec<String> = std::env::args().collect();
     if let Some(o) = args
         .iter()
@@ -221,7 +222,8 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => {
-            sim.log.line("Total wall time: done");
+            let t = started.elapsed().as_secs();
+            sim.log.line(&format!("Total wall time: {}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60));
             sim.log.flush();
             ExitCode::SUCCESS
         }
