@@ -66,7 +66,8 @@ struct PairEval<'a> {
 
 impl PairEval<'_> {
     #[inline(always)]
-    fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> PairResult {
+    /// The pair's contribution, None when the two do not touch.
+    fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> Option<PairResult> {
         let p = self;
         let (i, j) = (pr[0] as usize, pr[1] as usize);
         let (xi, xj) = (p.x[i], p.x[j]);
@@ -76,7 +77,7 @@ impl PairEval<'_> {
         if rsq >= radsum * radsum {
             // LIGGGHTS 3.8.0 keeps the history of a pair that separated until the
             // next neighbor rebuild (see neighbor::Neighbor::build)
-            return PairResult::default();
+            return None;
         }
         let c = PairContact {
             delta,
@@ -120,7 +121,7 @@ impl PairEval<'_> {
                 res.conducting = true;
             }
         }
-        res
+        Some(res)
     }
 }
 
@@ -287,8 +288,9 @@ pub fn compute(
         } else {
             // one thread: evaluate and add in list order
             for (k, &pr) in list.pairs.iter().enumerate() {
-                let r = ev.eval(pr, &mut list.history[k * hl..(k + 1) * hl]);
-                out.add(pr, &r);
+                if let Some(r) = ev.eval(pr, &mut list.history[k * hl..(k + 1) * hl]) {
+                    out.add(pr, &r);
+                }
             }
         }
     }
@@ -335,7 +337,10 @@ fn pipelined(
         let mut slot = slots[c].lock().unwrap_or_else(|e| e.into_inner());
         let Slot { res, hist } = &mut *slot;
         for (o, r) in res.iter_mut().enumerate() {
-            *r = ev.eval(pairs[c * CHUNK + o], &mut hist[o * hl..(o + 1) * hl]);
+            match ev.eval(pairs[c * CHUNK + o], &mut hist[o * hl..(o + 1) * hl]) {
+                Some(res) => *r = res,
+                None => r.touching = false,
+            }
         }
         done[c].store(true, Ordering::Release);
     };
