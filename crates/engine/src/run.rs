@@ -192,9 +192,11 @@ fn hook(sim: &mut Simulation, f: fn(&mut dyn crate::fix::Fix, &mut crate::world:
 
 /// Fixes that add or delete particles, before the neighbor decision.
 fn pre_exchange(sim: &mut Simulation) -> Result<()> {
-    for fix in sim.fixes.iter_mut() {
-        if fix.hooks().has(crate::fix::Hooks::PRE_EXCHANGE) {
+    for k in 0..sim.fixes.len() {
+        if sim.fixes[k].hooks().has(crate::fix::Hooks::PRE_EXCHANGE) {
             let t = Instant::now();
+            sim.variable_for_fix(k)?;
+            let fix = &mut sim.fixes[k];
             fix.pre_exchange(&mut sim.world)?;
             sim.world.timers.add(fix.part(), t);
         }

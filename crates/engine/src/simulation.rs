@@ -17,6 +17,7 @@ use crate::script::expr::{Expr, ExprContext, ExprError};
 use crate::script::lexer::{self, Line, RawLine, Substitution, Word};
 use crate::script::variables::{VarKind, Variables};
 use crate::world::World;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Where lines come from.
 pub struct Source {
@@ -69,6 +70,9 @@ pub struct Simulation {
     pub pool: rayon::ThreadPool,
     /// Scratch buffers of the contact pass.
     pub scratch: crate::contact_pass::ContactScratch,
+    /// Atom-style evaluations in progress (nested through variables and computes):
+    /// a guard against formulas that refer to themselves.
+    atom_depth: AtomicUsize,
 }
 
 impl Simulation {
@@ -91,6 +95,7 @@ impl Simulation {
                 .build()
                 .expect("thread pool"),
             scratch: Default::default(),
+            atom_depth: AtomicUsize::new(0),
         }
     }
 
@@ -192,6 +197,7 @@ impl Simulation {
                 let v = self.equal_value(name, 0)?;
                 Ok(fmt_g15(v))
             }
+            Some(VarKind::Atom { .. }) => Err(InputError::new(atom_as_number(name))),
             Some(_) => Ok(self.variables.text(name).unwrap_or_default()),
         }
     }
@@ -222,6 +228,7 @@ impl Simulation {
                     ))
                 })
             }
+            Some(VarKind::Atom { .. }) => Err(InputError::new(atom_as_number(name))),
             Some(_) => {
                 let t = self.variables.text(name).unwrap_or_default();
                 t.trim().parse::<f64>().map_err(|_| {
@@ -245,6 +252,316 @@ impl Simulation {
     /// Value of a thermo keyword or reference (`step`, `ke`, `c_ID[2]`, `v_x`, ...).
     pub fn keyword_value(&self, name: &str, depth: usize) -> std::result::Result<f64, String> {
         crate::output::thermo::keyword_value(self, name, depth)
+    }
+
+    /// Evaluate atom-style variable `name` for every owned particle (in storage order).
+    ///
+    /// The formula is parsed once (at `variable`); here it is evaluated once per
+    /// particle. Each name it refers to is resolved once per call: per-particle
+    /// quantities (atom values such as `mass` or `r`, per-particle computes
+    /// `c_ID`/`c_ID[N]`, fix data and registered columns `f_ID`/`f_ID[N]`, other
+    /// atom-style variables `v_NAME`, `gmask()`/`rmask()`/`grmask()`) become a
+    /// vector over the particles, global ones (numbers, thermo keywords, global
+    /// `c_`/`f_` values, equal-style `v_NAME`, group functions, one particle's
+    /// value `x[ID]`/`v_NAME[ID]`) a single number; then the formula is evaluated
+    /// for particle `i` with those vectors' element `i`.
+    pub fn atom_values(&self, name: &str) -> std::result::Result<Vec<f64>, String> {
+        // nested evaluations (an atom variable using another, or a compute reduce
+        // of an atom variable) count here whatever path they took, so a formula
+        // that refers to itself stops with a message instead of overflowing the stack
+        struct Nest<'a>(&'a AtomicUsize);
+        impl Drop for Nest<'_> {
+            fn drop(&mut self) {
+                self.0.fetch_sub(1, Ordering::Relaxed);
+            }
+        }
+        let nest = Nest(&self.atom_depth);
+        if nest.0.fetch_add(1, Ordering::Relaxed) >= MAX_ATOM_NESTING {
+            return Err(format!(
+                "{CYCLE} variable {name} refers to itself (directly or through other variables or computes)"
+            ));
+        }
+        let (text, expr) = match self.variables.get(name) {
+            Some(VarKind::Atom { text, expr }) => (text, expr),
+            Some(other) => {
+                return Err(format!(
+                    "variable {name} is {}-style, not atom-style: only atom-style variables give per-particle values",
+                    other.style()
+                ))
+            }
+            None => return Err(format!("undefined variable '{name}'")),
+        };
+        let n = self.world.particles.nlocal;
+        let mut ctx = AtomContext {
+            sim: self,
+            i: 0,
+            cache: Vec::new(),
+        };
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            ctx.i = i;
+            let v = expr.eval(&mut ctx).map_err(|e| {
+                if e.message.starts_with(CYCLE) {
+                    return e.message;
+                }
+                format!(
+                    "in variable {name} = {text}: {} (at character {}, particle ID {})",
+                    e.message,
+                    e.offset + 1,
+                    self.world.particles.tag[i]
+                )
+            })?;
+            out.push(v);
+        }
+        drop(nest);
+        Ok(out)
+    }
+
+    /// Per-particle values of a variable that may be atom- or equal-style (as
+    /// `fix adapt` takes): an atom-style variable is evaluated per particle, an
+    /// equal-style one gives its value for every particle.
+    pub fn variable_per_particle(&self, name: &str) -> std::result::Result<Vec<f64>, String> {
+        match self.variables.get(name) {
+            None => Err(format!("variable {name} is not defined")),
+            Some(VarKind::Atom { .. }) => self.atom_values(name),
+            Some(VarKind::Equal { .. }) => {
+                let v = self.equal_value(name, 0).map_err(|e| e.message)?;
+                Ok(vec![v; self.world.particles.nlocal])
+            }
+            Some(other) => Err(format!(
+                "variable {name} is a {}-style variable: an equal- or atom-style one is needed",
+                other.style()
+            )),
+        }
+    }
+
+    /// Evaluate the variable fix `k` asks for ([`crate::fix::Fix::wants_variable`],
+    /// fix adapt) and hand it the values; the run loop calls this right before
+    /// the fix's `pre_exchange`.
+    pub fn variable_for_fix(&mut self, k: usize) -> Result<()> {
+        let f = &self.fixes[k];
+        let Some(name) = f.wants_variable(&self.world) else {
+            return Ok(());
+        };
+        let values = self.variable_per_particle(name).map_err(|m| {
+            let h = f.header();
+            InputError::new(format!("fix {} {}: {m}", h.id, h.style))
+        })?;
+        self.fixes[k].variable_values(values);
+        Ok(())
+    }
+
+    /// One particle's value: `ATTR[ID]` (an atom value), `v_NAME[ID]` (an
+    /// atom-style variable at particle ID), `c_ID[I]` (particle I's value of a
+    /// compute with a per-particle vector and no global vector) or
+    /// `c_ID[I][J]` (particle I's column J of a per-particle array), as LAMMPS
+    /// reads them. None if `name` is none of these forms.
+    fn one_particle_value(&self, name: &str) -> Option<std::result::Result<f64, String>> {
+        let (base, rest) = name.split_once('[')?;
+        let rest = rest.strip_suffix(']')?;
+        let (id, col) = match rest.split_once("][") {
+            Some((a, b)) => (a, Some(b)),
+            None => (rest, None),
+        };
+        enum Source<'a> {
+            Attr(&'a str),
+            Var(&'a str),
+            Compute(&'a dyn crate::compute::Compute, usize),
+        }
+        let source = if let Some(v) = base.strip_prefix("v_") {
+            match self.variables.get(v) {
+                Some(VarKind::Atom { .. }) if col.is_none() => Source::Var(v),
+                _ => return None,
+            }
+        } else if let Some(cid) = base.strip_prefix("c_") {
+            let c = self.computes.iter().find(|c| c.header().id == cid)?;
+            let col = match col {
+                None => {
+                    let i = id.parse::<usize>().ok()?;
+                    // a global vector element wins, as the thermo keyword c_ID[I]
+                    if c.vector(self, i, 0).is_some() || c.per_particle(self, 0).is_none() {
+                        return None;
+                    }
+                    0
+                }
+                Some(j) => j.parse::<usize>().ok().filter(|&j| j > 0)?,
+            };
+            Source::Compute(c.as_ref(), col)
+        } else if ATOM_VALUES.contains(&base) && col.is_none() {
+            Source::Attr(base)
+        } else {
+            return None;
+        };
+        let Ok(id) = id.parse::<i64>() else {
+            return Some(Err(format!(
+                "'{name}': the particle ID in brackets must be an integer"
+            )));
+        };
+        let p = &self.world.particles;
+        let Some(i) = p.tag[..p.nlocal].iter().position(|&t| t == id) else {
+            return Some(Err(format!("'{name}': there is no particle with ID {id}")));
+        };
+        let values = match source {
+            Source::Var(v) => self.atom_values(v),
+            Source::Attr(a) => atom_value_vector(self, a),
+            Source::Compute(c, col) => c.per_particle(self, col).unwrap_or_else(|| {
+                Err(format!(
+                    "'{name}': compute {} has no per-particle column {col}",
+                    c.header().id
+                ))
+            }),
+        };
+        Some(values.map(|v| v[i]))
+    }
+}
+
+/// Most atom-style evaluations nested in one another before it counts as a cycle.
+const MAX_ATOM_NESTING: usize = 32;
+
+/// The atom values formulas can name, as in LIGGGHTS 3.8.0 (`r` is the radius).
+pub const ATOM_VALUES: &[&str] = &[
+    "id", "mass", "type", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay",
+    "omegaz", "tqx", "tqy", "tqz", "r", "density",
+];
+
+/// The error for an atom-style variable used where one number is needed.
+fn atom_as_number(name: &str) -> String {
+    format!(
+        "variable {name} is atom-style (one value per particle) and cannot be used as a single number (thermo output, ${{{name}}}, $(...), equal-style formulas): use it in dump custom, compute reduce or fix adapt, or take one particle's value with v_{name}[ID]"
+    )
+}
+
+/// The values of atom value `name` (one of [`ATOM_VALUES`]) for the owned particles.
+fn atom_value_vector(sim: &Simulation, name: &str) -> std::result::Result<Vec<f64>, String> {
+    crate::output::values::per_particle(sim, if name == "r" { "radius" } else { name })
+}
+
+/// A value an atom-style formula refers to: one number or one per particle.
+enum Resolved {
+    Global(f64),
+    PerParticle(Vec<f64>),
+}
+
+/// Evaluates an atom-style formula for particle `i`; each name is resolved once
+/// (on first use) and kept for the other particles.
+struct AtomContext<'a> {
+    sim: &'a Simulation,
+    i: usize,
+    cache: Vec<(String, Resolved)>,
+}
+
+impl AtomContext<'_> {
+    fn lookup(
+        &mut self,
+        key: &str,
+        resolve: impl FnOnce(&Simulation) -> std::result::Result<Resolved, String>,
+    ) -> std::result::Result<f64, String> {
+        let k = match self.cache.iter().position(|(n, _)| n == key) {
+            Some(k) => k,
+            None => {
+                let r = resolve(self.sim)?;
+                self.cache.push((key.to_string(), r));
+                self.cache.len() - 1
+            }
+        };
+        Ok(match &self.cache[k].1 {
+            Resolved::Global(v) => *v,
+            Resolved::PerParticle(v) => v[self.i],
+        })
+    }
+}
+
+/// What a name in an atom-style formula stands for.
+fn resolve_atom_name(sim: &Simulation, name: &str) -> std::result::Result<Resolved, String> {
+    use crate::output::values::{self, parse_reference};
+    if ATOM_VALUES.contains(&name) {
+        return atom_value_vector(sim, name).map(Resolved::PerParticle);
+    }
+    if let Some(v) = sim.one_particle_value(name) {
+        return v.map(Resolved::Global);
+    }
+    let hint = match name {
+        "radius" => Some("use r (the radius)"),
+        "diameter" => Some("use 2*r"),
+        _ if values::ATTRIBUTES.contains(&name) => {
+            Some("define compute ID all property/atom with it and use c_ID")
+        }
+        _ => None,
+    };
+    if let Some(hint) = hint {
+        return Err(format!(
+            "'{name}' is not an atom value in formulas (LIGGGHTS has {}): {hint}",
+            ATOM_VALUES.join(" ")
+        ));
+    }
+    match parse_reference(name) {
+        Some(Ok(r)) if r.kind == 'v' => {
+            if r.index.is_some() {
+                // v_NAME[ID] of an atom variable was handled above
+                return Err(format!(
+                    "{name}: only an atom-style variable can be indexed (by particle ID)"
+                ));
+            }
+            match sim.variables.get(r.id) {
+                Some(VarKind::Atom { .. }) => sim.atom_values(r.id).map(Resolved::PerParticle),
+                Some(_) => sim
+                    .equal_value(r.id, 1)
+                    .map(Resolved::Global)
+                    .map_err(|e| e.message),
+                None => Err(format!("undefined variable '{}' in {name}", r.id)),
+            }
+        }
+        Some(Ok(_)) => match values::per_particle_reference(sim, name) {
+            Some(v) => v.map(Resolved::PerParticle),
+            None => sim.keyword_value(name, 1).map(Resolved::Global),
+        },
+        Some(Err(e)) => Err(e),
+        None => sim.keyword_value(name, 1).map(Resolved::Global),
+    }
+}
+
+impl ExprContext for AtomContext<'_> {
+    fn value(&mut self, name: &str) -> std::result::Result<f64, String> {
+        self.lookup(name, |sim| resolve_atom_name(sim, name))
+    }
+    fn group_function(&mut self, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
+        let key = format!("{func}({})", args.join(","));
+        self.lookup(&key, |sim| {
+            let w = &sim.world;
+            let p = &w.particles;
+            let group = |g: &str| {
+                w.groups
+                    .bit(g)
+                    .ok_or_else(|| format!("unknown group '{g}' in {func}()"))
+            };
+            let region = |r: &str| {
+                w.region(r)
+                    .ok_or_else(|| format!("unknown region '{r}' in {func}()"))
+            };
+            let mask = |f: &dyn Fn(usize) -> bool| {
+                Resolved::PerParticle((0..p.nlocal).map(|i| f64::from(u8::from(f(i)))).collect())
+            };
+            match (func, args) {
+                ("gmask", [g]) => {
+                    let g = group(g)?;
+                    Ok(mask(&|i| p.mask[i] & g != 0))
+                }
+                ("rmask", [r]) => {
+                    let r = region(r)?;
+                    Ok(mask(&|i| r.contains(p.x[i])))
+                }
+                ("grmask", [g, r]) => {
+                    let (g, r) = (group(g)?, region(r)?);
+                    Ok(mask(&|i| p.mask[i] & g != 0 && r.contains(p.x[i])))
+                }
+                ("gmask" | "rmask" | "grmask", _) => Err(format!(
+                    "{func}() takes {} argument(s), found {}",
+                    if func == "grmask" { 2 } else { 1 },
+                    args.len()
+                )),
+                _ => crate::output::thermo::group_function(sim, func, args).map(Resolved::Global),
+            }
+        })
     }
 }
 
@@ -334,6 +651,10 @@ pub struct EvalContext<'a> {
 
 impl ExprContext for EvalContext<'_> {
     fn value(&mut self, name: &str) -> std::result::Result<f64, String> {
+        // one particle's value (`x[5]`, `v_a[5]`) is a number in any formula
+        if let Some(v) = self.sim.one_particle_value(name) {
+            return v;
+        }
         self.sim.keyword_value(name, self.depth)
     }
     fn group_function(&mut self, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
@@ -353,4 +674,91 @@ pub fn word_span(line: &Line, i: usize) -> Span {
 pub fn fmt_g6(v: f64) -> String {
     crate::output::cformat::format_one("%g", crate::output::cformat::Arg::Float(v))
         .unwrap_or_else(|_| v.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three particles from a data file (radius 0.005, 0.004, 0.003).
+    fn three() -> Simulation {
+        let dir = std::env::temp_dir().join(format!(
+            "granroast-atomvar-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("three.data");
+        std::fs::write(
+            &path,
+            "three\n\n3 atoms\n2 atom types\n\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n\
+             1 1 0.010 1000 0.1 0.2 0.3\n2 2 0.008 2000 0.4 0.5 0.6\n3 1 0.006 3000 0.7 0.8 0.9\n",
+        )
+        .unwrap();
+        let mut s = Simulation::new(1, crate::output::Log::capture());
+        s.command(&format!(
+            "atom_style granular\nunits si\nboundary f f f\nread_data {}",
+            path.display()
+        ))
+        .unwrap();
+        s
+    }
+
+    #[test]
+    fn atom_values_per_particle_and_global_parts() {
+        let mut s = three();
+        s.command("variable n equal 2\nvariable a atom x+10*type+v_n*r+atoms\nvariable b atom v_a-atoms+x[3]")
+            .unwrap();
+        let a = s.atom_values("a").unwrap();
+        let want = [
+            0.1 + 10.0 + 0.01 + 3.0,
+            0.4 + 20.0 + 0.008 + 3.0,
+            0.7 + 10.0 + 0.006 + 3.0,
+        ];
+        for (g, w) in a.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12, "{a:?}");
+        }
+        let b = s.atom_values("b").unwrap();
+        for (g, w) in b.iter().zip(want) {
+            assert!((g - (w - 3.0 + 0.7)).abs() < 1e-12, "{b:?}");
+        }
+        // an equal-style variable given per particle: the same value for all
+        assert_eq!(s.variable_per_particle("n").unwrap(), vec![2.0; 3]);
+        assert_eq!(s.variable_per_particle("a").unwrap(), a);
+        // one particle's value in an equal-style formula
+        assert!((s.evaluate("v_a[2]+density[3]", None).unwrap() - (want[1] + 3000.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn atom_variables_are_not_numbers() {
+        let mut s = three();
+        s.command("variable a atom mass").unwrap();
+        for e in [
+            s.variable_text("a").unwrap_err().message,
+            s.equal_value("a", 0).unwrap_err().message,
+            s.evaluate("v_a+1", None).unwrap_err().message,
+        ] {
+            assert!(e.contains("variable a is atom-style"), "{e}");
+        }
+        assert!(s
+            .atom_values("n")
+            .unwrap_err()
+            .contains("undefined variable 'n'"));
+        s.command("variable e equal 1\nvariable t string x")
+            .unwrap();
+        assert!(s
+            .atom_values("e")
+            .unwrap_err()
+            .contains("equal-style, not atom-style"));
+        let e = s.variable_per_particle("t").unwrap_err();
+        assert!(e.contains("string-style"), "{e}");
+        s.command("variable c atom v_c").unwrap();
+        assert!(s.atom_values("c").unwrap_err().starts_with(CYCLE));
+        s.command("variable z atom 1/(id-2)").unwrap();
+        let e = s.atom_values("z").unwrap_err();
+        assert!(
+            e.contains("Divide by 0") && e.contains("particle ID 2"),
+            "{e}"
+        );
+    }
 }

@@ -223,7 +223,12 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => {
             let t = started.elapsed().as_secs();
-            sim.log.line(&format!("Total wall time: {}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60));
+            sim.log.line(&format!(
+                "Total wall time: {}:{:02}:{:02}",
+                t / 3600,
+                t / 60 % 60,
+                t % 60
+            ));
             sim.log.flush();
             ExitCode::SUCCESS
         }

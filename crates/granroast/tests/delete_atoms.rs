@@ -13,10 +13,16 @@ fn ids_after(keyword: &str) -> Vec<i64> {
          write_dump all custom dump.ids id z modify sort id\n"
     );
     std::fs::write(dir.path().join("in.d"), script).unwrap();
-    granroast_ok(dir.path(), &["-in", "in.d", "-log", "none", "-screen", "none"]);
+    granroast_ok(
+        dir.path(),
+        &["-in", "in.d", "-log", "none", "-screen", "none"],
+    );
     let d = read_dump(&dir.path().join("dump.ids"));
     let snap = d.values().next().unwrap();
-    assert!(snap.rows.iter().all(|r| r[1] >= 0.01), "particles below z = 0.01 remain");
+    assert!(
+        snap.rows.iter().all(|r| r[1] >= 0.01),
+        "particles below z = 0.01 remain"
+    );
     snap.rows.iter().map(|r| r[0] as i64).collect()
 }
 
@@ -25,7 +31,10 @@ fn compress_renumbers_ids() {
     let kept = ids_after("compress no");
     assert!(kept.len() > 10 && kept.len() < 384);
     assert!(kept.windows(2).all(|w| w[0] < w[1]));
-    assert!(kept.iter().enumerate().any(|(k, &id)| id != k as i64 + 1), "some IDs must have gone");
+    assert!(
+        kept.iter().enumerate().any(|(k, &id)| id != k as i64 + 1),
+        "some IDs must have gone"
+    );
     let compressed = ids_after("");
     let expect: Vec<i64> = (1..=kept.len() as i64).collect();
     assert_eq!(compressed, expect);

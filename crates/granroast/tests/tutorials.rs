@@ -25,7 +25,8 @@ fn tutorial(name: &str, script: &str) -> Option<PathBuf> {
     }
 }
 
-/// One row of a scatter table.
+/// One row of a scatter table (the temperature columns are NaN where the
+/// table has none).
 #[derive(Debug, Clone)]
 struct Row {
     inserted: f64,
@@ -33,6 +34,9 @@ struct Row {
     mean_z: f64,
     ke_final: f64,
     ke_run2: f64,
+    mean_t: f64,
+    min_t: f64,
+    max_t: f64,
 }
 
 fn scatter(name: &str) -> Vec<Row> {
@@ -40,16 +44,20 @@ fn scatter(name: &str) -> Vec<Row> {
     let text = std::fs::read_to_string(&p).unwrap();
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let col = |n: &str| head.iter().position(|h| *h == n);
     lines
         .map(|l| {
             let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            let get = |n: &str| col(n).map_or(f64::NAN, |k| v[k]);
             Row {
-                inserted: v[col("inserted")],
-                max_z: v[col("max_z")],
-                mean_z: v[col("mean_z")],
-                ke_final: v[col("ke_final")],
-                ke_run2: v[col("ke_run2")],
+                inserted: get("inserted"),
+                max_z: get("max_z"),
+                mean_z: get("mean_z"),
+                ke_final: get("ke_final"),
+                ke_run2: get("ke_run2"),
+                mean_t: get("mean_T"),
+                min_t: get("min_T"),
+                max_t: get("max_T"),
             }
         })
         .collect()
@@ -61,6 +69,86 @@ fn range(rows: &[Row], f: impl Fn(&Row) -> f64) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         })
+}
+
+/// The LIGGGHTS range of a measure widened on each side by its own spread
+/// (five seeds underestimate the scatter), and by at least `floor`.
+fn band(rows: &[Row], f: impl Fn(&Row) -> f64, floor: f64) -> (f64, f64) {
+    let (lo, hi) = range(rows, f);
+    let w = (hi - lo).max(floor);
+    (lo - w, hi + w)
+}
+
+/// Assert that `v` lies in `(lo, hi)`.
+fn within(what: &str, v: f64, (lo, hi): (f64, f64)) {
+    assert!(
+        v > lo && v < hi,
+        "{what} {v}: outside {lo} .. {hi} (the LIGGGHTS scatter, widened)"
+    );
+}
+
+/// Number of particles inserted, from the `inserted N particle templates` lines.
+fn inserted(out: &str) -> usize {
+    out.lines()
+        .filter(|l| l.contains("particle templates") && l.contains(": inserted "))
+        .map(|l| {
+            l.split(": inserted ")
+                .nth(1)
+                .unwrap()
+                .split(' ')
+                .next()
+                .unwrap()
+                .parse::<usize>()
+                .unwrap()
+        })
+        .sum()
+}
+
+/// Run tutorial `name` unchanged, with `dump fin all custom 1 final.dump FIELDS`
+/// and `run 0` appended (they measure the final state and do not change it).
+/// Returns the screen output and the final snapshot.
+fn run_tutorial(name: &str, script: &str, fields: &str) -> Option<(String, Snapshot)> {
+    let src = tutorial(name, script)?;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("post")).unwrap();
+    let mut text = std::fs::read_to_string(src).unwrap();
+    let formats: Vec<&str> = fields
+        .split_whitespace()
+        .map(|f| {
+            if f == "id" || f == "type" {
+                "%d"
+            } else {
+                "%.17g"
+            }
+        })
+        .collect();
+    text.push_str(&format!(
+        "\ndump fin all custom 1 final.dump {fields}\ndump_modify fin format \"{}\"\nrun 0\n",
+        formats.join(" ")
+    ));
+    std::fs::write(dir.path().join(script), text).unwrap();
+    let out = granroast_ok(dir.path(), &["-in", script, "-log", "none"]);
+    let snap = read_dump(&dir.path().join("final.dump"));
+    let s = snap.values().last().unwrap().clone();
+    Some((out, s))
+}
+
+/// Column `name` of a snapshot.
+fn column(s: &Snapshot, name: &str) -> Vec<f64> {
+    let k = s.cols.iter().position(|c| c == name).unwrap();
+    s.rows.iter().map(|r| r[k]).collect()
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn min(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 /// Last value of the thermo column `name` in each thermo table of `out`.
@@ -100,20 +188,7 @@ fn heat_transfer_1_settles_like_liggghts() {
     let out = granroast_ok(dir.path(), &["-in", "in.heatGran", "-log", "none"]);
     let lig = scatter("heatTransfer_1");
 
-    let n: usize = out
-        .lines()
-        .filter(|l| l.contains("particle templates") && l.contains(": inserted "))
-        .map(|l| {
-            l.split(": inserted ")
-                .nth(1)
-                .unwrap()
-                .split(' ')
-                .next()
-                .unwrap()
-                .parse::<usize>()
-                .unwrap()
-        })
-        .sum();
+    let n = inserted(&out);
     let (lo, hi) = range(&lig, |r| r.inserted);
     assert!(
         (lo - 1.0..=hi + 1.0).contains(&(n as f64)),
@@ -158,9 +233,8 @@ fn heat_transfer_1_settles_like_liggghts() {
     );
 }
 
-/// packing: the insertion phase only (the growth needs `variable atom` and
-/// `fix adapt`, which granroast does not have yet): 337-338 spheres of two
-/// sizes, no overlaps.
+/// packing, the insertion phase only: 337-338 spheres of two sizes, no
+/// overlaps (the whole tutorial: `packing_grows_like_liggghts`).
 #[test]
 fn packing_insertion_like_liggghts() {
     let Some(src) = tutorial("packing", "in.packing") else {
@@ -197,4 +271,135 @@ fn packing_insertion_like_liggghts() {
         }
     }
     assert!(out.contains("number%=63.708005%"), "{out}");
+}
+
+/// packing, the whole tutorial: insertion at volume fraction 0.25, growth of
+/// every radius by `Rgrowrate` at the start of the growth run and every 40
+/// steps (`variable atom`, `fix adapt`) to 0.67, relaxation. About 4 s in
+/// release mode.
+///
+/// The grown radii are exact; the bed after relaxation (mean and top centre
+/// height, final kinetic energy) falls in LIGGGHTS's seed scatter. The
+/// kinetic energy at the end of the growth (step 50001) is only bounded
+/// above: granroast finds about 100 times less (6e-5 J against 0.006 -
+/// 0.02 J) because it rebuilds the neighbor list with the grown sizes,
+/// while LIGGGHTS keeps the cutoff of the run's start and finds late, deep
+/// overlaps between the large particles (see docs/commands/fix_adapt.md).
+#[test]
+fn packing_grows_like_liggghts() {
+    let Some((out, s)) = run_tutorial(
+        "packing",
+        "in.packing",
+        "id type radius mass x y z vx vy vz",
+    ) else {
+        return;
+    };
+    let lig = scatter("packing");
+    let n = s.rows.len() as f64;
+    let (lo, hi) = range(&lig, |r| r.inserted);
+    assert!(
+        (lo - 1.0..=hi + 1.0).contains(&n),
+        "inserted {n}, LIGGGHTS {lo}..{hi}"
+    );
+    assert_eq!(n, inserted(&out) as f64);
+
+    // radii: the set-up of the growth run and steps 40, 80, .., 50000 (1251 times)
+    let rate = (0.67f64 / 0.25).powf(40.0 / (3.0 * 50000.0));
+    let grown = rate.powi(1251);
+    let (rad, mass) = (column(&s, "radius"), column(&s, "mass"));
+    let mut volume = 0.0;
+    for (r, m) in rad.iter().zip(&mass) {
+        let r0 = if (r / grown - 0.005).abs() < 1e-6 {
+            0.005
+        } else {
+            0.008
+        };
+        assert!(
+            (r / (r0 * grown) - 1.0).abs() < 1e-9,
+            "radius {r}, expected {}",
+            r0 * grown
+        );
+        let m0 = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 2500.0;
+        assert!(
+            (m / m0 - 1.0).abs() < 1e-9,
+            "mass {m}, expected {m0} (density 2500 kept)"
+        );
+        volume += 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    }
+    let fraction = volume / (0.1 * 0.1 * 0.15);
+    assert!(
+        (fraction - 0.6730).abs() < 0.002,
+        "volume fraction {fraction}"
+    );
+
+    // the relaxed bed fills the box (no gravity): LIGGGHTS spread 1.7 mm (mean),
+    // 0.6 mm (top centre)
+    let z = column(&s, "z");
+    within("mean z", mean(&z), band(&lig, |r| r.mean_z, 1e-3));
+    within("max z", max(&z), band(&lig, |r| r.max_z, 1e-3));
+
+    let ke = thermo_last(&out, "KinEng");
+    assert!(ke.len() >= 4, "{out}");
+    let (_, hi) = range(&lig, |r| r.ke_run2);
+    assert!(
+        ke[1] > 0.0 && ke[1] < hi,
+        "KE after growth {}, LIGGGHTS up to {hi}",
+        ke[1]
+    );
+    let (_, hi) = range(&lig, |r| r.ke_final);
+    let last = ke[ke.len() - 1];
+    assert!(
+        last > 0.0 && last < 10.0 * hi,
+        "final KE {last}, LIGGGHTS up to {hi}"
+    );
+}
+
+/// heatTransfer_2: insert/pack of 890 spheres into a cylinder at -0.3 m/s,
+/// settling (e = 0.95), then heat sources of +1.5 W (x > 0.03) and -1.5 W
+/// (x < -0.03) with weak conduction (k = 5) for 0.75 s. About 10 s in
+/// release mode.
+///
+/// Compared with LIGGGHTS's scatter over five seeds, each band widened on
+/// both sides by the spread itself (or a floor where the spread is tiny):
+/// count, bed height, kinetic energy at step 10000 (+-20 %: granroast's five
+/// seeds give 0.0136 - 0.0156 J, LIGGGHTS's 0.0133 - 0.0144 J), the settled
+/// kinetic energy (bounded above), the mean temperature (set by how many
+/// particles sit in each source region) and the extreme temperatures (the
+/// least connected source particles: 300 +- 52.46 K less what they
+/// conducted away).
+#[test]
+fn heat_transfer_2_heats_like_liggghts() {
+    let Some((out, s)) = run_tutorial(
+        "heatTransfer_2",
+        "in.heatGran",
+        "id type radius x y z vx vy vz f_Temp[0]",
+    ) else {
+        return;
+    };
+    let lig = scatter("heatTransfer_2");
+    let n = inserted(&out);
+    let (lo, hi) = range(&lig, |r| r.inserted);
+    assert!(
+        (lo - 1.0..=hi + 1.0).contains(&(n as f64)),
+        "inserted {n}, LIGGGHTS {lo}..{hi}"
+    );
+    assert_eq!(s.rows.len(), n);
+
+    let z = column(&s, "z");
+    within("mean z", mean(&z), band(&lig, |r| r.mean_z, 1e-4));
+    // the top particle: within a radius of LIGGGHTS's range (resting on the surface or not)
+    within("max z", max(&z), band(&lig, |r| r.max_z, 4e-3));
+
+    let ke = thermo_last(&out, "KinEng");
+    assert!(ke.len() >= 5, "{out}");
+    let (lo, hi) = range(&lig, |r| r.ke_run2);
+    within("KE at step 10000", ke[1], (lo / 1.2, hi * 1.2));
+    let (_, hi) = range(&lig, |r| r.ke_final);
+    let last = ke[ke.len() - 1];
+    assert!(last < 10.0 * hi, "final KE {last}, LIGGGHTS up to {hi}");
+
+    let t = column(&s, "f_Temp[0]");
+    within("mean T", mean(&t), band(&lig, |r| r.mean_t, 0.3));
+    within("min T", min(&t), band(&lig, |r| r.min_t, 0.01));
+    within("max T", max(&t), band(&lig, |r| r.max_t, 0.01));
 }

@@ -55,21 +55,35 @@ fn zero_angular_removes_the_angular_momentum() {
          velocity all create 1e18 77 mom yes\nvelocity all zero angular\n\
          write_dump all custom dump.v id mass x y z vx vy vz modify format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\n";
     std::fs::write(dir.path().join("in.v"), script).unwrap();
-    granroast_ok(dir.path(), &["-in", "in.v", "-log", "none", "-screen", "none"]);
+    granroast_ok(
+        dir.path(),
+        &["-in", "in.v", "-log", "none", "-screen", "none"],
+    );
     let d = read_dump(&dir.path().join("dump.v"));
     let rows = &d.values().next().unwrap().rows;
     let m: f64 = rows.iter().map(|r| r[1]).sum();
-    let cm: Vec<f64> = (0..3).map(|k| rows.iter().map(|r| r[1] * r[2 + k]).sum::<f64>() / m).collect();
+    let cm: Vec<f64> = (0..3)
+        .map(|k| rows.iter().map(|r| r[1] * r[2 + k]).sum::<f64>() / m)
+        .collect();
     let (mut l, mut scale) = ([0.0f64; 3], 0.0f64);
     for r in rows {
-        let (x, v) = ([r[2] - cm[0], r[3] - cm[1], r[4] - cm[2]], [r[5], r[6], r[7]]);
-        let c = [x[1] * v[2] - x[2] * v[1], x[2] * v[0] - x[0] * v[2], x[0] * v[1] - x[1] * v[0]];
-        for k in 0..3 {
-            l[k] += r[1] * c[k];
+        let (x, v) = (
+            [r[2] - cm[0], r[3] - cm[1], r[4] - cm[2]],
+            [r[5], r[6], r[7]],
+        );
+        let c = [
+            x[1] * v[2] - x[2] * v[1],
+            x[2] * v[0] - x[0] * v[2],
+            x[0] * v[1] - x[1] * v[0],
+        ];
+        for (lk, ck) in l.iter_mut().zip(c) {
+            *lk += r[1] * ck;
         }
-        scale += r[1] * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt() * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        scale += r[1]
+            * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()
+            * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     }
-    for k in 0..3 {
-        assert!(l[k].abs() < 1e-12 * scale, "L[{k}] = {} (scale {scale})", l[k]);
+    for (k, lk) in l.iter().enumerate() {
+        assert!(lk.abs() < 1e-12 * scale, "L[{k}] = {lk} (scale {scale})");
     }
 }

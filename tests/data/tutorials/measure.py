@@ -2,7 +2,12 @@
 """One CSV line from a tutorial run: seed, particles inserted, bed height
 (largest centre z, largest z + r, mean centre z), kinetic energy (thermo `ke`,
 total translational) at the end and at the end of the second run (settled
-bed of heatTransfer_1 at step 20000; grown packing at step 50001).
+bed of heatTransfer_1 at step 20000; grown packing at step 50001;
+heatTransfer_2 at step 10000, the end of the insertion run).
+If the dump has a temperature column (f_Temp[0] or f_Temp), four more
+columns: heat_final (last value of the thermo column f_heattransfer, the
+total thermal energy; headed heattran by LIGGGHTS, heattransfer by granroast), mean_T, min_T, max_T (particle temperatures of the
+final state).
 
 usage: measure.py LOG FINAL_DUMP SEED
 (works on LIGGGHTS and granroast logs: reads the thermo tables and the
@@ -13,6 +18,7 @@ import sys
 log, dump, seed = sys.argv[1:4]
 inserted = 0
 ke_by_run = []  # last KinEng of each thermo table
+heat = None  # last f_heattransfer
 cols = None
 for line in open(log, errors="replace"):
     m = re.search(r"inserted (\d+) particle templates", line)
@@ -32,6 +38,10 @@ for line in open(log, errors="replace"):
         for k in ("KinEng", "ke"):
             if k in cols:
                 ke_by_run[-1] = vals[cols.index(k)]
+        # the column of f_heattransfer: LIGGGHTS cuts the name to 8 characters
+        for k in ("heattran", "heattransfer", "f_heattransfer"):
+            if k in cols:
+                heat = vals[cols.index(k)]
     elif cols and w and not re.match(r"^-?[0-9]", w[0]):
         cols = None
 lines = open(dump).read().split("ITEM: TIMESTEP")[-1].strip().split("\n")
@@ -43,4 +53,9 @@ ke = [k for k in ke_by_run if k is not None]
 # runs: insertion (1 step), settling (heatTransfer_1, to step 20000) or growing
 # (packing, to step 50001), the last run, and the appended run 0
 settled = ke[1]
-print(f"{seed},{inserted},{max(zs):.6g},{top:.6g},{sum(zs)/len(zs):.6g},{ke[-1]:.6g},{settled:.6g}")
+line = f"{seed},{inserted},{max(zs):.6g},{top:.6g},{sum(zs)/len(zs):.6g},{ke[-1]:.6g},{settled:.6g}"
+tcol = next((c for c in ("f_Temp[0]", "f_Temp") if c in head), None)
+if tcol:
+    ts = [r[tcol] for r in rows]
+    line += f",{heat:.8g},{sum(ts)/len(ts):.8g},{min(ts):.8g},{max(ts):.8g}"
+print(line)

@@ -8,15 +8,22 @@
 #   run 0
 # are appended so the final state can be measured (they do not change it).
 #
-# usage: tests/data/tutorials/run_scatter.sh liggghts|granroast heatTransfer_1|packing [GRANROAST_BINARY]
+# heatTransfer_2 also dumps f_Temp[0] and measures the temperatures (see measure.py).
+#
+# usage: tests/data/tutorials/run_scatter.sh liggghts|granroast heatTransfer_1|heatTransfer_2|packing [GRANROAST_BINARY]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 prog=$1
 name=$2
 bin=${3:-$here/../../../target/release/granroast}
 tut=/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public/$name
+fields="id type radius x y z vx vy vz"
+header="seed,inserted,max_z,top_z,mean_z,ke_final,ke_run2"
 case $name in
 heatTransfer_1) script=in.heatGran; seed=32452843 ;;
+heatTransfer_2) script=in.heatGran; seed=32452843
+    fields="$fields f_Temp[0]"
+    header="$header,heat_final,mean_T,min_T,max_T" ;;
 packing) script=in.packing; seed=32452867 ;;
 *) echo "unknown tutorial $name" >&2; exit 1 ;;
 esac
@@ -24,13 +31,13 @@ esac
 seeds="$seed 49979687 49979693 67867967 67867979"
 work=$(mktemp -d)
 out=$here/$name/${prog}_scatter.csv
-echo "seed,inserted,max_z,top_z,mean_z,ke_final,ke_run2" > "$out"
+echo "$header" > "$out"
 for s in $seeds; do
     d=$work/$s
     mkdir -p "$d/post"
     sed "s/seed $seed /seed $s /" "$tut/$script" > "$d/$script"
     grep -q "seed $s " "$d/$script"
-    printf '\ndump fin all custom 1 final.dump id type radius x y z vx vy vz\nrun 0\n' >> "$d/$script"
+    printf '\ndump fin all custom 1 final.dump %s\nrun 0\n' "$fields" >> "$d/$script"
     case $prog in
     liggghts) (cd "$d" && liggghts -in "$script" -log log.run > /dev/null 2>&1) ;;
     granroast) (cd "$d" && "$bin" -in "$script" -log log.run > /dev/null 2>&1) ;;

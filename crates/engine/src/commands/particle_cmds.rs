@@ -556,7 +556,9 @@ fn zero_angular_momentum(p: &mut crate::particles::Particles, sel: &[usize], m: 
     let Some(inv) = invert3(&inertia) else {
         return; // fewer than three non-collinear particles: no rotation to remove
     };
-    let w: Vec<f64> = (0..3).map(|a| (0..3).map(|b| inv[a][b] * l[b]).sum()).collect();
+    let w: Vec<f64> = (0..3)
+        .map(|a| (0..3).map(|b| inv[a][b] * l[b]).sum())
+        .collect();
     for &i in sel {
         let r = [p.x[i][0] - xcm[0], p.x[i][1] - xcm[1], p.x[i][2] - xcm[2]];
         p.v[i][0] -= w[1] * r[2] - w[2] * r[1];
@@ -567,17 +569,31 @@ fn zero_angular_momentum(p: &mut crate::particles::Particles, sel: &[usize], m: 
 
 /// Inverse of a 3 x 3 matrix, None if it is (nearly) singular.
 fn invert3(a: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
-    let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+    let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+        - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
         + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
     let scale = a.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
     if det.abs() <= 1e-12 * scale * scale * scale {
         return None;
     }
-    let c = |r0: usize, c0: usize, r1: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
+    let c =
+        |r0: usize, c0: usize, r1: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
     Some([
-        [c(1, 1, 2, 2) / det, -c(0, 1, 2, 2) / det, c(0, 1, 1, 2) / det],
-        [-c(1, 0, 2, 2) / det, c(0, 0, 2, 2) / det, -c(0, 0, 1, 2) / det],
-        [c(1, 0, 2, 1) / det, -c(0, 0, 2, 1) / det, c(0, 0, 1, 1) / det],
+        [
+            c(1, 1, 2, 2) / det,
+            -c(0, 1, 2, 2) / det,
+            c(0, 1, 1, 2) / det,
+        ],
+        [
+            -c(1, 0, 2, 2) / det,
+            c(0, 0, 2, 2) / det,
+            -c(0, 0, 1, 2) / det,
+        ],
+        [
+            c(1, 0, 2, 1) / det,
+            -c(0, 0, 2, 1) / det,
+            c(0, 0, 1, 1) / det,
+        ],
     ])
 }
 

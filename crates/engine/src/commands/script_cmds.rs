@@ -7,7 +7,7 @@ use crate::script::variables::VarKind;
 use crate::script::{Args, Word};
 use crate::simulation::{parse_formula_words, Echo, Simulation, Source};
 
-/// `variable NAME index|loop|string|equal|delete ...`.
+/// `variable NAME index|loop|string|equal|atom|delete ...`.
 pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let nw = args.word("variable name")?;
     let name = nw.text.as_str();
@@ -20,8 +20,8 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let style = args.choice(
         "variable style",
         &[
-            "index", "loop", "string", "equal", "delete", "world", "universe", "uloop", "atom",
-            "file", "getenv", "format", "python", "internal", "vector",
+            "index", "loop", "string", "equal", "atom", "delete", "world", "universe", "uloop",
+            "file", "getenv", "format", "python", "internal", "vector", "atomfile",
         ],
     )?;
     let kind = match style {
@@ -83,7 +83,7 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             args.finish()?;
             VarKind::Str(s)
         }
-        "equal" => {
+        "equal" | "atom" => {
             let mut words = Vec::new();
             while !args.is_done() {
                 words.push(args.word("formula")?.clone());
@@ -92,9 +92,11 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 return Err(args.error_next("missing argument: expected a formula"));
             }
             let (text, expr) = parse_formula_words(&words)?;
-            VarKind::Equal {
-                text,
-                expr: Box::new(expr),
+            let expr = Box::new(expr);
+            if style == "atom" {
+                VarKind::Atom { text, expr }
+            } else {
+                VarKind::Equal { text, expr }
             }
         }
         other => {

@@ -17,6 +17,7 @@
 //! Adding a fix style: one file in this folder with a `create` function,
 //! and one line in [`STYLES`].
 
+pub mod adapt;
 pub mod check_timestep_gran;
 pub mod freeze;
 pub mod gravity;
@@ -114,6 +115,15 @@ pub trait Fix: Send {
     fn pre_exchange(&mut self, _w: &mut World) -> Result<()> {
         Ok(())
     }
+    /// A variable (atom- or equal-style) to evaluate for the owned particles
+    /// right before this call of `pre_exchange` (fix adapt). Variables live in
+    /// the simulation, which fixes do not see: the run loop evaluates it and
+    /// hands the values over with [`Fix::variable_values`].
+    fn wants_variable(&self, _w: &World) -> Option<&str> {
+        None
+    }
+    /// The values of the variable named by [`Fix::wants_variable`], one per owned particle.
+    fn variable_values(&mut self, _values: Vec<f64>) {}
     /// After the contact pass.
     fn post_force(&mut self, _w: &mut World) {}
     /// After all forces.
@@ -143,6 +153,7 @@ pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
 
 /// Every fix style granroast has. Keep sorted by name; each has a page in docs/commands/.
 pub const STYLES: &[(&str, Create)] = &[
+    ("adapt", adapt::create),
     ("check/timestep/gran", check_timestep_gran::create),
     ("freeze", freeze::create),
     ("gravity", gravity::create),
@@ -171,7 +182,6 @@ pub const STYLES: &[(&str, Create)] = &[
 
 /// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
 pub const NOT_YET: &[&str] = &[
-    "adapt",
     "addforce",
     "ave/atom",
     "ave/euler",

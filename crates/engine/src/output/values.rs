@@ -123,7 +123,8 @@ pub fn per_particle_reference(
         },
         'f' => {
             let fix = sim.fixes.iter().find(|f| f.header().id == r.id);
-            let column = sim.world.particles.find(r.id).is_some();
+            // columns whose name starts with '_' are internal, as in column_of
+            let column = !r.id.starts_with('_') && sim.world.particles.find(r.id).is_some();
             if fix.is_some_and(|f| f.per_particle().is_none()) && !column {
                 return None;
             }

@@ -1,8 +1,11 @@
-//! `variable NAME STYLE args`: index, loop, string and equal-style variables.
+//! `variable NAME STYLE args`: index, loop, string, equal- and atom-style variables.
 //!
 //! Rules as in LAMMPS: defining an index or loop variable that already exists
 //! does nothing (so `-var` on the command line wins over the script);
-//! `string` and `equal` variables are replaced when defined again. `next`
+//! `string`, `equal` and `atom` variables are replaced when defined again.
+//! Equal- and atom-style formulas are parsed once and evaluated each time
+//! they are used (by [`crate::Simulation`]: an equal-style formula gives one
+//! number, an atom-style formula one number per particle). `next`
 //! advances index and loop variables; when one runs out it is deleted and the
 //! next `jump` is skipped, which ends a loop.
 
@@ -39,6 +42,26 @@ pub enum VarKind {
         /// The parsed formula.
         expr: Box<Expr>,
     },
+    /// `atom formula`: one value per particle, evaluated each time it is used.
+    Atom {
+        /// The formula as written.
+        text: String,
+        /// The parsed formula.
+        expr: Box<Expr>,
+    },
+}
+
+impl VarKind {
+    /// The style name as written in scripts (`index`, `loop`, `string`, `equal`, `atom`).
+    pub fn style(&self) -> &'static str {
+        match self {
+            VarKind::Index { .. } => "index",
+            VarKind::Loop { .. } => "loop",
+            VarKind::Str(_) => "string",
+            VarKind::Equal { .. } => "equal",
+            VarKind::Atom { .. } => "atom",
+        }
+    }
 }
 
 /// All variables by name.
@@ -94,7 +117,8 @@ impl Variables {
         Some(true)
     }
 
-    /// The text of a non-equal variable (equal-style needs evaluation by the caller).
+    /// The text of an index, loop or string variable (equal- and atom-style ones
+    /// need evaluation by the caller).
     pub fn text(&self, name: &str) -> Option<String> {
         match self.vars.get(name)? {
             VarKind::Index { values, pos } => values.get(*pos).cloned(),
@@ -107,7 +131,72 @@ impl Variables {
                 current.to_string()
             }),
             VarKind::Str(s) => Some(s.clone()),
-            VarKind::Equal { .. } => None,
+            VarKind::Equal { .. } | VarKind::Atom { .. } => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn formula(text: &str) -> Box<Expr> {
+        Box::new(Expr::parse(text).unwrap())
+    }
+
+    #[test]
+    fn atom_variables_are_redefined_and_have_no_text() {
+        let mut v = Variables::default();
+        let atom = |t: &str| VarKind::Atom {
+            text: t.into(),
+            expr: formula(t),
+        };
+        v.define("a", atom("2*mass"));
+        v.define("a", atom("3*mass"));
+        match v.get("a") {
+            Some(VarKind::Atom { text, .. }) => assert_eq!(text, "3*mass"),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(v.get("a").unwrap().style(), "atom");
+        assert_eq!(v.text("a"), None);
+        // next cannot advance it (and does not delete it)
+        assert_eq!(v.next("a"), Some(false));
+        assert!(v.contains("a") && !v.skip_next_jump);
+        // an atom variable may replace an equal one and the other way round
+        v.define(
+            "a",
+            VarKind::Equal {
+                text: "1".into(),
+                expr: formula("1"),
+            },
+        );
+        assert_eq!(v.get("a").unwrap().style(), "equal");
+        v.delete("a");
+        assert!(!v.contains("a"));
+    }
+
+    #[test]
+    fn index_and_loop_are_kept_when_defined_again() {
+        let mut v = Variables::default();
+        v.define(
+            "i",
+            VarKind::Index {
+                values: vec!["x".into(), "y".into()],
+                pos: 0,
+            },
+        );
+        v.define(
+            "i",
+            VarKind::Index {
+                values: vec!["z".into()],
+                pos: 0,
+            },
+        );
+        assert_eq!(v.text("i").as_deref(), Some("x"));
+        assert_eq!(v.get("i").unwrap().style(), "index");
+        assert_eq!(v.next("i"), Some(true));
+        assert_eq!(v.text("i").as_deref(), Some("y"));
+        assert_eq!(v.next("i"), Some(true));
+        assert!(!v.contains("i") && v.skip_next_jump);
     }
 }
