@@ -183,10 +183,42 @@ fn heat_transfer_1_settles_like_liggghts() {
     std::fs::create_dir(dir.path().join("post")).unwrap();
     let mut script = std::fs::read_to_string(src).unwrap();
     // measure the final state (does not change it)
-    script.push_str("\ndump fin all custom 1 final.dump id type radius x y z vx vy vz\nrun 0\n");
+    script.push_str(
+        "\ndump fin all custom 1 final.dump id type radius x y z vx vy vz f_Temp\nrun 0\n",
+    );
     std::fs::write(dir.path().join("in.heatGran"), script).unwrap();
     let out = granroast_ok(dir.path(), &["-in", "in.heatGran", "-log", "none"]);
     let lig = scatter("heatTransfer_1");
+
+    // the walls have no temperature: after the hot half is set, the thermal energy of the
+    // closed bed stays constant (every thermo row of the last run prints the same digits)
+    let tables: Vec<Vec<String>> = {
+        let mut t: Vec<Vec<String>> = Vec::new();
+        let mut col = None;
+        for l in out.lines() {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            if w.first() == Some(&"Step") {
+                col = w.iter().position(|c| *c == "heattransfer");
+                t.push(Vec::new());
+            } else if let (Some(c), true) =
+                (col, w.first().is_some_and(|s| s.parse::<i64>().is_ok()))
+            {
+                if let Some(v) = w.get(c) {
+                    t.last_mut().unwrap().push(v.to_string());
+                }
+            }
+        }
+        t
+    };
+    let heated = tables
+        .iter()
+        .rev()
+        .find(|t| t.len() > 5)
+        .expect("thermo of the heating run");
+    assert!(
+        heated.iter().all(|v| v == &heated[0]),
+        "thermal energy not constant: {heated:?}"
+    );
 
     let n = inserted(&out);
     let (lo, hi) = range(&lig, |r| r.inserted);
@@ -198,6 +230,32 @@ fn heat_transfer_1_settles_like_liggghts() {
     let snap = read_dump(&dir.path().join("final.dump"));
     let s = snap.values().last().unwrap();
     assert_eq!(s.rows.len(), n);
+    // temperatures: the half x >= 0 was set to 800 K, the rest is at 300 K; by the end heat
+    // has flowed from the hot half into the cold one, and the mean is where it started
+    let (xc, tc) = (
+        s.cols.iter().position(|c| c == "x").unwrap(),
+        s.cols.iter().position(|c| c == "f_Temp").unwrap(),
+    );
+    let half = |hot: bool| -> (f64, usize) {
+        let t: Vec<f64> = s
+            .rows
+            .iter()
+            .filter(|r| (r[xc] >= 0.0) == hot)
+            .map(|r| r[tc])
+            .collect();
+        (t.iter().sum::<f64>() / t.len() as f64, t.len())
+    };
+    let ((t_hot, n_hot), (t_cold, n_cold)) = (half(true), half(false));
+    assert!(
+        t_hot < 800.0 && t_cold > 300.0 && t_hot > t_cold,
+        "half means {t_hot} / {t_cold}"
+    );
+    let t_mean = (t_hot * n_hot as f64 + t_cold * n_cold as f64) / n as f64;
+    let t_start = (800.0 * n_hot as f64 + 300.0 * n_cold as f64) / n as f64;
+    assert!(
+        (t_mean - t_start).abs() < 1e-6 * t_start,
+        "mean T {t_mean}, at the start {t_start}"
+    );
     let z = s.cols.iter().position(|c| c == "z").unwrap();
     let zs: Vec<f64> = s.rows.iter().map(|r| r[z]).collect();
     let max_z = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
