@@ -78,6 +78,8 @@ pub struct World {
     pub insertion: crate::fix::insertion::Registry,
     /// Sort particles along the bins at each neighbor rebuild (memory locality).
     pub spatial_sort: bool,
+    /// Fix states read from a restart file, by (fix ID, style), until the fix is defined again.
+    pub restart_states: crate::output::restart::FixStates,
 }
 
 /// What to do when particles leave the box through a fixed boundary.
@@ -118,6 +120,7 @@ impl World {
             notes: Vec::new(),
             insertion: Default::default(),
             spatial_sort: true,
+            restart_states: Default::default(),
         }
     }
 

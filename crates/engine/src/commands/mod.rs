@@ -9,6 +9,7 @@
 mod box_cmds;
 mod output_cmds;
 mod particle_cmds;
+mod restart_cmds;
 mod run_cmds;
 mod script_cmds;
 mod setup_cmds;
@@ -51,6 +52,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("print", script_cmds::print),
     ("processors", setup_cmds::processors),
     ("read_data", box_cmds::read_data),
+    ("read_restart", restart_cmds::read_restart),
     ("region", box_cmds::region),
     ("reset_timestep", run_cmds::reset_timestep),
     ("run", run_cmds::run),
@@ -66,6 +68,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("variable", script_cmds::variable),
     ("velocity", particle_cmds::velocity),
     ("write_dump", output_cmds::write_dump),
+    ("write_restart", restart_cmds::write_restart),
 ];
 
 /// LIGGGHTS 3.8.0 commands granroast does not have yet (named as such in the error).
@@ -91,7 +94,6 @@ pub const NOT_YET: &[&str] = &[
     "python",
     "quit",
     "read_dump",
-    "read_restart",
     "replicate",
     "rerun",
     "restart",
@@ -100,7 +102,6 @@ pub const NOT_YET: &[&str] = &[
     "special_bonds",
     "suffix",
     "write_data",
-    "write_restart",
     "write_restart_mesh",
 ];
 

@@ -184,6 +184,16 @@ pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         let new = create(&mut sim.world, header, args)?;
         sim.fixes.push(new);
     }
+    // a fix defined again after read_restart takes back its saved state
+    let f = sim
+        .fixes
+        .iter_mut()
+        .find(|f| f.header().id == idw.text)
+        .expect("just added");
+    let key = (f.header().id.clone(), f.header().style.clone());
+    if let Some(state) = sim.world.restart_states.remove(&key) {
+        f.restore_state(&state);
+    }
     // what the fix reported when created (e.g. a distribution's table)
     for msg in std::mem::take(&mut sim.world.notes) {
         sim.log.line(&msg);

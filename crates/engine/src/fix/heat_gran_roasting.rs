@@ -355,6 +355,15 @@ impl Fix for HeatGranRoasting {
             self.cols.temp,
         ))
     }
+    fn restart_state(&self) -> Option<Vec<f64>> {
+        Some(vec![self.released, self.heat_in])
+    }
+    fn restore_state(&mut self, state: &[f64]) {
+        if let [released, heat_in] = state {
+            self.released = *released;
+            self.heat_in = *heat_in;
+        }
+    }
     fn vector(&self, w: &World, index: usize) -> Option<f64> {
         (1..=5)
             .contains(&index)

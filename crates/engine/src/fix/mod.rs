@@ -144,6 +144,12 @@ pub trait Fix: Send {
     }
     /// Particles were added, removed or re-ordered (history kept in columns moves by itself).
     fn particles_changed(&mut self, _w: &mut World) {}
+    /// State to keep in restart files (beyond the particle columns), if any.
+    fn restart_state(&self) -> Option<Vec<f64>> {
+        None
+    }
+    /// Take back the state saved by `restart_state` (the fix was defined again after `read_restart`).
+    fn restore_state(&mut self, _state: &[f64]) {}
     /// Called on `unfix`: undo what the fix set up in the world.
     fn remove(&mut self, _w: &mut World) {}
 }

@@ -4,6 +4,7 @@ pub mod cformat;
 pub mod dump;
 pub mod dump_vtk;
 pub mod log;
+pub mod restart;
 pub mod thermo;
 pub mod values;
 

@@ -70,6 +70,18 @@ impl Groups {
         }
     }
 
+    /// The name of each group bit (None for a free bit), for restart files.
+    pub fn by_bit(&self) -> &[Option<String>] {
+        &self.names
+    }
+
+    /// Restore the names by bit (from a restart file).
+    pub fn set_by_bit(&mut self, names: Vec<Option<String>>) {
+        self.names = names;
+        self.names.resize(MAX_GROUPS, None);
+        self.names[0] = Some("all".to_string());
+    }
+
     /// Names of the existing groups.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.names.iter().filter_map(|n| n.as_deref())

@@ -1,0 +1,83 @@
+//! A run split by write_restart / read_restart gives the same numbers, to the
+//! bit, as the same two runs in one process: particles with all their columns
+//! (Temp, heatSource, roastDegree, wall histories), pair contact histories,
+//! groups, step, time and the roasting energy bookkeeping are all restored.
+
+mod common;
+use common::*;
+
+/// Materials, contacts, walls and fixes: defined again after read_restart.
+const DEFINITIONS: &str = "neighbor 0.001 bin\nneigh_modify delay 0\n\
+fix m1 all property/global youngsModulus peratomtype 5e6 1e7\n\
+fix m2 all property/global poissonsRatio peratomtype 0.45 0.3\n\
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8\n\
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.3 0.3 0.4\n\
+fix tk all property/global thermalConductivity peratomtype 10 2\n\
+fix tc all property/global thermalCapacity peratomtype 1000 800\n\
+fix rh all property/global roastHeat peratomtype -2e4 1e4\n\
+fix rt all property/global roastTemp peratomtype 350 330\n\
+pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 2e-5\n\
+fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n\
+fix roast all heat/gran/roasting initial_temperature 300 time_scale 20\n\
+fix w1 all wall/gran model hertz tangential history primitive type 1 xplane 0.0\n\
+fix w2 all wall/gran model hertz tangential history primitive type 1 xplane 0.04\n\
+fix w3 all wall/gran model hertz tangential history primitive type 1 yplane 0.0\n\
+fix w4 all wall/gran model hertz tangential history primitive type 1 yplane 0.04\n\
+fix floor all wall/gran model hertz tangential history primitive type 2 zplane 0.0 temperature 500\n\
+fix integr all nve/sphere\n\
+thermo_style custom step atoms ke f_roast[1] f_roast[4] f_roast[5]\nthermo_modify format float %.17g\nthermo 200\n";
+
+const START: &str = "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\nunits si\nread_data data.settle\n";
+
+const HOT: &str = "region hot block INF INF INF INF INF 0.01 units box\ngroup hot region hot\n\
+set group hot property/atom Temp 420\nset group hot property/atom heatSource 0.01\n";
+
+const DUMP: &str = "dump d all custom 400 dump.end id x y z vx vy vz omegax omegay omegaz f_Temp f_roastDegree\n\
+dump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\n";
+
+#[test]
+fn split_run_matches_one_process() {
+    let dir = copy_case("liggghts/settle");
+    let d = dir.path();
+    // one process: run 400, run 400
+    let whole = format!("{START}{DEFINITIONS}{HOT}run 400\n{DUMP}run 400\n");
+    std::fs::write(d.join("in.whole"), whole).unwrap();
+    granroast_ok(d, &["-in", "in.whole", "-log", "none", "-screen", "none"]);
+    std::fs::rename(d.join("dump.end"), d.join("dump.whole")).unwrap();
+    // two processes: run 400, write_restart; read_restart, define again, run 400
+    let first = format!("{START}{DEFINITIONS}{HOT}run 400\nwrite_restart restart.*\n");
+    std::fs::write(d.join("in.first"), first).unwrap();
+    granroast_ok(d, &["-in", "in.first", "-log", "none", "-screen", "none"]);
+    assert!(d.join("restart.400").exists());
+    let second = format!(
+        "atom_style granular\natom_modify map array\nnewton off\nunits si\nread_restart restart.400\n{DEFINITIONS}{DUMP}run 400\n"
+    );
+    std::fs::write(d.join("in.second"), second).unwrap();
+    let out = granroast_ok(d, &["-in", "in.second", "-log", "none"]);
+    assert!(
+        out.contains("read restart file restart.400: 384 particles at step 400"),
+        "{out}"
+    );
+    let a = std::fs::read_to_string(d.join("dump.whole")).unwrap();
+    let b = std::fs::read_to_string(d.join("dump.end")).unwrap();
+    assert!(a.contains("ITEM: TIMESTEP\n800\n"));
+    assert_eq!(a, b, "the split run differs from the one-process run");
+}
+
+#[test]
+fn restart_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("junk"), "not a restart file").unwrap();
+    std::fs::write(dir.path().join("in.x"), "units si\nread_restart junk\n").unwrap();
+    let out = granroast(dir.path(), &["-in", "in.x", "-log", "none"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        err.contains("in.x:2:14: restart file junk: not a granroast restart file"),
+        "{err}"
+    );
+    std::fs::write(dir.path().join("in.y"), "units si\nwrite_restart r\n").unwrap();
+    let out = granroast(dir.path(), &["-in", "in.y", "-log", "none"]);
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("write_restart before the simulation box exists"));
+}
