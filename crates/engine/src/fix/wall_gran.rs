@@ -115,16 +115,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         if args.is_done() {
             break;
         }
-        match args.choice(
-            "wall keyword",
-            &[
-                "shear",
-                "temperature",
-                "store_force",
-                "contact_area",
-                "heattransfer",
-            ],
-        )? {
+        let kw = args.word("wall keyword")?;
+        match kw.text.as_str() {
             "shear" => {
                 let d = args.choice("shear direction", &["x", "y", "z"])?;
                 if let PrimitiveWall::Plane { axis, .. } = wall {
@@ -155,9 +147,41 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                     }
                 };
             }
-            kw => {
+            "store_force"
+            | "heattransfer"
+            | "store_force_contact"
+            | "n_meshes"
+            | "meshes"
+            | "wiggle"
+            | "rotate"
+            | "velocity"
+            | "track_energy" => {
                 return Err(args.error_last(format!(
-                    "fix wall/gran keyword '{kw}' is not supported yet by granroast"
+                    "fix wall/gran keyword '{}' is not supported yet by granroast",
+                    kw.text
+                )));
+            }
+            other => {
+                const KNOWN: &[&str] = &[
+                    "shear",
+                    "temperature",
+                    "contact_area",
+                    "tangential_damping",
+                    "limitForce",
+                    "ktToKnUser",
+                    "viscous",
+                    "tangential_reduce",
+                    "torsionTorque",
+                ];
+                let near = KNOWN
+                    .iter()
+                    .map(|k| (*k, crate::commands::edit_distance(k, other)))
+                    .filter(|(_, d)| *d <= 3)
+                    .min_by_key(|(_, d)| *d)
+                    .map(|(k, _)| format!(" (did you mean '{k}'?)"))
+                    .unwrap_or_default();
+                return Err(args.error_last(format!(
+                    "unknown fix wall/gran keyword '{other}'{near}: expected shear, temperature, contact_area or a model option of the wall's model (tangential_damping, limitForce, ...)"
                 )));
             }
         }
