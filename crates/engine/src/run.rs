@@ -176,6 +176,9 @@ fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
         }
     }
     sim.dumps = dumps;
+    if result.is_ok() && !first {
+        result = crate::commands::periodic_restart(sim);
+    }
     sim.world.timers.add(Part::Output, t);
     result
 }

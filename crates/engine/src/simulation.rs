@@ -68,6 +68,8 @@ pub struct Simulation {
     pub has_run: bool,
     /// Helper threads of the contact pass: `threads - 1` (the calling thread is the other one).
     pub pool: rayon::ThreadPool,
+    /// `restart N file [file2]`: write a restart file every N steps.
+    pub restart: Option<crate::commands::PeriodicRestart>,
     /// Scratch buffers of the contact pass.
     pub scratch: crate::contact_pass::ContactScratch,
     /// Atom-style evaluations in progress (nested through variables and computes):
@@ -95,6 +97,7 @@ impl Simulation {
                 .build()
                 .expect("thread pool"),
             scratch: Default::default(),
+            restart: None,
             atom_depth: AtomicUsize::new(0),
         }
     }

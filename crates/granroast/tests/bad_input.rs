@@ -115,7 +115,7 @@ const CASES: &[Case] = &[
     // ---- commands, keywords
     case("unknown command, did you mean", "⟦atom_styel⟧ granular", "unknown command 'atom_styel': did you mean 'atom_style'?"),
     case("unknown command", "⟦frobnicate⟧ 1 2", "unknown command 'frobnicate'"),
-    case("restart not yet", "{P}\n⟦restart⟧ 1000 r.bin", "the LIGGGHTS command 'restart' is not supported yet by granroast"),
+    case("minimize not yet", "{P}\n⟦minimize⟧ 1e-4 1e-6 100 1000", "the LIGGGHTS command 'minimize' is not supported yet by granroast"),
     case("create_atoms not yet", "{P}\n⟦create_atoms⟧ 1 random 10 1 NULL", "the LIGGGHTS command 'create_atoms' is not supported yet"),
     case("fix mesh/surface not yet", "{P}\nfix cad all ⟦mesh/surface⟧ file a.stl type 1", "fix style 'mesh/surface' (LIGGGHTS) is not supported yet by granroast"),
     case("fix move/mesh not yet", "{P}\nfix mv all ⟦move/mesh⟧ mesh cad rotate origin 0 0 0", "fix style 'move/mesh' (LIGGGHTS) is not supported yet"),

@@ -81,3 +81,30 @@ fn restart_errors() {
     assert!(String::from_utf8_lossy(&out.stderr)
         .contains("write_restart before the simulation box exists"));
 }
+
+#[test]
+fn periodic_restart_files() {
+    let dir = copy_case("liggghts/settle");
+    let d = dir.path();
+    let script = format!("{START}{DEFINITIONS}restart 100 rs.*\nrun 200\nrestart 50 ra rb\nrun 150\nrestart 0\nrun 50\n");
+    std::fs::write(d.join("in.p"), script).unwrap();
+    let out = granroast_ok(d, &["-in", "in.p", "-log", "none"]);
+    assert!(d.join("rs.100").exists() && d.join("rs.200").exists());
+    assert!(
+        !d.join("rs.0").exists(),
+        "no restart file at the setup of a run"
+    );
+    // 250, 300 and 350 went to ra, rb, ra: ra holds step 350, rb step 300
+    assert!(
+        out.contains("wrote restart file ra: 384 particles at step 350"),
+        "{out}"
+    );
+    assert!(
+        out.contains("wrote restart file rb: 384 particles at step 300"),
+        "{out}"
+    );
+    assert!(!out.contains("step 400"), "restart 0 turns the files off");
+    std::fs::write(d.join("in.r"), "units si\nread_restart rs.200\n").unwrap();
+    let out = granroast_ok(d, &["-in", "in.r", "-log", "none"]);
+    assert!(out.contains("384 particles at step 200"), "{out}");
+}

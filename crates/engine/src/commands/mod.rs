@@ -10,6 +10,8 @@ mod box_cmds;
 mod output_cmds;
 mod particle_cmds;
 mod restart_cmds;
+
+pub use restart_cmds::{periodic_restart, PeriodicRestart};
 mod run_cmds;
 mod script_cmds;
 mod setup_cmds;
@@ -55,6 +57,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("read_restart", restart_cmds::read_restart),
     ("region", box_cmds::region),
     ("reset_timestep", run_cmds::reset_timestep),
+    ("restart", restart_cmds::restart),
     ("run", run_cmds::run),
     ("set", particle_cmds::set),
     ("thermo", output_cmds::thermo),
@@ -96,7 +99,6 @@ pub const NOT_YET: &[&str] = &[
     "read_dump",
     "replicate",
     "rerun",
-    "restart",
     "run_style",
     "shell",
     "special_bonds",
