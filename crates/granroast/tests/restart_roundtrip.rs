@@ -108,3 +108,20 @@ fn periodic_restart_files() {
     let out = granroast_ok(d, &["-in", "in.r", "-log", "none"]);
     assert!(out.contains("384 particles at step 200"), "{out}");
 }
+
+#[test]
+fn redefined_wall_with_more_history_does_not_crash() {
+    let dir = copy_case("liggghts/settle");
+    let d = dir.path();
+    let script = format!(
+        "{START}{DEFINITIONS}restart 100 plain\nrun 100\n\
+         fix floor all wall/gran model hertz tangential history rolling_friction epsd2 primitive type 2 zplane 0.0 temperature 500\n\
+         fix m5 all property/global coefficientRollingFriction peratomtypepair 2 0.1 0.1 0.1 0.1\nrun 100\n"
+    );
+    std::fs::write(d.join("in.w"), script).unwrap();
+    granroast_ok(d, &["-in", "in.w", "-log", "none", "-screen", "none"]);
+    assert!(
+        d.join("plain.100").exists(),
+        "a single name without '*' gets the step appended"
+    );
+}

@@ -73,7 +73,11 @@ pub fn periodic_restart(sim: &mut Simulation) -> Result<()> {
     if sim.world.step % r.every != 0 {
         return Ok(());
     }
-    let file = r.files[r.next % r.files.len()].clone();
+    let mut file = r.files[r.next % r.files.len()].clone();
+    if r.files.len() == 1 && !file.contains('*') {
+        // as LAMMPS: a single name without '*' gets the step appended
+        file = format!("{file}.*");
+    }
     write_file(sim, &file).map_err(InputError::new)?;
     if let Some(r) = sim.restart.as_mut() {
         r.next = (r.next + 1) % r.files.len();

@@ -126,8 +126,18 @@ impl Particles {
     }
 
     /// Register a column, or return the existing one of the same name.
+    ///
+    /// An existing column keeps its values (e.g. temperatures read from a restart file)
+    /// and takes the new default and flags; if its width differs (a contact model with
+    /// more history), it is started again with the new default.
     pub fn register(&mut self, spec: PropSpec) -> PropId {
         if let Some(id) = self.find(&spec.name) {
+            let n = self.len();
+            let col = &mut self.extra[id.0];
+            if col.spec.width != spec.width {
+                col.data = vec![spec.default; n * spec.width];
+            }
+            col.spec = spec;
             return id;
         }
         let n = self.len();
