@@ -226,8 +226,19 @@ pub fn heat_materials(
 }
 
 fn check_positive(w: &World, name: &str, vals: &[f64]) -> Result<()> {
+    check_per_type(w, name, vals, "positive", |v| v > 0.0)
+}
+
+/// Check every per-type value of property `name` against `ok`; the error points at the value.
+pub fn check_per_type(
+    w: &World,
+    name: &str,
+    vals: &[f64],
+    rule: &str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<()> {
     for (t, v) in vals.iter().enumerate() {
-        if *v <= 0.0 {
+        if !ok(*v) {
             let p = w.props.get(name).expect("looked up before");
             let span = p
                 .value_spans
@@ -236,7 +247,7 @@ fn check_positive(w: &World, name: &str, vals: &[f64]) -> Result<()> {
                 .unwrap_or_else(|| p.span.clone());
             return Err(InputError::at(
                 span,
-                format!("{name} of type {} must be positive, found {v}", t + 1),
+                format!("{name} of type {} must be {rule}, found {v}", t + 1),
             ));
         }
     }

@@ -29,8 +29,8 @@
 //! particles outside the group (J), so that [1] = initial + [4] + [5].
 
 use super::heat_gran::{
-    conduction_setup, heat_materials, parse_heat_keyword, register_columns, thermal_energy,
-    HeatColumns, HeatOptions, StabilityWatch,
+    check_per_type, conduction_setup, heat_materials, parse_heat_keyword, register_columns,
+    thermal_energy, HeatColumns, HeatOptions, StabilityWatch,
 };
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
@@ -241,20 +241,7 @@ impl Fix for HeatGranRoasting {
             .props
             .per_type("roastTemp", n, &who)
             .map_err(|e| e.or_at(&self.span))?;
-        for (t, tr) in self.roast_temp.iter().enumerate() {
-            if *tr < 0.0 {
-                let p = w.props.get("roastTemp").expect("looked up");
-                let span = p
-                    .value_spans
-                    .get(t)
-                    .cloned()
-                    .unwrap_or_else(|| p.span.clone());
-                return Err(InputError::at(
-                    span,
-                    format!("roastTemp of type {} must be >= 0 K, found {tr}", t + 1),
-                ));
-            }
-        }
+        check_per_type(w, "roastTemp", &self.roast_temp, ">= 0 K", |v| v >= 0.0)?;
         if self.time_scale.is_none() {
             if let Some(t) = self.roast_heat.iter().position(|&lh| lh >= 0.0) {
                 return Err(InputError::at(

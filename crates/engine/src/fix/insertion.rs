@@ -674,17 +674,7 @@ pub fn parse_common(
         )
     })?;
     let dist = w.insertion.distribution(&dw.text).ok_or_else(|| {
-        let known: Vec<&str> = w
-            .insertion
-            .distributions
-            .iter()
-            .map(|d| d.id.as_str())
-            .collect();
-        let hint = if known.is_empty() {
-            "none is defined yet".to_string()
-        } else {
-            format!("defined: {}", known.join(", "))
-        };
+        let hint = known_ids(w.insertion.distributions.iter().map(|d| d.id.as_str()));
         InputError::at(
             dw.span.clone(),
             format!(
@@ -1029,6 +1019,16 @@ pub fn check_types(c: &Common, w: &World) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// "defined: A, B" or "none is defined yet", for errors about unknown template or distribution IDs.
+pub fn known_ids<'a>(ids: impl Iterator<Item = &'a str>) -> String {
+    let known: Vec<&str> = ids.collect();
+    if known.is_empty() {
+        "none is defined yet".to_string()
+    } else {
+        format!("defined: {}", known.join(", "))
+    }
 }
 
 #[cfg(test)]

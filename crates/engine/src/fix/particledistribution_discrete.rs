@@ -48,17 +48,8 @@ pub fn parse(
             "ID of template {k} of {n} (a fix particletemplate/sphere)"
         ))?;
         let t = w.insertion.template(&tw.text).ok_or_else(|| {
-            let known: Vec<&str> = w
-                .insertion
-                .templates
-                .iter()
-                .map(|t| t.id.as_str())
-                .collect();
-            let hint = if known.is_empty() {
-                "none is defined yet".to_string()
-            } else {
-                format!("defined: {}", known.join(", "))
-            };
+            let hint =
+                super::insertion::known_ids(w.insertion.templates.iter().map(|t| t.id.as_str()));
             InputError::at(
                 tw.span.clone(),
                 format!(
