@@ -196,18 +196,8 @@ impl Fix for InsertPack {
         }
         self.next = self.c.every.map(|e| w.step + e);
         let n = self.missing(w);
-        let b = insertion::insert_batch(&mut self.c, &mut self.rng, w, n)?;
-        self.total += b.inserted;
-        self.total_mass += b.mass;
-        if self.c.verbose {
-            let lines =
-                insertion::report(&self.c.header.id, &b, w.step, self.total, self.total_mass);
-            w.notes.extend(lines);
-        }
-        if b.inserted < b.requested {
-            let msg = insertion::short_warning(&self.c.header.id, &b, w.step, self.c.maxattempt);
-            w.warnings.push(msg);
-        }
+        let totals = (&mut self.total, &mut self.total_mass);
+        insertion::insert_counted(&mut self.c, &mut self.rng, w, n, totals, true)?;
         Ok(())
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {

@@ -252,18 +252,8 @@ impl Fix for InsertRateRegion {
                 insertion::fmt_f(per)
             ));
         }
-        let b = insertion::insert_batch(&mut self.c, &mut self.rng, w, n)?;
-        self.total += b.inserted;
-        self.total_mass += b.mass;
-        if self.c.verbose && n > 0 {
-            let lines =
-                insertion::report(&self.c.header.id, &b, w.step, self.total, self.total_mass);
-            w.notes.extend(lines);
-        }
-        if b.inserted < b.requested {
-            let msg = insertion::short_warning(&self.c.header.id, &b, w.step, self.c.maxattempt);
-            w.warnings.push(msg);
-        }
+        let totals = (&mut self.total, &mut self.total_mass);
+        insertion::insert_counted(&mut self.c, &mut self.rng, w, n, totals, false)?;
         if self.ntotal.is_some_and(|t| self.total >= t) {
             self.next = None;
         }

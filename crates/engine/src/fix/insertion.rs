@@ -978,6 +978,31 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
     Ok(batch)
 }
 
+/// Insert `n` particles, add them to `total` / `total_mass`, and queue the report (with
+/// `verbose`, and only for a non-empty batch unless `report_empty`) and the warning for a
+/// batch that fell short. Shared by the insertion fixes.
+pub fn insert_counted(
+    c: &mut Common,
+    rng: &mut Rand,
+    w: &mut World,
+    n: usize,
+    (total, total_mass): (&mut usize, &mut f64),
+    report_empty: bool,
+) -> Result<()> {
+    let b = insert_batch(c, rng, w, n)?;
+    *total += b.inserted;
+    *total_mass += b.mass;
+    if c.verbose && (n > 0 || report_empty) {
+        let lines = report(&c.header.id, &b, w.step, *total, *total_mass);
+        w.notes.extend(lines);
+    }
+    if b.inserted < b.requested {
+        let msg = short_warning(&c.header.id, &b, w.step, c.maxattempt);
+        w.warnings.push(msg);
+    }
+    Ok(())
+}
+
 /// The two lines LIGGGHTS prints after an insertion.
 pub fn report(id: &str, b: &Batch, step: i64, total: usize, total_mass: f64) -> [String; 2] {
     [
