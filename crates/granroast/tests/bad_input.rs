@@ -10,6 +10,7 @@
 //! echoed line and that the carets underline exactly the marked word.
 
 mod common;
+use common::DATA_TWO;
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -40,27 +41,6 @@ fix integr all nve/sphere";
 /// Heat materials (2 lines).
 const HEAT: &str = "fix k all property/global thermalConductivity peratomtype 10 2
 fix c all property/global thermalCapacity peratomtype 10 8";
-
-/// Two spheres of two materials, about to collide.
-const DATA_TWO: &str = "LIGGGHTS data file: two spheres
-
-2 atoms
-2 atom types
-
--0.05 0.05 xlo xhi
--0.05 0.05 ylo yhi
--0.05 0.05 zlo zhi
-
-Atoms
-
-1 1 0.010 2500 0.0 0.0 0.0
-2 2 0.008 7800 0.0095 0.001 0.0005
-
-Velocities
-
-1 1.0 0.2 0.0 0.0 0.0 10.0
-2 -0.5 0.0 0.1 5.0 0.0 0.0
-";
 
 /// One error case: a name, the script (with `{P}`, `{M}`, `{H}` for
 /// [`PRE`], [`MAT`], [`HEAT`]), extra files, and a substring of the message.

@@ -6,31 +6,10 @@
 
 mod common;
 
-use common::granroast;
+use common::{granroast, DATA_TWO};
 use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
-
-/// Two spheres of two materials.
-const DATA_TWO: &str = "two spheres
-
-2 atoms
-2 atom types
-
--0.05 0.05 xlo xhi
--0.05 0.05 ylo yhi
--0.05 0.05 zlo zhi
-
-Atoms
-
-1 1 0.010 2500 0.0 0.0 0.0
-2 2 0.008 7800 0.0095 0.001 0.0005
-
-Velocities
-
-1 1.0 0.2 0.0 0.0 0.0 10.0
-2 -0.5 0.0 0.1 5.0 0.0 0.0
-";
 
 /// A box with the two spheres, materials and a contact model.
 const SETUP: &str = "atom_style granular

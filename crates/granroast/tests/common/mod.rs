@@ -6,6 +6,27 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// Two spheres of two materials about to collide (the data file of tests/data/reference/two_spheres).
+pub const DATA_TWO: &str = "LIGGGHTS data file: two spheres
+
+2 atoms
+2 atom types
+
+-0.05 0.05 xlo xhi
+-0.05 0.05 ylo yhi
+-0.05 0.05 zlo zhi
+
+Atoms
+
+1 1 0.010 2500 0.0 0.0 0.0
+2 2 0.008 7800 0.0095 0.001 0.0005
+
+Velocities
+
+1 1.0 0.2 0.0 0.0 0.0 10.0
+2 -0.5 0.0 0.1 5.0 0.0 0.0
+";
+
 /// The repository's tests/data folder.
 pub fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data")
