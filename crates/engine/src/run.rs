@@ -216,12 +216,19 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
 
 /// The `run` command.
 pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
+    let result = run_steps(sim, opts, span);
+    sim.thermo.run_steps = None;
+    result
+}
+
+fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     init(sim, span)?;
     sim.world.timers.reset();
     let builds_before = sim.world.neighbor.builds;
     sim.world.neighbor.dangerous = 0;
     sim.thermo.run_start = Some(Instant::now());
     sim.thermo.run_first_step = sim.world.step;
+    sim.thermo.run_steps = Some((sim.world.step, sim.world.step + opts.steps));
     sim.log.line("Setting up run ...");
     // setup
     pre_exchange(sim).map_err(|e| e.or_at(span))?;

@@ -404,3 +404,60 @@ fn help_option() {
         }
     }
 }
+
+#[test]
+fn run_progress_functions() {
+    // ramp, vdisplace, swiggle and cwiggle follow the run's progress (LAMMPS definitions)
+    let script = format!(
+        "{}timestep 0.001\n\
+         variable r equal ramp(2,4)\nvariable d equal vdisplace(1,3)\n\
+         variable s equal swiggle(0,2,0.04)\nvariable c equal cwiggle(0,2,0.04)\n\
+         thermo_style custom step v_r v_d v_s v_c\nthermo_modify format float %.12g\nthermo 10\nrun 20\n",
+        "atom_style granular\nunits si\nread_data data.two\n"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("in.x"), script).unwrap();
+    std::fs::write(dir.path().join("data.two"), DATA_TWO).unwrap();
+    let out = granroast(dir.path(), &["-in", "in.x", "-log", "none"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let row = |step: &str| -> Vec<f64> {
+        text.lines()
+            .find(|l| l.split_whitespace().next() == Some(step))
+            .unwrap_or_else(|| panic!("no thermo row {step}: {text}"))
+            .split_whitespace()
+            .skip(1)
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let pi = std::f64::consts::PI;
+    for (step, n) in [("0", 0.0), ("10", 10.0), ("20", 20.0)] {
+        let r = row(step);
+        let t = n * 0.001;
+        let expect = [
+            2.0 + 2.0 * n / 20.0,
+            1.0 + 3.0 * t,
+            2.0 * (2.0 * pi * t / 0.04).sin(),
+            2.0 * (1.0 - (2.0 * pi * t / 0.04).cos()),
+        ];
+        for (a, b) in r.iter().zip(expect) {
+            assert!((a - b).abs() < 1e-10, "step {step}: {r:?} vs {expect:?}");
+        }
+    }
+    // outside a run they are an error
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("in.y"),
+        "units si\nvariable r equal ramp(0,1)\nprint \"$(v_r)\"\n",
+    )
+    .unwrap();
+    let out = granroast(dir.path(), &["-in", "in.y", "-log", "none"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("ramp() can only be evaluated during a run")
+    );
+}

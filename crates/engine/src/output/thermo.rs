@@ -29,6 +29,8 @@ pub struct Thermo {
     pub run_start: Option<std::time::Instant>,
     /// Step at which the current run started (for `elapsed`).
     pub run_first_step: i64,
+    /// First and last step of the run in progress (for ramp() and the wiggles); None between runs.
+    pub run_steps: Option<(i64, i64)>,
 }
 
 impl Default for Thermo {
@@ -42,6 +44,7 @@ impl Default for Thermo {
             column_formats: Vec::new(),
             run_start: None,
             run_first_step: 0,
+            run_steps: None,
         }
     }
 }
@@ -296,8 +299,62 @@ pub fn group_function(
             let it = members(g).map(|i| p.x[i][d]);
             Ok(if hi { it.fold(f64::NEG_INFINITY, f64::max) } else { it.fold(f64::INFINITY, f64::min) })
         }
+        "ramp" | "vdisplace" | "swiggle" | "cwiggle" => time_function(sim, func, args),
         _ => Err(format!(
-            "unknown function '{func}()': granroast has sqrt exp ln log abs sin cos tan asin acos atan atan2 floor ceil round min max and the group functions count mass ke xcm vcm bound"
+            "unknown function '{func}()': granroast has sqrt exp ln log abs sin cos tan asin acos atan atan2 floor ceil round min max, ramp vdisplace swiggle cwiggle, and the group functions count mass ke xcm vcm bound"
         )),
     }
+}
+
+/// The LAMMPS functions of the run's progress, with `n` = steps since the run started:
+///
+/// ```text
+/// ramp(x, y)         x + (y - x) n / (run length)
+/// vdisplace(x, y)    x + y dt n
+/// swiggle(x, y, T)   x + y sin(2 pi n dt / T)
+/// cwiggle(x, y, T)   x + y (1 - cos(2 pi n dt / T))
+/// ```
+fn time_function(sim: &Simulation, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
+    let want = if matches!(func, "ramp" | "vdisplace") {
+        2
+    } else {
+        3
+    };
+    if args.len() != want {
+        return Err(format!(
+            "{func}() takes {want} arguments, found {}",
+            args.len()
+        ));
+    }
+    let Some((start, stop)) = sim.thermo.run_steps else {
+        return Err(format!("{func}() can only be evaluated during a run"));
+    };
+    let vals: Vec<f64> = args
+        .iter()
+        .map(|a| sim.evaluate(a, None).map_err(|e| e.message))
+        .collect::<std::result::Result<_, _>>()?;
+    let n = (sim.world.step - start) as f64;
+    let dt = sim.world.dt;
+    Ok(match func {
+        "ramp" => {
+            let len = (stop - start) as f64;
+            if len > 0.0 {
+                vals[0] + (vals[1] - vals[0]) * n / len
+            } else {
+                vals[0]
+            }
+        }
+        "vdisplace" => vals[0] + vals[1] * dt * n,
+        _ => {
+            if vals[2] == 0.0 {
+                return Err(format!("{func}(): the period must not be 0"));
+            }
+            let arg = 2.0 * std::f64::consts::PI * n * dt / vals[2];
+            if func == "swiggle" {
+                vals[0] + vals[1] * arg.sin()
+            } else {
+                vals[0] + vals[1] * (1.0 - arg.cos())
+            }
+        }
+    })
 }
