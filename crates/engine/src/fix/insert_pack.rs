@@ -201,11 +201,7 @@ impl Fix for InsertPack {
         Ok(())
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
-        match index {
-            1 => Some(self.total as f64),
-            2 => Some(self.total_mass),
-            _ => None,
-        }
+        insertion::totals_vector(self.total, self.total_mass, index)
     }
 }
 
@@ -214,23 +210,14 @@ mod tests {
     use crate::output::Log;
     use crate::Simulation;
 
-    const SETUP: &str = "
-units si
-region reg block 0 0.1 0 0.1 0 0.1 units box
-create_box 1 reg
-neighbor 0.002 bin
-fix m1 all property/global youngsModulus peratomtype 5.e6
-fix m2 all property/global poissonsRatio peratomtype 0.45
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.7
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.05
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-5
-fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.01
+    const SETUP: &str = concat!(
+        crate::fix::insertion::TEST_BOX!(),
+        "fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.01
 fix pts2 all particletemplate/sphere 15485867 atom_type 1 density constant 2500 radius constant 0.005
 fix pdd1 all particledistribution/discrete 15485867 2 pts1 0.5 pts2 0.5
 region ins block 0 0.1 0 0.1 0 0.1
-";
+"
+    );
 
     fn sim(extra: &str) -> Result<Simulation, crate::InputError> {
         let mut s = Simulation::new(1, Log::capture());

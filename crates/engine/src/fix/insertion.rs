@@ -978,6 +978,37 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
     Ok(batch)
 }
 
+/// The global vector of the insertion fixes: [1] particles inserted so far, [2] their mass.
+pub fn totals_vector(total: usize, total_mass: f64, index: usize) -> Option<f64> {
+    match index {
+        1 => Some(total as f64),
+        2 => Some(total_mass),
+        _ => None,
+    }
+}
+
+/// The box, materials and contact model the insertion fixes' unit tests start from.
+#[cfg(test)]
+macro_rules! test_box {
+    () => {
+        "
+units si
+region reg block 0 0.1 0 0.1 0 0.1 units box
+create_box 1 reg
+neighbor 0.002 bin
+fix m1 all property/global youngsModulus peratomtype 5.e6
+fix m2 all property/global poissonsRatio peratomtype 0.45
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.7
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.05
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-5
+"
+    };
+}
+#[cfg(test)]
+pub(crate) use test_box as TEST_BOX;
+
 /// Insert `n` particles, add them to `total` / `total_mass`, and queue the report (with
 /// `verbose`, and only for a non-empty batch unless `report_empty`) and the warning for a
 /// batch that fell short. Shared by the insertion fixes.
