@@ -1,0 +1,288 @@
+//! The contact pass: one loop over the pair list computing, for every pair in
+//! contact, the force, the torques and (when a heat model is active) the heat
+//! flow, from the same geometry.
+//!
+//! # Order of the additions, and threads
+//!
+//! Every particle receives the contributions of its pairs in list order (the
+//! list is sorted by its first particle). That order fixes the rounding, so
+//! it is kept whatever the number of threads, and the result is the same to
+//! the bit for any thread count:
+//!
+//! * one thread ([`compute`]) evaluates the pairs in list order and adds each
+//!   to both particles;
+//! * with T threads ([`partition`]) the particles are cut into T contiguous
+//!   index ranges and the list into the T segments whose first particle lies
+//!   in each range. A pair whose second particle lies in another range is a
+//!   *cross* pair. The cross pairs are evaluated first (in parallel, on a copy
+//!   of their history); then each thread, for the particles of its range
+//!   only, adds the cross pairs of the earlier segments, evaluates and adds
+//!   its own segment (writing its pairs' history), and adds the cross pairs
+//!   of the later segments: the contributions of every pair in list order.
+//!
+//! # Kernels
+//!
+//! `model hertz` without cohesion or rolling friction (with any tangential
+//! model) is evaluated by the batched SIMD kernel ([`batch`]); every other
+//! model by the scalar models of [`crate::contact`] ([`PairEval`]). Both give
+//! the same bits for the same pair.
+
+mod accumulate;
+mod batch;
+mod kernel;
+mod partition;
+
+use crate::contact::{ContactForces, ContactModel, MaterialTable, PairContact};
+use crate::heat::Conduction;
+use crate::particles::Particles;
+use crate::world::World;
+use accumulate::{Accumulator, HeatCols, HeatData};
+use kernel::{Block, Kernel};
+
+/// One pair's contribution (zero when not in contact).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PairResult {
+    /// Force on the first particle (the second gets the negative).
+    pub force: [f64; 3],
+    /// Torque on the first particle.
+    pub torque_i: [f64; 3],
+    /// Torque on the second particle.
+    pub torque_j: [f64; 3],
+    /// Heat flow into the first particle (W); the second gets the negative.
+    pub heat: f64,
+    /// Contact area used for conduction (store_contact_data).
+    pub area: f64,
+    /// Conductance of the contact (W/K).
+    pub conductance: f64,
+    /// Whether the pair touches.
+    pub touching: bool,
+    /// Whether the pair conducted heat.
+    pub conducting: bool,
+}
+
+/// Scratch space of the contact pass, kept between steps (no allocation in the step).
+#[derive(Default)]
+pub struct ContactScratch {
+    /// Lane buffers of the batched kernel, one per thread.
+    blocks: Vec<Block>,
+    /// The thread partition of the current pair list.
+    partition: partition::Partition,
+}
+
+/// What evaluating a pair needs, borrowed from the world (read-only columns).
+struct PairEval<'a> {
+    x: &'a [[f64; 3]],
+    v: &'a [[f64; 3]],
+    omega: &'a [[f64; 3]],
+    radius: &'a [f64],
+    rmass: &'a [f64],
+    mask: &'a [u32],
+    kind: &'a [usize],
+    model: &'a ContactModel,
+    mat: &'a MaterialTable,
+    cond: Option<&'a Conduction>,
+    temp: Option<&'a [f64]>,
+    frozen: u32,
+    dt: f64,
+    update_history: bool,
+}
+
+impl PairEval<'_> {
+    #[inline(always)]
+    /// The pair's contribution, None when the two do not touch.
+    fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> Option<PairResult> {
+        let p = self;
+        let (i, j) = (pr[0] as usize, pr[1] as usize);
+        let (xi, xj) = (p.x[i], p.x[j]);
+        let delta = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
+        let radsum = p.radius[i] + p.radius[j];
+        if rsq >= radsum * radsum {
+            // LIGGGHTS 3.8.0 keeps the history of a pair that separated until the
+            // next neighbor rebuild (see neighbor::Neighbor::build)
+            return None;
+        }
+        let c = PairContact {
+            delta,
+            rsq,
+            radi: p.radius[i],
+            radj: p.radius[j],
+            massi: p.rmass[i],
+            massj: p.rmass[j],
+            frozen_i: p.mask[i] & self.frozen != 0,
+            frozen_j: p.mask[j] & self.frozen != 0,
+            vi: p.v[i],
+            vj: p.v[j],
+            omegai: p.omega[i],
+            omegaj: p.omega[j],
+            typei: p.kind[i] - 1,
+            typej: p.kind[j] - 1,
+            dt: self.dt,
+            update_history: self.update_history,
+        };
+        let ContactForces {
+            force_i,
+            torque_i,
+            torque_j,
+            ..
+        } = self.model.pair(self.mat, &c, hist);
+        let mut res = PairResult {
+            force: force_i,
+            torque_i,
+            torque_j,
+            touching: true,
+            ..PairResult::default()
+        };
+        if let (Some(cond), Some(temp)) = (self.cond, self.temp) {
+            if (p.mask[i] | p.mask[j]) & cond.group != 0 {
+                let r = rsq.sqrt();
+                let area = cond.pair_area(r, p.radius[i], p.radius[j], c.typei, c.typej);
+                let hc = cond.pair_conductance(area, c.typei, c.typej);
+                res.heat = hc * (temp[j] - temp[i]);
+                res.area = area;
+                res.conductance = hc;
+                res.conducting = true;
+            }
+        }
+        Some(res)
+    }
+}
+
+impl<'a> PairEval<'a> {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        p: &'a Particles,
+        model: &'a ContactModel,
+        mat: &'a MaterialTable,
+        cond: Option<&'a Conduction>,
+        temp: Option<&'a [f64]>,
+        frozen: u32,
+        dt: f64,
+        update_history: bool,
+    ) -> Self {
+        PairEval {
+            x: &p.x,
+            v: &p.v,
+            omega: &p.omega,
+            radius: &p.radius,
+            rmass: &p.rmass,
+            mask: &p.mask,
+            kind: &p.kind,
+            model,
+            mat,
+            cond,
+            temp,
+            frozen,
+            dt,
+            update_history,
+        }
+    }
+}
+
+/// Below this many pairs the pass runs on one thread whatever the thread count.
+const MIN_PARALLEL_PAIRS: usize = 4096;
+
+/// Compute all particle-particle contacts and add their forces, torques and heat flows.
+///
+/// `update_history` is false for the setup force computation before the first step (as LIGGGHTS).
+pub fn compute(
+    w: &mut World,
+    scratch: &mut ContactScratch,
+    pool: &rayon::ThreadPool,
+    update_history: bool,
+) {
+    compute_with(w, scratch, pool, update_history, None);
+}
+
+/// [`compute`], with the kernel forced (`Some(false)`: scalar) for the tests.
+fn compute_with(
+    w: &mut World,
+    scratch: &mut ContactScratch,
+    pool: &rayon::ThreadPool,
+    update_history: bool,
+    batched: Option<bool>,
+) {
+    let Some(pair) = w.pair.as_ref() else {
+        return;
+    };
+    let Some(mat) = pair.material.as_ref() else {
+        return;
+    };
+    let cond = w
+        .conduction
+        .as_ref()
+        .filter(|c| c.enabled && update_history);
+    let heat_cols = cond.map(|c| HeatCols {
+        flux: c.flux,
+        dirflux: c.dirflux,
+        conductance: c.conductance,
+        data: c.contact_data,
+    });
+    let list = &mut w.neighbor.list;
+    let hl = list.hist_len;
+    let threads = if list.pairs.len() >= MIN_PARALLEL_PAIRS {
+        w.threads.max(1)
+    } else {
+        1
+    };
+    if scratch.blocks.len() < threads {
+        scratch.blocks.resize_with(threads, Block::default);
+    }
+    let p = &mut w.particles;
+    let mut heat = HeatData::take(p, heat_cols);
+    let mut f = std::mem::take(&mut p.f);
+    let mut torque = std::mem::take(&mut p.torque);
+    {
+        let temp = cond.map(|c| p.values(c.temp));
+        let ev = PairEval::new(
+            p,
+            &pair.model,
+            mat,
+            cond,
+            temp,
+            w.frozen_bits,
+            w.dt,
+            update_history,
+        );
+        let kernel = match batched {
+            Some(false) => Kernel::Scalar,
+            _ => Kernel::choose(&ev, hl),
+        };
+        let out = Accumulator::new(&mut f, &mut torque, heat.as_mut(), ev.x);
+        if threads > 1 {
+            let part = &mut scratch.partition;
+            part.update(w.neighbor.builds, &list.pairs, p.len(), threads);
+            partition::run(
+                &ev,
+                kernel,
+                part,
+                &mut scratch.blocks[..threads],
+                out,
+                &list.pairs,
+                &mut list.history,
+                hl,
+                pool,
+            );
+        } else {
+            let mut out = out;
+            kernel::run(
+                &ev,
+                kernel,
+                &mut scratch.blocks[0],
+                &list.pairs,
+                &mut list.history,
+                hl,
+                true,
+                &mut |_, pr, r| out.add(pr, r),
+            );
+        }
+    }
+    p.f = f;
+    p.torque = torque;
+    if let (Some(h), Some(cols)) = (heat, heat_cols) {
+        h.put(p, cols);
+    }
+}
+
+#[cfg(test)]
+mod tests;

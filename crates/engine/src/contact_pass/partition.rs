@@ -1,0 +1,292 @@
+//! The contact pass on several threads, bit-identical to one thread.
+//!
+//! The particles are cut into `T` contiguous index ranges `R_t`, chosen so that
+//! the list segments `S_t` (the pairs whose first particle is in `R_t`; the
+//! list is sorted by first particle) hold about the same number of pairs. A
+//! pair of `S_t` whose second particle is outside `R_t` is a cross pair.
+//!
+//! 1. The cross pairs are evaluated, in parallel, on a copy of their history
+//!    (results only).
+//! 2. Thread t then adds, to the particles of `R_t` only: the cross pairs of
+//!    the segments before `S_t` whose second particle is in `R_t`, in list
+//!    order; its own segment, evaluated in order with the history written
+//!    back (a cross pair of `S_t` is evaluated again, from the same history,
+//!    to the same bits, and only its first particle's side is added here);
+//!    then the cross pairs of the later segments.
+//!
+//! Every particle so receives the contributions of all its pairs in list
+//! order, as with one thread. The partition depends only on the list, so it
+//! is rebuilt only when the list is.
+
+use super::accumulate::Accumulator;
+use super::kernel::{self, Block, Kernel};
+use super::{PairEval, PairResult};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::RwLock;
+use std::time::{Duration, Instant};
+
+/// The thread partition of one pair list.
+#[derive(Default)]
+pub(super) struct Partition {
+    /// (neighbor builds, pairs, particles, threads) it was made for.
+    stamp: (u64, usize, usize, usize),
+    /// Particle range bounds, `T + 1` values from 0 to all particles.
+    bounds: Vec<usize>,
+    /// List segment bounds, `T + 1` values from 0 to all pairs.
+    segments: Vec<usize>,
+    /// The cross pairs, in list order, and their list positions.
+    cross_pairs: Vec<[u32; 2]>,
+    cross_pos: Vec<usize>,
+    /// For each range: the cross pairs (indices into `cross_pairs`) of earlier
+    /// segments, then of later segments, whose second particle it holds.
+    before: Vec<Vec<u32>>,
+    after: Vec<Vec<u32>>,
+    /// Per step: a copy of the cross pairs' history, and their results.
+    cross_hist: Vec<f64>,
+    cross_results: Vec<PairResult>,
+}
+
+impl Partition {
+    /// Make the partition for `pairs` over `nparticles` particles and `threads` threads,
+    /// unless the current one was made for the same list.
+    pub fn update(&mut self, builds: u64, pairs: &[[u32; 2]], nparticles: usize, threads: usize) {
+        let stamp = (builds, pairs.len(), nparticles, threads);
+        if self.stamp == stamp && !self.bounds.is_empty() {
+            return;
+        }
+        self.stamp = stamp;
+        let n = pairs.len();
+        self.bounds.clear();
+        self.segments.clear();
+        self.bounds.push(0);
+        self.segments.push(0);
+        for t in 1..threads {
+            let b = pairs
+                .get(t * n / threads)
+                .map_or(nparticles, |p| p[0] as usize)
+                .max(*self.bounds.last().unwrap_or(&0));
+            self.bounds.push(b);
+            self.segments
+                .push(pairs.partition_point(|p| (p[0] as usize) < b));
+        }
+        self.bounds.push(nparticles);
+        self.segments.push(n);
+        self.cross_pairs.clear();
+        self.cross_pos.clear();
+        self.before = vec![Vec::new(); threads];
+        self.after = vec![Vec::new(); threads];
+        for t in 0..threads {
+            let (lo, hi) = (self.bounds[t], self.bounds[t + 1]);
+            for k in self.segments[t]..self.segments[t + 1] {
+                let j = pairs[k][1] as usize;
+                if j >= lo && j < hi {
+                    continue;
+                }
+                let owner = self.bounds.partition_point(|&b| b <= j) - 1;
+                let c = self.cross_pairs.len() as u32;
+                if owner > t {
+                    self.before[owner].push(c);
+                } else {
+                    self.after[owner].push(c);
+                }
+                self.cross_pairs.push(pairs[k]);
+                self.cross_pos.push(k);
+            }
+        }
+    }
+}
+
+/// Run the contact pass on `blocks.len()` threads (the pool has one worker fewer: this
+/// thread is the other), adding into `out` (which is split by the partition's ranges).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn run(
+    ev: &PairEval<'_>,
+    kernel: Kernel,
+    part: &mut Partition,
+    blocks: &mut [Block],
+    out: Accumulator<'_>,
+    pairs: &[[u32; 2]],
+    history: &mut [f64],
+    hl: usize,
+    pool: &rayon::ThreadPool,
+) {
+    let threads = blocks.len();
+    let ncross = part.cross_pairs.len();
+    part.cross_hist.clear();
+    for &k in &part.cross_pos {
+        part.cross_hist
+            .extend_from_slice(&history[k * hl..(k + 1) * hl]);
+    }
+    part.cross_results.clear();
+    part.cross_results.resize(ncross, PairResult::default());
+
+    // each task t: its share of the cross pairs (step 1), then its range (step 2)
+    let per = ncross.div_ceil(threads).max(1);
+    let mut res_rest = &mut part.cross_results[..];
+    let mut hist_rest = &mut part.cross_hist[..];
+    let mut cross_shares = Vec::with_capacity(threads);
+    let mut result_shares = Vec::with_capacity(threads);
+    for t in 0..threads {
+        let (lo, hi) = ((t * per).min(ncross), ((t + 1) * per).min(ncross));
+        let (res, r) = std::mem::take(&mut res_rest).split_at_mut(hi - lo);
+        let (hist, h) = std::mem::take(&mut hist_rest).split_at_mut((hi - lo) * hl);
+        res_rest = r;
+        hist_rest = h;
+        result_shares.push(RwLock::new(res));
+        cross_shares.push((hist, &part.cross_pairs[lo..hi]));
+    }
+    let accs = out.split(&part.bounds);
+    let mut hist_rest = history;
+    let mut tasks = Vec::with_capacity(threads);
+    for (t, ((acc, cross), block)) in accs
+        .into_iter()
+        .zip(cross_shares)
+        .zip(blocks.iter_mut())
+        .enumerate()
+    {
+        let (s0, s1) = (part.segments[t], part.segments[t + 1]);
+        let (h, rest) = std::mem::take(&mut hist_rest).split_at_mut((s1 - s0) * hl);
+        hist_rest = rest;
+        tasks.push((
+            Task {
+                t,
+                acc,
+                cross,
+                pairs: &pairs[s0..s1],
+                hist: h,
+                before: &part.before[t],
+                after: &part.after[t],
+            },
+            block,
+        ));
+    }
+    let cross_pairs = &part.cross_pairs;
+    let arrived = AtomicUsize::new(0);
+    let shares = &result_shares;
+    in_parallel(pool, tasks, |task, block| {
+        let Task {
+            t,
+            mut acc,
+            cross: (chist, cpairs),
+            pairs,
+            hist,
+            before,
+            after,
+        } = task;
+        // 1. this task's share of the cross pairs, on the copy of their history
+        {
+            let mut res = shares[t].write().unwrap_or_else(|e| e.into_inner());
+            kernel::run(
+                ev,
+                kernel,
+                block,
+                cpairs,
+                chist,
+                hl,
+                false,
+                &mut |k, _, r| {
+                    res[k] = *r;
+                },
+            );
+        }
+        spin_barrier(&arrived, threads);
+        let results: Vec<_> = shares
+            .iter()
+            .map(|s| s.read().unwrap_or_else(|e| e.into_inner()))
+            .collect();
+        let result = |c: u32| &results[c as usize / per][c as usize % per];
+        // 2. earlier cross pairs, the own segment, later cross pairs
+        for &c in before {
+            acc.add(cross_pairs[c as usize], result(c));
+        }
+        kernel::run(ev, kernel, block, pairs, hist, hl, true, &mut |_, pr, r| {
+            acc.add(pr, r);
+        });
+        for &c in after {
+            acc.add(cross_pairs[c as usize], result(c));
+        }
+    });
+}
+
+/// What one thread does in [`run`].
+struct Task<'a, 'b> {
+    t: usize,
+    acc: Accumulator<'a>,
+    cross: (&'b mut [f64], &'b [[u32; 2]]),
+    pairs: &'b [[u32; 2]],
+    hist: &'b mut [f64],
+    before: &'b [u32],
+    after: &'b [u32],
+}
+
+/// Wait until `n` threads have arrived here (spinning: a sleeping thread can take
+/// longer to wake than the whole wait).
+fn spin_barrier(arrived: &AtomicUsize, n: usize) {
+    arrived.fetch_add(1, Ordering::AcqRel);
+    let mut spins = 0u32;
+    while arrived.load(Ordering::Acquire) < n {
+        spin(&mut spins);
+    }
+}
+
+/// One round of a spin wait; yields the CPU after a while (more threads than cores).
+#[inline]
+fn spin(spins: &mut u32) {
+    *spins = spins.wrapping_add(1);
+    if *spins < 1 << 14 {
+        std::hint::spin_loop();
+    } else {
+        std::thread::yield_now();
+    }
+}
+
+/// How long a pool worker keeps spinning for the next pass before it may sleep.
+const KEEP_WARM: Duration = Duration::from_millis(3);
+
+/// Counts the passes; a worker kept warm stops spinning when it changes.
+static PASSES: AtomicU64 = AtomicU64::new(0);
+
+/// Run `job` on every task, the first on this thread and the others on the pool, and
+/// wait for all of them by spinning. Afterwards the workers spin for [`KEEP_WARM`], so
+/// that the next pass (usually one time step later) finds them awake.
+fn in_parallel<T: Send, B: Send>(
+    pool: &rayon::ThreadPool,
+    tasks: Vec<(T, &mut B)>,
+    job: impl Fn(T, &mut B) + Sync,
+) {
+    let pass = PASSES.fetch_add(1, Ordering::SeqCst) + 1;
+    let mut all = tasks.into_iter();
+    let first = all.next();
+    let done = AtomicUsize::new(0);
+    let mut spawned = 0;
+    pool.in_place_scope(|scope| {
+        for (t, b) in all {
+            let (job, done) = (&job, &done);
+            spawned += 1;
+            scope.spawn(move |_| {
+                job(t, b);
+                done.fetch_add(1, Ordering::Release);
+            });
+        }
+        if let Some((t, b)) = first {
+            job(t, b);
+        }
+        let mut spins = 0u32;
+        while done.load(Ordering::Acquire) < spawned {
+            spin(&mut spins);
+        }
+    });
+    for _ in 0..pool.current_num_threads() {
+        pool.spawn(move || {
+            let start = Instant::now();
+            let mut spins = 0u32;
+            while PASSES.load(Ordering::Relaxed) == pass {
+                std::hint::spin_loop();
+                spins += 1;
+                if spins.is_multiple_of(1024) && start.elapsed() > KEEP_WARM {
+                    break;
+                }
+            }
+        });
+    }
+}

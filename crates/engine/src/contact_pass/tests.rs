@@ -1,0 +1,223 @@
+//! The batched kernel and the partitioned passes give the bits of the scalar
+//! one-thread pass: forces, torques, every heat column and the contact
+//! history, for random dense packings with sliding, frozen, non-conducting
+//! and two-material pairs, over several passes (so the history grows and
+//! contacts reach the Coulomb limit).
+
+use super::{compute_with, ContactScratch};
+use crate::output::Log;
+use crate::Simulation;
+
+/// A jittered lattice of overlapping spheres of two types with random
+/// velocities and spins (deterministic), as a LAMMPS data file.
+fn packing(n_side: usize, seed: u64) -> String {
+    let mut state = seed;
+    let mut rnd = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let spacing = 0.0095;
+    let l = spacing * (n_side as f64 + 1.0);
+    let mut atoms = String::new();
+    let mut vels = String::new();
+    let mut id = 0;
+    for i in 0..n_side {
+        for j in 0..n_side {
+            for k in 0..n_side {
+                id += 1;
+                let ty = if rnd() < 0.3 { 2 } else { 1 };
+                let d = if ty == 2 { 0.0096 } else { 0.0100 };
+                let p = |c: usize, r: f64| spacing * (c as f64 + 1.0) + 0.0008 * (r - 0.5);
+                let (x, y, z) = (p(i, rnd()), p(j, rnd()), p(k, rnd()));
+                atoms += &format!("{id} {ty} {d} 2500 {x} {y} {z}\n");
+                let mut v = || 2.0 * (rnd() - 0.5);
+                vels += &format!(
+                    "{id} {} {} {} {} {} {}\n",
+                    v(),
+                    v(),
+                    v(),
+                    300.0 * v(),
+                    300.0 * v(),
+                    300.0 * v()
+                );
+            }
+        }
+    }
+    format!(
+        "random packing\n\n{id} atoms\n2 atom types\n\n0 {l} xlo xhi\n0 {l} ylo yhi\n0 {l} zlo zhi\n\nAtoms\n\n{atoms}\nVelocities\n\n{vels}"
+    )
+}
+
+/// Set up the packing with `model` and heat keywords `heat` on `threads` threads.
+fn setup(data: &std::path::Path, model: &str, heat: &str, threads: usize) -> Simulation {
+    let mut sim = Simulation::new(threads, Log::capture());
+    let script = format!(
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
+         communicate single vel yes\nunits si\nread_data {data}\n\
+         neighbor 0.001 bin\nneigh_modify delay 0\n\
+         fix m1 all property/global youngsModulus peratomtype 5e6 1e7\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.45 0.3\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8\n\
+         fix m4 all property/global coefficientFriction peratomtypepair 2 0.05 0.3 0.3 0.02\n\
+         fix m5 all property/global youngsModulusOriginal peratomtype 5e7 1e8\n\
+         fix m6 all property/global characteristicVelocity scalar 2.0\n\
+         fix m7 all property/global coefficientRollingFriction peratomtypepair 2 0.1 0.1 0.1 0.1\n\
+         pair_style gran {model}\npair_coeff * *\ntimestep 1e-5\n\
+         fix ftco all property/global thermalConductivity peratomtype 10 2\n\
+         fix ftca all property/global thermalCapacity peratomtype 1000 800\n\
+         group one type 1\ngroup frozen id 5 17 40 41 42 99 100 101 300\n\
+         fix ht one heat/gran/conduction initial_temperature 300 store_contact_data yes {heat}\n\
+         fix fr frozen freeze\nrun 0\n\
+         set type 2 property/atom Temp 400\n",
+        data = data.display()
+    );
+    sim.run_script("in.pack", &script)
+        .unwrap_or_else(|e| panic!("set-up failed: {e}"));
+    sim
+}
+
+/// Everything the pass writes: forces, torques, history and the extra columns.
+fn state(sim: &Simulation) -> Vec<u64> {
+    let p = &sim.world.particles;
+    let mut out: Vec<u64> = Vec::new();
+    for v in p.f.iter().chain(p.torque.iter()) {
+        out.extend(v.iter().map(|x| x.to_bits()));
+    }
+    out.extend(sim.world.neighbor.list.history.iter().map(|x| x.to_bits()));
+    for c in &p.extra {
+        out.extend(c.data.iter().map(|x| x.to_bits()));
+    }
+    out
+}
+
+/// Run `passes` contact passes (forces cleared before each) and return the state after each.
+fn passes(sim: &mut Simulation, batched: bool, passes: usize) -> Vec<Vec<u64>> {
+    let mut scratch = ContactScratch::default();
+    (0..passes)
+        .map(|k| {
+            let w = &mut sim.world;
+            w.particles.f.iter_mut().for_each(|f| *f = [0.0; 3]);
+            w.particles.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
+            // the first pass as in set-up (no history update), then as in steps
+            compute_with(w, &mut scratch, &sim.pool, k > 0, Some(batched));
+            state(sim)
+        })
+        .collect()
+}
+
+#[test]
+fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
+    let dir = std::env::temp_dir().join(format!("granroast-pass-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("data.pack");
+    std::fs::write(&data, packing(18, 7)).unwrap();
+    let models = [
+        ("model hertz tangential history", ""),
+        ("model hertz tangential history", "area_correction yes"),
+        ("model hertz tangential history", "contact_area projection"),
+        (
+            "model hertz tangential history limitForce on",
+            "contact_area constant 1e-6",
+        ),
+        ("model hertz tangential history tangential_damping off", ""),
+        ("model hertz tangential no_history", ""),
+        ("model hertz tangential off", ""),
+        ("model hooke tangential history", ""),
+        ("model hertz tangential history rolling_friction cdt", ""),
+    ];
+    for (model, heat) in models {
+        let mut reference = setup(&data, model, heat, 1);
+        let npairs = reference.world.neighbor.list.pairs.len();
+        assert!(npairs > 2 * super::MIN_PARALLEL_PAIRS, "{npairs} pairs");
+        let want = passes(&mut reference, false, 6);
+        let touching = reference
+            .world
+            .particles
+            .f
+            .iter()
+            .filter(|f| f[0] != 0.0)
+            .count();
+        assert!(
+            touching > 1000,
+            "{model}: {touching} particles with a force"
+        );
+        for (threads, batched) in [(1, true), (2, true), (3, true), (2, false), (4, true)] {
+            let mut sim = setup(&data, model, heat, threads);
+            let got = passes(&mut sim, batched, 6);
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                let first = g.iter().zip(w).position(|(a, b)| a != b);
+                assert!(
+                    g.len() == w.len() && first.is_none(),
+                    "{model} {heat}: {threads} threads, batched {batched}, pass {k}: \
+                     first difference at value {first:?}"
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sliding_contacts_are_exercised() {
+    // the random packing must put some contacts at the Coulomb limit, or the
+    // test above would not cover the sliding lanes
+    let dir = std::env::temp_dir().join(format!("granroast-slide-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("data.pack");
+    std::fs::write(&data, packing(8, 3)).unwrap();
+    let mut sim = setup(&data, "model hertz tangential history", "", 1);
+    passes(&mut sim, true, 4);
+    let w = &sim.world;
+    let model = &w.pair.as_ref().unwrap().model;
+    let mat = w.pair.as_ref().unwrap().material.as_ref().unwrap();
+    let p = &w.particles;
+    let mut sliding = 0;
+    let mut sticking = 0;
+    for (k, pr) in w.neighbor.list.pairs.iter().enumerate() {
+        let (i, j) = (pr[0] as usize, pr[1] as usize);
+        let d: Vec<f64> = (0..3).map(|a| p.x[i][a] - p.x[j][a]).collect();
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let radsum = p.radius[i] + p.radius[j];
+        if rsq >= radsum * radsum {
+            continue;
+        }
+        let c = crate::contact::PairContact {
+            delta: [d[0], d[1], d[2]],
+            rsq,
+            radi: p.radius[i],
+            radj: p.radius[j],
+            massi: p.rmass[i],
+            massj: p.rmass[j],
+            vi: p.v[i],
+            vj: p.v[j],
+            omegai: p.omega[i],
+            omegaj: p.omega[j],
+            typei: p.kind[i] - 1,
+            typej: p.kind[j] - 1,
+            dt: w.dt,
+            update_history: true,
+            ..Default::default()
+        };
+        let mut h = w.neighbor.list.history[3 * k..3 * k + 3].to_vec();
+        let f = model.pair(mat, &c, &mut h).force_i;
+        // at the Coulomb limit |F_t| = mu |F_n|
+        let r = rsq.sqrt();
+        let en: Vec<f64> = d.iter().map(|x| x / r).collect();
+        let fnorm = f[0] * en[0] + f[1] * en[1] + f[2] * en[2];
+        let ft: Vec<f64> = (0..3).map(|a| f[a] - fnorm * en[a]).collect();
+        let ftmag = (ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]).sqrt();
+        let mu = mat.get(c.typei, c.typej).friction;
+        if (ftmag - mu * fnorm.abs()).abs() <= 1e-9 * ftmag {
+            sliding += 1;
+        } else {
+            sticking += 1;
+        }
+    }
+    assert!(
+        sliding > 20 && sticking > 20,
+        "{sliding} sliding, {sticking} sticking"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
