@@ -1,6 +1,7 @@
 //! Adding pair results to the particles: forces, torques and the heat columns,
 //! for the particles of one index range (all of them with one thread).
 
+use super::kernel::Lanes;
 use super::PairResult;
 use crate::particles::{Particles, PropId};
 
@@ -71,7 +72,6 @@ pub(super) struct Accumulator<'a> {
     f: &'a mut [[f64; 3]],
     torque: &'a mut [[f64; 3]],
     heat: Option<HeatSlices<'a>>,
-    x: &'a [[f64; 3]],
 }
 
 /// Cut `s` (with `width` values per particle, starting at particle `lo`) at the particle `bounds`.
@@ -91,7 +91,6 @@ impl<'a> Accumulator<'a> {
         f: &'a mut [[f64; 3]],
         torque: &'a mut [[f64; 3]],
         heat: Option<&'a mut HeatData>,
-        x: &'a [[f64; 3]],
     ) -> Self {
         let hi = f.len();
         Accumulator {
@@ -107,7 +106,6 @@ impl<'a> Accumulator<'a> {
                 area: &mut h.area,
                 data: h.data,
             }),
-            x,
         }
     }
 
@@ -115,7 +113,6 @@ impl<'a> Accumulator<'a> {
     pub fn split(self, bounds: &[usize]) -> Vec<Accumulator<'a>> {
         debug_assert_eq!((bounds[0], *bounds.last().unwrap_or(&0)), (0, self.hi));
         let n = bounds.len() - 1;
-        let x = self.x;
         let f = split(self.f, 1, bounds);
         let torque = split(self.torque, 1, bounds);
         let mut heat: Vec<Option<HeatSlices<'a>>> = match self.heat {
@@ -152,7 +149,6 @@ impl<'a> Accumulator<'a> {
                 f,
                 torque,
                 heat: h.take(),
-                x,
             })
             .collect()
     }
@@ -171,17 +167,17 @@ impl<'a> Accumulator<'a> {
         }
         let (i, j) = (pr[0] as usize, pr[1] as usize);
         if self.owns(i) {
-            self.add_side(i, j, false, r);
+            self.add_side(i, false, r);
         }
         if self.owns(j) {
-            self.add_side(j, i, true, r);
+            self.add_side(j, true, r);
         }
     }
 
     /// Add the contribution of a pair to one of its particles, `a` (`second`: it is the
-    /// pair's second particle; `b` is the other one).
+    /// pair's second particle).
     #[inline(always)]
-    fn add_side(&mut self, a: usize, b: usize, second: bool, r: &PairResult) {
+    fn add_side(&mut self, a: usize, second: bool, r: &PairResult) {
         let k = a - self.lo;
         let f = &mut self.f[k];
         let t = &mut self.torque[k];
@@ -202,11 +198,6 @@ impl<'a> Accumulator<'a> {
         if !r.conducting {
             return;
         }
-        let (xi, xj) = if second {
-            (self.x[b], self.x[a])
-        } else {
-            (self.x[a], self.x[b])
-        };
         let half = 0.5 * r.heat;
         if second {
             h.flux[k] -= r.heat;
@@ -214,12 +205,95 @@ impl<'a> Accumulator<'a> {
             h.flux[k] += r.heat;
         }
         for d in 0..3 {
-            h.dir[3 * k + d] += half * (xi[d] - xj[d]);
+            h.dir[3 * k + d] += half * r.delta[d];
         }
         h.g[k] += r.conductance;
         if h.data {
             h.count[k] += 1.0;
             h.area[k] += r.area;
+        }
+    }
+}
+
+impl super::kernel::Sink for Accumulator<'_> {
+    #[inline(always)]
+    fn take(&mut self, _k: usize, pr: [u32; 2], r: &PairResult) {
+        self.add(pr, r);
+    }
+
+    /// As [`Accumulator::add`] for each lane, straight from the lane arrays: the forces
+    /// and torques first, then the heat columns (each column still receives its
+    /// additions in list order, so the sums are the same).
+    #[inline(always)]
+    fn take_lanes(&mut self, pairs: &[[u32; 2]], lanes: &Lanes<'_>) {
+        let (lo, len) = (self.lo, self.hi - self.lo);
+        let (a, o) = (lanes.inputs, lanes.outputs);
+        let f = &mut self.f[..len];
+        let t = &mut self.torque[..len];
+        for (l, &k) in lanes.pos.iter().enumerate() {
+            let [i, j] = pairs[k as usize];
+            let force = [o.fx[l], o.fy[l], o.fz[l]];
+            let ii = (i as usize).wrapping_sub(lo);
+            if ii < len {
+                let (fi, ti) = (&mut f[ii], &mut t[ii]);
+                fi[0] += force[0];
+                fi[1] += force[1];
+                fi[2] += force[2];
+                ti[0] += o.tix[l];
+                ti[1] += o.tiy[l];
+                ti[2] += o.tiz[l];
+            }
+            let jj = (j as usize).wrapping_sub(lo);
+            if jj < len {
+                let (fj, tj) = (&mut f[jj], &mut t[jj]);
+                fj[0] -= force[0];
+                fj[1] -= force[1];
+                fj[2] -= force[2];
+                tj[0] += o.tjx[l];
+                tj[1] += o.tjy[l];
+                tj[2] += o.tjz[l];
+            }
+        }
+        let Some(h) = self.heat.as_mut() else {
+            return;
+        };
+        let flux = &mut h.flux[..len];
+        let dir = &mut h.dir[..3 * len];
+        let g = &mut h.g[..len];
+        let (count, area) = if h.data {
+            (&mut h.count[..len], &mut h.area[..len])
+        } else {
+            (&mut [][..], &mut [][..])
+        };
+        for (l, &k) in lanes.pos.iter().enumerate() {
+            if !lanes.conducting[l] {
+                continue;
+            }
+            let [i, j] = pairs[k as usize];
+            let q = o.heat[l];
+            let half = 0.5 * q;
+            let v = [half * a.dx[l], half * a.dy[l], half * a.dz[l]];
+            let hc = o.conductance[l];
+            for (p, sign) in [(i, 1.0), (j, -1.0)] {
+                let pp = (p as usize).wrapping_sub(lo);
+                if pp >= len {
+                    continue;
+                }
+                if sign > 0.0 {
+                    flux[pp] += q;
+                } else {
+                    flux[pp] -= q;
+                }
+                let d = &mut dir[3 * pp..3 * pp + 3];
+                d[0] += v[0];
+                d[1] += v[1];
+                d[2] += v[2];
+                g[pp] += hc;
+                if h.data {
+                    count[pp] += 1.0;
+                    area[pp] += o.area[l];
+                }
+            }
         }
     }
 }

@@ -5,6 +5,21 @@ use super::batch::{self, BatchModel, BlockParams, HeatMode, Inputs, Outputs, Uni
 use super::{PairEval, PairResult};
 use crate::heat::conductivity_factor;
 
+/// Where the results of [`run`] go, in list order.
+pub(super) trait Sink {
+    /// The result `r` of touching pair `pr`, the `k`-th of the run.
+    fn take(&mut self, k: usize, pr: [u32; 2], r: &PairResult);
+
+    /// The lanes of a block of the batched kernel (pairs of the run `pairs`), in order.
+    #[inline(always)]
+    fn take_lanes(&mut self, pairs: &[[u32; 2]], lanes: &Lanes<'_>) {
+        for (l, &k) in lanes.pos.iter().enumerate() {
+            let k = k as usize;
+            self.take(k, pairs[k], &lanes.result(l));
+        }
+    }
+}
+
 /// Which kernel evaluates the pairs.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Kernel {
@@ -63,7 +78,7 @@ pub(super) fn run(
     hist: &mut [f64],
     hl: usize,
     keep_history: bool,
-    sink: &mut impl FnMut(usize, [u32; 2], &PairResult),
+    sink: &mut impl Sink,
 ) {
     match kernel {
         Kernel::Scalar => {
@@ -77,7 +92,7 @@ pub(super) fn run(
                     ev.eval(pr, &mut copy[..hl])
                 };
                 if let Some(r) = r {
-                    sink(k, pr, &r);
+                    sink.take(k, pr, &r);
                 }
             }
         }
@@ -100,10 +115,11 @@ pub(super) fn run(
                 }
             }
             let uniform = uniform.is_some();
+            let cols = Columns::new(ev);
             let write = keep_history && model.has_history();
             block.n = 0;
             for (k, &pr) in pairs.iter().enumerate() {
-                if gather(ev, block, k, pr, hist, hl, uniform) && block.n == LANES {
+                if gather(ev, &cols, block, k, pr, hist, hl, uniform) && block.n == LANES {
                     scatter(params, block, pairs, hist, hl, write, sink);
                 }
             }
@@ -114,10 +130,43 @@ pub(super) fn run(
     }
 }
 
+/// The particle columns the gather reads, all cut to the same length (so that one
+/// index check per pair covers every column).
+struct Columns<'a> {
+    n: usize,
+    x: &'a [[f64; 3]],
+    v: &'a [[f64; 3]],
+    omega: &'a [[f64; 3]],
+    radius: &'a [f64],
+    rmass: &'a [f64],
+    mask: &'a [u32],
+    kind: &'a [usize],
+    temp: &'a [f64],
+}
+
+impl<'a> Columns<'a> {
+    fn new(ev: &PairEval<'a>) -> Self {
+        let n = ev.x.len();
+        Columns {
+            n,
+            x: &ev.x[..n],
+            v: &ev.v[..n],
+            omega: &ev.omega[..n],
+            radius: &ev.radius[..n],
+            rmass: &ev.rmass[..n],
+            mask: &ev.mask[..n],
+            kind: &ev.kind[..n],
+            temp: ev.temp.map_or(&[][..], |t| &t[..n]),
+        }
+    }
+}
+
 /// Put pair `k` into the next lane if it touches; false if it does not.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn gather(
     ev: &PairEval<'_>,
+    cols: &Columns<'_>,
     b: &mut Block,
     k: usize,
     pr: [u32; 2],
@@ -126,15 +175,16 @@ fn gather(
     uniform: bool,
 ) -> bool {
     let (i, j) = (pr[0] as usize, pr[1] as usize);
-    let (xi, xj) = (ev.x[i], ev.x[j]);
+    assert!(i < cols.n && j < cols.n, "pair ({i}, {j}) out of range");
+    let (xi, xj) = (cols.x[i], cols.x[j]);
     let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let (ri, rj) = (ev.radius[i], ev.radius[j]);
+    let (ri, rj) = (cols.radius[i], cols.radius[j]);
     let radsum = ri + rj;
     if rsq >= radsum * radsum {
         return false;
     }
-    let l = b.n;
+    let l = b.n & (LANES - 1);
     let a = &mut *b.inputs;
     a.dx[l] = d[0];
     a.dy[l] = d[1];
@@ -142,17 +192,18 @@ fn gather(
     a.rsq[l] = rsq;
     a.radi[l] = ri;
     a.radj[l] = rj;
-    let (mi, mj) = (ev.rmass[i], ev.rmass[j]);
+    let (mi, mj) = (cols.rmass[i], cols.rmass[j]);
     a.massi[l] = mi;
     a.massj[l] = mj;
-    let (fi, fj) = (ev.mask[i] & ev.frozen != 0, ev.mask[j] & ev.frozen != 0);
+    let (maski, maskj) = (cols.mask[i], cols.mask[j]);
+    let (fi, fj) = (maski & ev.frozen != 0, maskj & ev.frozen != 0);
     a.frozen[l] = if fi || fj { 1.0 } else { 0.0 };
     a.mfrozen[l] = if fj { mi } else { mj };
-    let (vi, vj) = (ev.v[i], ev.v[j]);
+    let (vi, vj) = (cols.v[i], cols.v[j]);
     a.vrx[l] = vi[0] - vj[0];
     a.vry[l] = vi[1] - vj[1];
     a.vrz[l] = vi[2] - vj[2];
-    let (wi, wj) = (ev.omega[i], ev.omega[j]);
+    let (wi, wj) = (cols.omega[i], cols.omega[j]);
     a.wix[l] = wi[0];
     a.wiy[l] = wi[1];
     a.wiz[l] = wi[2];
@@ -168,14 +219,14 @@ fn gather(
     let (ti, tj) = if uniform {
         (0, 0)
     } else {
-        let t = (ev.kind[i] - 1, ev.kind[j] - 1);
+        let t = (cols.kind[i] - 1, cols.kind[j] - 1);
         batch::set_coefficients(a, l, ev.mat, t.0, t.1);
         t
     };
-    let conducting = match (ev.cond, ev.temp) {
-        (Some(c), Some(temp)) if (ev.mask[i] | ev.mask[j]) & c.group != 0 => {
-            a.ti[l] = temp[i];
-            a.tj[l] = temp[j];
+    let conducting = match ev.cond {
+        Some(c) if (maski | maskj) & c.group != 0 => {
+            a.ti[l] = cols.temp[i];
+            a.tj[l] = cols.temp[j];
             if !uniform {
                 a.factor[l] = b.factors[ti * c.ntypes + tj];
                 if let Some(f) = &c.area_factor {
@@ -201,30 +252,53 @@ fn scatter(
     hist: &mut [f64],
     hl: usize,
     write: bool,
-    sink: &mut impl FnMut(usize, [u32; 2], &PairResult),
+    sink: &mut impl Sink,
 ) {
     batch::evaluate(params, &b.inputs, &mut b.outputs, b.n);
-    let o = &*b.outputs;
-    for l in 0..b.n {
-        let k = b.pos[l] as usize;
-        if write {
+    let lanes = Lanes {
+        inputs: &b.inputs,
+        outputs: &b.outputs,
+        pos: &b.pos[..b.n],
+        conducting: &b.conducting[..b.n],
+    };
+    if write {
+        for (l, &k) in lanes.pos.iter().enumerate() {
+            let k = k as usize;
             let h = &mut hist[k * hl..k * hl + 3];
-            h[0] = o.sx[l];
-            h[1] = o.sy[l];
-            h[2] = o.sz[l];
+            h[0] = lanes.outputs.sx[l];
+            h[1] = lanes.outputs.sy[l];
+            h[2] = lanes.outputs.sz[l];
         }
-        let conducting = b.conducting[l];
-        let r = PairResult {
+    }
+    sink.take_lanes(pairs, &lanes);
+    b.n = 0;
+}
+
+/// The evaluated lanes of a block, in list order.
+pub(super) struct Lanes<'a> {
+    pub inputs: &'a Inputs,
+    pub outputs: &'a Outputs,
+    /// Index in the run of pairs of each lane's pair.
+    pub pos: &'a [u32],
+    pub conducting: &'a [bool],
+}
+
+impl Lanes<'_> {
+    /// The result of lane `l`.
+    #[inline(always)]
+    pub fn result(&self, l: usize) -> PairResult {
+        let (a, o) = (self.inputs, self.outputs);
+        let conducting = self.conducting[l];
+        PairResult {
             force: [o.fx[l], o.fy[l], o.fz[l]],
             torque_i: [o.tix[l], o.tiy[l], o.tiz[l]],
             torque_j: [o.tjx[l], o.tjy[l], o.tjz[l]],
+            delta: [a.dx[l], a.dy[l], a.dz[l]],
             heat: if conducting { o.heat[l] } else { 0.0 },
             area: if conducting { o.area[l] } else { 0.0 },
             conductance: if conducting { o.conductance[l] } else { 0.0 },
             touching: true,
             conducting,
-        };
-        sink(k, pairs[k], &r);
+        }
     }
-    b.n = 0;
 }

@@ -48,6 +48,8 @@ pub struct PairResult {
     pub torque_i: [f64; 3],
     /// Torque on the second particle.
     pub torque_j: [f64; 3],
+    /// `x_i - x_j`.
+    pub delta: [f64; 3],
     /// Heat flow into the first particle (W); the second gets the negative.
     pub heat: f64,
     /// Contact area used for conduction (store_contact_data).
@@ -130,6 +132,7 @@ impl PairEval<'_> {
             force: force_i,
             torque_i,
             torque_j,
+            delta,
             touching: true,
             ..PairResult::default()
         };
@@ -248,7 +251,7 @@ fn compute_with(
             Some(false) => Kernel::Scalar,
             _ => Kernel::choose(&ev, hl),
         };
-        let out = Accumulator::new(&mut f, &mut torque, heat.as_mut(), ev.x);
+        let out = Accumulator::new(&mut f, &mut torque, heat.as_mut());
         if threads > 1 {
             let part = &mut scratch.partition;
             part.update(w.neighbor.builds, &list.pairs, p.len(), threads);
@@ -273,7 +276,7 @@ fn compute_with(
                 &mut list.history,
                 hl,
                 true,
-                &mut |_, pr, r| out.add(pr, r),
+                &mut out,
             );
         }
     }

@@ -184,9 +184,7 @@ pub(super) fn run(
                 chist,
                 hl,
                 false,
-                &mut |k, _, r| {
-                    res[k] = *r;
-                },
+                &mut Store(&mut res),
             );
         }
         spin_barrier(&arrived, threads);
@@ -199,13 +197,21 @@ pub(super) fn run(
         for &c in before {
             acc.add(cross_pairs[c as usize], result(c));
         }
-        kernel::run(ev, kernel, block, pairs, hist, hl, true, &mut |_, pr, r| {
-            acc.add(pr, r);
-        });
+        kernel::run(ev, kernel, block, pairs, hist, hl, true, &mut acc);
         for &c in after {
             acc.add(cross_pairs[c as usize], result(c));
         }
     });
+}
+
+/// A sink that keeps the results by their index in the run.
+struct Store<'a>(&'a mut [PairResult]);
+
+impl kernel::Sink for Store<'_> {
+    #[inline(always)]
+    fn take(&mut self, k: usize, _pr: [u32; 2], r: &PairResult) {
+        self.0[k] = *r;
+    }
 }
 
 /// What one thread does in [`run`].
