@@ -117,8 +117,11 @@ pub(super) fn run(
         part.cross_hist
             .extend_from_slice(&history[k * hl..(k + 1) * hl]);
     }
-    part.cross_results.clear();
+    // the sink writes only touching pairs: mark all as not touching first
     part.cross_results.resize(ncross, PairResult::default());
+    for r in part.cross_results.iter_mut() {
+        r.touching = false;
+    }
 
     // each task t: its share of the cross pairs (step 1), then its range (step 2)
     let per = ncross.div_ceil(threads).max(1);
