@@ -40,6 +40,10 @@ impl Kernel {
 }
 
 /// The lane buffers of the batched kernel, and which pair each filled lane holds.
+///
+/// Aligned to two cache lines: the blocks of the threads sit side by side in one vector,
+/// and the counters each thread writes for every pair must not share a line.
+#[repr(align(128))]
 pub(super) struct Block {
     inputs: Box<Inputs>,
     outputs: Box<Outputs>,
