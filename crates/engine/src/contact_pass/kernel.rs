@@ -2,7 +2,7 @@
 //! kernel, and handing each touching pair's result to a sink in that order.
 
 use super::batch::{self, BatchModel, BlockParams, HeatMode, Inputs, Outputs, Uniform, LANES};
-use super::{PairEval, PairResult};
+use super::{Columns, PairEval, PairResult};
 use crate::heat::conductivity_factor;
 
 /// Where the results of [`run`] go, in list order.
@@ -119,7 +119,7 @@ pub(super) fn run(
                 }
             }
             let uniform = uniform.is_some();
-            let cols = Columns::new(ev);
+            let cols = ev.cols.cut();
             let write = keep_history && model.has_history();
             block.n = 0;
             for (k, &pr) in pairs.iter().enumerate() {
@@ -130,37 +130,6 @@ pub(super) fn run(
             if block.n > 0 {
                 scatter(params, block, pairs, hist, hl, write, sink);
             }
-        }
-    }
-}
-
-/// The particle columns the gather reads, all cut to the same length (so that one
-/// index check per pair covers every column).
-struct Columns<'a> {
-    n: usize,
-    x: &'a [[f64; 3]],
-    v: &'a [[f64; 3]],
-    omega: &'a [[f64; 3]],
-    radius: &'a [f64],
-    rmass: &'a [f64],
-    mask: &'a [u32],
-    kind: &'a [usize],
-    temp: &'a [f64],
-}
-
-impl<'a> Columns<'a> {
-    fn new(ev: &PairEval<'a>) -> Self {
-        let n = ev.x.len();
-        Columns {
-            n,
-            x: &ev.x[..n],
-            v: &ev.v[..n],
-            omega: &ev.omega[..n],
-            radius: &ev.radius[..n],
-            rmass: &ev.rmass[..n],
-            mask: &ev.mask[..n],
-            kind: &ev.kind[..n],
-            temp: ev.temp.map_or(&[][..], |t| &t[..n]),
         }
     }
 }

@@ -71,19 +71,66 @@ pub struct ContactScratch {
     partition: partition::Partition,
 }
 
-/// What evaluating a pair needs, borrowed from the world (read-only columns).
+/// The particle columns a pass reads.
+pub(super) struct Columns<'a> {
+    /// Particles (owned and ghosts): every column holds at least this many values.
+    pub n: usize,
+    pub x: &'a [[f64; 3]],
+    pub v: &'a [[f64; 3]],
+    pub omega: &'a [[f64; 3]],
+    pub radius: &'a [f64],
+    pub rmass: &'a [f64],
+    pub mask: &'a [u32],
+    pub kind: &'a [usize],
+    /// Temperatures (empty without conduction).
+    pub temp: &'a [f64],
+}
+
+impl<'a> Columns<'a> {
+    fn new(p: &'a Particles, temp: Option<&'a [f64]>) -> Self {
+        Columns {
+            n: p.x.len(),
+            x: &p.x,
+            v: &p.v,
+            omega: &p.omega,
+            radius: &p.radius,
+            rmass: &p.rmass,
+            mask: &p.mask,
+            kind: &p.kind,
+            temp: temp.unwrap_or_default(),
+        }
+    }
+
+    /// The columns cut to exactly `n` values, where the caller's loop can see it (so one
+    /// check of an index against `n` covers every column).
+    #[inline(always)]
+    pub fn cut(&self) -> Columns<'a> {
+        let n = self.n;
+        Columns {
+            n,
+            x: &self.x[..n],
+            v: &self.v[..n],
+            omega: &self.omega[..n],
+            radius: &self.radius[..n],
+            rmass: &self.rmass[..n],
+            mask: &self.mask[..n],
+            kind: &self.kind[..n],
+            temp: if self.temp.is_empty() {
+                self.temp
+            } else {
+                &self.temp[..n]
+            },
+        }
+    }
+}
+
+/// What evaluating a pair needs, borrowed from the world (read-only).
 struct PairEval<'a> {
-    x: &'a [[f64; 3]],
-    v: &'a [[f64; 3]],
-    omega: &'a [[f64; 3]],
-    radius: &'a [f64],
-    rmass: &'a [f64],
-    mask: &'a [u32],
-    kind: &'a [usize],
+    cols: Columns<'a>,
     model: &'a ContactModel,
     mat: &'a MaterialTable,
+    /// The conduction model, when heat flows in this pass.
     cond: Option<&'a Conduction>,
-    temp: Option<&'a [f64]>,
     frozen: u32,
     dt: f64,
     update_history: bool,
@@ -93,7 +140,7 @@ impl PairEval<'_> {
     #[inline(always)]
     /// The pair's contribution, None when the two do not touch.
     fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> Option<PairResult> {
-        let p = self;
+        let p = &self.cols;
         let (i, j) = (pr[0] as usize, pr[1] as usize);
         let (xi, xj) = (p.x[i], p.x[j]);
         let delta = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
@@ -136,7 +183,8 @@ impl PairEval<'_> {
             touching: true,
             ..PairResult::default()
         };
-        if let (Some(cond), Some(temp)) = (self.cond, self.temp) {
+        if let Some(cond) = self.cond {
+            let temp = p.temp;
             if (p.mask[i] | p.mask[j]) & cond.group != 0 {
                 let r = rsq.sqrt();
                 let area = cond.pair_area(r, p.radius[i], p.radius[j], c.typei, c.typej);
@@ -164,17 +212,10 @@ impl<'a> PairEval<'a> {
         update_history: bool,
     ) -> Self {
         PairEval {
-            x: &p.x,
-            v: &p.v,
-            omega: &p.omega,
-            radius: &p.radius,
-            rmass: &p.rmass,
-            mask: &p.mask,
-            kind: &p.kind,
+            cols: Columns::new(p, temp),
             model,
             mat,
             cond,
-            temp,
             frozen,
             dt,
             update_history,
@@ -252,6 +293,7 @@ fn compute_with(
             _ => Kernel::choose(&ev, hl),
         };
         let out = Accumulator::new(&mut f, &mut torque, heat.as_mut());
+        debug_assert!(cond.is_none() || ev.cols.temp.len() >= ev.cols.n);
         if threads > 1 {
             let part = &mut scratch.partition;
             part.update(w.neighbor.builds, &list.pairs, p.len(), threads);
