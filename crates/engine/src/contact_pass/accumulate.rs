@@ -156,7 +156,7 @@ impl<'a> Accumulator<'a> {
     /// Whether particle `a` is in this accumulator's range.
     #[inline(always)]
     pub fn owns(&self, a: usize) -> bool {
-        a >= self.lo && a < self.hi
+        a.wrapping_sub(self.lo) < self.hi - self.lo
     }
 
     /// Add one pair's contribution to those of its two particles in the range.
@@ -179,38 +179,47 @@ impl<'a> Accumulator<'a> {
     #[inline(always)]
     fn add_side(&mut self, a: usize, second: bool, r: &PairResult) {
         let k = a - self.lo;
-        let f = &mut self.f[k];
-        let t = &mut self.torque[k];
+        let torque = if second { r.torque_j } else { r.torque_i };
+        add_force(&mut self.f[k], &mut self.torque[k], r.force, torque, second);
+        if let (Some(h), true) = (self.heat.as_mut(), r.conducting) {
+            let half = 0.5 * r.heat;
+            let v = [half * r.delta[0], half * r.delta[1], half * r.delta[2]];
+            h.add(k, r.heat, v, r.conductance, r.area, second);
+        }
+    }
+}
+
+/// Add a pair's force (subtracted for its second particle) and torque to one particle.
+#[inline(always)]
+fn add_force(f: &mut [f64; 3], t: &mut [f64; 3], force: [f64; 3], torque: [f64; 3], second: bool) {
+    for d in 0..3 {
         if second {
-            for d in 0..3 {
-                f[d] -= r.force[d];
-                t[d] += r.torque_j[d];
-            }
+            f[d] -= force[d];
         } else {
-            for d in 0..3 {
-                f[d] += r.force[d];
-                t[d] += r.torque_i[d];
-            }
+            f[d] += force[d];
         }
-        let Some(h) = self.heat.as_mut() else {
-            return;
-        };
-        if !r.conducting {
-            return;
-        }
-        let half = 0.5 * r.heat;
+        t[d] += torque[d];
+    }
+}
+
+impl HeatSlices<'_> {
+    /// Add a conducting pair's heat flow `q` into the first particle (subtracted for the
+    /// second), its directional part `v`, conductance `hc` and area to particle `k`.
+    #[inline(always)]
+    fn add(&mut self, k: usize, q: f64, v: [f64; 3], hc: f64, area: f64, second: bool) {
         if second {
-            h.flux[k] -= r.heat;
+            self.flux[k] -= q;
         } else {
-            h.flux[k] += r.heat;
+            self.flux[k] += q;
         }
-        for d in 0..3 {
-            h.dir[3 * k + d] += half * r.delta[d];
-        }
-        h.g[k] += r.conductance;
-        if h.data {
-            h.count[k] += 1.0;
-            h.area[k] += r.area;
+        let d = &mut self.dir[3 * k..3 * k + 3];
+        d[0] += v[0];
+        d[1] += v[1];
+        d[2] += v[2];
+        self.g[k] += hc;
+        if self.data {
+            self.count[k] += 1.0;
+            self.area[k] += area;
         }
     }
 }
@@ -235,35 +244,27 @@ impl super::kernel::Sink for Accumulator<'_> {
             let force = [o.fx[l], o.fy[l], o.fz[l]];
             let ii = (i as usize).wrapping_sub(lo);
             if ii < len {
-                let (fi, ti) = (&mut f[ii], &mut t[ii]);
-                fi[0] += force[0];
-                fi[1] += force[1];
-                fi[2] += force[2];
-                ti[0] += o.tix[l];
-                ti[1] += o.tiy[l];
-                ti[2] += o.tiz[l];
+                let torque = [o.tix[l], o.tiy[l], o.tiz[l]];
+                add_force(&mut f[ii], &mut t[ii], force, torque, false);
             }
             let jj = (j as usize).wrapping_sub(lo);
             if jj < len {
-                let (fj, tj) = (&mut f[jj], &mut t[jj]);
-                fj[0] -= force[0];
-                fj[1] -= force[1];
-                fj[2] -= force[2];
-                tj[0] += o.tjx[l];
-                tj[1] += o.tjy[l];
-                tj[2] += o.tjz[l];
+                let torque = [o.tjx[l], o.tjy[l], o.tjz[l]];
+                add_force(&mut f[jj], &mut t[jj], force, torque, true);
             }
         }
         let Some(h) = self.heat.as_mut() else {
             return;
         };
-        let flux = &mut h.flux[..len];
-        let dir = &mut h.dir[..3 * len];
-        let g = &mut h.g[..len];
-        let (count, area) = if h.data {
-            (&mut h.count[..len], &mut h.area[..len])
-        } else {
-            (&mut [][..], &mut [][..])
+        // the columns cut to the range here, so that `pp < len` covers their index checks
+        let w = usize::from(h.data);
+        let mut h = HeatSlices {
+            flux: &mut h.flux[..len],
+            dir: &mut h.dir[..3 * len],
+            g: &mut h.g[..len],
+            count: &mut h.count[..w * len],
+            area: &mut h.area[..w * len],
+            data: h.data,
         };
         for (l, &k) in lanes.pos.iter().enumerate() {
             if !lanes.conducting[l] {
@@ -273,25 +274,10 @@ impl super::kernel::Sink for Accumulator<'_> {
             let q = o.heat[l];
             let half = 0.5 * q;
             let v = [half * a.dx[l], half * a.dy[l], half * a.dz[l]];
-            let hc = o.conductance[l];
-            for (p, sign) in [(i, 1.0), (j, -1.0)] {
+            for (p, second) in [(i, false), (j, true)] {
                 let pp = (p as usize).wrapping_sub(lo);
-                if pp >= len {
-                    continue;
-                }
-                if sign > 0.0 {
-                    flux[pp] += q;
-                } else {
-                    flux[pp] -= q;
-                }
-                let d = &mut dir[3 * pp..3 * pp + 3];
-                d[0] += v[0];
-                d[1] += v[1];
-                d[2] += v[2];
-                g[pp] += hc;
-                if h.data {
-                    count[pp] += 1.0;
-                    area[pp] += o.area[l];
+                if pp < len {
+                    h.add(pp, q, v, o.conductance[l], o.area[l], second);
                 }
             }
         }
