@@ -79,31 +79,45 @@ pub fn conductivity_factor(ki: f64, kj: f64) -> f64 {
     }
 }
 
+/// `pi min(ri, rj)^2`: the projection area of the smaller sphere.
+#[inline(always)]
+pub fn projection_area(ri: f64, rj: f64) -> f64 {
+    let m = ri.min(rj);
+    PI * m * m
+}
+
+/// The circle where spheres `ri`, `rj` at centre distance `d` intersect (the projection
+/// area when one centre lies inside the other sphere, `d < max(ri, rj)`).
+#[inline(always)]
+pub fn overlap_area(d: f64, ri: f64, rj: f64) -> f64 {
+    if d < ri.max(rj) {
+        projection_area(ri, rj)
+    } else {
+        -PI / 4.0 * (d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj) / (d * d)
+    }
+}
+
+/// The distance `area_correction` puts in [`overlap_area`]: the overlap `ri + rj - r`
+/// scaled by `factor`.
+#[inline(always)]
+pub fn scaled_distance(r: f64, ri: f64, rj: f64, factor: f64) -> f64 {
+    let dn = ri + rj - r;
+    ri + rj - dn * factor
+}
+
 impl Conduction {
     /// Contact area of a particle pair at centre distance `r`.
     #[inline]
     pub fn pair_area(&self, r: f64, ri: f64, rj: f64, ti: usize, tj: usize) -> f64 {
         match self.area {
             AreaMode::Constant(a) => a,
-            AreaMode::Projection => {
-                let m = ri.min(rj);
-                PI * m * m
-            }
+            AreaMode::Projection => projection_area(ri, rj),
             AreaMode::Overlap => {
                 let d = match &self.area_factor {
-                    Some(f) => {
-                        let dn = ri + rj - r;
-                        ri + rj - dn * f[ti * self.ntypes + tj]
-                    }
+                    Some(f) => scaled_distance(r, ri, rj, f[ti * self.ntypes + tj]),
                     None => r,
                 };
-                if d < ri.max(rj) {
-                    let m = ri.min(rj);
-                    PI * m * m
-                } else {
-                    -PI / 4.0 * (d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)
-                        / (d * d)
-                }
+                overlap_area(d, ri, rj)
             }
         }
     }

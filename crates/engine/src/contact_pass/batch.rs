@@ -24,7 +24,9 @@
 use crate::contact::{
     CohesionKind, ContactModel, MaterialTable, NormalKind, RollingKind, TangentialKind,
 };
-use crate::heat::{conductivity_factor, AreaMode, Conduction};
+use crate::heat::{
+    conductivity_factor, overlap_area, projection_area, scaled_distance, AreaMode, Conduction,
+};
 
 /// Touching pairs evaluated together.
 pub const LANES: usize = 64;
@@ -612,33 +614,15 @@ fn heat<const UNIFORM: bool, const MODE: u8>(
     o: &mut Outputs,
     constant: f64,
 ) {
-    use std::f64::consts::PI;
     for l in 0..LANES {
         let (ri, rj) = (a.radi[l], a.radj[l]);
         let area = match MODE {
-            0 | 1 => {
-                let r = o.r[l];
-                let d = if MODE == 1 {
-                    let dn = ri + rj - r;
-                    ri + rj - dn * coef!(UNIFORM, u.area_factor, a.area_factor, l)
-                } else {
-                    r
-                };
-                let m = ri.min(rj);
-                let full = PI * m * m;
-                let lens =
-                    -PI / 4.0 * (d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)
-                        / (d * d);
-                if d < ri.max(rj) {
-                    full
-                } else {
-                    lens
-                }
+            0 => overlap_area(o.r[l], ri, rj),
+            1 => {
+                let factor = coef!(UNIFORM, u.area_factor, a.area_factor, l);
+                overlap_area(scaled_distance(o.r[l], ri, rj, factor), ri, rj)
             }
-            2 => {
-                let m = ri.min(rj);
-                PI * m * m
-            }
+            2 => projection_area(ri, rj),
             _ => constant,
         };
         let hc = coef!(UNIFORM, u.factor, a.factor, l) * area.sqrt();
