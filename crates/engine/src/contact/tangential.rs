@@ -64,24 +64,41 @@ pub(crate) fn history(
     let ft_shear = kt * shrmag;
     let ft_friction = p.friction * n.fn_.abs();
     if ft_shear > ft_friction {
-        if shrmag != 0.0 {
-            let ratio = ft_friction / ft_shear;
-            ft[0] *= ratio;
-            ft[1] *= ratio;
-            ft[2] *= ratio;
-            if k.update_history {
-                shear[0] = -ft[0] / kt;
-                shear[1] = -ft[1] / kt;
-                shear[2] = -ft[2] / kt;
-            }
-        } else {
-            ft = [0.0; 3];
-        }
+        ft = coulomb_limit(kt, shear, shrmag, ft_friction, ft_shear, k.update_history);
     } else {
         let gammat = n.gammat;
         ft[0] -= gammat * k.vtr[0];
         ft[1] -= gammat * k.vtr[1];
         ft[2] -= gammat * k.vtr[2];
+    }
+    ft
+}
+
+/// The tangential force of a sliding contact: the spring force `-kt shear` scaled down to
+/// the Coulomb limit `ft_friction` (`ft_shear = kt shrmag` exceeds it), zero if the spring
+/// is unstretched; with `update`, the shear is cut back to match the force.
+#[inline(always)]
+pub(crate) fn coulomb_limit(
+    kt: f64,
+    shear: &mut [f64; 3],
+    shrmag: f64,
+    ft_friction: f64,
+    ft_shear: f64,
+    update: bool,
+) -> [f64; 3] {
+    if shrmag == 0.0 {
+        return [0.0; 3];
+    }
+    let ratio = ft_friction / ft_shear;
+    let ft = [
+        -(kt * shear[0]) * ratio,
+        -(kt * shear[1]) * ratio,
+        -(kt * shear[2]) * ratio,
+    ];
+    if update {
+        shear[0] = -ft[0] / kt;
+        shear[1] = -ft[1] / kt;
+        shear[2] = -ft[2] / kt;
     }
     ft
 }

@@ -21,6 +21,7 @@
 //! On x86_64 the lane loops are compiled three times (baseline SSE2, AVX2 and
 //! AVX-512) and the widest the CPU supports is chosen at run time.
 
+use crate::contact::tangential::coulomb_limit;
 use crate::contact::{
     CohesionKind, ContactModel, MaterialTable, NormalKind, RollingKind, TangentialKind,
 };
@@ -581,23 +582,16 @@ impl Outputs {
     /// the Coulomb limit and, when updating, the shear history to match it.
     #[inline(never)]
     fn finish_sliding(&mut self, l: usize, update: bool) {
-        let kt = self.kt[l];
-        let ft = if self.shrmag[l] != 0.0 {
-            let ratio = self.ft_friction[l] / self.ft_shear[l];
-            let ft = [
-                -(kt * self.sx[l]) * ratio,
-                -(kt * self.sy[l]) * ratio,
-                -(kt * self.sz[l]) * ratio,
-            ];
-            if update {
-                self.sx[l] = -ft[0] / kt;
-                self.sy[l] = -ft[1] / kt;
-                self.sz[l] = -ft[2] / kt;
-            }
-            ft
-        } else {
-            [0.0; 3]
-        };
+        let mut shear = [self.sx[l], self.sy[l], self.sz[l]];
+        let ft = coulomb_limit(
+            self.kt[l],
+            &mut shear,
+            self.shrmag[l],
+            self.ft_friction[l],
+            self.ft_shear[l],
+            update,
+        );
+        [self.sx[l], self.sy[l], self.sz[l]] = shear;
         let fnv = [self.fnx[l], self.fny[l], self.fnz[l]];
         let en = [self.enx[l], self.eny[l], self.enz[l]];
         self.set_tangential(l, fnv, en, self.cri[l], self.crj[l], ft);
