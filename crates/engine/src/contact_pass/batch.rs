@@ -29,8 +29,9 @@ use crate::heat::{
     conductivity_factor, overlap_area, projection_area, scaled_distance, AreaMode, Conduction,
 };
 
-/// Touching pairs evaluated together.
+/// Touching pairs evaluated together (a power of two: the gather masks lane indices with it).
 pub const LANES: usize = 64;
+const _: () = assert!(LANES.is_power_of_two());
 
 /// Which tangential model the batch evaluates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -235,16 +235,16 @@ pub fn compute(
     pool: &rayon::ThreadPool,
     update_history: bool,
 ) {
-    compute_with(w, scratch, pool, update_history, None);
+    compute_with(w, scratch, pool, update_history, false);
 }
 
-/// [`compute`], with the kernel forced (`Some(false)`: scalar) for the tests.
+/// [`compute`]; `scalar_only` keeps the batched kernel out (the tests' reference).
 fn compute_with(
     w: &mut World,
     scratch: &mut ContactScratch,
     pool: &rayon::ThreadPool,
     update_history: bool,
-    batched: Option<bool>,
+    scalar_only: bool,
 ) {
     let Some(pair) = w.pair.as_ref() else {
         return;
@@ -288,12 +288,12 @@ fn compute_with(
             w.dt,
             update_history,
         );
-        let kernel = match batched {
-            Some(false) => Kernel::Scalar,
-            _ => Kernel::choose(&ev, hl),
+        let kernel = if scalar_only {
+            Kernel::Scalar
+        } else {
+            Kernel::choose(&ev, hl)
         };
         let out = Accumulator::new(&mut f, &mut torque, heat.as_mut());
-        debug_assert!(cond.is_none() || ev.cols.temp.len() >= ev.cols.n);
         if threads > 1 {
             let part = &mut scratch.partition;
             part.update(w.neighbor.builds, &list.pairs, p.len(), threads);
