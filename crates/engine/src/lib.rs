@@ -15,6 +15,7 @@
 //! - [`contact`]: contact models; [`contact_pass`]: the one loop over contacts
 //! - [`fix`], [`compute`]: styles plugged into the step; [`run`]: the step
 //! - [`output`]: thermo, dumps, log
+//! - [`simd`]: loops compiled for the widest vector instructions the CPU has
 //!
 //! ```no_run
 //! use granroast_engine::{output::Log, Simulation};
@@ -39,6 +40,7 @@ pub mod particles;
 pub mod properties;
 pub mod run;
 pub mod script;
+pub mod simd;
 pub mod simulation;
 pub mod timing;
 pub mod world;

@@ -119,28 +119,10 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
 fn forces(sim: &mut Simulation, update_history: bool) {
     let t = Instant::now();
     let w = &mut sim.world;
-    for f in w.particles.f.iter_mut() {
-        *f = [0.0; 3];
-    }
-    for f in w.particles.torque.iter_mut() {
-        *f = [0.0; 3];
-    }
-    if let Some(c) = w.conduction.as_ref() {
-        let data = c.contact_data;
-        let cols = [
-            Some(c.flux),
-            Some(c.dirflux),
-            Some(c.conductance),
-            data.map(|d| d.0),
-            data.map(|d| d.1),
-            c.wall_data,
-        ];
-        for col in cols.into_iter().flatten() {
-            w.particles
-                .values_mut(col)
-                .iter_mut()
-                .for_each(|v| *v = 0.0);
-        }
+    // the contact pass clears the forces, torques and the heat columns it adds to; the
+    // walls' heat transfer coefficient column is added to later, by the walls
+    if let Some(col) = w.conduction.as_ref().and_then(|c| c.wall_data) {
+        w.particles.values_mut(col).fill(0.0);
     }
     crate::contact_pass::compute(w, &mut sim.scratch, &sim.pool, update_history);
     w.particles.reverse();

@@ -153,6 +153,17 @@ impl<'a> Accumulator<'a> {
             .collect()
     }
 
+    /// Set every value of the range to zero.
+    pub fn clear(&mut self) {
+        self.f.fill([0.0; 3]);
+        self.torque.fill([0.0; 3]);
+        if let Some(h) = self.heat.as_mut() {
+            for col in [&mut h.flux, &mut h.dir, &mut h.g, &mut h.count, &mut h.area] {
+                col.fill(0.0);
+            }
+        }
+    }
+
     /// Whether particle `a` is in this accumulator's range.
     #[inline(always)]
     pub fn owns(&self, a: usize) -> bool {

@@ -18,8 +18,8 @@
 //! of that pair (`tests` below check it over random contacts, including
 //! sliding, frozen and non-conducting pairs).
 //!
-//! On x86_64 the lane loops are compiled three times (baseline SSE2, AVX2 and
-//! AVX-512) and the widest the CPU supports is chosen at run time.
+//! The lane loops run through [`crate::simd::widest`]: compiled for AVX-512
+//! or AVX2 when the CPU has them.
 
 use crate::contact::tangential::coulomb_limit;
 use crate::contact::{
@@ -326,20 +326,10 @@ pub fn set_coefficients(a: &mut Inputs, l: usize, mat: &MaterialTable, ti: usize
 /// Evaluate the first `n` lanes of `a` into `o` (in whole vectors: lanes past `n`
 /// compute garbage, unused), sliding lanes included.
 pub fn evaluate(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F (checked just above)
-            unsafe { evaluate_avx512(p, a, o) };
-        } else if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above)
-            unsafe { evaluate_avx2(p, a, o) };
-        } else {
-            evaluate_lanes(p, a, o);
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    evaluate_lanes(p, a, o);
+    crate::simd::widest(
+        #[inline(always)]
+        || evaluate_lanes(p, a, o),
+    );
     if p.model.has_history() {
         for l in 0..n {
             if o.sliding[l] != 0.0 {
@@ -347,18 +337,6 @@ pub fn evaluate(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
             }
         }
     }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn evaluate_avx512(p: BlockParams, a: &Inputs, o: &mut Outputs) {
-    evaluate_lanes(p, a, o);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn evaluate_avx2(p: BlockParams, a: &Inputs, o: &mut Outputs) {
-    evaluate_lanes(p, a, o);
 }
 
 #[inline(always)]

@@ -226,7 +226,9 @@ impl<'a> PairEval<'a> {
 /// Below this many pairs the pass runs on one thread whatever the thread count.
 const MIN_PARALLEL_PAIRS: usize = 4096;
 
-/// Compute all particle-particle contacts and add their forces, torques and heat flows.
+/// Compute all particle-particle contacts: clear the forces, torques and the heat columns
+/// the pass adds to (heat flux, directional flux, conductance sum, contact count and area),
+/// then add every pair's contribution.
 ///
 /// `update_history` is false for the setup force computation before the first step (as LIGGGHTS).
 pub fn compute(
@@ -246,22 +248,30 @@ fn compute_with(
     update_history: bool,
     scalar_only: bool,
 ) {
-    let Some(pair) = w.pair.as_ref() else {
-        return;
-    };
-    let Some(mat) = pair.material.as_ref() else {
+    // every column the pass adds to is cleared by it (each thread its own range)
+    let heat_cols = w.conduction.as_ref().map(|c| HeatCols {
+        flux: c.flux,
+        dirflux: c.dirflux,
+        conductance: c.conductance,
+        data: c.contact_data,
+    });
+    let model = w
+        .pair
+        .as_ref()
+        .and_then(|p| Some((&p.model, p.material.as_ref()?)));
+    let Some((model, mat)) = model else {
+        let p = &mut w.particles;
+        let mut heat = HeatData::take(p, heat_cols);
+        Accumulator::new(&mut p.f, &mut p.torque, heat.as_mut()).clear();
+        if let (Some(h), Some(cols)) = (heat, heat_cols) {
+            h.put(p, cols);
+        }
         return;
     };
     let cond = w
         .conduction
         .as_ref()
         .filter(|c| c.enabled && update_history);
-    let heat_cols = cond.map(|c| HeatCols {
-        flux: c.flux,
-        dirflux: c.dirflux,
-        conductance: c.conductance,
-        data: c.contact_data,
-    });
     let list = &mut w.neighbor.list;
     let hl = list.hist_len;
     let threads = if list.pairs.len() >= MIN_PARALLEL_PAIRS {
@@ -280,7 +290,7 @@ fn compute_with(
         let temp = cond.map(|c| p.values(c.temp));
         let ev = PairEval::new(
             p,
-            &pair.model,
+            model,
             mat,
             cond,
             temp,
@@ -310,6 +320,7 @@ fn compute_with(
             );
         } else {
             let mut out = out;
+            out.clear();
             kernel::run(
                 &ev,
                 kernel,

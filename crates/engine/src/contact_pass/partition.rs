@@ -196,7 +196,8 @@ pub(super) fn run(
             .map(|s| s.read().unwrap_or_else(|e| e.into_inner()))
             .collect();
         let result = |c: u32| &results[c as usize / per][c as usize % per];
-        // 2. earlier cross pairs, the own segment, later cross pairs
+        // 2. earlier cross pairs, the own segment, later cross pairs (into the cleared range)
+        acc.clear();
         for &c in before {
             acc.add(cross_pairs[c as usize], result(c));
         }
