@@ -69,7 +69,7 @@ pub fn contact_pass(sim: &mut Simulation) {
     for t in w.particles.torque.iter_mut() {
         *t = [0.0; 3];
     }
-    granroast_engine::contact_pass::compute(w, &mut sim.scratch, &sim.pool, true);
+    granroast_engine::contact_pass::compute(w, &mut sim.scratch, true);
 }
 
 /// Index of the first fix of style `style`.

@@ -16,6 +16,7 @@
 //! - [`fix`], [`compute`]: styles plugged into the step; [`run`]: the step
 //! - [`output`]: thermo, dumps, log
 //! - [`simd`]: loops compiled for the widest vector instructions the CPU has
+//! - [`parallel`]: the worker threads, one task per thread
 //!
 //! ```no_run
 //! use granroast_engine::{output::Log, Simulation};
@@ -36,6 +37,7 @@ pub mod fix;
 pub mod heat;
 pub mod neighbor;
 pub mod output;
+pub mod parallel;
 pub mod particles;
 pub mod properties;
 pub mod run;

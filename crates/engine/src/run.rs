@@ -124,7 +124,7 @@ fn forces(sim: &mut Simulation, update_history: bool) {
     if let Some(col) = w.conduction.as_ref().and_then(|c| c.wall_data) {
         w.particles.values_mut(col).fill(0.0);
     }
-    crate::contact_pass::compute(w, &mut sim.scratch, &sim.pool, update_history);
+    crate::contact_pass::compute(w, &mut sim.scratch, update_history);
     w.particles.reverse();
     // store_contact_data: contactAreaConduction is the mean area of the particle's contacts
     if let Some((count, area)) = w.conduction.as_ref().and_then(|c| c.contact_data) {
@@ -289,7 +289,7 @@ fn print_stats(
     lines.push(format!(
         "Performance: {} particle-steps/s with {} thread(s)",
         crate::simulation::fmt_g6(rate),
-        w.threads
+        w.workers.threads()
     ));
     lines.push(String::new());
     let parts = [

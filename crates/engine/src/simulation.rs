@@ -66,8 +66,6 @@ pub struct Simulation {
     pub threads: usize,
     /// Set when the script has run at least once (for `clear`).
     pub has_run: bool,
-    /// Helper threads of the contact pass: `threads - 1` (the calling thread is the other one).
-    pub pool: rayon::ThreadPool,
     /// `restart N file [file2]`: write a restart file every N steps.
     pub restart: Option<crate::commands::PeriodicRestart>,
     /// Scratch buffers of the contact pass.
@@ -92,10 +90,6 @@ impl Simulation {
             sources: Vec::new(),
             threads,
             has_run: false,
-            pool: rayon::ThreadPoolBuilder::new()
-                .num_threads(threads.saturating_sub(1).max(1))
-                .build()
-                .expect("thread pool"),
             scratch: Default::default(),
             restart: None,
             atom_depth: AtomicUsize::new(0),
@@ -104,7 +98,7 @@ impl Simulation {
 
     /// `clear`: forget everything but variables, the log and settings of the program.
     pub fn clear(&mut self) {
-        self.world = World::new(self.threads);
+        self.world = World::with_workers(self.world.workers.clone());
         self.fixes.clear();
         self.computes.clear();
         self.thermo = Thermo::default();

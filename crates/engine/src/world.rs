@@ -58,8 +58,12 @@ pub struct World {
     pub pair: Option<PairStyle>,
     /// Group bits of `fix freeze` groups (their particles have infinite mass in contacts).
     pub frozen_bits: u32,
-    /// Worker threads for the contact pass.
-    pub threads: usize,
+    /// Threads of the step (the calling thread and the pool workers).
+    pub workers: crate::parallel::Workers,
+    /// Particle index bounds of the threads' ranges (`threads + 1` values from 0), as the
+    /// contact pass last cut them; per-particle loops use the same ranges, so that each
+    /// thread finds its particles in its own cache.
+    pub ranges: Vec<usize>,
     /// Time spent per part of the step.
     pub timers: Timers,
     /// `thermo_modify lost`: what to do when particles leave through a fixed face.
@@ -96,6 +100,11 @@ pub enum LostPolicy {
 impl World {
     /// A fresh world, as after `clear`.
     pub fn new(threads: usize) -> Self {
+        World::with_workers(crate::parallel::Workers::new(threads))
+    }
+
+    /// A fresh world on existing worker threads.
+    pub fn with_workers(workers: crate::parallel::Workers) -> Self {
         World {
             units: Units::Si,
             atom_style: None,
@@ -110,7 +119,8 @@ impl World {
             neighbor: Neighbor::default(),
             pair: None,
             frozen_bits: 0,
-            threads: threads.max(1),
+            workers,
+            ranges: Vec::new(),
             timers: Timers::default(),
             lost_policy: LostPolicy::Warn,
             lost_total: 0,

@@ -1,6 +1,8 @@
 //! Results do not depend on the number of threads, to the bit: the
 //! benchmark bed (10648 spheres, tens of thousands of contacts, so the
-//! parallel contact pass is used) run with 1 and 2 threads gives identical dumps.
+//! parallel contact pass is used) run with 1 and 2 threads gives identical dumps
+//! (motion, forces, temperatures and heat flows: the contact pass and the
+//! per-particle loops that run on the threads' ranges).
 
 mod common;
 use common::*;
@@ -12,7 +14,7 @@ fn one_and_two_threads_give_identical_dumps() {
     // the benchmark script plus a dump of everything at the end
     let script = script.replace(
         "run ${nsteps}",
-        "dump d all custom 20 dump.${tag} id x y z vx vy vz omegax omegay omegaz fx fy fz\ndump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\nrun ${nsteps}",
+        "dump d all custom 20 dump.${tag} id x y z vx vy vz omegax omegay omegaz fx fy fz f_Temp f_heatFlux f_directionalHeatFlux[1]\ndump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\nrun ${nsteps}",
     );
     std::fs::write(dir.path().join("in.det"), script).unwrap();
     for (tag, threads) in [("t1", "1"), ("t2", "2")] {

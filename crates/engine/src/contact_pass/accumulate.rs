@@ -3,6 +3,7 @@
 
 use super::kernel::Lanes;
 use super::PairResult;
+use crate::parallel::split_at_bounds as split;
 use crate::particles::{Particles, PropId};
 
 /// The per-particle heat columns the pass writes.
@@ -72,17 +73,6 @@ pub(super) struct Accumulator<'a> {
     f: &'a mut [[f64; 3]],
     torque: &'a mut [[f64; 3]],
     heat: Option<HeatSlices<'a>>,
-}
-
-/// Cut `s` (with `width` values per particle, starting at particle `lo`) at the particle `bounds`.
-fn split<'a, T>(mut s: &'a mut [T], width: usize, bounds: &[usize]) -> Vec<&'a mut [T]> {
-    let mut parts = Vec::with_capacity(bounds.len().saturating_sub(1));
-    for w in bounds.windows(2) {
-        let (a, b) = std::mem::take(&mut s).split_at_mut((w[1] - w[0]) * width);
-        parts.push(a);
-        s = b;
-    }
-    parts
 }
 
 impl<'a> Accumulator<'a> {

@@ -231,20 +231,14 @@ const MIN_PARALLEL_PAIRS: usize = 4096;
 /// then add every pair's contribution.
 ///
 /// `update_history` is false for the setup force computation before the first step (as LIGGGHTS).
-pub fn compute(
-    w: &mut World,
-    scratch: &mut ContactScratch,
-    pool: &rayon::ThreadPool,
-    update_history: bool,
-) {
-    compute_with(w, scratch, pool, update_history, false);
+pub fn compute(w: &mut World, scratch: &mut ContactScratch, update_history: bool) {
+    compute_with(w, scratch, update_history, false);
 }
 
 /// [`compute`]; `scalar_only` keeps the batched kernel out (the tests' reference).
 fn compute_with(
     w: &mut World,
     scratch: &mut ContactScratch,
-    pool: &rayon::ThreadPool,
     update_history: bool,
     scalar_only: bool,
 ) {
@@ -275,7 +269,7 @@ fn compute_with(
     let list = &mut w.neighbor.list;
     let hl = list.hist_len;
     let threads = if list.pairs.len() >= MIN_PARALLEL_PAIRS {
-        w.threads.max(1)
+        w.workers.threads()
     } else {
         1
     };
@@ -316,9 +310,11 @@ fn compute_with(
                 &list.pairs,
                 &mut list.history,
                 hl,
-                pool,
+                &w.workers,
             );
+            w.ranges.clone_from(&part.bounds);
         } else {
+            w.ranges.clear();
             let mut out = out;
             out.clear();
             kernel::run(

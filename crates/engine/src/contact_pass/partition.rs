@@ -21,9 +21,9 @@
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
 use super::{PairEval, PairResult};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use crate::parallel::{spin_barrier, Workers};
+use std::sync::atomic::AtomicUsize;
 use std::sync::RwLock;
-use std::time::{Duration, Instant};
 
 /// The thread partition of one pair list.
 #[derive(Default)]
@@ -31,7 +31,7 @@ pub(super) struct Partition {
     /// (neighbor builds, pairs, particles, threads) it was made for.
     stamp: (u64, usize, usize, usize),
     /// Particle range bounds, `T + 1` values from 0 to all particles.
-    bounds: Vec<usize>,
+    pub bounds: Vec<usize>,
     /// List segment bounds, `T + 1` values from 0 to all pairs.
     segments: Vec<usize>,
     /// The cross pairs, in list order, and their list positions.
@@ -96,8 +96,8 @@ impl Partition {
     }
 }
 
-/// Run the contact pass on `blocks.len()` threads (the pool has one worker fewer: this
-/// thread is the other), adding into `out` (which is split by the partition's ranges).
+/// Run the contact pass on `blocks.len()` threads (this one and the workers), adding
+/// into `out` (which is split by the partition's ranges).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run(
     ev: &PairEval<'_>,
@@ -108,7 +108,7 @@ pub(super) fn run(
     pairs: &[[u32; 2]],
     history: &mut [f64],
     hl: usize,
-    pool: &rayon::ThreadPool,
+    workers: &Workers,
 ) {
     let threads = blocks.len();
     let ncross = part.cross_pairs.len();
@@ -166,7 +166,7 @@ pub(super) fn run(
     let cross_pairs = &part.cross_pairs;
     let arrived = AtomicUsize::new(0);
     let shares = &result_shares;
-    in_parallel(pool, tasks, |task, block| {
+    workers.run(tasks, |(task, block)| {
         let Task {
             t,
             mut acc,
@@ -227,76 +227,4 @@ struct Task<'a, 'b> {
     hist: &'b mut [f64],
     before: &'b [u32],
     after: &'b [u32],
-}
-
-/// Wait until `n` threads have arrived here (spinning: a sleeping thread can take
-/// longer to wake than the whole wait).
-fn spin_barrier(arrived: &AtomicUsize, n: usize) {
-    arrived.fetch_add(1, Ordering::AcqRel);
-    let mut spins = 0u32;
-    while arrived.load(Ordering::Acquire) < n {
-        spin(&mut spins);
-    }
-}
-
-/// One round of a spin wait; yields the CPU after a while (more threads than cores).
-#[inline]
-fn spin(spins: &mut u32) {
-    *spins = spins.wrapping_add(1);
-    if *spins < 1 << 14 {
-        std::hint::spin_loop();
-    } else {
-        std::thread::yield_now();
-    }
-}
-
-/// How long a pool worker keeps spinning for the next pass before it may sleep.
-const KEEP_WARM: Duration = Duration::from_millis(3);
-
-/// Counts the passes; a worker kept warm stops spinning when it changes.
-static PASSES: AtomicU64 = AtomicU64::new(0);
-
-/// Run `job` on every task, the first on this thread and the others on the pool, and
-/// wait for all of them by spinning. Afterwards the workers spin for [`KEEP_WARM`], so
-/// that the next pass (usually one time step later) finds them awake.
-fn in_parallel<T: Send, B: Send>(
-    pool: &rayon::ThreadPool,
-    tasks: Vec<(T, &mut B)>,
-    job: impl Fn(T, &mut B) + Sync,
-) {
-    let pass = PASSES.fetch_add(1, Ordering::SeqCst) + 1;
-    let mut all = tasks.into_iter();
-    let first = all.next();
-    let done = AtomicUsize::new(0);
-    let mut spawned = 0;
-    pool.in_place_scope(|scope| {
-        for (t, b) in all {
-            let (job, done) = (&job, &done);
-            spawned += 1;
-            scope.spawn(move |_| {
-                job(t, b);
-                done.fetch_add(1, Ordering::Release);
-            });
-        }
-        if let Some((t, b)) = first {
-            job(t, b);
-        }
-        let mut spins = 0u32;
-        while done.load(Ordering::Acquire) < spawned {
-            spin(&mut spins);
-        }
-    });
-    for _ in 0..pool.current_num_threads() {
-        pool.spawn(move || {
-            let start = Instant::now();
-            let mut spins = 0u32;
-            while PASSES.load(Ordering::Relaxed) == pass {
-                std::hint::spin_loop();
-                spins += 1;
-                if spins.is_multiple_of(1024) && start.elapsed() > KEEP_WARM {
-                    break;
-                }
-            }
-        });
-    }
 }

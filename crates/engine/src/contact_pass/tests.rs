@@ -101,7 +101,7 @@ fn passes(sim: &mut Simulation, batched: bool, passes: usize) -> Vec<Vec<u64>> {
             w.particles.f.iter_mut().for_each(|f| *f = [0.0; 3]);
             w.particles.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
             // the first pass as in set-up (no history update), then as in steps
-            compute_with(w, &mut scratch, &sim.pool, k > 0, !batched);
+            compute_with(w, &mut scratch, k > 0, !batched);
             state(sim)
         })
         .collect()

@@ -3,6 +3,7 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
+use crate::parallel::{range_bounds, split_at_bounds};
 use crate::script::Args;
 use crate::world::World;
 
@@ -51,17 +52,26 @@ impl Fix for Gravity {
     fn hooks(&self) -> Hooks {
         Hooks::POST_FORCE
     }
+    /// `f += m a` for the particles of the group, each thread on its range.
     fn post_force(&mut self, w: &mut World) {
         let p = &mut w.particles;
-        let g = self.header.group;
-        for i in 0..p.nlocal {
-            if p.mask[i] & g != 0 {
-                let m = p.rmass[i];
-                for d in 0..3 {
-                    p.f[i][d] += m * self.acc[d];
+        let (g, acc) = (self.header.group, self.acc);
+        let bounds = range_bounds(&w.ranges, p.nlocal);
+        let tasks: Vec<_> = split_at_bounds(&mut p.f, 1, &bounds)
+            .into_iter()
+            .zip(bounds.windows(2))
+            .map(|(f, r)| (f, r[0]..r[1]))
+            .collect();
+        let (mask, rmass) = (&p.mask, &p.rmass);
+        w.workers.run(tasks, |(f, r)| {
+            for ((f, &mask), &m) in f.iter_mut().zip(&mask[r.clone()]).zip(&rmass[r]) {
+                if mask & g != 0 {
+                    for d in 0..3 {
+                        f[d] += m * acc[d];
+                    }
                 }
             }
-        }
+        });
     }
     /// Potential energy of the group in the field, `-sum m (a . x)` (as LIGGGHTS reports it).
     fn scalar(&self, w: &World) -> Option<f64> {

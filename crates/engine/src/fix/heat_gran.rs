@@ -396,15 +396,27 @@ pub fn integrate_temperature(w: &mut World, group: u32, capacity: &[f64], cols: 
     let dt = w.dt;
     let p = &mut w.particles;
     let n = p.nlocal;
-    for i in 0..n {
-        if p.mask[i] & group == 0 {
-            continue;
+    let bounds = crate::parallel::range_bounds(&w.ranges, n);
+    let mut temp = std::mem::take(&mut p.extra[cols.temp.0].data);
+    let tasks: Vec<_> = crate::parallel::split_at_bounds(&mut temp[..n], 1, &bounds)
+        .into_iter()
+        .zip(bounds.windows(2))
+        .map(|(t, r)| (t, r[0]..r[1]))
+        .collect();
+    let (flux, source) = (p.values(cols.flux), p.values(cols.source));
+    let (mask, kind, rmass) = (&p.mask, &p.kind, &p.rmass);
+    // each thread its range of particles (each is updated on its own)
+    w.workers.run(tasks, |(temp, r)| {
+        for (t, i) in temp.iter_mut().zip(r) {
+            if mask[i] & group == 0 {
+                continue;
+            }
+            let cp = capacity[kind[i] - 1];
+            let q = flux[i] + source[i];
+            *t += q * dt / (rmass[i] * cp);
         }
-        let cp = capacity[p.kind[i] - 1];
-        let q = p.extra[cols.flux.0].data[i] + p.extra[cols.source.0].data[i];
-        let m = p.rmass[i];
-        p.extra[cols.temp.0].data[i] += q * dt / (m * cp);
-    }
+    });
+    p.extra[cols.temp.0].data = temp;
 }
 
 /// Total thermal energy `sum m cp T` of the group.

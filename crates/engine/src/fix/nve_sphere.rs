@@ -13,6 +13,7 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
+use crate::parallel::{range_bounds, split_at_bounds};
 use crate::particles::SPHERE_INERTIA;
 use crate::script::Args;
 use crate::world::World;
@@ -37,36 +38,85 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
 
 impl NveSphere {
     /// The half kick `v += dtf f / m`, `omega += dtf T / I` (and with `drift`, `x += dt v`
-    /// between them, in LIGGGHTS' order), over the particles of the group.
-    #[inline]
+    /// between them, in LIGGGHTS' order), over the particles of the group; each thread
+    /// takes its range of particles (every particle is updated on its own, so the result
+    /// does not depend on the split).
     fn step(&self, w: &mut World, drift: bool) {
-        let dtv = w.dt;
-        let dtf = 0.5 * w.dt;
-        let dtfrotate = dtf / SPHERE_INERTIA;
-        let g = self.header.group;
+        let s = Kick {
+            dtv: w.dt,
+            dtf: 0.5 * w.dt,
+            dtfrotate: 0.5 * w.dt / SPHERE_INERTIA,
+            group: self.header.group,
+            drift,
+        };
         let p = &mut w.particles;
-        let n = p.nlocal;
-        let rows = p.x[..n]
-            .iter_mut()
-            .zip(&mut p.v[..n])
-            .zip(&mut p.omega[..n])
-            .zip(p.f[..n].iter().zip(&p.torque[..n]))
-            .zip(p.rmass[..n].iter().zip(&p.radius[..n]).zip(&p.mask[..n]));
-        for ((((x, v), omega), (f, t)), ((&m, &r), &mask)) in rows {
-            if mask & g == 0 {
-                continue;
-            }
-            let dtfm = dtf / m;
-            for d in 0..3 {
-                v[d] += dtfm * f[d];
-                if drift {
-                    x[d] += dtv * v[d];
+        let bounds = range_bounds(&w.ranges, p.nlocal);
+        let x = split_at_bounds(&mut p.x, 1, &bounds);
+        let v = split_at_bounds(&mut p.v, 1, &bounds);
+        let omega = split_at_bounds(&mut p.omega, 1, &bounds);
+        let tasks: Vec<_> = x
+            .into_iter()
+            .zip(v)
+            .zip(omega)
+            .zip(bounds.windows(2))
+            .map(|(((x, v), omega), r)| (x, v, omega, r[0]..r[1]))
+            .collect();
+        let (f, torque, rmass, radius, mask) = (&p.f, &p.torque, &p.rmass, &p.radius, &p.mask);
+        w.workers.run(tasks, |(x, v, omega, r)| {
+            let rows = x
+                .iter_mut()
+                .zip(v.iter_mut())
+                .zip(omega.iter_mut())
+                .zip(f[r.clone()].iter().zip(&torque[r.clone()]))
+                .zip(
+                    rmass[r.clone()]
+                        .iter()
+                        .zip(&radius[r.clone()])
+                        .zip(&mask[r]),
+                );
+            for ((((x, v), omega), (f, t)), ((&m, &r), &mask)) in rows {
+                if mask & s.group != 0 {
+                    s.particle(x, v, omega, f, t, m, r);
                 }
             }
-            let dtirotate = dtfrotate / (r * r * m);
-            for d in 0..3 {
-                omega[d] += dtirotate * t[d];
+        });
+    }
+}
+
+/// The constants of one half kick.
+#[derive(Clone, Copy)]
+struct Kick {
+    dtv: f64,
+    dtf: f64,
+    dtfrotate: f64,
+    group: u32,
+    drift: bool,
+}
+
+impl Kick {
+    /// One particle of mass `m` and radius `r`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn particle(
+        &self,
+        x: &mut [f64; 3],
+        v: &mut [f64; 3],
+        omega: &mut [f64; 3],
+        f: &[f64; 3],
+        t: &[f64; 3],
+        m: f64,
+        r: f64,
+    ) {
+        let dtfm = self.dtf / m;
+        for d in 0..3 {
+            v[d] += dtfm * f[d];
+            if self.drift {
+                x[d] += self.dtv * v[d];
             }
+        }
+        let dtirotate = self.dtfrotate / (r * r * m);
+        for d in 0..3 {
+            omega[d] += dtirotate * t[d];
         }
     }
 }

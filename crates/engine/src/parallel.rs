@@ -1,0 +1,189 @@
+//! The worker threads of the step, and running one task per thread on them.
+//!
+//! A step is short (about a millisecond for 10 000 particles), so waking a
+//! parked thread (50-100 us in a VM) would cost more than the work. The
+//! workers therefore spin: [`Workers::run`] waits for its tasks by spinning,
+//! and afterwards every worker spins for [`KEEP_WARM`] waiting for the next
+//! call, so that the next loop of the step (or the next step) finds it awake.
+//!
+//! Which task runs on which thread: the first on the calling thread, the
+//! others on the pool's workers. With two threads the assignment is fixed, so
+//! the particles of range 1 stay in the cache of the same core from one loop
+//! to the next.
+
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The threads of a run: the calling thread and `threads - 1` pool workers.
+#[derive(Clone)]
+pub struct Workers {
+    threads: usize,
+    /// The helper threads (none with one thread).
+    pool: Option<Arc<rayon::ThreadPool>>,
+}
+
+impl std::fmt::Debug for Workers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Workers({})", self.threads)
+    }
+}
+
+impl Workers {
+    /// `threads` threads (at least one).
+    pub fn new(threads: usize) -> Self {
+        let threads = threads.max(1);
+        let pool = (threads > 1).then(|| {
+            Arc::new(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads - 1)
+                    .build()
+                    .expect("thread pool"),
+            )
+        });
+        Workers { threads, pool }
+    }
+
+    /// Number of threads, the calling one included.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Run `job` on every task, at most [`Workers::threads`] of them: the first on this
+    /// thread, the others on the workers; return when all are done.
+    pub fn run<T: Send>(&self, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+        debug_assert!(tasks.len() <= self.threads);
+        match &self.pool {
+            Some(pool) if tasks.len() > 1 => in_parallel(pool, tasks, job),
+            _ => tasks.into_iter().for_each(job),
+        }
+    }
+}
+
+/// Cut `0..n` at `bounds` (increasing, from 0; the last bound is taken as `n`), into the
+/// ranges' lengths: `bounds` clamped to `n`, or one range when `bounds` does not fit.
+pub fn range_bounds(bounds: &[usize], n: usize) -> Vec<usize> {
+    let fits = bounds.len() >= 2 && bounds[0] == 0 && bounds.windows(2).all(|w| w[0] <= w[1]);
+    if !fits {
+        return vec![0, n];
+    }
+    let mut b: Vec<usize> = bounds.iter().map(|&x| x.min(n)).collect();
+    if let Some(last) = b.last_mut() {
+        *last = n;
+    }
+    b
+}
+
+/// Cut `s` (`width` values per particle) at the particle `bounds`.
+pub fn split_at_bounds<'a, T>(
+    mut s: &'a mut [T],
+    width: usize,
+    bounds: &[usize],
+) -> Vec<&'a mut [T]> {
+    let mut parts = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (a, b) = std::mem::take(&mut s).split_at_mut((w[1] - w[0]) * width);
+        parts.push(a);
+        s = b;
+    }
+    parts
+}
+
+/// Wait until `n` threads have arrived here (spinning: a sleeping thread can take
+/// longer to wake than the whole wait).
+pub fn spin_barrier(arrived: &AtomicUsize, n: usize) {
+    arrived.fetch_add(1, Ordering::AcqRel);
+    let mut spins = 0u32;
+    while arrived.load(Ordering::Acquire) < n {
+        spin(&mut spins);
+    }
+}
+
+/// One round of a spin wait; yields the CPU after a while (more threads than cores).
+#[inline]
+fn spin(spins: &mut u32) {
+    *spins = spins.wrapping_add(1);
+    if *spins < 1 << 14 {
+        std::hint::spin_loop();
+    } else {
+        std::thread::yield_now();
+    }
+}
+
+/// How long a pool worker keeps spinning for the next call before it may sleep.
+pub const KEEP_WARM: Duration = Duration::from_millis(3);
+
+/// Counts the calls; a worker kept warm stops spinning when it changes.
+static CALLS: AtomicU64 = AtomicU64::new(0);
+
+/// [`Workers::run`] with a pool.
+fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+    let call = CALLS.fetch_add(1, Ordering::SeqCst) + 1;
+    let mut all = tasks.into_iter();
+    let first = all.next();
+    let done = AtomicUsize::new(0);
+    let mut spawned = 0;
+    pool.in_place_scope(|scope| {
+        for t in all {
+            let (job, done) = (&job, &done);
+            spawned += 1;
+            scope.spawn(move |_| {
+                job(t);
+                done.fetch_add(1, Ordering::Release);
+            });
+        }
+        if let Some(t) = first {
+            job(t);
+        }
+        let mut spins = 0u32;
+        while done.load(Ordering::Acquire) < spawned {
+            spin(&mut spins);
+        }
+    });
+    for _ in 0..pool.current_num_threads() {
+        pool.spawn(move || {
+            let start = Instant::now();
+            let mut spins = 0u32;
+            while CALLS.load(Ordering::Relaxed) == call {
+                std::hint::spin_loop();
+                spins += 1;
+                if spins.is_multiple_of(1024) && start.elapsed() > KEEP_WARM {
+                    break;
+                }
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_task_runs_once_on_any_thread_count() {
+        for threads in 1..=4 {
+            let w = Workers::new(threads);
+            let hits: Vec<AtomicUsize> = (0..threads).map(|_| AtomicUsize::new(0)).collect();
+            for _ in 0..50 {
+                w.run((0..threads).collect(), |t| {
+                    hits[t].fetch_add(1, Ordering::Relaxed);
+                });
+            }
+            assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == 50));
+        }
+    }
+
+    #[test]
+    fn range_bounds_clamp_or_fall_back_to_one_range() {
+        assert_eq!(range_bounds(&[0, 5, 10], 8), vec![0, 5, 8]);
+        assert_eq!(range_bounds(&[0, 5, 10], 12), vec![0, 5, 12]);
+        assert_eq!(range_bounds(&[], 7), vec![0, 7]);
+        assert_eq!(range_bounds(&[2, 5], 7), vec![0, 7]);
+        let mut v: Vec<u32> = (0..12).collect();
+        let parts = split_at_bounds(&mut v, 2, &[0, 1, 6]);
+        assert_eq!(
+            parts.iter().map(|p| p.len()).collect::<Vec<_>>(),
+            vec![2, 10]
+        );
+    }
+}
