@@ -11,6 +11,7 @@
 //! the particles of range 1 stay in the cache of the same core from one loop
 //! to the next.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -87,6 +88,16 @@ pub fn split_at_bounds<'a, T>(
         s = b;
     }
     parts
+}
+
+/// One task per range for a per-particle loop over `s` (one value per particle): the
+/// range's values and its particle indices.
+pub fn range_tasks<'a, T>(s: &'a mut [T], bounds: &[usize]) -> Vec<(&'a mut [T], Range<usize>)> {
+    split_at_bounds(s, 1, bounds)
+        .into_iter()
+        .zip(bounds.windows(2))
+        .map(|(part, r)| (part, r[0]..r[1]))
+        .collect()
 }
 
 /// Wait until `n` threads have arrived here (spinning: a sleeping thread can take

@@ -3,7 +3,7 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
-use crate::parallel::{range_bounds, split_at_bounds};
+use crate::parallel::{range_bounds, range_tasks};
 use crate::script::Args;
 use crate::world::World;
 
@@ -57,11 +57,7 @@ impl Fix for Gravity {
         let p = &mut w.particles;
         let (g, acc) = (self.header.group, self.acc);
         let bounds = range_bounds(&w.ranges, p.nlocal);
-        let tasks: Vec<_> = split_at_bounds(&mut p.f, 1, &bounds)
-            .into_iter()
-            .zip(bounds.windows(2))
-            .map(|(f, r)| (f, r[0]..r[1]))
-            .collect();
+        let tasks = range_tasks(&mut p.f, &bounds);
         let (mask, rmass) = (&p.mask, &p.rmass);
         w.workers.run(tasks, |(f, r)| {
             for ((f, &mask), &m) in f.iter_mut().zip(&mask[r.clone()]).zip(&rmass[r]) {

@@ -398,11 +398,7 @@ pub fn integrate_temperature(w: &mut World, group: u32, capacity: &[f64], cols: 
     let n = p.nlocal;
     let bounds = crate::parallel::range_bounds(&w.ranges, n);
     let mut temp = std::mem::take(&mut p.extra[cols.temp.0].data);
-    let tasks: Vec<_> = crate::parallel::split_at_bounds(&mut temp[..n], 1, &bounds)
-        .into_iter()
-        .zip(bounds.windows(2))
-        .map(|(t, r)| (t, r[0]..r[1]))
-        .collect();
+    let tasks = crate::parallel::range_tasks(&mut temp[..n], &bounds);
     let (flux, source) = (p.values(cols.flux), p.values(cols.source));
     let (mask, kind, rmass) = (&p.mask, &p.kind, &p.rmass);
     // each thread its range of particles (each is updated on its own)

@@ -13,7 +13,7 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
-use crate::parallel::{range_bounds, split_at_bounds};
+use crate::parallel::{range_bounds, range_tasks, split_at_bounds};
 use crate::particles::SPHERE_INERTIA;
 use crate::script::Args;
 use crate::world::World;
@@ -51,15 +51,13 @@ impl NveSphere {
         };
         let p = &mut w.particles;
         let bounds = range_bounds(&w.ranges, p.nlocal);
-        let x = split_at_bounds(&mut p.x, 1, &bounds);
         let v = split_at_bounds(&mut p.v, 1, &bounds);
         let omega = split_at_bounds(&mut p.omega, 1, &bounds);
-        let tasks: Vec<_> = x
+        let tasks: Vec<_> = range_tasks(&mut p.x, &bounds)
             .into_iter()
             .zip(v)
             .zip(omega)
-            .zip(bounds.windows(2))
-            .map(|(((x, v), omega), r)| (x, v, omega, r[0]..r[1]))
+            .map(|(((x, r), v), omega)| (x, v, omega, r))
             .collect();
         let (f, torque, rmass, radius, mask) = (&p.f, &p.torque, &p.rmass, &p.radius, &p.mask);
         w.workers.run(tasks, |(x, v, omega, r)| {
