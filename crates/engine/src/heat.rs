@@ -61,12 +61,50 @@ pub struct Conduction {
     pub flux: PropId,
     /// Directional heat flux column (3 values, W m).
     pub dirflux: PropId,
+    /// Whether this step's contact pass sums the directional heat flux: the run sets it on
+    /// the steps something may read it (see `run`); on the others the column is left as it was.
+    pub sum_dirflux: bool,
+    /// The step whose contact pass last summed the directional heat flux (None: not yet).
+    pub dirflux_step: Option<i64>,
     /// Sum of the conductances of each particle's contacts (W/K), for the stability check.
     pub conductance: PropId,
+    /// When the stability check runs (the conductances are summed only on those steps).
+    pub stability: StabilityWatch,
     /// With store_contact_data: number of conducting pair contacts and their summed area.
     pub contact_data: Option<(PropId, PropId)>,
     /// With store_contact_data: the wall heat transfer coefficient hc (W/K).
     pub wall_data: Option<PropId>,
+}
+
+/// When the explicit-Euler stability check of a heat fix runs: on the first step after
+/// each neighbor list build, until it has warned once in the run.
+#[derive(Clone, Debug)]
+pub struct StabilityWatch {
+    last_checked_build: u64,
+    warned: bool,
+}
+
+impl Default for StabilityWatch {
+    fn default() -> Self {
+        StabilityWatch {
+            last_checked_build: u64::MAX,
+            warned: false,
+        }
+    }
+}
+
+impl StabilityWatch {
+    /// Whether the check runs at the end of the step in which the list has been built
+    /// `builds` times (so the contact pass and walls of that step sum the conductances).
+    pub fn due(&self, builds: u64) -> bool {
+        !self.warned && builds != self.last_checked_build
+    }
+
+    /// The check ran after `builds` builds; `warned`: it found the step unstable.
+    pub fn checked(&mut self, builds: u64, warned: bool) {
+        self.last_checked_build = builds;
+        self.warned |= warned;
+    }
 }
 
 /// Conductance factor `4 ki kj / (ki + kj)`, 0 when either is ~0.
@@ -163,10 +201,24 @@ mod tests {
             temp: PropId(0),
             flux: PropId(1),
             dirflux: PropId(2),
+            sum_dirflux: true,
+            dirflux_step: None,
             conductance: PropId(3),
+            stability: StabilityWatch::default(),
             contact_data: None,
             wall_data: None,
         }
+    }
+
+    #[test]
+    fn stability_check_is_due_once_per_list_until_it_warns() {
+        let mut w = StabilityWatch::default();
+        assert!(w.due(0), "the first step of a run checks");
+        w.checked(0, false);
+        assert!(!w.due(0), "checked for this list");
+        assert!(w.due(1), "a new list is checked");
+        w.checked(1, true);
+        assert!(!w.due(2), "no check after the warning");
     }
 
     #[test]

@@ -10,7 +10,9 @@
 //! 2. neighbor decision: rebuild (wrap, lost particles, ghosts, bins, list)
 //!    or refresh the ghosts from their owners
 //! 3. clear forces and torques; the contact pass (forces, torques, heat) over
-//!    the pair list; ghost contributions added back to their owners
+//!    the pair list; ghost contributions added back to their owners (the
+//!    directional heat flux only on the steps something may read it, see
+//!    `sum_dirflux`)
 //! 4. fixes `post_force` (gravity, walls, freeze), in definition order
 //! 5. fixes `final_integrate` (second half kick, temperatures)
 //! 6. fixes `end_of_step`
@@ -139,6 +141,18 @@ fn forces(sim: &mut Simulation, update_history: bool) {
     w.timers.add(Part::Pair, t);
 }
 
+/// Whether this step's contact pass sums the directional heat flux: on the last step of a
+/// run (and in the setup), and on every step when a command has named the column or
+/// restart files are written during the run (they store it). Only commands given before
+/// the run can read it during the run, so the other steps skip it: six additions per
+/// conducting contact that nobody would see.
+fn sum_dirflux(sim: &mut Simulation, last: bool) {
+    let always = sim.names_dirflux || sim.restart.is_some();
+    if let Some(c) = sim.world.conduction.as_mut() {
+        c.sum_dirflux = always || last;
+    }
+}
+
 fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
     let t = Instant::now();
     let step = sim.world.step;
@@ -216,6 +230,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     pre_exchange(sim).map_err(|e| e.or_at(span))?;
     sim.world.neighbor.force_rebuild = true;
     rebuild(sim).map_err(|e| e.or_at(span))?;
+    sum_dirflux(sim, true);
     forces(sim, false);
     for fix in sim.fixes.iter_mut() {
         fix.setup(&mut sim.world);
@@ -242,6 +257,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
             sim.world.particles.forward();
             sim.world.timers.add(Part::Neighbor, t);
         }
+        sum_dirflux(sim, n + 1 == opts.steps);
         forces(sim, true);
         hook(sim, |f, w| f.post_force(w));
         hook(sim, |f, w| f.final_integrate(w));

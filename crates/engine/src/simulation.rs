@@ -42,6 +42,9 @@ pub enum Echo {
     Both,
 }
 
+/// The name of the directional heat flux column (see [`Simulation::names_dirflux`]).
+pub const DIRFLUX: &str = "directionalHeatFlux";
+
 /// A whole simulation.
 pub struct Simulation {
     /// Particles, box, contacts, time.
@@ -70,6 +73,9 @@ pub struct Simulation {
     pub restart: Option<crate::commands::PeriodicRestart>,
     /// Scratch buffers of the contact pass.
     pub scratch: crate::contact_pass::ContactScratch,
+    /// Set once a command line (after substitution) names `directionalHeatFlux`: only
+    /// then can something read it during a run, so only then does every step sum it.
+    pub names_dirflux: bool,
     /// Atom-style evaluations in progress (nested through variables and computes):
     /// a guard against formulas that refer to themselves.
     atom_depth: AtomicUsize,
@@ -92,6 +98,7 @@ impl Simulation {
             has_run: false,
             scratch: Default::default(),
             restart: None,
+            names_dirflux: false,
             atom_depth: AtomicUsize::new(0),
         }
     }
@@ -151,6 +158,9 @@ impl Simulation {
         };
         if line.words.is_empty() {
             return Ok(());
+        }
+        if line.words.iter().any(|w| w.text.contains(DIRFLUX)) {
+            self.names_dirflux = true;
         }
         match self.echo {
             Echo::Screen if self.log.screen => println!("{}", raw.text),

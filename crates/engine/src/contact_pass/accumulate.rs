@@ -6,12 +6,13 @@ use super::PairResult;
 use crate::parallel::split_at_bounds as split;
 use crate::particles::{Particles, PropId};
 
-/// The per-particle heat columns the pass writes.
+/// The per-particle heat columns the pass writes (None: not summed in this pass, left as
+/// they are).
 #[derive(Clone, Copy)]
 pub(super) struct HeatCols {
     pub flux: PropId,
-    pub dirflux: PropId,
-    pub conductance: PropId,
+    pub dirflux: Option<PropId>,
+    pub conductance: Option<PropId>,
     pub data: Option<(PropId, PropId)>,
 }
 
@@ -23,6 +24,17 @@ pub(super) struct HeatData {
     g: Vec<f64>,
     count: Vec<f64>,
     area: Vec<f64>,
+    on: HeatOn,
+}
+
+/// Which of the optional heat columns a pass sums.
+#[derive(Clone, Copy, Default)]
+struct HeatOn {
+    /// `directionalHeatFlux`.
+    dir: bool,
+    /// The conductance sum.
+    g: bool,
+    /// `nContactsConduction` and `contactAreaConduction`.
     data: bool,
 }
 
@@ -32,22 +44,32 @@ impl HeatData {
         let mut t = |c: PropId| std::mem::take(&mut p.extra[c.0].data);
         let mut d = HeatData {
             flux: t(h.flux),
-            dir: t(h.dirflux),
-            g: t(h.conductance),
             ..HeatData::default()
         };
+        if let Some(c) = h.dirflux {
+            d.dir = t(c);
+            d.on.dir = true;
+        }
+        if let Some(c) = h.conductance {
+            d.g = t(c);
+            d.on.g = true;
+        }
         if let Some((c, a)) = h.data {
             d.count = t(c);
             d.area = t(a);
-            d.data = true;
+            d.on.data = true;
         }
         Some(d)
     }
 
     pub fn put(self, p: &mut Particles, h: HeatCols) {
         p.extra[h.flux.0].data = self.flux;
-        p.extra[h.dirflux.0].data = self.dir;
-        p.extra[h.conductance.0].data = self.g;
+        if let Some(c) = h.dirflux {
+            p.extra[c.0].data = self.dir;
+        }
+        if let Some(c) = h.conductance {
+            p.extra[c.0].data = self.g;
+        }
         if let Some((c, a)) = h.data {
             p.extra[c.0].data = self.count;
             p.extra[a.0].data = self.area;
@@ -62,7 +84,7 @@ struct HeatSlices<'a> {
     g: &'a mut [f64],
     count: &'a mut [f64],
     area: &'a mut [f64],
-    data: bool,
+    on: HeatOn,
 }
 
 /// Adds pair results to the particles `lo..hi`, in the order it is given them;
@@ -94,7 +116,7 @@ impl<'a> Accumulator<'a> {
                 g: &mut h.g,
                 count: &mut h.count,
                 area: &mut h.area,
-                data: h.data,
+                on: h.on,
             }),
         }
     }
@@ -108,11 +130,11 @@ impl<'a> Accumulator<'a> {
         let mut heat: Vec<Option<HeatSlices<'a>>> = match self.heat {
             None => (0..n).map(|_| None).collect(),
             Some(h) => {
-                let data = h.data;
-                let w = usize::from(data);
+                let on = h.on;
+                let w = usize::from(on.data);
                 let mut flux = split(h.flux, 1, bounds).into_iter();
-                let mut dir = split(h.dir, 3, bounds).into_iter();
-                let mut g = split(h.g, 1, bounds).into_iter();
+                let mut dir = split(h.dir, 3 * usize::from(on.dir), bounds).into_iter();
+                let mut g = split(h.g, usize::from(on.g), bounds).into_iter();
                 let mut count = split(h.count, w, bounds).into_iter();
                 let mut area = split(h.area, w, bounds).into_iter();
                 (0..n)
@@ -123,7 +145,7 @@ impl<'a> Accumulator<'a> {
                             g: g.next().unwrap_or_default(),
                             count: count.next().unwrap_or_default(),
                             area: area.next().unwrap_or_default(),
-                            data,
+                            on,
                         })
                     })
                     .collect()
@@ -185,7 +207,8 @@ impl<'a> Accumulator<'a> {
         if let (Some(h), true) = (self.heat.as_mut(), r.conducting) {
             let half = 0.5 * r.heat;
             let v = [half * r.delta[0], half * r.delta[1], half * r.delta[2]];
-            h.add(k, r.heat, v, r.conductance, r.area, second);
+            let on = h.on;
+            h.add(on, k, r.heat, v, r.conductance, r.area, second);
         }
     }
 }
@@ -205,22 +228,65 @@ fn add_force(f: &mut [f64; 3], t: &mut [f64; 3], force: [f64; 3], torque: [f64; 
 
 impl HeatSlices<'_> {
     /// Add a conducting pair's heat flow `q` into the first particle (subtracted for the
-    /// second), its directional part `v`, conductance `hc` and area to particle `k`.
+    /// second), and those of its directional part `v`, conductance `hc` and area that `on`
+    /// names, to particle `k`.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn add(&mut self, k: usize, q: f64, v: [f64; 3], hc: f64, area: f64, second: bool) {
+    fn add(&mut self, on: HeatOn, k: usize, q: f64, v: [f64; 3], hc: f64, area: f64, second: bool) {
         if second {
             self.flux[k] -= q;
         } else {
             self.flux[k] += q;
         }
-        let d = &mut self.dir[3 * k..3 * k + 3];
-        d[0] += v[0];
-        d[1] += v[1];
-        d[2] += v[2];
-        self.g[k] += hc;
-        if self.data {
+        if on.dir {
+            let d = &mut self.dir[3 * k..3 * k + 3];
+            d[0] += v[0];
+            d[1] += v[1];
+            d[2] += v[2];
+        }
+        if on.g {
+            self.g[k] += hc;
+        }
+        if on.data {
             self.count[k] += 1.0;
             self.area[k] += area;
+        }
+    }
+
+    /// [`HeatSlices::add`] for the conducting lanes, with `on` fixed at compile time
+    /// (`DIR`, `G`, `DATA`) so that the loop carries no test of it.
+    #[inline(always)]
+    fn add_lanes<const DIR: bool, const G: bool, const DATA: bool>(
+        &mut self,
+        lo: usize,
+        pairs: &[[u32; 2]],
+        lanes: &Lanes<'_>,
+    ) {
+        let on = HeatOn {
+            dir: DIR,
+            g: G,
+            data: DATA,
+        };
+        let len = self.flux.len();
+        let (a, o) = (lanes.inputs, lanes.outputs);
+        for (l, &k) in lanes.pos.iter().enumerate() {
+            if !lanes.conducting[l] {
+                continue;
+            }
+            let [i, j] = pairs[k as usize];
+            let q = o.heat[l];
+            let v = if DIR {
+                let half = 0.5 * q;
+                [half * a.dx[l], half * a.dy[l], half * a.dz[l]]
+            } else {
+                [0.0; 3]
+            };
+            for (p, second) in [(i, false), (j, true)] {
+                let pp = (p as usize).wrapping_sub(lo);
+                if pp < len {
+                    self.add(on, pp, q, v, o.conductance[l], o.area[l], second);
+                }
+            }
         }
     }
 }
@@ -237,7 +303,7 @@ impl super::kernel::Sink for Accumulator<'_> {
     #[inline(always)]
     fn take_lanes(&mut self, pairs: &[[u32; 2]], lanes: &Lanes<'_>) {
         let (lo, len) = (self.lo, self.hi - self.lo);
-        let (a, o) = (lanes.inputs, lanes.outputs);
+        let o = lanes.outputs;
         let f = &mut self.f[..len];
         let t = &mut self.torque[..len];
         for (l, &k) in lanes.pos.iter().enumerate() {
@@ -258,29 +324,25 @@ impl super::kernel::Sink for Accumulator<'_> {
             return;
         };
         // the columns cut to the range here, so that `pp < len` covers their index checks
-        let w = usize::from(h.data);
+        let on = h.on;
+        let width = |on: bool, w: usize| if on { w * len } else { 0 };
         let mut h = HeatSlices {
             flux: &mut h.flux[..len],
-            dir: &mut h.dir[..3 * len],
-            g: &mut h.g[..len],
-            count: &mut h.count[..w * len],
-            area: &mut h.area[..w * len],
-            data: h.data,
+            dir: &mut h.dir[..width(on.dir, 3)],
+            g: &mut h.g[..width(on.g, 1)],
+            count: &mut h.count[..width(on.data, 1)],
+            area: &mut h.area[..width(on.data, 1)],
+            on,
         };
-        for (l, &k) in lanes.pos.iter().enumerate() {
-            if !lanes.conducting[l] {
-                continue;
-            }
-            let [i, j] = pairs[k as usize];
-            let q = o.heat[l];
-            let half = 0.5 * q;
-            let v = [half * a.dx[l], half * a.dy[l], half * a.dz[l]];
-            for (p, second) in [(i, false), (j, true)] {
-                let pp = (p as usize).wrapping_sub(lo);
-                if pp < len {
-                    h.add(pp, q, v, o.conductance[l], o.area[l], second);
-                }
-            }
+        match (on.dir, on.g, on.data) {
+            (false, false, false) => h.add_lanes::<false, false, false>(lo, pairs, lanes),
+            (false, false, true) => h.add_lanes::<false, false, true>(lo, pairs, lanes),
+            (false, true, false) => h.add_lanes::<false, true, false>(lo, pairs, lanes),
+            (false, true, true) => h.add_lanes::<false, true, true>(lo, pairs, lanes),
+            (true, false, false) => h.add_lanes::<true, false, false>(lo, pairs, lanes),
+            (true, false, true) => h.add_lanes::<true, false, true>(lo, pairs, lanes),
+            (true, true, false) => h.add_lanes::<true, true, false>(lo, pairs, lanes),
+            (true, true, true) => h.add_lanes::<true, true, true>(lo, pairs, lanes),
         }
     }
 }

@@ -307,6 +307,9 @@ pub struct BlockParams {
     pub heat: HeatMode,
     pub dt: f64,
     pub update_history: bool,
+    /// Whether a particle can be frozen (a freeze fix exists); when not, the lanes'
+    /// `frozen` and `mfrozen` inputs are neither gathered nor read.
+    pub frozen: bool,
     /// One-type coefficients (then the per-lane coefficient arrays are not read).
     pub uniform: Option<Uniform>,
 }
@@ -410,7 +413,7 @@ fn forces<const UNIFORM: bool, const HISTORY: bool, const UPDATE: bool>(
         let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
         let (mi, mj) = (a.massi[l], a.massj[l]);
         let meff_free = mi * mj / (mi + mj);
-        let meff = if a.frozen[l] != 0.0 {
+        let meff = if p.frozen && a.frozen[l] != 0.0 {
             a.mfrozen[l]
         } else {
             meff_free

@@ -107,6 +107,7 @@ pub(super) fn run(
                 heat: HeatMode::of(ev.cond),
                 dt: ev.dt,
                 update_history: ev.update_history,
+                frozen: ev.frozen != 0,
                 uniform,
             };
             block.factors.clear();
@@ -121,6 +122,12 @@ pub(super) fn run(
             let uniform = uniform.is_some();
             let cols = ev.cols.cut();
             let write = keep_history && model.has_history();
+            let gather = match (params.frozen, all_conduct(ev)) {
+                (false, false) => gather::<false, false>,
+                (false, true) => gather::<false, true>,
+                (true, false) => gather::<true, false>,
+                (true, true) => gather::<true, true>,
+            };
             block.n = 0;
             for (k, &pr) in pairs.iter().enumerate() {
                 test(&cols, block, k, pr);
@@ -168,10 +175,20 @@ fn test(cols: &Columns<'_>, b: &mut Block, k: usize, pr: [u32; 2]) {
     b.n += usize::from(!apart);
 }
 
+/// Whether every pair conducts heat (the heat fix's group is `all`), so the gather need
+/// not look at the particles' groups.
+fn all_conduct(ev: &PairEval<'_>) -> bool {
+    ev.cond
+        .is_some_and(|c| c.group & crate::particles::groups::ALL_BIT != 0)
+}
+
 /// Fill the remaining inputs of the taken lanes (velocities, masses, history,
 /// coefficients, temperatures) from the particles of their pairs.
+///
+/// `FROZEN`: a particle can be frozen (else the frozen inputs are left as they are: the
+/// kernel does not read them); `ALL_CONDUCT`: see [`all_conduct`].
 #[inline(never)]
-fn gather(
+fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
     ev: &PairEval<'_>,
     cols: &Columns<'_>,
     b: &mut Block,
@@ -189,9 +206,11 @@ fn gather(
         let (mi, mj) = (cols.rmass[i], cols.rmass[j]);
         a.massi[l] = mi;
         a.massj[l] = mj;
-        let (fi, fj) = (cols.mask[i] & ev.frozen != 0, cols.mask[j] & ev.frozen != 0);
-        a.frozen[l] = if fi || fj { 1.0 } else { 0.0 };
-        a.mfrozen[l] = if fj { mi } else { mj };
+        if FROZEN {
+            let (fi, fj) = (cols.mask[i] & ev.frozen != 0, cols.mask[j] & ev.frozen != 0);
+            a.frozen[l] = if fi || fj { 1.0 } else { 0.0 };
+            a.mfrozen[l] = if fj { mi } else { mj };
+        }
         let (vi, vj) = (cols.v[i], cols.v[j]);
         a.vrx[l] = vi[0] - vj[0];
         a.vry[l] = vi[1] - vj[1];
@@ -220,7 +239,7 @@ fn gather(
     for l in 0..n {
         let [i, j] = pairs[b.pos[l] as usize];
         let (i, j) = (i as usize, j as usize);
-        b.conducting[l] = (cols.mask[i] | cols.mask[j]) & c.group != 0;
+        b.conducting[l] = ALL_CONDUCT || (cols.mask[i] | cols.mask[j]) & c.group != 0;
         a.ti[l] = cols.temp[i];
         a.tj[l] = cols.temp[j];
         if !uniform {

@@ -227,7 +227,8 @@ impl<'a> PairEval<'a> {
 const MIN_PARALLEL_PAIRS: usize = 4096;
 
 /// Compute all particle-particle contacts: clear the forces, torques and the heat columns
-/// the pass adds to (heat flux, directional flux, conductance sum, contact count and area),
+/// the pass adds to (heat flux, contact count and area; the directional flux when
+/// [`Conduction::sum_dirflux`] is set; the conductance sum when the stability check is due),
 /// then add every pair's contribution.
 ///
 /// `update_history` is false for the setup force computation before the first step (as LIGGGHTS).
@@ -242,13 +243,18 @@ fn compute_with(
     update_history: bool,
     scalar_only: bool,
 ) {
-    // every column the pass adds to is cleared by it (each thread its own range)
+    // every column the pass adds to is cleared by it (each thread its own range); the
+    // directional flux and the conductance sum only on the steps something reads them
+    let builds = w.neighbor.builds;
     let heat_cols = w.conduction.as_ref().map(|c| HeatCols {
         flux: c.flux,
-        dirflux: c.dirflux,
-        conductance: c.conductance,
+        dirflux: c.sum_dirflux.then_some(c.dirflux),
+        conductance: c.stability.due(builds).then_some(c.conductance),
         data: c.contact_data,
     });
+    if let Some(c) = w.conduction.as_mut().filter(|c| c.sum_dirflux) {
+        c.dirflux_step = Some(w.step);
+    }
     let model = w
         .pair
         .as_ref()

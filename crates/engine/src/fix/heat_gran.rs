@@ -21,7 +21,7 @@
 
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
-use crate::heat::{AreaMode, Conduction};
+use crate::heat::{AreaMode, Conduction, StabilityWatch};
 use crate::particles::{PropId, PropSpec};
 use crate::script::Args;
 use crate::world::World;
@@ -51,35 +51,23 @@ impl Default for HeatOptions {
     }
 }
 
-/// Runs the explicit-Euler stability check once after each neighbor rebuild and
-/// reports the first violation of a run only.
-#[derive(Clone, Debug)]
-pub struct StabilityWatch {
-    last_checked_build: u64,
-    warned: bool,
-}
-
-impl Default for StabilityWatch {
-    fn default() -> Self {
-        StabilityWatch {
-            last_checked_build: u64::MAX,
-            warned: false,
-        }
+/// Run the explicit-Euler stability check when it is due (see
+/// [`crate::heat::StabilityWatch`]) and queue a warning in `w.warnings` if the step is
+/// unstable for a particle of `group` (the first violation of a run only).
+pub fn check_stability(w: &mut World, group: u32, capacity: &[f64], cols: &HeatColumns) {
+    let builds = w.neighbor.builds;
+    if !w
+        .conduction
+        .as_ref()
+        .is_some_and(|c| c.stability.due(builds))
+    {
+        return;
     }
-}
-
-impl StabilityWatch {
-    /// Queue a warning in `w.warnings` if the step is unstable for a particle of `group`.
-    pub fn check(&mut self, w: &mut World, group: u32, capacity: &[f64], cols: &HeatColumns) {
-        if self.warned || w.neighbor.builds == self.last_checked_build {
-            return;
-        }
-        self.last_checked_build = w.neighbor.builds;
-        if let Some(msg) = stability_check(w, group, capacity, cols) {
-            self.warned = true;
-            w.warnings.push(msg);
-        }
+    let msg = stability_check(w, group, capacity, cols);
+    if let Some(c) = w.conduction.as_mut() {
+        c.stability.checked(builds, msg.is_some());
     }
+    w.warnings.extend(msg);
 }
 
 /// Parse one of the heat/gran keywords at the cursor; Ok(false) if the word is not one.
@@ -178,7 +166,7 @@ pub fn register_columns(
     let temp = column(w, "Temp", 1, opts.initial_temperature, true, false);
     let flux = column(w, "heatFlux", 1, 0.0, false, true);
     let source = column(w, "heatSource", 1, 0.0, false, false);
-    let dirflux = column(w, "directionalHeatFlux", 3, 0.0, false, true);
+    let dirflux = column(w, crate::simulation::DIRFLUX, 3, 0.0, false, true);
     let conductance = column(w, "_heatConductanceSum", 1, 0.0, false, true);
     let (contact_data, wall_data) = if opts.store_contact_data {
         (
@@ -283,7 +271,6 @@ pub struct HeatGran {
     opts: HeatOptions,
     cols: HeatColumns,
     capacity: Vec<f64>,
-    stability: StabilityWatch,
 }
 
 /// Parse `fix ID group heat/gran ...`.
@@ -327,7 +314,6 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         opts,
         cols,
         capacity: Vec::new(),
-        stability: StabilityWatch::default(),
     }))
 }
 
@@ -357,7 +343,10 @@ pub fn conduction_setup(
         temp: cols.temp,
         flux: cols.flux,
         dirflux: cols.dirflux,
+        sum_dirflux: true,
+        dirflux_step: None,
         conductance: cols.conductance,
+        stability: StabilityWatch::default(),
         contact_data: cols.contact_data,
         wall_data: cols.wall_data,
     })
@@ -444,7 +433,6 @@ impl Fix for HeatGran {
             k,
             true,
         )?);
-        self.stability = StabilityWatch::default();
         Ok(())
     }
     fn setup(&mut self, _w: &mut World) {}
@@ -452,8 +440,7 @@ impl Fix for HeatGran {
         integrate_temperature(w, self.header.group, &self.capacity, &self.cols);
     }
     fn end_of_step(&mut self, w: &mut World) {
-        self.stability
-            .check(w, self.header.group, &self.capacity, &self.cols);
+        check_stability(w, self.header.group, &self.capacity, &self.cols);
     }
     fn scalar(&self, w: &World) -> Option<f64> {
         Some(thermal_energy(

@@ -29,8 +29,8 @@
 //! particles outside the group (J), so that [1] = initial + [4] + [5].
 
 use super::heat_gran::{
-    check_per_type, conduction_setup, heat_materials, parse_heat_keyword, register_columns,
-    thermal_energy, HeatColumns, HeatOptions, StabilityWatch,
+    check_per_type, check_stability, conduction_setup, heat_materials, parse_heat_keyword,
+    register_columns, thermal_energy, HeatColumns, HeatOptions,
 };
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
@@ -57,7 +57,6 @@ pub struct HeatGranRoasting {
     released: f64,
     /// Heat that entered the group so far (J).
     heat_in: f64,
-    stability: StabilityWatch,
 }
 
 /// Parse the fix line.
@@ -146,7 +145,6 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         roast_temp: Vec::new(),
         released: 0.0,
         heat_in: 0.0,
-        stability: StabilityWatch::default(),
     }))
 }
 
@@ -259,7 +257,6 @@ impl Fix for HeatGranRoasting {
             conduction_setup(w, &self.header, &self.opts, &self.cols, k, self.conduction)
                 .map_err(|e| e.or_at(&self.span))?,
         );
-        self.stability = StabilityWatch::default();
         Ok(())
     }
     fn setup(&mut self, _w: &mut World) {}
@@ -304,8 +301,7 @@ impl Fix for HeatGranRoasting {
         self.heat_in += heat_in;
     }
     fn end_of_step(&mut self, w: &mut World) {
-        self.stability
-            .check(w, self.header.group, &self.capacity, &self.cols);
+        check_stability(w, self.header.group, &self.capacity, &self.cols);
         if let Some(r0) = self.delete_below {
             let p = &w.particles;
             let g = self.header.group;

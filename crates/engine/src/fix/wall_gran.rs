@@ -231,6 +231,7 @@ impl WallGran {
         };
         let skin = w.neighbor.settings.skin;
         let builds = w.neighbor.builds;
+        let sum_conductance = heat.is_some_and(|(_, c)| c.stability.due(builds));
         let p = &mut w.particles;
         let hist_col = self.history;
         let g = self.header.group;
@@ -281,7 +282,10 @@ impl WallGran {
                 let t = p.extra[cond.temp.0].data[i];
                 p.extra[cond.flux.0].data[i] += hc * (tw - t);
                 // the wall's conductance counts in the explicit-Euler stability limit too
-                p.extra[cond.conductance.0].data[i] += hc;
+                // (summed on the steps the check runs, as in the contact pass)
+                if sum_conductance {
+                    p.extra[cond.conductance.0].data[i] += hc;
+                }
                 if let Some(col) = cond.wall_data {
                     p.extra[col.0].data[i] += hc;
                 }

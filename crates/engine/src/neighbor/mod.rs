@@ -92,9 +92,14 @@ impl Neighbor {
             return true;
         }
         let trigger = 0.25 * s.skin * s.skin;
-        let moved = p.x[..p.nlocal].iter().zip(&self.x_at_build).any(|(x, x0)| {
-            let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
-            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
+        // in chunks without an early exit inside (the loop vectorises); the answer is the same
+        const CHUNK: usize = 256;
+        let x = p.x[..p.nlocal].chunks(CHUNK);
+        let moved = x.zip(self.x_at_build.chunks(CHUNK)).any(|(x, x0)| {
+            x.iter().zip(x0).fold(false, |moved, (x, x0)| {
+                let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+                moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
+            })
         });
         // a build on the first step it was allowed may have come too late (LAMMPS "dangerous")
         if moved && since == s.delay.max(s.every) {

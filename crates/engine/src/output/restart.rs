@@ -260,7 +260,8 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
     for _ in 0..n {
         let tag = r.i64()?;
         let kind = r.u64()? as usize;
-        let mask = r.u64()? as u32;
+        // every particle is in group `all` (bit 0), whatever the file says
+        let mask = r.u64()? as u32 | crate::particles::groups::ALL_BIT;
         let mut v3 = [[0.0; 3]; 3];
         for v in v3.iter_mut() {
             for x in v.iter_mut() {

@@ -168,6 +168,16 @@ fn column_of(
             format!("unknown fix or per-particle property '{id}' in f_{id}")
         });
     };
+    // the pass sums the directional heat flux only on the steps something may read it
+    // (run::sum_dirflux): a read on another step would see an old value, so it is refused
+    if let Some(c) = sim.world.conduction.as_ref() {
+        if col == c.dirflux && c.dirflux_step.is_some_and(|s| s != sim.world.step) {
+            return Err(format!(
+                "f_{id} was not computed on step {} (internal: no command named it before the run)",
+                sim.world.step
+            ));
+        }
+    }
     let width = p.column(col).spec.width;
     match index {
         None if width == 1 => Ok((col, 0)),

@@ -5,6 +5,9 @@
 
 use crate::error::{InputError, Result, Span};
 
+/// The bit of group `all`: set in every particle's mask.
+pub const ALL_BIT: u32 = 1;
+
 /// The maximum number of groups (bits in the mask).
 pub const MAX_GROUPS: usize = 32;
 
