@@ -44,6 +44,8 @@ pub struct WallGran {
     near: Vec<u32>,
     /// `neighbor.builds` when `near` was made.
     near_build: Option<u64>,
+    /// The force each near particle received from the wall in the last step (scratch).
+    near_force: Vec<[f64; 3]>,
 }
 
 fn dim_of(c: u8) -> usize {
@@ -215,25 +217,62 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         force: [0.0; 3],
         near: Vec::new(),
         near_build: None,
+        near_force: Vec::new(),
     }))
 }
 
+/// Below this many particles near a wall its contacts are computed on one thread.
+const MIN_PARALLEL_NEAR: usize = 64;
+
+/// The columns one thread's share of a wall's contacts writes: those of the particles
+/// `lo..lo + f.len()`.
+struct WallTask<'a> {
+    /// The near particles of the range (indices into the whole particle store).
+    near: &'a [u32],
+    lo: usize,
+    f: &'a mut [[f64; 3]],
+    torque: &'a mut [[f64; 3]],
+    /// The wall's contact history, `hl` values per particle (empty without history).
+    hist: &'a mut [f64],
+    /// Heat flow, conductance sum and wall coefficient columns (empty when not summed).
+    flux: &'a mut [f64],
+    g: &'a mut [f64],
+    wall_data: &'a mut [f64],
+    /// The force on each near particle of the range, for the wall's total.
+    force: &'a mut [[f64; 3]],
+}
+
+/// What every thread reads while computing a wall's contacts.
+struct WallStep<'a> {
+    p: &'a crate::particles::Particles,
+    mat: &'a crate::contact::MaterialTable,
+    hl: usize,
+    dt: f64,
+    update_history: bool,
+    /// Wall temperature, conduction set-up and the temperature column.
+    heat: Option<(f64, &'a crate::heat::Conduction, &'a [f64])>,
+}
+
 impl WallGran {
+    /// Compute the contacts of the group's particles with the wall and add their forces,
+    /// torques and heat to the particles.
+    ///
+    /// Each particle's additions depend only on itself, so the near particles are cut into
+    /// equal shares run on the worker threads; the wall's total force
+    /// is then summed over the near particles in index order, on one thread, so that it
+    /// is the same to the bit for any thread count.
     fn apply(&mut self, w: &mut World, update_history: bool) {
         let Some(mat) = self.material.as_ref() else {
             return;
         };
         let hl = self.model.history_len();
-        let dt = w.dt;
-        let heat = match (self.temperature, w.conduction.as_ref()) {
-            (Some(tw), Some(c)) if c.enabled => Some((tw, c)),
-            _ => None,
-        };
         let skin = w.neighbor.settings.skin;
         let builds = w.neighbor.builds;
+        let cond = w.conduction.as_ref().filter(|c| c.enabled);
+        let heat = self.temperature.zip(cond);
         let sum_conductance = heat.is_some_and(|(_, c)| c.stability.due(builds));
+        let cols = heat.map(|(_, c)| (c.temp, c.flux, c.conductance, c.wall_data));
         let p = &mut w.particles;
-        let hist_col = self.history;
         let g = self.header.group;
         if self.near_build != Some(builds) {
             self.near.clear();
@@ -244,15 +283,142 @@ impl WallGran {
             }
             self.near_build = Some(builds);
         }
+        // the written columns leave the particle store for the duration of the loop
+        let mut take = |c: Option<PropId>| c.map(|c| std::mem::take(&mut p.extra[c.0].data));
+        let mut hist = take(self.history).unwrap_or_default();
+        let mut flux = take(cols.map(|c| c.1)).unwrap_or_default();
+        let mut gsum = take(cols.filter(|_| sum_conductance).map(|c| c.2)).unwrap_or_default();
+        let mut wall_data = take(cols.and_then(|c| c.3)).unwrap_or_default();
+        let mut f = std::mem::take(&mut p.f);
+        let mut torque = std::mem::take(&mut p.torque);
+        let mut force = std::mem::take(&mut self.near_force);
+        force.clear();
+        force.resize(self.near.len(), [0.0; 3]);
+        {
+            let n = p.nlocal;
+            let threads = if self.near.len() >= MIN_PARALLEL_NEAR {
+                w.workers.threads()
+            } else {
+                1
+            };
+            let bounds = self.near_bounds(threads, n);
+            let step = WallStep {
+                p,
+                mat,
+                hl,
+                dt: w.dt,
+                update_history,
+                heat: heat.map(|(tw, c)| (tw, c, p.values(c.temp))),
+            };
+            let tasks = self.tasks(
+                &bounds,
+                [&mut f[..n], &mut torque[..n]],
+                [&mut hist, &mut flux, &mut gsum, &mut wall_data],
+                &mut force,
+            );
+            let this = &*self;
+            w.workers.run(tasks, |t| this.contacts(&step, t));
+        }
+        let p = &mut w.particles;
+        p.f = f;
+        p.torque = torque;
+        let mut put = |c: Option<PropId>, v: Vec<f64>| {
+            if let Some(c) = c {
+                p.extra[c.0].data = v;
+            }
+        };
+        put(self.history, hist);
+        put(cols.map(|c| c.1), flux);
+        put(cols.filter(|_| sum_conductance).map(|c| c.2), gsum);
+        put(cols.and_then(|c| c.3), wall_data);
         self.force = [0.0; 3];
-        let mut scratch = [0.0f64; 8];
-        for &i in &self.near {
+        for fi in &force {
+            for d in 0..3 {
+                self.force[d] -= fi[d];
+            }
+        }
+        self.near_force = force;
+    }
+
+    /// Particle ranges (bounds from 0 to `n`) holding equal shares of the near particles:
+    /// the particles near a wall are not spread evenly over the step's particle ranges
+    /// (those near the floor may all lie in the first), so the wall cuts its own.
+    fn near_bounds(&self, threads: usize, n: usize) -> Vec<usize> {
+        let len = self.near.len();
+        let mut bounds: Vec<usize> = (0..threads)
+            .map(|t| match t * len / threads {
+                0 => 0,
+                k => self.near[k] as usize,
+            })
+            .collect();
+        bounds.push(n);
+        bounds
+    }
+
+    /// Cut the near particles and the columns at the particle ranges `bounds`.
+    fn tasks<'a>(
+        &'a self,
+        bounds: &[usize],
+        [f, torque]: [&'a mut [[f64; 3]]; 2],
+        [hist, flux, g, wall_data]: [&'a mut Vec<f64>; 4],
+        force: &'a mut [[f64; 3]],
+    ) -> Vec<WallTask<'a>> {
+        use crate::parallel::split_at_bounds as split;
+        let hl = self.model.history_len();
+        let cut = |v: &'a mut Vec<f64>, width: usize| {
+            let width = if v.is_empty() { 0 } else { width };
+            split(v.as_mut_slice(), width, bounds)
+        };
+        let mut hist = cut(hist, hl).into_iter();
+        let mut flux = cut(flux, 1).into_iter();
+        let mut g = cut(g, 1).into_iter();
+        let mut wall_data = cut(wall_data, 1).into_iter();
+        let mut torque = split(torque, 1, bounds).into_iter();
+        // the near particles (in index order) of each range
+        let at: Vec<usize> = bounds
+            .iter()
+            .map(|&b| self.near.partition_point(|&i| (i as usize) < b))
+            .collect();
+        let mut near = &self.near[..];
+        let mut force = force;
+        let mut tasks = Vec::with_capacity(bounds.len() - 1);
+        for ((f, r), a) in split(f, 1, bounds)
+            .into_iter()
+            .zip(bounds.windows(2))
+            .zip(at.windows(2))
+        {
+            let (mine, rest) = near.split_at(a[1] - a[0]);
+            let (fo, force_rest) = std::mem::take(&mut force).split_at_mut(a[1] - a[0]);
+            near = rest;
+            force = force_rest;
+            tasks.push(WallTask {
+                near: mine,
+                lo: r[0],
+                f,
+                torque: torque.next().unwrap_or_default(),
+                hist: hist.next().unwrap_or_default(),
+                flux: flux.next().unwrap_or_default(),
+                g: g.next().unwrap_or_default(),
+                wall_data: wall_data.next().unwrap_or_default(),
+                force: fo,
+            });
+        }
+        tasks
+    }
+
+    /// The contacts of one task's near particles.
+    fn contacts(&self, s: &WallStep<'_>, t: WallTask<'_>) {
+        let p = s.p;
+        let hl = s.hl;
+        for (n, &i) in t.near.iter().enumerate() {
             let i = i as usize;
+            let k = i - t.lo;
             let x = p.x[i];
             let r = p.radius[i];
-            let hist: &mut [f64] = match hist_col {
-                Some(c) => &mut p.extra[c.0].data[i * hl..(i + 1) * hl],
-                None => &mut scratch[..0],
+            let hist = if t.hist.is_empty() {
+                &mut []
+            } else {
+                &mut t.hist[k * hl..(k + 1) * hl]
             };
             let Some((delta, overlap)) = self.wall.contact(x, r) else {
                 hist.iter_mut().for_each(|h| *h = 0.0);
@@ -272,29 +438,28 @@ impl WallGran {
                 v_wall,
                 typei: p.kind[i] - 1,
                 wall_type: self.wall_type - 1,
-                dt,
-                update_history,
+                dt: s.dt,
+                update_history: s.update_history,
             };
-            let out = self.model.wall(mat, &c, hist);
-            if let Some((tw, cond)) = heat {
+            let out = self.model.wall(s.mat, &c, hist);
+            if let Some((tw, cond, temp)) = s.heat {
                 let hc =
                     cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
-                let t = p.extra[cond.temp.0].data[i];
-                p.extra[cond.flux.0].data[i] += hc * (tw - t);
+                t.flux[k] += hc * (tw - temp[i]);
                 // the wall's conductance counts in the explicit-Euler stability limit too
                 // (summed on the steps the check runs, as in the contact pass)
-                if sum_conductance {
-                    p.extra[cond.conductance.0].data[i] += hc;
+                if !t.g.is_empty() {
+                    t.g[k] += hc;
                 }
-                if let Some(col) = cond.wall_data {
-                    p.extra[col.0].data[i] += hc;
+                if !t.wall_data.is_empty() {
+                    t.wall_data[k] += hc;
                 }
             }
             for d in 0..3 {
-                p.f[i][d] += out.force_i[d];
-                p.torque[i][d] += out.torque_i[d];
-                self.force[d] -= out.force_i[d];
+                t.f[k][d] += out.force_i[d];
+                t.torque[k][d] += out.torque_i[d];
             }
+            t.force[n] = out.force_i;
         }
     }
 }
