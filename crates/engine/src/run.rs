@@ -250,7 +250,8 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         pre_exchange(sim).map_err(|e| e.or_at(span))?;
         let step = sim.world.step;
         let p = &sim.world.particles;
-        if sim.world.neighbor.decide(step, p) {
+        let (workers, ranges) = (&sim.world.workers, &sim.world.ranges);
+        if sim.world.neighbor.decide(step, p, workers, ranges) {
             rebuild(sim).map_err(|e| e.or_at(span))?;
         } else {
             let t = Instant::now();

@@ -16,6 +16,7 @@ pub mod sort;
 
 use crate::particles::Particles;
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// `neighbor` and `neigh_modify` settings.
 #[derive(Clone, Debug)]
@@ -77,7 +78,17 @@ pub struct Neighbor {
 
 impl Neighbor {
     /// Does the list have to be rebuilt at `step`?
-    pub fn decide(&mut self, step: i64, p: &Particles) -> bool {
+    ///
+    /// The displacement check runs on `workers`, each thread over its range of `ranges`
+    /// (the particle ranges of the step's other loops, so each reads positions its own
+    /// core wrote).
+    pub fn decide(
+        &mut self,
+        step: i64,
+        p: &Particles,
+        workers: &crate::parallel::Workers,
+        ranges: &[usize],
+    ) -> bool {
         if self.force_rebuild || self.x_at_build.len() != p.nlocal {
             return true;
         }
@@ -92,15 +103,17 @@ impl Neighbor {
             return true;
         }
         let trigger = 0.25 * s.skin * s.skin;
-        // in chunks without an early exit inside (the loop vectorises); the answer is the same
-        const CHUNK: usize = 256;
-        let x = p.x[..p.nlocal].chunks(CHUNK);
-        let moved = x.zip(self.x_at_build.chunks(CHUNK)).any(|(x, x0)| {
-            x.iter().zip(x0).fold(false, |moved, (x, x0)| {
-                let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
-                moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
-            })
+        let n = p.nlocal;
+        let bounds = crate::parallel::range_bounds(ranges, n);
+        let found: Vec<AtomicBool> = (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
+        let tasks: Vec<_> = found.iter().zip(bounds.windows(2)).collect();
+        let (x, x0) = (&p.x[..n], &self.x_at_build[..n]);
+        workers.run(tasks, |(found, r)| {
+            let range = r[0]..r[1];
+            let moved = moved_beyond(&x[range.clone()], &x0[range], trigger);
+            found.store(moved, Ordering::Relaxed);
         });
+        let moved = found.iter().any(|f| f.load(Ordering::Relaxed));
         // a build on the first step it was allowed may have come too late (LAMMPS "dangerous")
         if moved && since == s.delay.max(s.every) {
             self.dangerous += 1;
@@ -193,4 +206,18 @@ impl Neighbor {
         }
         map
     }
+}
+
+/// Whether a particle is farther than `sqrt(trigger)` from where it was at the build.
+///
+/// In chunks without an early exit inside (the loop vectorises); the answer is that of
+/// a plain search.
+fn moved_beyond(x: &[[f64; 3]], x0: &[[f64; 3]], trigger: f64) -> bool {
+    const CHUNK: usize = 256;
+    x.chunks(CHUNK).zip(x0.chunks(CHUNK)).any(|(x, x0)| {
+        x.iter().zip(x0).fold(false, |moved, (x, x0)| {
+            let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+            moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
+        })
+    })
 }
