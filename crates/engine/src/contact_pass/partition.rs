@@ -15,15 +15,32 @@
 //!    then the cross pairs of the later segments.
 //!
 //! Every particle so receives the contributions of all its pairs in list
-//! order, as with one thread. The partition depends only on the list, so it
-//! is rebuilt only when the list is.
+//! order, as with one thread, wherever the ranges are cut.
+//!
+//! # Balance
+//!
+//! The cuts start at equal shares of the list, and are moved by the time each
+//! thread measured for its share: every [`REBALANCE`] passes each thread's
+//! share becomes proportional to the pairs it evaluated per second, when that
+//! moves a cut by more than [`MIN_SHIFT`] of the list. Equal numbers of pairs
+//! need not take equal times (one range may hold more sliding contacts, and
+//! in this VM one core often runs slower than the other). The cuts change
+//! which thread adds which particle's contributions, never their order, so
+//! the results stay the same to the bit; the partition is rebuilt when the
+//! list is or when the cuts move.
 
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
 use super::{PairEval, PairResult};
 use crate::parallel::{spin_barrier, Workers};
-use std::sync::atomic::AtomicUsize;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::RwLock;
+use std::time::Instant;
+
+/// Passes between two looks at the threads' times.
+const REBALANCE: u32 = 64;
+/// The smallest move of a cut (as a share of the list) worth rebuilding the partition.
+const MIN_SHIFT: f64 = 0.01;
 
 /// The thread partition of one pair list.
 #[derive(Default)]
@@ -44,6 +61,12 @@ pub(super) struct Partition {
     /// Per step: a copy of the cross pairs' history, and their results.
     cross_hist: Vec<f64>,
     cross_results: Vec<PairResult>,
+    /// Each thread's share of the list (sums to 1; equal at first).
+    shares: Vec<f64>,
+    /// Nanoseconds each thread worked (barrier waits left out) since the last look.
+    busy: Vec<AtomicU64>,
+    /// Passes since the last look.
+    passes: u32,
 }
 
 impl Partition {
@@ -51,7 +74,14 @@ impl Partition {
     /// unless the current one was made for the same list.
     pub fn update(&mut self, builds: u64, pairs: &[[u32; 2]], nparticles: usize, threads: usize) {
         let stamp = (builds, pairs.len(), nparticles, threads);
-        if self.stamp == stamp && !self.bounds.is_empty() {
+        if self.shares.len() != threads {
+            self.shares = vec![1.0 / threads as f64; threads];
+            self.busy = (0..threads).map(|_| AtomicU64::new(0)).collect();
+            self.passes = 0;
+            self.bounds.clear();
+        }
+        let moved = self.rebalance();
+        if self.stamp == stamp && !self.bounds.is_empty() && !moved {
             return;
         }
         self.stamp = stamp;
@@ -60,9 +90,12 @@ impl Partition {
         self.segments.clear();
         self.bounds.push(0);
         self.segments.push(0);
+        let mut cum = 0.0;
         for t in 1..threads {
+            cum += self.shares[t - 1];
+            let at = ((cum * n as f64) as usize).min(n);
             let b = pairs
-                .get(t * n / threads)
+                .get(at)
                 .map_or(nparticles, |p| p[0] as usize)
                 .max(*self.bounds.last().unwrap_or(&0));
             self.bounds.push(b);
@@ -93,6 +126,59 @@ impl Partition {
                 self.cross_pos.push(k);
             }
         }
+    }
+
+    /// Start from the given shares of the list (for tests: the cuts the balance may choose).
+    #[cfg(test)]
+    pub fn set_shares(&mut self, shares: &[f64]) {
+        self.shares = shares.to_vec();
+        self.busy = shares.iter().map(|_| AtomicU64::new(0)).collect();
+        self.passes = 0;
+        self.bounds.clear();
+    }
+
+    /// Every [`REBALANCE`] passes: make each thread's share proportional to its measured
+    /// speed (pairs per second) over those passes; true when a cut moves by more than
+    /// [`MIN_SHIFT`] of the list (the partition must then be rebuilt).
+    fn rebalance(&mut self) -> bool {
+        self.passes += 1;
+        if self.passes < REBALANCE || self.segments.len() != self.shares.len() + 1 {
+            return false;
+        }
+        self.passes = 0;
+        let busy: Vec<f64> = self
+            .busy
+            .iter()
+            .map(|b| b.swap(0, Ordering::Relaxed) as f64)
+            .collect();
+        let speed: Vec<f64> = self
+            .segments
+            .windows(2)
+            .zip(&busy)
+            .map(|(s, &ns)| (s[1] - s[0]) as f64 / ns.max(1.0))
+            .collect();
+        let total: f64 = speed.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
+            return false;
+        }
+        // no thread's share drops below a tenth of an equal one (a thread that got no
+        // pairs would measure no speed, and never get pairs back)
+        let floor = 0.1 / speed.len() as f64;
+        let new: Vec<f64> = speed.iter().map(|v| (v / total).max(floor)).collect();
+        let sum: f64 = new.iter().sum();
+        let new: Vec<f64> = new.iter().map(|v| v / sum).collect();
+        // the largest move of a cut: cumulative shares compared
+        let (mut a, mut b, mut shift) = (0.0, 0.0, 0.0f64);
+        for (o, n) in self.shares.iter().zip(&new) {
+            a += o;
+            b += n;
+            shift = shift.max((a - b).abs());
+        }
+        if shift <= MIN_SHIFT {
+            return false;
+        }
+        self.shares = new;
+        true
     }
 }
 
@@ -166,7 +252,9 @@ pub(super) fn run(
     let cross_pairs = &part.cross_pairs;
     let arrived = AtomicUsize::new(0);
     let shares = &result_shares;
+    let busy = &part.busy;
     workers.run(tasks, |(task, block)| {
+        let start = Instant::now();
         let Task {
             t,
             mut acc,
@@ -190,7 +278,9 @@ pub(super) fn run(
                 &mut Store(&mut res),
             );
         }
+        let waited = Instant::now();
         spin_barrier(&arrived, threads);
+        let resumed = Instant::now();
         let results: Vec<_> = shares
             .iter()
             .map(|s| s.read().unwrap_or_else(|e| e.into_inner()))
@@ -205,6 +295,8 @@ pub(super) fn run(
         for &c in after {
             acc.add(cross_pairs[c as usize], result(c));
         }
+        let worked = (waited - start) + resumed.elapsed();
+        busy[t].fetch_add(worked.as_nanos() as u64, Ordering::Relaxed);
     });
 }
 

@@ -94,14 +94,23 @@ fn state(sim: &Simulation) -> Vec<u64> {
 
 /// Run `passes` contact passes (forces cleared before each) and return the state after each.
 fn passes(sim: &mut Simulation, batched: bool, passes: usize) -> Vec<Vec<u64>> {
-    let mut scratch = ContactScratch::default();
+    passes_with(sim, batched, passes, &mut ContactScratch::default())
+}
+
+/// [`passes`] with the given scratch (and so thread partition).
+fn passes_with(
+    sim: &mut Simulation,
+    batched: bool,
+    passes: usize,
+    scratch: &mut ContactScratch,
+) -> Vec<Vec<u64>> {
     (0..passes)
         .map(|k| {
             let w = &mut sim.world;
             w.particles.f.iter_mut().for_each(|f| *f = [0.0; 3]);
             w.particles.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
             // the first pass as in set-up (no history update), then as in steps
-            compute_with(w, &mut scratch, k > 0, !batched);
+            compute_with(w, scratch, k > 0, !batched);
             state(sim)
         })
         .collect()
@@ -155,6 +164,32 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
                 );
             }
         }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn uneven_thread_shares_give_the_same_bits() {
+    // the balance moves the cuts between the threads' ranges: any cut gives the same bits
+    let dir = std::env::temp_dir().join(format!("granroast-shares-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("data.pack");
+    std::fs::write(&data, packing(18, 11)).unwrap();
+    let model = "model hertz tangential history";
+    let mut reference = setup(&data, model, "", 1);
+    let want = passes(&mut reference, true, 4);
+    for shares in [vec![0.2, 0.8], vec![0.75, 0.25], vec![0.1, 0.1, 0.8]] {
+        let mut sim = setup(&data, model, "", shares.len());
+        let mut scratch = ContactScratch::default();
+        scratch.partition.set_shares(&shares);
+        let got = passes_with(&mut sim, true, 4, &mut scratch);
+        assert!(got == want, "shares {shares:?} change the results");
+        let b = &scratch.partition.bounds;
+        let n = sim.world.particles.len() as f64;
+        assert!(
+            (b[1] as f64 / n - shares[0]).abs() < 0.05,
+            "cuts {b:?} for shares {shares:?}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
