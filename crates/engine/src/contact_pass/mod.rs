@@ -224,7 +224,7 @@ impl<'a> PairEval<'a> {
 }
 
 /// Below this many pairs the pass runs on one thread whatever the thread count.
-const MIN_PARALLEL_PAIRS: usize = 4096;
+const MIN_PARALLEL_PAIRS: usize = 16384;
 
 /// Compute all particle-particle contacts: clear the forces, torques and the heat columns
 /// the pass adds to (heat flux, contact count and area; the directional flux when

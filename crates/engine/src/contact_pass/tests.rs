@@ -121,7 +121,7 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
     let dir = std::env::temp_dir().join(format!("granroast-pass-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let data = dir.join("data.pack");
-    std::fs::write(&data, packing(18, 7)).unwrap();
+    std::fs::write(&data, packing(26, 7)).unwrap();
     let models = [
         ("model hertz tangential history", ""),
         ("model hertz tangential history", "area_correction yes"),
@@ -174,7 +174,7 @@ fn uneven_thread_shares_give_the_same_bits() {
     let dir = std::env::temp_dir().join(format!("granroast-shares-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let data = dir.join("data.pack");
-    std::fs::write(&data, packing(18, 11)).unwrap();
+    std::fs::write(&data, packing(26, 11)).unwrap();
     let model = "model hertz tangential history";
     let mut reference = setup(&data, model, "", 1);
     let want = passes(&mut reference, true, 4);

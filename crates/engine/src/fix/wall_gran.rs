@@ -221,8 +221,10 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     }))
 }
 
-/// Below this many particles near a wall its contacts are computed on one thread.
-const MIN_PARALLEL_NEAR: usize = 64;
+/// Below this many particles near a wall its contacts are computed on one thread (as are
+/// those of every wall while the contact pass runs on one thread: `World::ranges` empty).
+/// A call on the workers costs about 2 us.
+const MIN_PARALLEL_NEAR: usize = 256;
 
 /// The columns one thread's share of a wall's contacts writes: those of the particles
 /// `lo..lo + f.len()`.
@@ -296,7 +298,7 @@ impl WallGran {
         force.resize(self.near.len(), [0.0; 3]);
         {
             let n = p.nlocal;
-            let threads = if self.near.len() >= MIN_PARALLEL_NEAR {
+            let threads = if self.near.len() >= MIN_PARALLEL_NEAR && !w.ranges.is_empty() {
                 w.workers.threads()
             } else {
                 1
