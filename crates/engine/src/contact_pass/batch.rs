@@ -81,7 +81,6 @@ pub struct Inputs {
     pub dx: [f64; LANES],
     pub dy: [f64; LANES],
     pub dz: [f64; LANES],
-    pub rsq: [f64; LANES],
     pub radi: [f64; LANES],
     pub radj: [f64; LANES],
     pub massi: [f64; LANES],
@@ -164,7 +163,6 @@ impl Inputs {
             dx: ZERO,
             dy: ZERO,
             dz: ZERO,
-            rsq: ZERO,
             radi: ZERO,
             radj: ZERO,
             massi: ZERO,
@@ -407,9 +405,11 @@ fn forces<const UNIFORM: bool, const HISTORY: bool, const UPDATE: bool>(
     let tangential_off = p.model.tangential == Tangential::Off;
     for l in 0..LANES {
         // surface geometry (contact::surface::Kinematics::pair)
-        let r = a.rsq[l].sqrt();
-        let rinv = 1.0 / r;
         let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
+        // as in the contact test (kernel::test): the same operations, so the same bits
+        let rsq = dx * dx + dy * dy + dz * dz;
+        let r = rsq.sqrt();
+        let rinv = 1.0 / r;
         let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
         let (mi, mj) = (a.massi[l], a.massj[l]);
         let meff_free = mi * mj / (mi + mj);

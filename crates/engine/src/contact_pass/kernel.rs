@@ -144,8 +144,8 @@ pub(super) fn run(
     }
 }
 
-/// Test pair `k` for contact and write its geometry into the next free lane; the lane
-/// is taken (the count advanced) only when the pair touches.
+/// Test pair `k` for contact and write its centre offset into the next free lane; the
+/// lane is taken (the count advanced) only when the pair touches.
 ///
 /// Branch-free: whether a listed pair touches is close to a coin toss in a dense bed (57 %
 /// of the listed pairs touch in the 10k benchmark bed), and a mispredicted branch per pair
@@ -164,9 +164,8 @@ fn test(cols: &Columns<'_>, b: &mut Block, k: usize, pr: [u32; 2]) {
     a.dx[l] = d[0];
     a.dy[l] = d[1];
     a.dz[l] = d[2];
-    a.rsq[l] = rsq;
-    a.radi[l] = ri;
-    a.radj[l] = rj;
+    // the radii and the squared distance are not stored: the gather loads the radii of the
+    // touching pairs only, and the kernel recomputes rsq from dx, dy, dz (the same bits)
     b.pos[l] = k as u32;
     // LIGGGHTS 3.8.0 keeps the history of a pair that separated until the next neighbor
     // rebuild (see neighbor::Neighbor::build): a pair that does not touch is left as it
@@ -182,7 +181,7 @@ fn all_conduct(ev: &PairEval<'_>) -> bool {
         .is_some_and(|c| c.group & crate::particles::groups::ALL_BIT != 0)
 }
 
-/// Fill the remaining inputs of the taken lanes (velocities, masses, history,
+/// Fill the remaining inputs of the taken lanes (radii, velocities, masses, history,
 /// coefficients, temperatures) from the particles of their pairs.
 ///
 /// `FROZEN`: a particle can be frozen (else the frozen inputs are left as they are: the
@@ -203,6 +202,8 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         let k = b.pos[l] as usize;
         let [i, j] = pairs[k];
         let (i, j) = (i as usize, j as usize);
+        a.radi[l] = cols.radius[i];
+        a.radj[l] = cols.radius[j];
         let (mi, mj) = (cols.rmass[i], cols.rmass[j]);
         a.massi[l] = mi;
         a.massj[l] = mj;
