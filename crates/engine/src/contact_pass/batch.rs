@@ -108,9 +108,8 @@ pub struct Inputs {
     pub four_thirds_y: [f64; LANES],
     pub hertz_damp: [f64; LANES],
     pub friction: [f64; LANES],
-    /// Heat: temperatures, conductivity factor `4 ki kj / (ki + kj)` and area factor.
-    pub ti: [f64; LANES],
-    pub tj: [f64; LANES],
+    /// Heat: `T_j - T_i`, conductivity factor `4 ki kj / (ki + kj)` and area factor.
+    pub dtemp: [f64; LANES],
     pub factor: [f64; LANES],
     pub area_factor: [f64; LANES],
 }
@@ -186,8 +185,7 @@ impl Inputs {
             four_thirds_y: ZERO,
             hertz_damp: ZERO,
             friction: ZERO,
-            ti: ZERO,
-            tj: ZERO,
+            dtemp: ZERO,
             factor: ZERO,
             area_factor: ZERO,
         })
@@ -602,7 +600,7 @@ fn heat<const UNIFORM: bool, const MODE: u8>(
             _ => constant,
         };
         let hc = coef!(UNIFORM, u.factor, a.factor, l) * area.sqrt();
-        o.heat[l] = hc * (a.tj[l] - a.ti[l]);
+        o.heat[l] = hc * a.dtemp[l];
         o.area[l] = area;
         o.conductance[l] = hc;
     }

@@ -241,8 +241,7 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         let [i, j] = pairs[b.pos[l] as usize];
         let (i, j) = (i as usize, j as usize);
         b.conducting[l] = ALL_CONDUCT || (cols.mask[i] | cols.mask[j]) & c.group != 0;
-        a.ti[l] = cols.temp[i];
-        a.tj[l] = cols.temp[j];
+        a.dtemp[l] = cols.temp[j] - cols.temp[i];
         if !uniform {
             let t = (cols.kind[i] - 1) * c.ntypes + (cols.kind[j] - 1);
             a.factor[l] = b.factors[t];
