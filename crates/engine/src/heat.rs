@@ -64,8 +64,9 @@ pub struct Conduction {
     /// Whether this step's contact pass sums the directional heat flux: the run sets it on
     /// the steps something may read it (see `run`); on the others the column is left as it was.
     pub sum_dirflux: bool,
-    /// The step whose contact pass last summed the directional heat flux (None: not yet).
-    pub dirflux_step: Option<i64>,
+    /// Whether the last contact pass summed the directional heat flux (so the column holds
+    /// that pass's values; true before any pass).
+    pub dirflux_current: bool,
     /// Sum of the conductances of each particle's contacts (W/K), for the stability check.
     pub conductance: PropId,
     /// When the stability check runs (the conductances are summed only on those steps).
@@ -202,7 +203,7 @@ mod tests {
             flux: PropId(1),
             dirflux: PropId(2),
             sum_dirflux: true,
-            dirflux_step: None,
+            dirflux_current: true,
             conductance: PropId(3),
             stability: StabilityWatch::default(),
             contact_data: None,

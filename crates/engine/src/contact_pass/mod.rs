@@ -252,8 +252,8 @@ fn compute_with(
         conductance: c.stability.due(builds).then_some(c.conductance),
         data: c.contact_data,
     });
-    if let Some(c) = w.conduction.as_mut().filter(|c| c.sum_dirflux) {
-        c.dirflux_step = Some(w.step);
+    if let Some(c) = w.conduction.as_mut() {
+        c.dirflux_current = c.sum_dirflux;
     }
     let model = w
         .pair
