@@ -10,26 +10,7 @@ use common::*;
 
 fn run_bed(dir: &std::path::Path, script: &str, name: &str) -> Vec<u8> {
     std::fs::write(dir.join(name), script).unwrap();
-    granroast_ok(
-        dir,
-        &[
-            "-in",
-            name,
-            "-var",
-            "datafile",
-            "data.bed10k",
-            "-var",
-            "L",
-            "0.0924",
-            "-var",
-            "nsteps",
-            "30",
-            "-log",
-            "none",
-            "-screen",
-            "none",
-        ],
-    );
+    run_bench_bed(dir, name, "30", &["-screen", "none"]);
     std::fs::read(dir.join(format!("{name}.restart"))).unwrap()
 }
 

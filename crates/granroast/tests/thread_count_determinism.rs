@@ -21,28 +21,11 @@ fn one_and_two_threads_give_identical_dumps() {
     std::fs::write(dir.path().join("in.det"), script).unwrap();
     let mut thermo = Vec::new();
     for (tag, threads) in [("t1", "1"), ("t2", "2")] {
-        let out = granroast_ok(
+        let out = run_bench_bed(
             dir.path(),
-            &[
-                "-in",
-                "in.det",
-                "-var",
-                "datafile",
-                "data.bed10k",
-                "-var",
-                "L",
-                "0.0924",
-                "-var",
-                "nsteps",
-                "40",
-                "-var",
-                "tag",
-                tag,
-                "-threads",
-                threads,
-                "-log",
-                "none",
-            ],
+            "in.det",
+            "40",
+            &["-var", "tag", tag, "-threads", threads],
         );
         // the thermo rows (the wall force totals among them), without the timings
         let rows: Vec<String> = out

@@ -50,6 +50,16 @@ fn packing(n_side: usize, seed: u64) -> String {
     )
 }
 
+/// Write [`packing`]`(n_side, seed)` into a fresh temporary folder named after `tag`:
+/// the folder (for the caller to remove) and the data file.
+fn packing_file(tag: &str, n_side: usize, seed: u64) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("granroast-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("data.pack");
+    std::fs::write(&data, packing(n_side, seed)).unwrap();
+    (dir, data)
+}
+
 /// Set up the packing with `model` and heat keywords `heat` on `threads` threads.
 fn setup(data: &std::path::Path, model: &str, heat: &str, threads: usize) -> Simulation {
     let mut sim = Simulation::new(threads, Log::capture());
@@ -118,10 +128,7 @@ fn passes_with(
 
 #[test]
 fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
-    let dir = std::env::temp_dir().join(format!("granroast-pass-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let data = dir.join("data.pack");
-    std::fs::write(&data, packing(26, 7)).unwrap();
+    let (dir, data) = packing_file("pass", 26, 7);
     let models = [
         ("model hertz tangential history", ""),
         ("model hertz tangential history", "area_correction yes"),
@@ -171,10 +178,7 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
 #[test]
 fn uneven_thread_shares_give_the_same_bits() {
     // the balance moves the cuts between the threads' ranges: any cut gives the same bits
-    let dir = std::env::temp_dir().join(format!("granroast-shares-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let data = dir.join("data.pack");
-    std::fs::write(&data, packing(26, 11)).unwrap();
+    let (dir, data) = packing_file("shares", 26, 11);
     let model = "model hertz tangential history";
     let mut reference = setup(&data, model, "", 1);
     let want = passes(&mut reference, true, 4);
@@ -198,10 +202,7 @@ fn uneven_thread_shares_give_the_same_bits() {
 fn sliding_contacts_are_exercised() {
     // the random packing must put some contacts at the Coulomb limit, or the
     // test above would not cover the sliding lanes
-    let dir = std::env::temp_dir().join(format!("granroast-slide-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let data = dir.join("data.pack");
-    std::fs::write(&data, packing(8, 3)).unwrap();
+    let (dir, data) = packing_file("slide", 8, 3);
     let mut sim = setup(&data, "model hertz tangential history", "", 1);
     passes(&mut sim, true, 4);
     let w = &sim.world;

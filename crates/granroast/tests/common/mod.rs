@@ -66,6 +66,28 @@ pub fn granroast_ok(dir: &Path, args: &[&str]) -> String {
     stdout
 }
 
+/// Run `script` (a file in `dir`, a copy of the `bench` case) on the 10k benchmark bed for
+/// `nsteps` steps, with the extra command-line arguments `more`; returns stdout.
+pub fn run_bench_bed(dir: &Path, script: &str, nsteps: &str, more: &[&str]) -> String {
+    let mut args = vec![
+        "-in",
+        script,
+        "-var",
+        "datafile",
+        "data.bed10k",
+        "-var",
+        "L",
+        "0.0924",
+        "-var",
+        "nsteps",
+        nsteps,
+        "-log",
+        "none",
+    ];
+    args.extend_from_slice(more);
+    granroast_ok(dir, &args)
+}
+
 /// One snapshot: column names and rows.
 #[derive(Debug, Clone)]
 pub struct Snapshot {
