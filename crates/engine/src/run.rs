@@ -20,6 +20,7 @@
 
 use crate::contact::MaterialTable;
 use crate::error::{InputError, Result, Span};
+use crate::fix::Hooks;
 use crate::simulation::Simulation;
 use crate::timing::Part;
 use crate::world::LostPolicy;
@@ -179,9 +180,18 @@ fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
     result
 }
 
-/// Run the fixes' hook `f` in definition order, timing each under its part.
-fn hook(sim: &mut Simulation, f: fn(&mut dyn crate::fix::Fix, &mut crate::world::World)) {
+/// Run the fixes' hook `f` (named `which`) in definition order, timing each under its
+/// part; fixes that do not use the hook are passed over (and not timed: reading the clock
+/// for every fix and hook cost 2 % of a small system's step).
+fn hook(
+    sim: &mut Simulation,
+    which: Hooks,
+    f: fn(&mut dyn crate::fix::Fix, &mut crate::world::World),
+) {
     for fix in sim.fixes.iter_mut() {
+        if !fix.hooks().has(which) {
+            continue;
+        }
         let t = Instant::now();
         f(fix.as_mut(), &mut sim.world);
         let part = fix.part();
@@ -192,7 +202,7 @@ fn hook(sim: &mut Simulation, f: fn(&mut dyn crate::fix::Fix, &mut crate::world:
 /// Fixes that add or delete particles, before the neighbor decision.
 fn pre_exchange(sim: &mut Simulation) -> Result<()> {
     for k in 0..sim.fixes.len() {
-        if sim.fixes[k].hooks().has(crate::fix::Hooks::PRE_EXCHANGE) {
+        if sim.fixes[k].hooks().has(Hooks::PRE_EXCHANGE) {
             let t = Instant::now();
             sim.variable_for_fix(k)?;
             let fix = &mut sim.fixes[k];
@@ -246,7 +256,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         let w = &mut sim.world;
         w.step += 1;
         w.time += w.dt;
-        hook(sim, |f, w| f.initial_integrate(w));
+        hook(sim, Hooks::INITIAL_INTEGRATE, |f, w| f.initial_integrate(w));
         pre_exchange(sim).map_err(|e| e.or_at(span))?;
         let step = sim.world.step;
         let p = &sim.world.particles;
@@ -260,9 +270,9 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         }
         sum_dirflux(sim, n + 1 == opts.steps);
         forces(sim, true);
-        hook(sim, |f, w| f.post_force(w));
-        hook(sim, |f, w| f.final_integrate(w));
-        hook(sim, |f, w| f.end_of_step(w));
+        hook(sim, Hooks::POST_FORCE, |f, w| f.post_force(w));
+        hook(sim, Hooks::FINAL_INTEGRATE, |f, w| f.final_integrate(w));
+        hook(sim, Hooks::END_OF_STEP, |f, w| f.end_of_step(w));
         for msg in std::mem::take(&mut sim.world.warnings) {
             sim.log.warn(&msg);
         }

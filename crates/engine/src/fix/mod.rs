@@ -92,7 +92,8 @@ pub enum PerParticle {
 pub trait Fix: Send {
     /// The header it was created with.
     fn header(&self) -> &FixHeader;
-    /// Which hooks it uses.
+    /// Which hooks it uses: the step calls only these (a hook overridden but not named
+    /// here is never called).
     fn hooks(&self) -> Hooks;
     /// Where its time is counted in the run breakdown.
     fn part(&self) -> Part {
