@@ -98,6 +98,9 @@ pub struct Inputs {
     pub wjx: [f64; LANES],
     pub wjy: [f64; LANES],
     pub wjz: [f64; LANES],
+    /// Wall lanes only: the overlap the wall computed (`radi` is the particle's radius,
+    /// `massi` its mass, `vr` its velocity less the wall's, `wi` its angular velocity).
+    pub overlap: [f64; LANES],
     /// Shear history before the step.
     pub sx: [f64; LANES],
     pub sy: [f64; LANES],
@@ -177,6 +180,7 @@ impl Inputs {
             wjx: ZERO,
             wjy: ZERO,
             wjz: ZERO,
+            overlap: ZERO,
             sx: ZERO,
             sy: ZERO,
             sz: ZERO,
@@ -338,16 +342,40 @@ pub fn evaluate(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
     }
 }
 
+/// [`evaluate`] for wall lanes (see [`Inputs::overlap`]): forces and torques on the
+/// particle, no heat.
+pub fn evaluate_walls(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
+    crate::simd::widest(
+        #[inline(always)]
+        || forces_of::<true>(p, a, o),
+    );
+    if p.model.has_history() {
+        for l in 0..n {
+            if o.sliding[l] != 0.0 {
+                o.finish_sliding(l, p.update_history);
+            }
+        }
+    }
+}
+
+/// [`forces`] with the constants of `p` (`WALL`: wall lanes).
+#[inline(always)]
+fn forces_of<const WALL: bool>(p: BlockParams, a: &Inputs, o: &mut Outputs) {
+    match (p.uniform, p.model.tangential, p.update_history) {
+        (Some(u), Tangential::History, true) => forces::<true, true, true, WALL>(p, u, a, o),
+        (Some(u), Tangential::History, false) => forces::<true, true, false, WALL>(p, u, a, o),
+        (Some(u), _, _) => forces::<true, false, false, WALL>(p, u, a, o),
+        (None, Tangential::History, true) => forces::<false, true, true, WALL>(p, NO_UNIFORM, a, o),
+        (None, Tangential::History, false) => {
+            forces::<false, true, false, WALL>(p, NO_UNIFORM, a, o)
+        }
+        (None, _, _) => forces::<false, false, false, WALL>(p, NO_UNIFORM, a, o),
+    }
+}
+
 #[inline(always)]
 fn evaluate_lanes(p: BlockParams, a: &Inputs, o: &mut Outputs) {
-    match (p.uniform, p.model.tangential, p.update_history) {
-        (Some(u), Tangential::History, true) => forces::<true, true, true>(p, u, a, o),
-        (Some(u), Tangential::History, false) => forces::<true, true, false>(p, u, a, o),
-        (Some(u), _, _) => forces::<true, false, false>(p, u, a, o),
-        (None, Tangential::History, true) => forces::<false, true, true>(p, NO_UNIFORM, a, o),
-        (None, Tangential::History, false) => forces::<false, true, false>(p, NO_UNIFORM, a, o),
-        (None, _, _) => forces::<false, false, false>(p, NO_UNIFORM, a, o),
-    }
+    forces_of::<false>(p, a, o);
     let u = p.uniform.unwrap_or(NO_UNIFORM);
     match (p.heat, p.uniform.is_some()) {
         (HeatMode::Off, _) => {}
@@ -383,14 +411,106 @@ macro_rules! coef {
     };
 }
 
+/// The surface geometry and motion of a lane (as `contact::surface::Kinematics`).
+#[derive(Clone, Copy)]
+struct Geometry {
+    r: f64,
+    en: [f64; 3],
+    vn: f64,
+    vtr: [f64; 3],
+    deltan: f64,
+    cri: f64,
+    crj: f64,
+    reff: f64,
+    meff: f64,
+}
+
+/// A pair lane's geometry (`Kinematics::pair`, the same operations in the same order).
+#[inline(always)]
+fn pair_geometry(p: &BlockParams, a: &Inputs, l: usize) -> Geometry {
+    let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
+    // as in the contact test (kernel::test): the same operations, so the same bits
+    let rsq = dx * dx + dy * dy + dz * dz;
+    let r = rsq.sqrt();
+    let rinv = 1.0 / r;
+    let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
+    let (mi, mj) = (a.massi[l], a.massj[l]);
+    let meff_free = mi * mj / (mi + mj);
+    let meff = if p.frozen && a.frozen[l] != 0.0 {
+        a.mfrozen[l]
+    } else {
+        meff_free
+    };
+    let (vrx, vry, vrz) = (a.vrx[l], a.vry[l], a.vrz[l]);
+    let vn = vrx * enx + vry * eny + vrz * enz;
+    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
+    let (radi, radj) = (a.radi[l], a.radj[l]);
+    let deltan = (radi + radj) - r;
+    let cri = radi - 0.5 * deltan;
+    let crj = radj - 0.5 * deltan;
+    let wrx = (cri * a.wix[l] + crj * a.wjx[l]) * rinv;
+    let wry = (cri * a.wiy[l] + crj * a.wjy[l]) * rinv;
+    let wrz = (cri * a.wiz[l] + crj * a.wjz[l]) * rinv;
+    Geometry {
+        r,
+        en: [enx, eny, enz],
+        vn,
+        vtr: [
+            vtx - (dz * wry - dy * wrz),
+            vty - (dx * wrz - dz * wrx),
+            vtz - (dy * wrx - dx * wry),
+        ],
+        deltan,
+        cri,
+        crj,
+        reff: radi * radj / (radi + radj),
+        meff,
+    }
+}
+
+/// A wall lane's geometry (`Kinematics::wall`: the distance `r = R - overlap`, the overlap
+/// again as `R - r`, the torque arm from the wall's overlap; reff = R, meff = m).
+#[inline(always)]
+fn wall_geometry(a: &Inputs, l: usize) -> Geometry {
+    let (radius, overlap) = (a.radi[l], a.overlap[l]);
+    let r = radius - overlap;
+    let rinv = 1.0 / r;
+    let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
+    let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
+    let (vrx, vry, vrz) = (a.vrx[l], a.vry[l], a.vrz[l]);
+    let vn = vrx * enx + vry * eny + vrz * enz;
+    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
+    let deltan = radius - r;
+    let cri = radius - 0.5 * overlap;
+    let wrx = cri * a.wix[l] * rinv;
+    let wry = cri * a.wiy[l] * rinv;
+    let wrz = cri * a.wiz[l] * rinv;
+    Geometry {
+        r,
+        en: [enx, eny, enz],
+        vn,
+        vtr: [
+            vtx - (dz * wry - dy * wrz),
+            vty - (dx * wrz - dz * wrx),
+            vtz - (dy * wrx - dx * wry),
+        ],
+        deltan,
+        cri,
+        crj: 0.0,
+        reff: radius,
+        meff: a.massi[l],
+    }
+}
+
 /// Normal and tangential forces and torques of every lane.
 ///
 /// `UNIFORM`: coefficients from `u`; `HISTORY`: tangential history (else `no_history` or
-/// `off`, by `p.model`); `UPDATE`: update the shear history (false in the setup pass).
+/// `off`, by `p.model`); `UPDATE`: update the shear history (false in the setup pass);
+/// `WALL`: wall lanes (the second body is the wall; its torque is not used).
 /// A lane whose elastic tangential force exceeds the Coulomb limit is marked `sliding`
 /// and left with the force of a sticking contact: [`Outputs::finish_sliding`] completes it.
 #[inline(always)]
-fn forces<const UNIFORM: bool, const HISTORY: bool, const UPDATE: bool>(
+fn forces<const UNIFORM: bool, const HISTORY: bool, const UPDATE: bool, const WALL: bool>(
     p: BlockParams,
     u: Uniform,
     a: &Inputs,
@@ -402,34 +522,22 @@ fn forces<const UNIFORM: bool, const HISTORY: bool, const UPDATE: bool>(
     let no_history = p.model.tangential == Tangential::NoHistory;
     let tangential_off = p.model.tangential == Tangential::Off;
     for l in 0..LANES {
-        // surface geometry (contact::surface::Kinematics::pair)
-        let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
-        // as in the contact test (kernel::test): the same operations, so the same bits
-        let rsq = dx * dx + dy * dy + dz * dz;
-        let r = rsq.sqrt();
-        let rinv = 1.0 / r;
-        let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
-        let (mi, mj) = (a.massi[l], a.massj[l]);
-        let meff_free = mi * mj / (mi + mj);
-        let meff = if p.frozen && a.frozen[l] != 0.0 {
-            a.mfrozen[l]
+        let g = if WALL {
+            wall_geometry(a, l)
         } else {
-            meff_free
+            pair_geometry(&p, a, l)
         };
-        let (vrx, vry, vrz) = (a.vrx[l], a.vry[l], a.vrz[l]);
-        let vn = vrx * enx + vry * eny + vrz * enz;
-        let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
-        let (radi, radj) = (a.radi[l], a.radj[l]);
-        let deltan = (radi + radj) - r;
-        let cri = radi - 0.5 * deltan;
-        let crj = radj - 0.5 * deltan;
-        let wrx = (cri * a.wix[l] + crj * a.wjx[l]) * rinv;
-        let wry = (cri * a.wiy[l] + crj * a.wjy[l]) * rinv;
-        let wrz = (cri * a.wiz[l] + crj * a.wjz[l]) * rinv;
-        let vtrx = vtx - (dz * wry - dy * wrz);
-        let vtry = vty - (dx * wrz - dz * wrx);
-        let vtrz = vtz - (dy * wrx - dx * wry);
-        let reff = radi * radj / (radi + radj);
+        let Geometry {
+            r,
+            en: [enx, eny, enz],
+            vn,
+            vtr: [vtrx, vtry, vtrz],
+            deltan,
+            cri,
+            crj,
+            reff,
+            meff,
+        } = g;
 
         // Hertz normal force (contact::hertz::normal)
         let hertz_damp = coef!(UNIFORM, u.hertz_damp, a.hertz_damp, l);

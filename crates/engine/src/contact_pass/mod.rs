@@ -25,12 +25,16 @@
 //! `model hertz` without cohesion or rolling friction (with any tangential
 //! model) is evaluated by the batched SIMD kernel ([`batch`]); every other
 //! model by the scalar models of [`crate::contact`] ([`PairEval`]). Both give
-//! the same bits for the same pair.
+//! the same bits for the same pair. [`WallLanes`] runs the same lane loops for
+//! the contacts of primitive walls (`fix wall/gran`).
 
 mod accumulate;
 mod batch;
 mod kernel;
 mod partition;
+mod wall_lanes;
+
+pub use wall_lanes::{WallBatch, WallLane, WallLanes};
 
 use crate::contact::{ContactForces, ContactModel, MaterialTable, PairContact};
 use crate::heat::Conduction;

@@ -199,6 +199,38 @@ fn uneven_thread_shares_give_the_same_bits() {
 }
 
 #[test]
+fn batched_walls_equal_the_scalar_walls_to_the_bit() {
+    use crate::fix::wall_gran::SCALAR_WALLS;
+    let (dir, data) = packing_file("walls", 10, 5);
+    // planes and a cylinder cutting into the packing, two wall materials, two with a
+    // temperature, one without tangential history, one with a shearing surface
+    let walls = "fix wz all wall/gran model hertz tangential history primitive type 1 \
+                 zplane 0.006 temperature 400\n\
+                 fix wx all wall/gran model hertz tangential history primitive type 2 \
+                 xplane 0.006 shear y 0.3\n\
+                 fix wc all wall/gran model hertz tangential history primitive type 1 \
+                 zcylinder 0.047 0.052 0.052 temperature 350\n\
+                 fix wy all wall/gran model hertz tangential no_history primitive type 2 \
+                 yplane 0.006\n\
+                 fix nve all nve/sphere\nrun 30\n";
+    let run = |scalar: bool| {
+        SCALAR_WALLS.with(|s| s.set(scalar));
+        let mut sim = setup(&data, "model hertz tangential history", "", 1);
+        sim.command(walls).unwrap_or_else(|e| panic!("{e}"));
+        SCALAR_WALLS.with(|s| s.set(false));
+        state(&sim)
+    };
+    let want = run(true);
+    let got = run(false);
+    let first = got.iter().zip(&want).position(|(a, b)| a != b);
+    assert!(
+        got.len() == want.len() && first.is_none(),
+        "batched walls differ from the scalar walls, first at value {first:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn sliding_contacts_are_exercised() {
     // the random packing must put some contacts at the Coulomb limit, or the
     // test above would not cover the sliding lanes

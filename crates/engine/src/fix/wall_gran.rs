@@ -16,6 +16,7 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::contact::{ContactModel, PrimitiveWall, WallContact};
+use crate::contact_pass::{WallBatch, WallLanes};
 use crate::error::{InputError, Result};
 use crate::heat::AreaMode;
 use crate::particles::{PropId, PropSpec};
@@ -46,6 +47,8 @@ pub struct WallGran {
     near_build: Option<u64>,
     /// The force each near particle received from the wall in the last step (scratch).
     near_force: Vec<[f64; 3]>,
+    /// Lane buffers of the batched wall kernel, one per thread.
+    lanes: Vec<WallLanes>,
 }
 
 fn dim_of(c: u8) -> usize {
@@ -218,7 +221,26 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         near: Vec::new(),
         near_build: None,
         near_force: Vec::new(),
+        lanes: Vec::new(),
     }))
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Tests: compute the walls with the scalar model (the batched kernel's reference).
+    pub(crate) static SCALAR_WALLS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether this thread may use the batched wall kernel (always, outside tests).
+fn batched_walls() -> bool {
+    #[cfg(test)]
+    {
+        !SCALAR_WALLS.with(|s| s.get())
+    }
+    #[cfg(not(test))]
+    {
+        true
+    }
 }
 
 /// Below this many particles near a wall its contacts are computed on one thread (as are
@@ -253,6 +275,8 @@ struct WallStep<'a> {
     update_history: bool,
     /// Wall temperature, conduction set-up and the temperature column.
     heat: Option<(f64, &'a crate::heat::Conduction, &'a [f64])>,
+    /// The batched kernel's settings, when it covers the wall's model.
+    batch: Option<WallBatch>,
 }
 
 impl WallGran {
@@ -311,15 +335,24 @@ impl WallGran {
                 dt: w.dt,
                 update_history,
                 heat: heat.map(|(tw, c)| (tw, c, p.values(c.temp))),
+                batch: WallBatch::new(&self.model, hl, mat, w.dt, update_history)
+                    .filter(|_| batched_walls()),
             };
+            let mut lanes = std::mem::take(&mut self.lanes);
+            if lanes.len() < threads {
+                lanes.resize_with(threads, WallLanes::default);
+            }
             let tasks = self.tasks(
                 &bounds,
                 [&mut f[..n], &mut torque[..n]],
                 [&mut hist, &mut flux, &mut gsum, &mut wall_data],
                 &mut force,
+                &mut lanes,
             );
             let this = &*self;
-            w.workers.run(tasks, |t| this.contacts(&step, t));
+            w.workers
+                .run(tasks, |(t, lanes)| this.contacts(&step, t, lanes));
+            self.lanes = lanes;
         }
         let p = &mut w.particles;
         p.f = f;
@@ -364,7 +397,8 @@ impl WallGran {
         [f, torque]: [&'a mut [[f64; 3]]; 2],
         [hist, flux, g, wall_data]: [&'a mut Vec<f64>; 4],
         force: &'a mut [[f64; 3]],
-    ) -> Vec<WallTask<'a>> {
+        lanes: &'a mut [WallLanes],
+    ) -> Vec<(WallTask<'a>, &'a mut WallLanes)> {
         use crate::parallel::split_at_bounds as split;
         let hl = self.model.history_len();
         let cut = |v: &'a mut Vec<f64>, width: usize| {
@@ -376,6 +410,7 @@ impl WallGran {
         let mut g = cut(g, 1).into_iter();
         let mut wall_data = cut(wall_data, 1).into_iter();
         let mut torque = split(torque, 1, bounds).into_iter();
+        let mut lanes = lanes.iter_mut();
         // the near particles (in index order) of each range
         let at: Vec<usize> = bounds
             .iter()
@@ -393,7 +428,7 @@ impl WallGran {
             let (fo, force_rest) = std::mem::take(&mut force).split_at_mut(a[1] - a[0]);
             near = rest;
             force = force_rest;
-            tasks.push(WallTask {
+            let task = WallTask {
                 near: mine,
                 lo: r[0],
                 f,
@@ -403,16 +438,19 @@ impl WallGran {
                 g: g.next().unwrap_or_default(),
                 wall_data: wall_data.next().unwrap_or_default(),
                 force: fo,
-            });
+            };
+            tasks.push((task, lanes.next().expect("lane buffers for every thread")));
         }
         tasks
     }
 
-    /// The contacts of one task's near particles.
-    fn contacts(&self, s: &WallStep<'_>, t: WallTask<'_>) {
+    /// The contacts of one task's near particles: through the lane kernel when it covers
+    /// the model, else one at a time with the scalar model (the same bits).
+    fn contacts(&self, s: &WallStep<'_>, mut t: WallTask<'_>, lanes: &mut WallLanes) {
         let p = s.p;
         let hl = s.hl;
-        for (n, &i) in t.near.iter().enumerate() {
+        let near = t.near;
+        for (n, &i) in near.iter().enumerate() {
             let i = i as usize;
             let k = i - t.lo;
             let x = p.x[i];
@@ -443,26 +481,74 @@ impl WallGran {
                 dt: s.dt,
                 update_history: s.update_history,
             };
-            let out = self.model.wall(s.mat, &c, hist);
-            if let Some((tw, cond, temp)) = s.heat {
-                let hc =
-                    cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
-                t.flux[k] += hc * (tw - temp[i]);
-                // the wall's conductance counts in the explicit-Euler stability limit too
-                // (summed on the steps the check runs, as in the contact pass)
-                if !t.g.is_empty() {
-                    t.g[k] += hc;
+            match &s.batch {
+                Some(b) => {
+                    if lanes.push(b, s.mat, n as u32, &c, hist) {
+                        self.finish_lanes(s, &mut t, lanes, b);
+                    }
                 }
-                if !t.wall_data.is_empty() {
-                    t.wall_data[k] += hc;
+                None => {
+                    let out = self.model.wall(s.mat, &c, hist);
+                    self.add(s, &mut t, n, overlap, out.force_i, out.torque_i);
                 }
             }
-            for d in 0..3 {
-                t.f[k][d] += out.force_i[d];
-                t.torque[k][d] += out.torque_i[d];
-            }
-            t.force[n] = out.force_i;
         }
+        if let Some(b) = &s.batch {
+            self.finish_lanes(s, &mut t, lanes, b);
+        }
+    }
+
+    /// Evaluate the filled lanes and add them (history written back).
+    fn finish_lanes(
+        &self,
+        s: &WallStep<'_>,
+        t: &mut WallTask<'_>,
+        lanes: &mut WallLanes,
+        b: &WallBatch,
+    ) {
+        lanes.evaluate(b, |lane| {
+            let n = lane.tag as usize;
+            let k = t.near[n] as usize - t.lo;
+            if s.hl == 3 {
+                t.hist[3 * k..3 * k + 3].copy_from_slice(&lane.shear);
+            }
+            self.add(s, t, n, lane.overlap, lane.force, lane.torque);
+        });
+    }
+
+    /// Add the contact of near particle `n` (overlap `overlap`, force and torque on the
+    /// particle) to the task's columns, with its heat flow when the wall has a temperature.
+    fn add(
+        &self,
+        s: &WallStep<'_>,
+        t: &mut WallTask<'_>,
+        n: usize,
+        overlap: f64,
+        force: [f64; 3],
+        torque: [f64; 3],
+    ) {
+        let p = s.p;
+        let i = t.near[n] as usize;
+        let k = i - t.lo;
+        if let Some((tw, cond, temp)) = s.heat {
+            let r = p.radius[i];
+            let hc =
+                cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
+            t.flux[k] += hc * (tw - temp[i]);
+            // the wall's conductance counts in the explicit-Euler stability limit too
+            // (summed on the steps the check runs, as in the contact pass)
+            if !t.g.is_empty() {
+                t.g[k] += hc;
+            }
+            if !t.wall_data.is_empty() {
+                t.wall_data[k] += hc;
+            }
+        }
+        for d in 0..3 {
+            t.f[k][d] += force[d];
+            t.torque[k][d] += torque[d];
+        }
+        t.force[n] = force;
     }
 }
 
