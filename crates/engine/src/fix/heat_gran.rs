@@ -392,16 +392,63 @@ pub fn integrate_temperature(w: &mut World, group: u32, capacity: &[f64], cols: 
     let (mask, kind, rmass) = (&p.mask, &p.kind, &p.rmass);
     // each thread its range of particles (each is updated on its own)
     w.workers.run(tasks, |(temp, r)| {
-        for (t, i) in temp.iter_mut().zip(r) {
-            if mask[i] & group == 0 {
-                continue;
-            }
-            let cp = capacity[kind[i] - 1];
-            let q = flux[i] + source[i];
-            *t += q * dt / (rmass[i] * cp);
-        }
+        let c = TempColumns {
+            flux: &flux[r.clone()],
+            source: &source[r.clone()],
+            mask: &mask[r.clone()],
+            kind: &kind[r.clone()],
+            rmass: &rmass[r],
+        };
+        crate::simd::widest(
+            #[inline(always)]
+            || update_temperatures(temp, c, capacity, group, dt),
+        );
     });
     p.extra[cols.temp.0].data = temp;
+}
+
+/// What the temperature update of a range of particles reads.
+#[derive(Clone, Copy)]
+struct TempColumns<'a> {
+    flux: &'a [f64],
+    source: &'a [f64],
+    mask: &'a [u32],
+    kind: &'a [usize],
+    rmass: &'a [f64],
+}
+
+/// `T += dt (Q + S) / (m cp)` for the particles of `group` among `temp` (the others keep
+/// their temperature). Written without a branch, so that with one particle type the loop
+/// runs in vector registers (the division is most of its cost).
+#[inline(always)]
+fn update_temperatures(
+    temp: &mut [f64],
+    c: TempColumns<'_>,
+    capacity: &[f64],
+    group: u32,
+    dt: f64,
+) {
+    let n = temp.len();
+    let (flux, source, mask, rmass) = (&c.flux[..n], &c.source[..n], &c.mask[..n], &c.rmass[..n]);
+    let step = |t: f64, i: usize, cp: f64| {
+        let q = flux[i] + source[i];
+        let dtemp = q * dt / (rmass[i] * cp);
+        if mask[i] & group != 0 {
+            t + dtemp
+        } else {
+            t
+        }
+    };
+    if let [cp] = *capacity {
+        for (i, t) in temp.iter_mut().enumerate() {
+            *t = step(*t, i, cp);
+        }
+    } else {
+        let kind = &c.kind[..n];
+        for (i, t) in temp.iter_mut().enumerate() {
+            *t = step(*t, i, capacity[kind[i] - 1]);
+        }
+    }
 }
 
 /// Total thermal energy `sum m cp T` of the group.
