@@ -441,31 +441,44 @@ fn pair_geometry(p: &BlockParams, a: &Inputs, l: usize) -> Geometry {
     } else {
         meff_free
     };
-    let (vrx, vry, vrz) = (a.vrx[l], a.vry[l], a.vrz[l]);
-    let vn = vrx * enx + vry * eny + vrz * enz;
-    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
     let (radi, radj) = (a.radi[l], a.radj[l]);
     let deltan = (radi + radj) - r;
     let cri = radi - 0.5 * deltan;
     let crj = radj - 0.5 * deltan;
-    let wrx = (cri * a.wix[l] + crj * a.wjx[l]) * rinv;
-    let wry = (cri * a.wiy[l] + crj * a.wjy[l]) * rinv;
-    let wrz = (cri * a.wiz[l] + crj * a.wjz[l]) * rinv;
+    let wr = [
+        (cri * a.wix[l] + crj * a.wjx[l]) * rinv,
+        (cri * a.wiy[l] + crj * a.wjy[l]) * rinv,
+        (cri * a.wiz[l] + crj * a.wjz[l]) * rinv,
+    ];
+    let en = [enx, eny, enz];
+    let (vn, vtr) = contact_velocity([dx, dy, dz], en, [a.vrx[l], a.vry[l], a.vrz[l]], wr);
     Geometry {
         r,
-        en: [enx, eny, enz],
+        en,
         vn,
-        vtr: [
-            vtx - (dz * wry - dy * wrz),
-            vty - (dx * wrz - dz * wrx),
-            vtz - (dy * wrx - dx * wry),
-        ],
+        vtr,
         deltan,
         cri,
         crj,
         reff: radi * radj / (radi + radj),
         meff,
     }
+}
+
+/// The normal relative speed `vn = vr . en` and the tangential relative velocity at the
+/// contact point `vt - d x wr` (`vt = vr - vn en`), from the relative velocity `vr`, the
+/// centre offset `d` and the weighted angular velocity `wr` (as `Kinematics`).
+#[inline(always)]
+fn contact_velocity(d: [f64; 3], en: [f64; 3], vr: [f64; 3], wr: [f64; 3]) -> (f64, [f64; 3]) {
+    let ([dx, dy, dz], [enx, eny, enz], [vrx, vry, vrz], [wrx, wry, wrz]) = (d, en, vr, wr);
+    let vn = vrx * enx + vry * eny + vrz * enz;
+    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
+    let vtr = [
+        vtx - (dz * wry - dy * wrz),
+        vty - (dx * wrz - dz * wrx),
+        vtz - (dy * wrx - dx * wry),
+    ];
+    (vn, vtr)
 }
 
 /// A wall lane's geometry (`Kinematics::wall`: the distance `r = R - overlap`, the overlap
@@ -477,23 +490,20 @@ fn wall_geometry(a: &Inputs, l: usize) -> Geometry {
     let rinv = 1.0 / r;
     let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
     let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
-    let (vrx, vry, vrz) = (a.vrx[l], a.vry[l], a.vrz[l]);
-    let vn = vrx * enx + vry * eny + vrz * enz;
-    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
     let deltan = radius - r;
     let cri = radius - 0.5 * overlap;
-    let wrx = cri * a.wix[l] * rinv;
-    let wry = cri * a.wiy[l] * rinv;
-    let wrz = cri * a.wiz[l] * rinv;
+    let wr = [
+        cri * a.wix[l] * rinv,
+        cri * a.wiy[l] * rinv,
+        cri * a.wiz[l] * rinv,
+    ];
+    let en = [enx, eny, enz];
+    let (vn, vtr) = contact_velocity([dx, dy, dz], en, [a.vrx[l], a.vry[l], a.vrz[l]], wr);
     Geometry {
         r,
-        en: [enx, eny, enz],
+        en,
         vn,
-        vtr: [
-            vtx - (dz * wry - dy * wrz),
-            vty - (dx * wrz - dz * wrx),
-            vtz - (dy * wrx - dx * wry),
-        ],
+        vtr,
         deltan,
         cri,
         crj: 0.0,
