@@ -306,6 +306,36 @@ impl super::kernel::Sink for Accumulator<'_> {
         let o = lanes.outputs;
         let f = &mut self.f[..len];
         let t = &mut self.torque[..len];
+        // the usual step sums only the heat flow of the heat columns: then it goes in the
+        // same loop as the forces (one pass over the lanes)
+        if let Some(h) = self.heat.as_mut() {
+            if !(h.on.dir || h.on.g || h.on.data) {
+                let flux = &mut h.flux[..len];
+                for (l, &k) in lanes.pos.iter().enumerate() {
+                    let [i, j] = pairs[k as usize];
+                    let force = [o.fx[l], o.fy[l], o.fz[l]];
+                    let q = o.heat[l];
+                    let conducting = lanes.conducting[l];
+                    let ii = (i as usize).wrapping_sub(lo);
+                    if ii < len {
+                        let torque = [o.tix[l], o.tiy[l], o.tiz[l]];
+                        add_force(&mut f[ii], &mut t[ii], force, torque, false);
+                        if conducting {
+                            flux[ii] += q;
+                        }
+                    }
+                    let jj = (j as usize).wrapping_sub(lo);
+                    if jj < len {
+                        let torque = [o.tjx[l], o.tjy[l], o.tjz[l]];
+                        add_force(&mut f[jj], &mut t[jj], force, torque, true);
+                        if conducting {
+                            flux[jj] -= q;
+                        }
+                    }
+                }
+                return;
+            }
+        }
         for (l, &k) in lanes.pos.iter().enumerate() {
             let [i, j] = pairs[k as usize];
             let force = [o.fx[l], o.fy[l], o.fz[l]];
