@@ -128,14 +128,19 @@ pub(super) fn run(
                 (true, false) => gather::<true, false>,
                 (true, true) => gather::<true, true>,
             };
-            block.n = 0;
+            // the lane count lives in a register through the loop (kept in the block, it
+            // made every pair wait for the previous pair's store of it)
+            let mut n = 0;
             for (k, &pr) in pairs.iter().enumerate() {
-                test(&cols, block, k, pr);
-                if block.n == LANES {
+                n = test(&cols, &mut block.inputs, &mut block.pos, n, k, pr);
+                if n == LANES {
+                    block.n = n;
                     gather(ev, &cols, block, pairs, hist, hl, uniform);
                     scatter(params, block, pairs, hist, hl, write, sink);
+                    n = 0;
                 }
             }
+            block.n = n;
             if block.n > 0 {
                 gather(ev, &cols, block, pairs, hist, hl, uniform);
                 scatter(params, block, pairs, hist, hl, write, sink);
@@ -150,8 +155,17 @@ pub(super) fn run(
 /// Branch-free: whether a listed pair touches is close to a coin toss in a dense bed (57 %
 /// of the listed pairs touch in the 10k benchmark bed), and a mispredicted branch per pair
 /// cost more than the test itself (this made the whole step 1.3 times faster).
+///
+/// `n` lanes are filled; returns the new count.
 #[inline(always)]
-fn test(cols: &Columns<'_>, b: &mut Block, k: usize, pr: [u32; 2]) {
+fn test(
+    cols: &Columns<'_>,
+    a: &mut Inputs,
+    pos: &mut [u32; LANES],
+    n: usize,
+    k: usize,
+    pr: [u32; 2],
+) -> usize {
     let (i, j) = (pr[0] as usize, pr[1] as usize);
     assert!(i < cols.n && j < cols.n, "pair ({i}, {j}) out of range");
     let (xi, xj) = (cols.x[i], cols.x[j]);
@@ -159,19 +173,18 @@ fn test(cols: &Columns<'_>, b: &mut Block, k: usize, pr: [u32; 2]) {
     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     let (ri, rj) = (cols.radius[i], cols.radius[j]);
     let radsum = ri + rj;
-    let l = b.n & (LANES - 1);
-    let a = &mut *b.inputs;
+    let l = n & (LANES - 1);
     a.dx[l] = d[0];
     a.dy[l] = d[1];
     a.dz[l] = d[2];
     // the radii and the squared distance are not stored: the gather loads the radii of the
     // touching pairs only, and the kernel recomputes rsq from dx, dy, dz (the same bits)
-    b.pos[l] = k as u32;
+    pos[l] = k as u32;
     // LIGGGHTS 3.8.0 keeps the history of a pair that separated until the next neighbor
     // rebuild (see neighbor::Neighbor::build): a pair that does not touch is left as it
     // is. `rsq >= radsum^2` is "apart" as in the scalar path (a NaN distance touches in both).
     let apart = rsq >= radsum * radsum;
-    b.n += usize::from(!apart);
+    n + usize::from(!apart)
 }
 
 /// Whether every pair conducts heat (the heat fix's group is `all`), so the gather need
