@@ -425,15 +425,54 @@ struct Geometry {
     meff: f64,
 }
 
+/// The arms and masses of a lane's contact: overlap `deltan`, torque arms `cri`, `crj`,
+/// effective radius and mass.
+#[derive(Clone, Copy)]
+struct Arms {
+    deltan: f64,
+    cri: f64,
+    crj: f64,
+    reff: f64,
+    meff: f64,
+}
+
+/// The geometry of a lane at centre offset `d` (length `r`, `rinv = 1 / r`), relative
+/// velocity `vr` and weighted angular velocity `wsum` (`cri wi + crj wj`), as
+/// `Kinematics`: `en = d / r`, `wr = wsum / r`, `vn = vr . en`, the tangential velocity
+/// at the contact point `vt - d x wr` with `vt = vr - vn en`.
+#[inline(always)]
+fn geometry(d: [f64; 3], r: f64, rinv: f64, vr: [f64; 3], wsum: [f64; 3], m: Arms) -> Geometry {
+    let [dx, dy, dz] = d;
+    let [enx, eny, enz] = [dx * rinv, dy * rinv, dz * rinv];
+    let [wrx, wry, wrz] = [wsum[0] * rinv, wsum[1] * rinv, wsum[2] * rinv];
+    let [vrx, vry, vrz] = vr;
+    let vn = vrx * enx + vry * eny + vrz * enz;
+    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
+    Geometry {
+        r,
+        en: [enx, eny, enz],
+        vn,
+        vtr: [
+            vtx - (dz * wry - dy * wrz),
+            vty - (dx * wrz - dz * wrx),
+            vtz - (dy * wrx - dx * wry),
+        ],
+        deltan: m.deltan,
+        cri: m.cri,
+        crj: m.crj,
+        reff: m.reff,
+        meff: m.meff,
+    }
+}
+
 /// A pair lane's geometry (`Kinematics::pair`, the same operations in the same order).
 #[inline(always)]
 fn pair_geometry(p: &BlockParams, a: &Inputs, l: usize) -> Geometry {
-    let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
+    let d = [a.dx[l], a.dy[l], a.dz[l]];
     // as in the contact test (kernel::test): the same operations, so the same bits
-    let rsq = dx * dx + dy * dy + dz * dz;
+    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     let r = rsq.sqrt();
     let rinv = 1.0 / r;
-    let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
     let (mi, mj) = (a.massi[l], a.massj[l]);
     let meff_free = mi * mj / (mi + mj);
     let meff = if p.frozen && a.frozen[l] != 0.0 {
@@ -445,40 +484,27 @@ fn pair_geometry(p: &BlockParams, a: &Inputs, l: usize) -> Geometry {
     let deltan = (radi + radj) - r;
     let cri = radi - 0.5 * deltan;
     let crj = radj - 0.5 * deltan;
-    let wr = [
-        (cri * a.wix[l] + crj * a.wjx[l]) * rinv,
-        (cri * a.wiy[l] + crj * a.wjy[l]) * rinv,
-        (cri * a.wiz[l] + crj * a.wjz[l]) * rinv,
+    let wsum = [
+        cri * a.wix[l] + crj * a.wjx[l],
+        cri * a.wiy[l] + crj * a.wjy[l],
+        cri * a.wiz[l] + crj * a.wjz[l],
     ];
-    let en = [enx, eny, enz];
-    let (vn, vtr) = contact_velocity([dx, dy, dz], en, [a.vrx[l], a.vry[l], a.vrz[l]], wr);
-    Geometry {
+    let reff = radi * radj / (radi + radj);
+    let vr = [a.vrx[l], a.vry[l], a.vrz[l]];
+    geometry(
+        d,
         r,
-        en,
-        vn,
-        vtr,
-        deltan,
-        cri,
-        crj,
-        reff: radi * radj / (radi + radj),
-        meff,
-    }
-}
-
-/// The normal relative speed `vn = vr . en` and the tangential relative velocity at the
-/// contact point `vt - d x wr` (`vt = vr - vn en`), from the relative velocity `vr`, the
-/// centre offset `d` and the weighted angular velocity `wr` (as `Kinematics`).
-#[inline(always)]
-fn contact_velocity(d: [f64; 3], en: [f64; 3], vr: [f64; 3], wr: [f64; 3]) -> (f64, [f64; 3]) {
-    let ([dx, dy, dz], [enx, eny, enz], [vrx, vry, vrz], [wrx, wry, wrz]) = (d, en, vr, wr);
-    let vn = vrx * enx + vry * eny + vrz * enz;
-    let (vtx, vty, vtz) = (vrx - vn * enx, vry - vn * eny, vrz - vn * enz);
-    let vtr = [
-        vtx - (dz * wry - dy * wrz),
-        vty - (dx * wrz - dz * wrx),
-        vtz - (dy * wrx - dx * wry),
-    ];
-    (vn, vtr)
+        rinv,
+        vr,
+        wsum,
+        Arms {
+            deltan,
+            cri,
+            crj,
+            reff,
+            meff,
+        },
+    )
 }
 
 /// A wall lane's geometry (`Kinematics::wall`: the distance `r = R - overlap`, the overlap
@@ -488,28 +514,17 @@ fn wall_geometry(a: &Inputs, l: usize) -> Geometry {
     let (radius, overlap) = (a.radi[l], a.overlap[l]);
     let r = radius - overlap;
     let rinv = 1.0 / r;
-    let (dx, dy, dz) = (a.dx[l], a.dy[l], a.dz[l]);
-    let (enx, eny, enz) = (dx * rinv, dy * rinv, dz * rinv);
-    let deltan = radius - r;
     let cri = radius - 0.5 * overlap;
-    let wr = [
-        cri * a.wix[l] * rinv,
-        cri * a.wiy[l] * rinv,
-        cri * a.wiz[l] * rinv,
-    ];
-    let en = [enx, eny, enz];
-    let (vn, vtr) = contact_velocity([dx, dy, dz], en, [a.vrx[l], a.vry[l], a.vrz[l]], wr);
-    Geometry {
-        r,
-        en,
-        vn,
-        vtr,
-        deltan,
+    let wsum = [cri * a.wix[l], cri * a.wiy[l], cri * a.wiz[l]];
+    let arms = Arms {
+        deltan: radius - r,
         cri,
         crj: 0.0,
         reff: radius,
         meff: a.massi[l],
-    }
+    };
+    let (d, vr) = ([a.dx[l], a.dy[l], a.dz[l]], [a.vrx[l], a.vry[l], a.vrz[l]]);
+    geometry(d, r, rinv, vr, wsum, arms)
 }
 
 /// Normal and tangential forces and torques of every lane.
