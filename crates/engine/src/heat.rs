@@ -61,12 +61,11 @@ pub struct Conduction {
     pub flux: PropId,
     /// Directional heat flux column (3 values, W m).
     pub dirflux: PropId,
-    /// Whether this step's contact pass sums the directional heat flux: the run sets it on
-    /// the steps something may read it (see `run`); on the others the column is left as it was.
+    /// Whether the contact pass sums the directional heat flux: the run sets it just before
+    /// each pass, on the steps something may read it (see `run`); on the others the column
+    /// is left as it was. So it also says whether the column holds the last pass's values
+    /// (true before any pass).
     pub sum_dirflux: bool,
-    /// Whether the last contact pass summed the directional heat flux (so the column holds
-    /// that pass's values; true before any pass).
-    pub dirflux_current: bool,
     /// Sum of the conductances of each particle's contacts (W/K), for the stability check.
     pub conductance: PropId,
     /// When the stability check runs (the conductances are summed only on those steps).
@@ -203,7 +202,6 @@ mod tests {
             flux: PropId(1),
             dirflux: PropId(2),
             sum_dirflux: true,
-            dirflux_current: true,
             conductance: PropId(3),
             stability: StabilityWatch::default(),
             contact_data: None,

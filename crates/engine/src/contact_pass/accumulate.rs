@@ -226,6 +226,47 @@ fn add_force(f: &mut [f64; 3], t: &mut [f64; 3], force: [f64; 3], torque: [f64; 
     }
 }
 
+/// Add the forces and torques of the lanes (and with `FLUX` the heat flow of the conducting
+/// ones, into `flux`) to the particles `lo..lo + f.len()`, in lane order.
+#[inline(always)]
+fn add_force_lanes<const FLUX: bool>(
+    lo: usize,
+    f: &mut [[f64; 3]],
+    t: &mut [[f64; 3]],
+    flux: &mut [f64],
+    pairs: &[[u32; 2]],
+    lanes: &Lanes<'_>,
+) {
+    let len = f.len();
+    let (t, flux) = (&mut t[..len], &mut flux[..if FLUX { len } else { 0 }]);
+    let o = lanes.outputs;
+    for (l, &k) in lanes.pos.iter().enumerate() {
+        let [i, j] = pairs[k as usize];
+        let force = [o.fx[l], o.fy[l], o.fz[l]];
+        let (q, conducting) = if FLUX {
+            (o.heat[l], lanes.conducting[l])
+        } else {
+            (0.0, false)
+        };
+        let ii = (i as usize).wrapping_sub(lo);
+        if ii < len {
+            let torque = [o.tix[l], o.tiy[l], o.tiz[l]];
+            add_force(&mut f[ii], &mut t[ii], force, torque, false);
+            if conducting {
+                flux[ii] += q;
+            }
+        }
+        let jj = (j as usize).wrapping_sub(lo);
+        if jj < len {
+            let torque = [o.tjx[l], o.tjy[l], o.tjz[l]];
+            add_force(&mut f[jj], &mut t[jj], force, torque, true);
+            if conducting {
+                flux[jj] -= q;
+            }
+        }
+    }
+}
+
 impl HeatSlices<'_> {
     /// Add a conducting pair's heat flow `q` into the first particle (subtracted for the
     /// second), and those of its directional part `v`, conductance `hc` and area that `on`
@@ -303,53 +344,17 @@ impl super::kernel::Sink for Accumulator<'_> {
     #[inline(always)]
     fn take_lanes(&mut self, pairs: &[[u32; 2]], lanes: &Lanes<'_>) {
         let (lo, len) = (self.lo, self.hi - self.lo);
-        let o = lanes.outputs;
         let f = &mut self.f[..len];
         let t = &mut self.torque[..len];
         // the usual step sums only the heat flow of the heat columns: then it goes in the
         // same loop as the forces (one pass over the lanes)
         if let Some(h) = self.heat.as_mut() {
             if !(h.on.dir || h.on.g || h.on.data) {
-                let flux = &mut h.flux[..len];
-                for (l, &k) in lanes.pos.iter().enumerate() {
-                    let [i, j] = pairs[k as usize];
-                    let force = [o.fx[l], o.fy[l], o.fz[l]];
-                    let q = o.heat[l];
-                    let conducting = lanes.conducting[l];
-                    let ii = (i as usize).wrapping_sub(lo);
-                    if ii < len {
-                        let torque = [o.tix[l], o.tiy[l], o.tiz[l]];
-                        add_force(&mut f[ii], &mut t[ii], force, torque, false);
-                        if conducting {
-                            flux[ii] += q;
-                        }
-                    }
-                    let jj = (j as usize).wrapping_sub(lo);
-                    if jj < len {
-                        let torque = [o.tjx[l], o.tjy[l], o.tjz[l]];
-                        add_force(&mut f[jj], &mut t[jj], force, torque, true);
-                        if conducting {
-                            flux[jj] -= q;
-                        }
-                    }
-                }
+                add_force_lanes::<true>(lo, f, t, &mut h.flux[..len], pairs, lanes);
                 return;
             }
         }
-        for (l, &k) in lanes.pos.iter().enumerate() {
-            let [i, j] = pairs[k as usize];
-            let force = [o.fx[l], o.fy[l], o.fz[l]];
-            let ii = (i as usize).wrapping_sub(lo);
-            if ii < len {
-                let torque = [o.tix[l], o.tiy[l], o.tiz[l]];
-                add_force(&mut f[ii], &mut t[ii], force, torque, false);
-            }
-            let jj = (j as usize).wrapping_sub(lo);
-            if jj < len {
-                let torque = [o.tjx[l], o.tjy[l], o.tjz[l]];
-                add_force(&mut f[jj], &mut t[jj], force, torque, true);
-            }
-        }
+        add_force_lanes::<false>(lo, f, t, &mut [], pairs, lanes);
         let Some(h) = self.heat.as_mut() else {
             return;
         };

@@ -140,8 +140,8 @@ pub(super) fn run(
                     n = 0;
                 }
             }
-            block.n = n;
-            if block.n > 0 {
+            if n > 0 {
+                block.n = n;
                 gather(ev, &cols, block, pairs, hist, hl, uniform);
                 scatter(params, block, pairs, hist, hl, write, sink);
             }

@@ -141,9 +141,9 @@ struct PairEval<'a> {
 }
 
 impl PairEval<'_> {
+    /// The contact of pair `pr` for the scalar models, None when the two do not touch.
     #[inline(always)]
-    /// The pair's contribution, None when the two do not touch.
-    fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> Option<PairResult> {
+    fn contact(&self, pr: [u32; 2]) -> Option<PairContact> {
         let p = &self.cols;
         let (i, j) = (pr[0] as usize, pr[1] as usize);
         let (xi, xj) = (p.x[i], p.x[j]);
@@ -155,7 +155,7 @@ impl PairEval<'_> {
             // next neighbor rebuild (see neighbor::Neighbor::build)
             return None;
         }
-        let c = PairContact {
+        Some(PairContact {
             delta,
             rsq,
             radi: p.radius[i],
@@ -172,7 +172,16 @@ impl PairEval<'_> {
             typej: p.kind[j] - 1,
             dt: self.dt,
             update_history: self.update_history,
-        };
+        })
+    }
+
+    /// The pair's contribution, None when the two do not touch.
+    #[inline(always)]
+    fn eval(&self, pr: [u32; 2], hist: &mut [f64]) -> Option<PairResult> {
+        let c = self.contact(pr)?;
+        let (delta, rsq) = (c.delta, c.rsq);
+        let p = &self.cols;
+        let (i, j) = (pr[0] as usize, pr[1] as usize);
         let ContactForces {
             force_i,
             torque_i,
@@ -256,9 +265,6 @@ fn compute_with(
         conductance: c.stability.due(builds).then_some(c.conductance),
         data: c.contact_data,
     });
-    if let Some(c) = w.conduction.as_mut() {
-        c.dirflux_current = c.sum_dirflux;
-    }
     let model = w
         .pair
         .as_ref()

@@ -75,10 +75,7 @@ impl Partition {
     pub fn update(&mut self, builds: u64, pairs: &[[u32; 2]], nparticles: usize, threads: usize) {
         let stamp = (builds, pairs.len(), nparticles, threads);
         if self.shares.len() != threads {
-            self.shares = vec![1.0 / threads as f64; threads];
-            self.busy = (0..threads).map(|_| AtomicU64::new(0)).collect();
-            self.passes = 0;
-            self.bounds.clear();
+            self.start_from(vec![1.0 / threads as f64; threads]);
         }
         let moved = self.rebalance();
         if self.stamp == stamp && !self.bounds.is_empty() && !moved {
@@ -128,13 +125,18 @@ impl Partition {
         }
     }
 
+    /// Start over from the given shares of the list (the cuts are made at the next update).
+    fn start_from(&mut self, shares: Vec<f64>) {
+        self.busy = shares.iter().map(|_| AtomicU64::new(0)).collect();
+        self.shares = shares;
+        self.passes = 0;
+        self.bounds.clear();
+    }
+
     /// Start from the given shares of the list (for tests: the cuts the balance may choose).
     #[cfg(test)]
     pub fn set_shares(&mut self, shares: &[f64]) {
-        self.shares = shares.to_vec();
-        self.busy = shares.iter().map(|_| AtomicU64::new(0)).collect();
-        self.passes = 0;
-        self.bounds.clear();
+        self.start_from(shares.to_vec());
     }
 
     /// Every [`REBALANCE`] passes: make each thread's share proportional to its measured

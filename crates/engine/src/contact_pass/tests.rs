@@ -240,34 +240,15 @@ fn sliding_contacts_are_exercised() {
     let w = &sim.world;
     let model = &w.pair.as_ref().unwrap().model;
     let mat = w.pair.as_ref().unwrap().material.as_ref().unwrap();
-    let p = &w.particles;
+    // the scalar models' view of each pair (no particle counted as frozen)
+    let ev = super::PairEval::new(&w.particles, model, mat, None, None, 0, w.dt, true);
     let mut sliding = 0;
     let mut sticking = 0;
-    for (k, pr) in w.neighbor.list.pairs.iter().enumerate() {
-        let (i, j) = (pr[0] as usize, pr[1] as usize);
-        let d: Vec<f64> = (0..3).map(|a| p.x[i][a] - p.x[j][a]).collect();
-        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let radsum = p.radius[i] + p.radius[j];
-        if rsq >= radsum * radsum {
+    for (k, &pr) in w.neighbor.list.pairs.iter().enumerate() {
+        let Some(c) = ev.contact(pr) else {
             continue;
-        }
-        let c = crate::contact::PairContact {
-            delta: [d[0], d[1], d[2]],
-            rsq,
-            radi: p.radius[i],
-            radj: p.radius[j],
-            massi: p.rmass[i],
-            massj: p.rmass[j],
-            vi: p.v[i],
-            vj: p.v[j],
-            omegai: p.omega[i],
-            omegaj: p.omega[j],
-            typei: p.kind[i] - 1,
-            typej: p.kind[j] - 1,
-            dt: w.dt,
-            update_history: true,
-            ..Default::default()
         };
+        let (d, rsq) = (c.delta, c.rsq);
         let mut h = w.neighbor.list.history[3 * k..3 * k + 3].to_vec();
         let f = model.pair(mat, &c, &mut h).force_i;
         // at the Coulomb limit |F_t| = mu |F_n|

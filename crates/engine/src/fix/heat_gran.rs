@@ -344,7 +344,6 @@ pub fn conduction_setup(
         flux: cols.flux,
         dirflux: cols.dirflux,
         sum_dirflux: true,
-        dirflux_current: true,
         conductance: cols.conductance,
         stability: StabilityWatch::default(),
         contact_data: cols.contact_data,

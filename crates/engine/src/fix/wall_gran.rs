@@ -297,7 +297,13 @@ impl WallGran {
         let cond = w.conduction.as_ref().filter(|c| c.enabled);
         let heat = self.temperature.zip(cond);
         let sum_conductance = heat.is_some_and(|(_, c)| c.stability.due(builds));
-        let cols = heat.map(|(_, c)| (c.temp, c.flux, c.conductance, c.wall_data));
+        // the columns written: history, heat flow, conductance sum, wall coefficient
+        let written = [
+            self.history,
+            heat.map(|(_, c)| c.flux),
+            heat.filter(|_| sum_conductance).map(|(_, c)| c.conductance),
+            heat.and_then(|(_, c)| c.wall_data),
+        ];
         let p = &mut w.particles;
         let g = self.header.group;
         if self.near_build != Some(builds) {
@@ -310,11 +316,8 @@ impl WallGran {
             self.near_build = Some(builds);
         }
         // the written columns leave the particle store for the duration of the loop
-        let mut take = |c: Option<PropId>| c.map(|c| std::mem::take(&mut p.extra[c.0].data));
-        let mut hist = take(self.history).unwrap_or_default();
-        let mut flux = take(cols.map(|c| c.1)).unwrap_or_default();
-        let mut gsum = take(cols.filter(|_| sum_conductance).map(|c| c.2)).unwrap_or_default();
-        let mut wall_data = take(cols.and_then(|c| c.3)).unwrap_or_default();
+        let [mut hist, mut flux, mut gsum, mut wall_data] =
+            written.map(|c| c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data)));
         let mut f = std::mem::take(&mut p.f);
         let mut torque = std::mem::take(&mut p.torque);
         let mut force = std::mem::take(&mut self.near_force);
@@ -357,15 +360,11 @@ impl WallGran {
         let p = &mut w.particles;
         p.f = f;
         p.torque = torque;
-        let mut put = |c: Option<PropId>, v: Vec<f64>| {
+        for (c, v) in written.into_iter().zip([hist, flux, gsum, wall_data]) {
             if let Some(c) = c {
                 p.extra[c.0].data = v;
             }
-        };
-        put(self.history, hist);
-        put(cols.map(|c| c.1), flux);
-        put(cols.filter(|_| sum_conductance).map(|c| c.2), gsum);
-        put(cols.and_then(|c| c.3), wall_data);
+        }
         self.force = [0.0; 3];
         for fi in &force {
             for d in 0..3 {

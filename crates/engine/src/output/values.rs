@@ -171,7 +171,7 @@ fn column_of(
     // the pass sums the directional heat flux only on the steps something may read it
     // (run::sum_dirflux): a read on another step would see an old value, so it is refused
     if let Some(c) = sim.world.conduction.as_ref() {
-        if col == c.dirflux && !c.dirflux_current {
+        if col == c.dirflux && !c.sum_dirflux {
             return Err(format!(
                 "f_{id} was not computed on step {} (internal: no command named it before the run)",
                 sim.world.step
