@@ -9,7 +9,11 @@
 //! Which task runs on which thread: the first on the calling thread, the
 //! others on the pool's workers. With two threads the assignment is fixed, so
 //! the particles of range 1 stay in the cache of the same core from one loop
-//! to the next.
+//! to the next, and the second task goes through a slot that the warm worker
+//! polls ([`handoff`]: well under a microsecond, against 4.4 us for a rayon
+//! scope); with more threads through a rayon scope.
+
+mod handoff;
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -22,6 +26,8 @@ pub struct Workers {
     threads: usize,
     /// The helper threads (none with one thread).
     pool: Option<Arc<rayon::ThreadPool>>,
+    /// The slot of the second task, with two threads.
+    handoff: Arc<handoff::Handoff>,
 }
 
 impl std::fmt::Debug for Workers {
@@ -42,7 +48,11 @@ impl Workers {
                     .expect("thread pool"),
             )
         });
-        Workers { threads, pool }
+        Workers {
+            threads,
+            pool,
+            handoff: Arc::new(handoff::Handoff::new()),
+        }
     }
 
     /// Number of threads, the calling one included.
@@ -55,6 +65,17 @@ impl Workers {
     pub fn run<T: Send>(&self, tasks: Vec<T>, job: impl Fn(T) + Sync) {
         debug_assert!(tasks.len() <= self.threads);
         match &self.pool {
+            Some(pool) if tasks.len() == 2 && self.threads == 2 => {
+                let mut two = tasks.into_iter();
+                let (Some(first), Some(second)) = (two.next(), two.next()) else {
+                    return;
+                };
+                // another call using the slot at the same time (a task calling `run`):
+                // that one goes through a scope
+                if let Err((first, second)) = self.handoff.run_two(pool, first, second, &job) {
+                    in_parallel(pool, vec![first, second], job);
+                }
+            }
             Some(pool) if tasks.len() > 1 => in_parallel(pool, tasks, job),
             _ => tasks.into_iter().for_each(job),
         }
@@ -181,6 +202,40 @@ mod tests {
                 });
             }
             assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == 50));
+        }
+    }
+
+    #[test]
+    fn a_panic_in_either_task_reaches_the_caller_and_the_workers_go_on() {
+        let w = Workers::new(2);
+        for bad in [0usize, 1] {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                w.run(vec![0usize, 1], |t| {
+                    if t == bad {
+                        panic!("task {t} fails");
+                    }
+                });
+            }));
+            assert!(r.is_err(), "the panic of task {bad} was lost");
+            let hits = AtomicUsize::new(0);
+            w.run(vec![1usize, 2], |t| {
+                hits.fetch_add(t, Ordering::Relaxed);
+            });
+            assert_eq!(hits.load(Ordering::Relaxed), 3);
+        }
+    }
+
+    #[test]
+    fn two_threads_run_both_tasks_after_the_worker_went_idle() {
+        let w = Workers::new(2);
+        let hits = AtomicUsize::new(0);
+        for round in 0..3 {
+            w.run(vec![1usize, 10], |t| {
+                hits.fetch_add(t, Ordering::Relaxed);
+            });
+            assert_eq!(hits.load(Ordering::Relaxed), 11 * (round + 1));
+            // longer than KEEP_WARM: the worker stops polling, the next call starts it again
+            std::thread::sleep(KEEP_WARM * 2);
         }
     }
 
