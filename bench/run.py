@@ -7,6 +7,7 @@
     python3 bench/run.py --large                 # adds bed10x10 (1.06 million spheres; slow)
     python3 bench/run.py --tutorial              # adds LIGGGHTS' heatTransfer_1 tutorial
     python3 bench/run.py --out docs/bench.md     # append the table and the machine
+    python3 bench/run.py --repeat 5              # best of 5, and the median of the 5 rounds' ratios
 
 Cases (see bench/in.bench_bed):
 
@@ -149,6 +150,21 @@ def best(runs):
     return b
 
 
+def median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    if n == 0:
+        return None
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+
+
+def round_ratios(a_runs, b_runs):
+    """Per round (the runs of one repeat, made one right after the other): b's loop time over
+    a's, i.e. how many times faster a ran in that round; rounds where either failed are left out."""
+    return [b["loop"] / a["loop"] for a, b in zip(a_runs, b_runs)
+            if a["ok"] and b["ok"] and a["loop"] > 0]
+
+
 def machine_info(commit=""):
     info = {}
     try:
@@ -269,6 +285,9 @@ def main():
                     break
                 notes.append("%s: granroast failed with %d thread(s): %s" % (case, t, gb["error"].strip().split("\n")[-1]))
                 continue
+            gb["rounds_vs_liggghts"] = median(round_ratios(g_runs[t], l_runs)) if l_runs else None
+            gb["rounds_vs_1thr"] = (median(round_ratios(g_runs[t], g_runs[1]))
+                                    if t != 1 and 1 in g_runs else None)
             rows.append((case, t, gb, lb))
         if lb is not None and not lb["ok"]:
             notes.append("%s: LIGGGHTS failed: %s" % (case, lb["error"].strip().split("\n")[-1]))
@@ -276,18 +295,20 @@ def main():
     info = machine_info(a.commit)
     out = []
     out.append("| case | particles | steps | threads | granroast particle-steps/s | LIGGGHTS particle-steps/s (1 proc) "
-               "| ratio granroast/LIGGGHTS | granroast loop s | LIGGGHTS loop s | granroast process CPU s | LIGGGHTS process CPU s | granroast peak RSS MiB "
+               "| ratio granroast/LIGGGHTS | ratio, median of rounds | granroast loop s | LIGGGHTS loop s | granroast process CPU s | LIGGGHTS process CPU s | granroast peak RSS MiB "
                "| LIGGGHTS peak RSS MiB | granroast B/particle | LIGGGHTS B/particle | final thermo equal |")
-    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|")
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|")
     for case, t, g, l in rows:
         lok = l is not None and l["ok"]
         same = "n/a"
         if lok and g.get("thermo") and l.get("thermo"):
             same = "yes" if g["thermo"] == l["thermo"] else "no"
-        out.append("| %s | %d | %d | %d | %s | %s | %s | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        rr = g.get("rounds_vs_liggghts")
+        out.append("| %s | %d | %d | %d | %s | %s | %s | %s | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             case, g["atoms"], g["steps"], t, fmt_rate(g["rate"]),
             fmt_rate(l["rate"]) if lok else "-",
             "%.2f" % (g["rate"] / l["rate"]) if lok else "-",
+            "%.2f" % rr if lok and rr else "-",
             g["loop"], "%.3f" % l["loop"] if lok else "-",
             "%.2f" % g["cpu"] if g.get("cpu") is not None else "?",
             ("%.2f" % l["cpu"] if l.get("cpu") is not None else "?") if lok else "-",
@@ -309,13 +330,20 @@ def main():
             if l0 and l1 and l0["ok"] and l1["ok"] and l0["rss"] and l1["rss"]:
                 s += ", LIGGGHTS %.0f B" % ((l1["rss"] - l0["rss"]) * 1024.0 / dn)
             notes.append(s)
+    best_1 = {case: g for case, t, g, l in rows if t == 1}
+    for case, t, g, l in rows:
+        if g.get("rounds_vs_1thr") and case in best_1:
+            notes.append("%s: %d threads against 1: %.2fx (best runs), %.2fx (median of rounds)" % (
+                case, t, g["rate"] / best_1[case]["rate"], g["rounds_vs_1thr"]))
     for case, t, g, l in rows:
         notes.append("%s, %d thread(s): granroast %.1f ns/particle-step%s" % (
             case, t, 1e9 / g["rate"],
             (", LIGGGHTS %.1f ns/particle-step" % (1e9 / l["rate"])) if l and l["ok"] else ""))
     rep = max([r[2].get("repeats", 1) for r in rows] or [1])
-    machine = "Machine: %s, %s CPU(s) (%s core(s)/socket, %s socket(s))%s; load average at the end %s; %s; commit %s; " \
-              "best of %d run(s) per program; granroast and LIGGGHTS measured one after the other in this one run of bench/run.py." % (
+    machine = ("Machine: %s, %s CPU(s) (%s core(s)/socket, %s socket(s))%s; load average at the end %s; %s; commit %s; "
+               "best of %d run(s) per program (a round: each program once, one right after the other; the median of the "
+               "rounds' ratios is steadier than the ratio of the best runs when the machine's speed drifts); granroast and "
+               "LIGGGHTS measured one after the other in this one run of bench/run.py.") % (
                   info.get("Model name", "?"), info.get("CPU(s)", "?"), info.get("Core(s) per socket", "?"),
                   info.get("Socket(s)", "?"),
                   (", %s guest" % info["Hypervisor vendor"]) if "Hypervisor vendor" in info else "",
