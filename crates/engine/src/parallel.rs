@@ -151,6 +151,9 @@ static CALLS: AtomicU64 = AtomicU64::new(0);
 /// [`Workers::run`] with a pool.
 fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T) + Sync) {
     let call = CALLS.fetch_add(1, Ordering::SeqCst) + 1;
+    // called from one of the pool's own threads (a task calling `run`), the scope's own wait
+    // must run the spawned tasks: spinning here would keep them from that thread
+    let on_pool = pool.current_thread_index().is_some();
     let mut all = tasks.into_iter();
     let first = all.next();
     let done = AtomicUsize::new(0);
@@ -168,10 +171,13 @@ fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T)
             job(t);
         }
         let mut spins = 0u32;
-        while done.load(Ordering::Acquire) < spawned {
+        while !on_pool && done.load(Ordering::Acquire) < spawned {
             spin(&mut spins);
         }
     });
+    if on_pool {
+        return;
+    }
     for _ in 0..pool.current_num_threads() {
         pool.spawn(move || {
             let start = Instant::now();
@@ -237,6 +243,52 @@ mod tests {
             // longer than KEEP_WARM: the worker stops polling, the next call starts it again
             std::thread::sleep(KEEP_WARM * 2);
         }
+    }
+
+    /// Run `f` on another thread and fail if it has not finished within `secs` seconds
+    /// (a hang fails the test instead of stopping the suite).
+    fn within(secs: u64, f: impl FnOnce() + Send + 'static) {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            f();
+            let _ = tx.send(());
+        });
+        rx.recv_timeout(Duration::from_secs(secs))
+            .expect("the calls did not finish: a task was left waiting");
+    }
+
+    #[test]
+    fn tasks_that_wait_for_each_other_run_together_across_idle_gaps() {
+        // the contact pass's two tasks meet at a barrier: both must run at once, also when
+        // the call comes just as the warm worker is giving up (gaps around KEEP_WARM)
+        // the exiting worker pauses where a post could slip past it (the other tests
+        // merely see their workers leave a little later)
+        handoff::EXIT_PAUSE_US.store(300, Ordering::Relaxed);
+        within(60, || {
+            let w = Workers::new(2);
+            for call in 0..150u32 {
+                let arrived = AtomicUsize::new(0);
+                w.run(vec![0usize, 1], |_| spin_barrier(&arrived, 2));
+                let jitter = Duration::from_micros(u64::from(call % 9) * 50);
+                std::thread::sleep(KEEP_WARM + jitter);
+            }
+        });
+    }
+
+    #[test]
+    fn a_task_may_call_run_again() {
+        within(60, || {
+            let w = Workers::new(2);
+            let hits = AtomicUsize::new(0);
+            for _ in 0..20 {
+                w.run(vec![1usize, 100], |t| {
+                    w.run(vec![t, 10 * t], |u| {
+                        hits.fetch_add(u, Ordering::Relaxed);
+                    });
+                });
+            }
+            assert_eq!(hits.load(Ordering::Relaxed), 20 * 1111);
+        });
     }
 
     #[test]

@@ -13,17 +13,27 @@
 //! * the caller, after its own task, takes the task back (`POSTED` to
 //!   `EMPTY`) if nobody took it and runs it itself, or waits for `DONE`.
 //!
-//! The caller always either gets the task back or waits for it to finish, so
-//! a server that stopped polling (it stops after [`super::KEEP_WARM`] without
-//! work) never loses a task, and the task never outlives the call that
-//! borrows the caller's data. A panic in either task is caught, the other
-//! task still finishes, and the panic is raised again in the caller.
+//! A posted task always has a server: one that stops polling (after
+//! [`super::KEEP_WARM`] without work) first looks at the slot once more, in a
+//! handshake with the caller's check of `serving`, so the two tasks of a call
+//! always run at the same time (the contact pass's tasks wait for each other
+//! at a barrier). The caller always either gets the task back or waits for it
+//! to finish, so the task never outlives the call that borrows the caller's
+//! data. A panic in either task is caught and raised again in the caller once
+//! the other task has finished (tasks that wait for each other at a barrier
+//! still hang when one of them panics before it, as they did in a rayon scope).
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
+
+/// Tests: a pause of the exiting server between its last look at the slot and its
+/// `serving` store (widens the window a post can fall into), in microseconds.
+#[cfg(test)]
+pub(super) static EXIT_PAUSE_US: std::sync::atomic::AtomicU64 =
+    std::sync::atomic::AtomicU64::new(0);
 
 const EMPTY: u8 = 0;
 const POSTED: u8 = 1;
@@ -111,8 +121,13 @@ impl Handoff {
                 data: &pending as *const Pending<'_, T, F> as *const (),
             });
         }
-        self.state.store(POSTED, Ordering::Release);
-        if !self.serving.swap(true, Ordering::AcqRel) {
+        // SeqCst with the server's exit below (a Dekker handshake): either this swap sees
+        // the exiting server's `false` and starts a new server, or that server sees POSTED
+        // and goes on serving. A posted task always has a server: tasks that wait for each
+        // other (the contact pass's barrier) need both to run at once, so taking the task
+        // back after the first one is not enough for them.
+        self.state.store(POSTED, Ordering::SeqCst);
+        if !self.serving.swap(true, Ordering::SeqCst) {
             let me = Arc::clone(self);
             pool.spawn(move || me.serve());
         }
@@ -179,8 +194,19 @@ impl Handoff {
             std::hint::spin_loop();
             spins = spins.wrapping_add(1);
             if spins.is_multiple_of(1024) && idle.elapsed() > super::KEEP_WARM {
-                // a task posted from now on is taken back by its caller
-                self.serving.store(false, Ordering::Release);
+                #[cfg(test)]
+                std::thread::sleep(std::time::Duration::from_micros(
+                    EXIT_PAUSE_US.load(Ordering::Relaxed),
+                ));
+                self.serving.store(false, Ordering::SeqCst);
+                // a task posted before the caller could see `false` is still served here
+                // (unless that caller started a new server: then this one leaves it)
+                if self.state.load(Ordering::SeqCst) == POSTED
+                    && !self.serving.swap(true, Ordering::SeqCst)
+                {
+                    idle = Instant::now();
+                    continue;
+                }
                 return;
             }
         }
