@@ -16,7 +16,7 @@
 mod handoff;
 
 use std::ops::Range;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -121,13 +121,58 @@ pub fn range_tasks<'a, T>(s: &'a mut [T], bounds: &[usize]) -> Vec<(&'a mut [T],
         .collect()
 }
 
-/// Wait until `n` threads have arrived here (spinning: a sleeping thread can take
-/// longer to wake than the whole wait).
-pub fn spin_barrier(arrived: &AtomicUsize, n: usize) {
-    arrived.fetch_add(1, Ordering::AcqRel);
-    let mut spins = 0u32;
-    while arrived.load(Ordering::Acquire) < n {
-        spin(&mut spins);
+/// A barrier for the `n` tasks of one [`Workers::run`] call, waited at by spinning (a
+/// sleeping thread can take longer to wake than the whole wait).
+///
+/// A task that panics while it holds a [`SpinBarrier::guard`] breaks the barrier: the
+/// tasks waiting there (or arriving later) panic too instead of waiting for good, so
+/// the call ends and the panic reaches the caller.
+pub struct SpinBarrier {
+    arrived: AtomicUsize,
+    n: usize,
+    broken: AtomicBool,
+}
+
+/// Breaks its barrier when dropped during a panic (see [`SpinBarrier::guard`]).
+pub struct BarrierGuard<'a>(&'a SpinBarrier);
+
+impl Drop for BarrierGuard<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.broken.store(true, Ordering::Release);
+        }
+    }
+}
+
+impl SpinBarrier {
+    /// A barrier for `n` tasks.
+    pub fn new(n: usize) -> Self {
+        SpinBarrier {
+            arrived: AtomicUsize::new(0),
+            n,
+            broken: AtomicBool::new(false),
+        }
+    }
+
+    /// Hold this through a task: a panic in the task then releases the others.
+    pub fn guard(&self) -> BarrierGuard<'_> {
+        BarrierGuard(self)
+    }
+
+    /// Wait until all `n` tasks have arrived here.
+    ///
+    /// # Panics
+    ///
+    /// When another task panicked while holding its guard.
+    pub fn wait(&self) {
+        self.arrived.fetch_add(1, Ordering::AcqRel);
+        let mut spins = 0u32;
+        while self.arrived.load(Ordering::Acquire) < self.n {
+            if self.broken.load(Ordering::Acquire) {
+                panic!("a task of this call panicked before the barrier");
+            }
+            spin(&mut spins);
+        }
     }
 }
 
@@ -148,6 +193,15 @@ pub const KEEP_WARM: Duration = Duration::from_millis(3);
 /// Counts the calls; a worker kept warm stops spinning when it changes.
 static CALLS: AtomicU64 = AtomicU64::new(0);
 
+/// Adds one to its counter when dropped (when a task ends, whether it returns or panics).
+struct CountOnDrop<'a>(&'a AtomicUsize);
+
+impl Drop for CountOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Ordering::Release);
+    }
+}
+
 /// [`Workers::run`] with a pool.
 fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T) + Sync) {
     let call = CALLS.fetch_add(1, Ordering::SeqCst) + 1;
@@ -163,8 +217,9 @@ fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T)
             let (job, done) = (&job, &done);
             spawned += 1;
             scope.spawn(move |_| {
+                // counted when the task ends, also by a panic (the scope then raises it)
+                let _done = CountOnDrop(done);
                 job(t);
-                done.fetch_add(1, Ordering::Release);
             });
         }
         if let Some(t) = first {
@@ -267,11 +322,46 @@ mod tests {
         within(60, || {
             let w = Workers::new(2);
             for call in 0..150u32 {
-                let arrived = AtomicUsize::new(0);
-                w.run(vec![0usize, 1], |_| spin_barrier(&arrived, 2));
+                let barrier = SpinBarrier::new(2);
+                w.run(vec![0usize, 1], |_| barrier.wait());
                 let jitter = Duration::from_micros(u64::from(call % 9) * 50);
                 std::thread::sleep(KEEP_WARM + jitter);
             }
+        });
+    }
+
+    #[test]
+    fn a_panic_before_the_barrier_releases_the_other_task() {
+        within(60, || {
+            let w = Workers::new(2);
+            for bad in [0usize, 1] {
+                let barrier = SpinBarrier::new(2);
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    w.run(vec![0usize, 1], |t| {
+                        let _guard = barrier.guard();
+                        if t == bad {
+                            panic!("task {t} fails before the barrier");
+                        }
+                        barrier.wait();
+                    });
+                }));
+                assert!(r.is_err(), "the panic of task {bad} was lost");
+            }
+        });
+    }
+
+    #[test]
+    fn a_panic_reaches_the_caller_on_more_threads_too() {
+        within(60, || {
+            let w = Workers::new(3);
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                w.run(vec![0usize, 1, 2], |t| {
+                    if t == 2 {
+                        panic!("task {t} fails");
+                    }
+                });
+            }));
+            assert!(r.is_err(), "the panic was lost");
         });
     }
 

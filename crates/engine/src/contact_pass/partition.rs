@@ -32,8 +32,8 @@
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
 use super::{PairEval, PairResult};
-use crate::parallel::{spin_barrier, Workers};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use crate::parallel::{SpinBarrier, Workers};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::RwLock;
 use std::time::Instant;
 
@@ -252,10 +252,12 @@ pub(super) fn run(
         ));
     }
     let cross_pairs = &part.cross_pairs;
-    let arrived = AtomicUsize::new(0);
+    let barrier = SpinBarrier::new(threads);
     let shares = &result_shares;
     let busy = &part.busy;
     workers.run(tasks, |(task, block)| {
+        // a panic in this task releases the other at the barrier (else it would wait there)
+        let _guard = barrier.guard();
         let start = Instant::now();
         let Task {
             t,
@@ -281,7 +283,7 @@ pub(super) fn run(
             );
         }
         let waited = Instant::now();
-        spin_barrier(&arrived, threads);
+        barrier.wait();
         let resumed = Instant::now();
         let results: Vec<_> = shares
             .iter()

@@ -20,8 +20,8 @@
 //! at a barrier). The caller always either gets the task back or waits for it
 //! to finish, so the task never outlives the call that borrows the caller's
 //! data. A panic in either task is caught and raised again in the caller once
-//! the other task has finished (tasks that wait for each other at a barrier
-//! still hang when one of them panics before it, as they did in a rayon scope).
+//! the other task has finished (tasks that wait for each other use a
+//! [`super::SpinBarrier`], which a panicking task breaks).
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
