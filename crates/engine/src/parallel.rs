@@ -66,9 +66,8 @@ impl Workers {
         debug_assert!(tasks.len() <= self.threads);
         match &self.pool {
             Some(pool) if tasks.len() == 2 && self.threads == 2 => {
-                let mut two = tasks.into_iter();
-                let (Some(first), Some(second)) = (two.next(), two.next()) else {
-                    return;
+                let Ok([first, second]) = <[T; 2]>::try_from(tasks) else {
+                    unreachable!("the guard checked for two tasks");
                 };
                 // another call using the slot at the same time (a task calling `run`):
                 // that one goes through a scope
@@ -315,8 +314,8 @@ mod tests {
     #[test]
     fn tasks_that_wait_for_each_other_run_together_across_idle_gaps() {
         // the contact pass's two tasks meet at a barrier: both must run at once, also when
-        // the call comes just as the warm worker is giving up (gaps around KEEP_WARM)
-        // the exiting worker pauses where a post could slip past it (the other tests
+        // the call comes just as the warm worker is giving up (gaps around KEEP_WARM, and
+        // the exiting worker pausing where a post could slip past it; the other tests
         // merely see their workers leave a little later)
         handoff::EXIT_PAUSE_US.store(300, Ordering::Relaxed);
         within(60, || {

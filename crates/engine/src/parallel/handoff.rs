@@ -113,12 +113,13 @@ impl Handoff {
             task: UnsafeCell::new(Some(second)),
             job,
         };
+        let data = &pending as *const Pending<'_, T, F> as *const ();
         // SAFETY: this call owns the slot (`in_use`), and the state is EMPTY: nobody reads
         // `task` until it is published as POSTED below
         unsafe {
             *self.task.get() = Some(TaskRef {
                 run: run_pending::<T, F>,
-                data: &pending as *const Pending<'_, T, F> as *const (),
+                data,
             });
         }
         // SeqCst with the server's exit below (a Dekker handshake): either this swap sees
@@ -140,10 +141,7 @@ impl Handoff {
             // nobody took it: run it here
             // SAFETY: the task was taken back, so this thread is the only one to run it,
             // and `pending` lives until the end of this call
-            catch_unwind(AssertUnwindSafe(|| unsafe {
-                run_pending::<T, F>(&pending as *const Pending<'_, T, F> as *const ())
-            }))
-            .is_err()
+            catch_unwind(AssertUnwindSafe(|| unsafe { run_pending::<T, F>(data) })).is_err()
         } else {
             let mut spins = 0u32;
             while self.state.load(Ordering::Acquire) != DONE {
