@@ -2,6 +2,7 @@
 //! for the particles of one index range (all of them with one thread).
 
 use super::kernel::Lanes;
+use super::prefetch::prefetch;
 use super::PairResult;
 use crate::parallel::split_at_bounds as split;
 use crate::particles::{Particles, PropId};
@@ -380,6 +381,17 @@ impl HeatSlices<'_> {
 }
 
 impl super::kernel::Sink for Accumulator<'_> {
+    #[inline(always)]
+    fn prefetch(&self, j: usize) {
+        if let Some(j) = j.checked_sub(self.lo) {
+            prefetch(self.f, j);
+            prefetch(self.torque, j);
+            if let Some(h) = &self.heat {
+                prefetch(h.flux, j);
+            }
+        }
+    }
+
     #[inline(always)]
     fn take(&mut self, _k: usize, pr: [u32; 2], r: &PairResult) {
         self.add(pr, r);

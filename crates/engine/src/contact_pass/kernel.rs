@@ -2,6 +2,7 @@
 //! kernel, and handing each touching pair's result to a sink in that order.
 
 use super::batch::{self, BatchModel, BlockParams, HeatMode, Inputs, Outputs, Uniform, LANES};
+use super::prefetch::{self, prefetch};
 use super::{Columns, PairEval, PairResult};
 use crate::heat::conductivity_factor;
 
@@ -9,6 +10,10 @@ use crate::heat::conductivity_factor;
 pub(super) trait Sink {
     /// The result `r` of touching pair `pr`, the `k`-th of the run.
     fn take(&mut self, k: usize, pr: [u32; 2], r: &PairResult);
+
+    /// Hint that particle `j`'s sums will be added to soon (see [`prefetch()`]).
+    #[inline(always)]
+    fn prefetch(&self, _j: usize) {}
 
     /// The lanes of a block of the batched kernel (pairs of the run `pairs`), in order.
     #[inline(always)]
@@ -131,7 +136,19 @@ pub(super) fn run(
             // the lane count lives in a register through the loop (kept in the block, it
             // made every pair wait for the previous pair's store of it)
             let mut n = 0;
+            let mut front = 0;
             for (k, &pr) in pairs.iter().enumerate() {
+                if let Some(q) = pairs.get(k + prefetch::DISTANCE) {
+                    let j = q[1] as usize;
+                    // only a particle beyond the highest one met so far: the others
+                    // were read a short while ago and are still in the cache (a hint
+                    // for every pair cost more than it saved)
+                    if j > front {
+                        front = j;
+                        prefetch_particle(&cols, j);
+                        sink.prefetch(j);
+                    }
+                }
                 n = test(&cols, &mut block.inputs, &mut block.pos, n, k, pr);
                 if n == LANES {
                     block.n = n;
@@ -209,12 +226,28 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
     hl: usize,
     uniform: bool,
 ) {
+    // every column cut to `np` here, where the loop sees it: the one check of a pair's
+    // indices against `np` then covers every load (a check per column and particle was
+    // a third of the gather's instructions)
+    let cols = cols.cut();
+    let np = cols.n;
     let n = b.n;
     let a = &mut *b.inputs;
-    for l in 0..n {
-        let k = b.pos[l] as usize;
+    let pos = &b.pos[..n];
+    // the batched kernel reads the history only with three values per pair (see
+    // Kernel::choose)
+    let with_history = hl == 3;
+    let hist: &[[f64; 3]] = if with_history {
+        &hist.as_chunks::<3>().0[..pairs.len()]
+    } else {
+        &[]
+    };
+    for (l, &k) in pos.iter().enumerate() {
+        let k = k as usize;
         let [i, j] = pairs[k];
         let (i, j) = (i as usize, j as usize);
+        assert!(i < np && j < np, "pair ({i}, {j}) out of range");
+        let l = l & (LANES - 1);
         a.radi[l] = cols.radius[i];
         a.radj[l] = cols.radius[j];
         let (mi, mj) = (cols.rmass[i], cols.rmass[j]);
@@ -236,8 +269,8 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         a.wjx[l] = wj[0];
         a.wjy[l] = wj[1];
         a.wjz[l] = wj[2];
-        if hl >= 3 {
-            let h = &hist[k * hl..k * hl + 3];
+        if with_history {
+            let h = hist[k];
             a.sx[l] = h[0];
             a.sy[l] = h[1];
             a.sz[l] = h[2];
@@ -250,11 +283,15 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         b.conducting[..n].fill(false);
         return;
     };
-    for l in 0..n {
-        let [i, j] = pairs[b.pos[l] as usize];
+    let temp = &cols.temp[..np];
+    let conducting = &mut b.conducting[..n];
+    for (l, &k) in pos.iter().enumerate() {
+        let [i, j] = pairs[k as usize];
         let (i, j) = (i as usize, j as usize);
-        b.conducting[l] = ALL_CONDUCT || (cols.mask[i] | cols.mask[j]) & c.group != 0;
-        a.dtemp[l] = cols.temp[j] - cols.temp[i];
+        assert!(i < np && j < np, "pair ({i}, {j}) out of range");
+        let l = l & (LANES - 1);
+        conducting[l] = ALL_CONDUCT || (cols.mask[i] | cols.mask[j]) & c.group != 0;
+        a.dtemp[l] = temp[j] - temp[i];
         if !uniform {
             let t = (cols.kind[i] - 1) * c.ntypes + (cols.kind[j] - 1);
             a.factor[l] = b.factors[t];
@@ -323,4 +360,15 @@ impl Lanes<'_> {
             conducting,
         }
     }
+}
+
+/// Hint that the values of particle `j` that the test and the gather read will be read soon.
+#[inline(always)]
+fn prefetch_particle(cols: &Columns<'_>, j: usize) {
+    prefetch(cols.x, j);
+    prefetch(cols.radius, j);
+    prefetch(cols.v, j);
+    prefetch(cols.omega, j);
+    prefetch(cols.rmass, j);
+    prefetch(cols.temp, j);
 }

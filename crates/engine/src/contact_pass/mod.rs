@@ -32,6 +32,7 @@ mod accumulate;
 mod batch;
 mod kernel;
 mod partition;
+mod prefetch;
 mod wall_lanes;
 
 pub use wall_lanes::{WallBatch, WallLane, WallLanes};
