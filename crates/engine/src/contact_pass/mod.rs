@@ -32,7 +32,7 @@ mod accumulate;
 mod batch;
 mod kernel;
 mod partition;
-mod prefetch;
+pub(crate) mod prefetch;
 mod wall_lanes;
 
 pub use wall_lanes::{WallBatch, WallLane, WallLanes};

@@ -12,7 +12,7 @@ pub(super) const DISTANCE: usize = 64;
 
 /// Hint that `column[index]` will be read soon (nothing when `index` is out of range).
 #[inline(always)]
-pub(super) fn prefetch<T>(column: &[T], index: usize) {
+pub(crate) fn prefetch<T>(column: &[T], index: usize) {
     #[cfg(target_arch = "x86_64")]
     if let Some(value) = column.get(index) {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};

@@ -16,6 +16,7 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::contact::{ContactModel, PrimitiveWall, WallContact};
+use crate::contact_pass::prefetch::prefetch;
 use crate::contact_pass::{WallBatch, WallLanes};
 use crate::error::{InputError, Result};
 use crate::heat::AreaMode;
@@ -248,6 +249,9 @@ fn batched_walls() -> bool {
 /// A call on the workers costs about 2 us.
 const MIN_PARALLEL_NEAR: usize = 256;
 
+/// How many near particles ahead of the one computed their values are hinted.
+const NEAR_PREFETCH: usize = 8;
+
 /// The columns one thread's share of a wall's contacts writes: those of the particles
 /// `lo..lo + f.len()`.
 struct WallTask<'a> {
@@ -450,6 +454,9 @@ impl WallGran {
         let hl = s.hl;
         let near = t.near;
         for (n, &i) in near.iter().enumerate() {
+            if let Some(&a) = near.get(n + NEAR_PREFETCH) {
+                self.prefetch(s, &t, a as usize);
+            }
             let i = i as usize;
             let k = i - t.lo;
             let x = p.x[i];
@@ -495,6 +502,21 @@ impl WallGran {
         if let Some(b) = &s.batch {
             self.finish_lanes(s, &mut t, lanes, b);
         }
+    }
+
+    /// Hint the values near particle `i`'s contact reads and the sums it adds to (see
+    /// `contact_pass::prefetch`): the near particles lie apart in the particle store, each
+    /// on cache lines of its own that a bed larger than the caches has to fetch.
+    #[inline(always)]
+    fn prefetch(&self, s: &WallStep<'_>, t: &WallTask<'_>, i: usize) {
+        let p = s.p;
+        for column in [&p.x, &p.v, &p.omega] {
+            prefetch(column, i);
+        }
+        let k = i.wrapping_sub(t.lo);
+        prefetch(t.f, k);
+        prefetch(t.torque, k);
+        prefetch(t.hist, k * s.hl);
     }
 
     /// Evaluate the filled lanes and add them (history written back).
