@@ -77,6 +77,13 @@ impl BatchModel {
 }
 
 /// The per-lane inputs of a block.
+///
+/// Aligned to two cache lines (and so is [`Outputs`]): every lane array then starts on a
+/// line, so a vector load never straddles two, and the buffers of two threads never share
+/// a line (boxed without it, the end of one thread's buffer and the start of the other's
+/// could share one, written for every pair by both: the two-thread step ran at about
+/// 1.3 times one thread's speed in the runs where the allocator placed them so).
+#[repr(C, align(128))]
 pub struct Inputs {
     pub dx: [f64; LANES],
     pub dy: [f64; LANES],
@@ -117,7 +124,8 @@ pub struct Inputs {
     pub area_factor: [f64; LANES],
 }
 
-/// The per-lane results of a block.
+/// The per-lane results of a block (aligned as [`Inputs`]).
+#[repr(C, align(128))]
 pub struct Outputs {
     pub fx: [f64; LANES],
     pub fy: [f64; LANES],

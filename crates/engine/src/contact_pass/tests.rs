@@ -270,3 +270,22 @@ fn sliding_contacts_are_exercised() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn lane_buffers_start_on_their_own_cache_lines() {
+    // two threads' buffers side by side must not share a line, and every lane array
+    // starts on one (see batch::Inputs)
+    let on_line = |p: *const f64| (p as usize).is_multiple_of(128);
+    for _ in 0..4 {
+        let (a, b) = (
+            super::batch::Inputs::boxed(),
+            super::batch::Outputs::boxed(),
+        );
+        assert!(on_line(a.dx.as_ptr()) && on_line(a.radi.as_ptr()));
+        assert!(on_line(b.fx.as_ptr()) && on_line(b.heat.as_ptr()));
+    }
+    let lanes: Vec<super::WallLanes> = (0..3).map(|_| super::WallLanes::default()).collect();
+    for l in &lanes {
+        assert!((l as *const super::WallLanes as usize).is_multiple_of(128));
+    }
+}

@@ -15,6 +15,12 @@ use super::batch::{self, BatchModel, BlockParams, HeatMode, Inputs, Outputs, Uni
 use crate::contact::{ContactModel, MaterialTable, WallContact};
 
 /// Lane buffers for a wall's contacts.
+///
+/// Aligned to two cache lines: the buffers of the threads sit side by side in one vector,
+/// and the lane count and tags each thread writes for every contact must not share a line
+/// with the other thread's (they did: with two threads each wall contact cost 1.6 times
+/// its one-thread time).
+#[repr(align(128))]
 pub struct WallLanes {
     inputs: Box<Inputs>,
     outputs: Box<Outputs>,
