@@ -126,6 +126,9 @@ pub fn range_tasks<'a, T>(s: &'a mut [T], bounds: &[usize]) -> Vec<(&'a mut [T],
 /// A task that panics while it holds a [`SpinBarrier::guard`] breaks the barrier: the
 /// tasks waiting there (or arriving later) panic too instead of waiting for good, so
 /// the call ends and the panic reaches the caller.
+///
+/// On two cache lines of its own (the waiting tasks read `arrived` over and over).
+#[repr(align(128))]
 pub struct SpinBarrier {
     arrived: AtomicUsize,
     n: usize,

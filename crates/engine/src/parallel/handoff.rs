@@ -48,6 +48,10 @@ struct TaskRef {
 }
 
 /// The slot one caller and one server share.
+///
+/// On two cache lines of its own: the idle server reads `state` over and over, and a
+/// line shared with data the caller writes would go back and forth between the cores.
+#[repr(align(128))]
 pub(super) struct Handoff {
     state: AtomicU8,
     /// Written by the caller while it owns the slot and before `POSTED`; read by the
