@@ -135,6 +135,8 @@ pub struct SpinBarrier {
     broken: AtomicBool,
 }
 
+const _: () = assert!(std::mem::align_of::<SpinBarrier>() >= 128);
+
 /// Breaks its barrier when dropped during a panic (see [`SpinBarrier::guard`]).
 pub struct BarrierGuard<'a>(&'a SpinBarrier);
 

@@ -124,6 +124,9 @@ pub struct Inputs {
     pub area_factor: [f64; LANES],
 }
 
+const _: () = assert!(std::mem::align_of::<Inputs>() >= 128);
+const _: () = assert!(std::mem::align_of::<Outputs>() >= 128);
+
 /// The per-lane results of a block (aligned as [`Inputs`]).
 #[repr(C, align(128))]
 pub struct Outputs {

@@ -62,6 +62,8 @@ pub(super) struct Block {
     factors: Vec<f64>,
 }
 
+const _: () = assert!(std::mem::align_of::<Block>() >= 128);
+
 impl Default for Block {
     fn default() -> Self {
         Block {

@@ -274,7 +274,8 @@ fn sliding_contacts_are_exercised() {
 #[test]
 fn lane_buffers_start_on_their_own_cache_lines() {
     // two threads' buffers side by side must not share a line, and every lane array
-    // starts on one (see batch::Inputs)
+    // starts on one (see batch::Inputs; the types' alignment is also asserted at compile
+    // time next to them): the addresses the allocator hands out
     let on_line = |p: *const f64| (p as usize).is_multiple_of(128);
     for _ in 0..4 {
         let (a, b) = (

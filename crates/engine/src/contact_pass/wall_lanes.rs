@@ -30,6 +30,8 @@ pub struct WallLanes {
     n: usize,
 }
 
+const _: () = assert!(std::mem::align_of::<WallLanes>() >= 128);
+
 impl Default for WallLanes {
     fn default() -> Self {
         WallLanes {

@@ -513,10 +513,11 @@ impl WallGran {
         for column in [&p.x, &p.v, &p.omega] {
             prefetch(column, i);
         }
-        let k = i.wrapping_sub(t.lo);
-        prefetch(t.f, k);
-        prefetch(t.torque, k);
-        prefetch(t.hist, k * s.hl);
+        if let Some(k) = i.checked_sub(t.lo) {
+            prefetch(t.f, k);
+            prefetch(t.torque, k);
+            prefetch(t.hist, k * s.hl);
+        }
     }
 
     /// Evaluate the filled lanes and add them (history written back).

@@ -65,6 +65,8 @@ pub(super) struct Handoff {
     panicked: AtomicBool,
 }
 
+const _: () = assert!(std::mem::align_of::<Handoff>() >= 128);
+
 // SAFETY: `task` is only touched by the thread that owns the current state of the slot:
 // the caller writes it while it holds `in_use` and before it publishes `POSTED`
 // (release), the server reads it after its acquire compare-and-swap to `TAKEN`.
