@@ -513,6 +513,12 @@ impl WallGran {
         for column in [&p.x, &p.v, &p.omega] {
             prefetch(column, i);
         }
+        for column in [&p.radius, &p.rmass] {
+            prefetch(column, i);
+        }
+        if let Some((_, _, temp)) = s.heat {
+            prefetch(temp, i);
+        }
         if let Some(k) = i.checked_sub(t.lo) {
             prefetch(t.f, k);
             prefetch(t.torque, k);
