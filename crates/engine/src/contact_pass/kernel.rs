@@ -249,6 +249,7 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         let [i, j] = pairs[k];
         let (i, j) = (i as usize, j as usize);
         assert!(i < np && j < np, "pair ({i}, {j}) out of range");
+        // `l < n <= LANES`: the mask changes nothing, but shows the lane arrays' checks away
         let l = l & (LANES - 1);
         a.radi[l] = cols.radius[i];
         a.radj[l] = cols.radius[j];
