@@ -5,17 +5,23 @@
 //! list is sorted by first particle) hold about the same number of pairs. A
 //! pair of `S_t` whose second particle is outside `R_t` is a cross pair.
 //!
-//! 1. The cross pairs are evaluated, in parallel, on a copy of their history
-//!    (results only).
-//! 2. Thread t then adds, to the particles of `R_t` only: the cross pairs of
-//!    the segments before `S_t` whose second particle is in `R_t`, in list
-//!    order; its own segment, evaluated in order with the history written
-//!    back (a cross pair of `S_t` is evaluated again, from the same history,
-//!    to the same bits, and only its first particle's side is added here);
-//!    then the cross pairs of the later segments.
+//! Thread t adds, to the particles of `R_t` only (into its cleared range):
+//!
+//! 1. the cross pairs of the segments before `S_t` whose second particle is in
+//!    `R_t`, in list order, evaluated by thread t itself on a copy of their
+//!    history (results only);
+//! 2. its own segment, in order, with the history written back (a cross pair
+//!    of `S_t` adds only its first particle's side here);
+//! 3. the cross pairs of the later segments whose second particle is in `R_t`,
+//!    as in 1.
 //!
 //! Every particle so receives the contributions of all its pairs in list
-//! order, as with one thread, wherever the ranges are cut.
+//! order, as with one thread, wherever the ranges are cut. A cross pair is
+//! evaluated twice, by the threads of its two particles, from the same history
+//! to the same bits; the copies of the cross pairs' history are taken before
+//! the threads start, so a thread never reads what another one writes, and the
+//! threads never wait for each other during the pass (with two threads and the
+//! 10 648-particle bed, about 1 050 of the 44 635 pairs are cross pairs).
 //!
 //! # Balance
 //!
@@ -24,21 +30,24 @@
 //! share becomes proportional to the pairs it evaluated per second, when that
 //! moves a cut by more than [`MIN_SHIFT`] of the list. Equal numbers of pairs
 //! need not take equal times (one range may hold more sliding contacts, and
-//! in this VM one core often runs slower than the other). The cuts change
+//! in a VM one core often runs slower than the other, by up to a third, for
+//! tens to hundreds of milliseconds at a time: looking every 64 passes left
+//! the threads 60-110 us apart at the end of an 800 us pass on the 10 648
+//! particle bed, every 8 passes 30-50 us; a rebuilt partition costs about
+//! 40 us). The cuts change
 //! which thread adds which particle's contributions, never their order, so
 //! the results stay the same to the bit; the partition is rebuilt when the
 //! list is or when the cuts move.
 
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
-use super::{PairEval, PairResult};
-use crate::parallel::{SpinBarrier, Workers};
+use super::PairEval;
+use crate::parallel::Workers;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::RwLock;
 use std::time::Instant;
 
 /// Passes between two looks at the threads' times.
-const REBALANCE: u32 = 64;
+const REBALANCE: u32 = 8;
 /// The smallest move of a cut (as a share of the list) worth rebuilding the partition.
 const MIN_SHIFT: f64 = 0.01;
 
@@ -51,16 +60,10 @@ pub(super) struct Partition {
     pub bounds: Vec<usize>,
     /// List segment bounds, `T + 1` values from 0 to all pairs.
     segments: Vec<usize>,
-    /// The cross pairs, in list order, and their list positions.
-    cross_pairs: Vec<[u32; 2]>,
-    cross_pos: Vec<usize>,
-    /// For each range: the cross pairs (indices into `cross_pairs`) of earlier
-    /// segments, then of later segments, whose second particle it holds.
-    before: Vec<Vec<u32>>,
-    after: Vec<Vec<u32>>,
-    /// Per step: a copy of the cross pairs' history, and their results.
-    cross_hist: Vec<f64>,
-    cross_results: Vec<PairResult>,
+    /// For each range: the cross pairs of the earlier segments, and of the later
+    /// segments, whose second particle it holds.
+    before: Vec<CrossPairs>,
+    after: Vec<CrossPairs>,
     /// Each thread's share of the list (sums to 1; equal at first).
     shares: Vec<f64>,
     /// Nanoseconds each thread worked (barrier waits left out) since the last look.
@@ -101,10 +104,11 @@ impl Partition {
         }
         self.bounds.push(nparticles);
         self.segments.push(n);
-        self.cross_pairs.clear();
-        self.cross_pos.clear();
-        self.before = vec![Vec::new(); threads];
-        self.after = vec![Vec::new(); threads];
+        self.before.resize_with(threads, CrossPairs::default);
+        self.after.resize_with(threads, CrossPairs::default);
+        for c in self.before.iter_mut().chain(self.after.iter_mut()) {
+            c.clear();
+        }
         for t in 0..threads {
             let (lo, hi) = (self.bounds[t], self.bounds[t + 1]);
             for k in self.segments[t]..self.segments[t + 1] {
@@ -113,16 +117,25 @@ impl Partition {
                     continue;
                 }
                 let owner = self.bounds.partition_point(|&b| b <= j) - 1;
-                let c = self.cross_pairs.len() as u32;
-                if owner > t {
-                    self.before[owner].push(c);
+                let list = if owner > t {
+                    &mut self.before[owner]
                 } else {
-                    self.after[owner].push(c);
-                }
-                self.cross_pairs.push(pairs[k]);
-                self.cross_pos.push(k);
+                    &mut self.after[owner]
+                };
+                list.pairs.push(pairs[k]);
+                list.pos.push(k);
             }
         }
+    }
+
+    /// The number of cross pairs (each counted once).
+    #[cfg(test)]
+    pub fn cross_pairs(&self) -> usize {
+        self.before
+            .iter()
+            .chain(&self.after)
+            .map(|c| c.pairs.len())
+            .sum()
     }
 
     /// Start over from the given shares of the list (the cuts are made at the next update).
@@ -198,119 +211,75 @@ pub(super) fn run(
     hl: usize,
     workers: &Workers,
 ) {
-    let threads = blocks.len();
-    let ncross = part.cross_pairs.len();
-    part.cross_hist.clear();
-    for &k in &part.cross_pos {
-        part.cross_hist
-            .extend_from_slice(&history[k * hl..(k + 1) * hl]);
-    }
-    // the sink writes only touching pairs: mark all as not touching first
-    part.cross_results.resize(ncross, PairResult::default());
-    for r in part.cross_results.iter_mut() {
-        r.touching = false;
-    }
-
-    // each task t: its share of the cross pairs (step 1), then its range (step 2)
-    let per = ncross.div_ceil(threads).max(1);
-    let mut res_rest = &mut part.cross_results[..];
-    let mut hist_rest = &mut part.cross_hist[..];
-    let mut cross_shares = Vec::with_capacity(threads);
-    let mut result_shares = Vec::with_capacity(threads);
-    for t in 0..threads {
-        let (lo, hi) = ((t * per).min(ncross), ((t + 1) * per).min(ncross));
-        let (res, r) = std::mem::take(&mut res_rest).split_at_mut(hi - lo);
-        let (hist, h) = std::mem::take(&mut hist_rest).split_at_mut((hi - lo) * hl);
-        res_rest = r;
-        hist_rest = h;
-        result_shares.push(RwLock::new(res));
-        cross_shares.push((hist, &part.cross_pairs[lo..hi]));
+    // the cross pairs' history as it is before any thread writes its segment's back
+    for c in part.before.iter_mut().chain(part.after.iter_mut()) {
+        c.copy_history(history, hl);
     }
     let accs = out.split(&part.bounds);
     let mut hist_rest = history;
-    let mut tasks = Vec::with_capacity(threads);
-    for (t, ((acc, cross), block)) in accs
+    let mut tasks = Vec::with_capacity(blocks.len());
+    for (t, ((acc, block), (before, after))) in accs
         .into_iter()
-        .zip(cross_shares)
         .zip(blocks.iter_mut())
+        .zip(part.before.iter_mut().zip(part.after.iter_mut()))
         .enumerate()
     {
         let (s0, s1) = (part.segments[t], part.segments[t + 1]);
         let (h, rest) = std::mem::take(&mut hist_rest).split_at_mut((s1 - s0) * hl);
         hist_rest = rest;
-        tasks.push((
-            Task {
-                t,
-                acc,
-                cross,
-                pairs: &pairs[s0..s1],
-                hist: h,
-                before: &part.before[t],
-                after: &part.after[t],
-            },
+        tasks.push(Task {
+            t,
+            acc,
             block,
-        ));
+            pairs: &pairs[s0..s1],
+            hist: h,
+            before,
+            after,
+        });
     }
-    let cross_pairs = &part.cross_pairs;
-    let barrier = SpinBarrier::new(threads);
-    let shares = &result_shares;
     let busy = &part.busy;
-    workers.run(tasks, |(task, block)| {
-        // a panic in this task releases the other at the barrier (else it would wait there)
-        let _guard = barrier.guard();
+    workers.run(tasks, |task| {
         let start = Instant::now();
         let Task {
             t,
             mut acc,
-            cross: (chist, cpairs),
+            block,
             pairs,
             hist,
             before,
             after,
         } = task;
-        // 1. this task's share of the cross pairs, on the copy of their history
-        {
-            let mut res = shares[t].write().unwrap_or_else(|e| e.into_inner());
-            kernel::run(
-                ev,
-                kernel,
-                block,
-                cpairs,
-                chist,
-                hl,
-                false,
-                &mut Store(&mut res),
-            );
-        }
-        let waited = Instant::now();
-        barrier.wait();
-        let resumed = Instant::now();
-        let results: Vec<_> = shares
-            .iter()
-            .map(|s| s.read().unwrap_or_else(|e| e.into_inner()))
-            .collect();
-        let result = |c: u32| &results[c as usize / per][c as usize % per];
-        // 2. earlier cross pairs, the own segment, later cross pairs (into the cleared range)
         acc.clear();
-        for &c in before {
-            acc.add(cross_pairs[c as usize], result(c));
-        }
+        let (bp, bh) = (&before.pairs, &mut before.hist);
+        kernel::run(ev, kernel, block, bp, bh, hl, false, &mut acc);
         kernel::run(ev, kernel, block, pairs, hist, hl, true, &mut acc);
-        for &c in after {
-            acc.add(cross_pairs[c as usize], result(c));
-        }
-        let worked = (waited - start) + resumed.elapsed();
-        busy[t].fetch_add(worked.as_nanos() as u64, Ordering::Relaxed);
+        let (ap, ah) = (&after.pairs, &mut after.hist);
+        kernel::run(ev, kernel, block, ap, ah, hl, false, &mut acc);
+        busy[t].fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
     });
 }
 
-/// A sink that keeps the results by their index in the run.
-struct Store<'a>(&'a mut [PairResult]);
+/// Cross pairs one thread evaluates for the second particles in its range: the pairs
+/// in list order, their list positions, and a copy of their history.
+#[derive(Default)]
+pub(super) struct CrossPairs {
+    pairs: Vec<[u32; 2]>,
+    pos: Vec<usize>,
+    hist: Vec<f64>,
+}
 
-impl kernel::Sink for Store<'_> {
-    #[inline(always)]
-    fn take(&mut self, k: usize, _pr: [u32; 2], r: &PairResult) {
-        self.0[k] = *r;
+impl CrossPairs {
+    fn clear(&mut self) {
+        self.pairs.clear();
+        self.pos.clear();
+    }
+
+    /// Copy the history of the pairs from the list's `history` (`hl` values per pair).
+    fn copy_history(&mut self, history: &[f64], hl: usize) {
+        self.hist.clear();
+        for &k in &self.pos {
+            self.hist.extend_from_slice(&history[k * hl..(k + 1) * hl]);
+        }
     }
 }
 
@@ -318,9 +287,9 @@ impl kernel::Sink for Store<'_> {
 struct Task<'a, 'b> {
     t: usize,
     acc: Accumulator<'a>,
-    cross: (&'b mut [f64], &'b [[u32; 2]]),
+    block: &'b mut Block,
     pairs: &'b [[u32; 2]],
     hist: &'b mut [f64],
-    before: &'b [u32],
-    after: &'b [u32],
+    before: &'b mut CrossPairs,
+    after: &'b mut CrossPairs,
 }

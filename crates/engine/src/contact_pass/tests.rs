@@ -188,6 +188,8 @@ fn uneven_thread_shares_give_the_same_bits() {
         scratch.partition.set_shares(&shares);
         let got = passes_with(&mut sim, true, 4, &mut scratch);
         assert!(got == want, "shares {shares:?} change the results");
+        // the cuts go through the packing: pairs cross them, each evaluated by both threads
+        assert!(scratch.partition.cross_pairs() > 100, "no pairs cross the cuts");
         let b = &scratch.partition.bounds;
         let n = sim.world.particles.len() as f64;
         assert!(
