@@ -318,7 +318,7 @@ mod tests {
 
     #[test]
     fn tasks_that_wait_for_each_other_run_together_across_idle_gaps() {
-        // the contact pass's two tasks meet at a barrier: both must run at once, also when
+        // tasks that meet at a barrier must both run at once, also when
         // the call comes just as the warm worker is giving up (gaps around KEEP_WARM, and
         // the exiting worker pausing where a post could slip past it; the other tests
         // merely see their workers leave a little later)

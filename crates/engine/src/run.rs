@@ -199,6 +199,41 @@ fn hook(
     }
 }
 
+/// The fixes' `post_force` in definition order, primitive walls that follow each other
+/// (fixes without the hook between them left aside) in one call: the same additions to
+/// every particle in the same order, one call on the workers for all of them.
+fn post_force(sim: &mut Simulation) {
+    let fixes = &mut sim.fixes;
+    let mut k = 0;
+    while k < fixes.len() {
+        if !fixes[k].hooks().has(Hooks::POST_FORCE) {
+            k += 1;
+            continue;
+        }
+        let t = Instant::now();
+        let mut end = k;
+        while end < fixes.len()
+            && (fixes[end].as_wall_gran().is_some() || !fixes[end].hooks().has(Hooks::POST_FORCE))
+        {
+            end += 1;
+        }
+        if end > k {
+            let mut walls: Vec<_> = fixes[k..end]
+                .iter_mut()
+                .filter_map(|f| f.as_wall_gran())
+                .collect();
+            crate::fix::wall_gran::apply_walls(&mut walls, &mut sim.world, true);
+            sim.world.timers.add(Part::Walls, t);
+            k = end;
+        } else {
+            let fix = &mut fixes[k];
+            fix.post_force(&mut sim.world);
+            sim.world.timers.add(fix.part(), t);
+            k += 1;
+        }
+    }
+}
+
 /// Fixes that add or delete particles, before the neighbor decision.
 fn pre_exchange(sim: &mut Simulation) -> Result<()> {
     for k in 0..sim.fixes.len() {
@@ -270,7 +305,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         }
         sum_dirflux(sim, n + 1 == opts.steps);
         forces(sim, true);
-        hook(sim, Hooks::POST_FORCE, |f, w| f.post_force(w));
+        post_force(sim);
         hook(sim, Hooks::FINAL_INTEGRATE, |f, w| f.final_integrate(w));
         hook(sim, Hooks::END_OF_STEP, |f, w| f.end_of_step(w));
         for msg in std::mem::take(&mut sim.world.warnings) {

@@ -189,7 +189,10 @@ fn uneven_thread_shares_give_the_same_bits() {
         let got = passes_with(&mut sim, true, 4, &mut scratch);
         assert!(got == want, "shares {shares:?} change the results");
         // the cuts go through the packing: pairs cross them, each evaluated by both threads
-        assert!(scratch.partition.cross_pairs() > 100, "no pairs cross the cuts");
+        assert!(
+            scratch.partition.cross_pairs() > 100,
+            "no pairs cross the cuts"
+        );
         let b = &scratch.partition.bounds;
         let n = sim.world.particles.len() as f64;
         assert!(
@@ -229,6 +232,67 @@ fn batched_walls_equal_the_scalar_walls_to_the_bit() {
         got.len() == want.len() && first.is_none(),
         "batched walls differ from the scalar walls, first at value {first:?}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn walls_in_one_call_equal_the_walls_one_by_one_on_any_thread_count() {
+    use crate::fix::Fix;
+    // four walls cutting into the packing: two with a temperature (the heat columns are
+    // shared by the call), a shearing one, one without history; the zplane's near
+    // particles all lie in the first thread's range (z is the sort's slowest axis)
+    let (dir, data) = packing_file("wallgroup", 26, 9);
+    let walls = "fix wz all wall/gran model hertz tangential history primitive type 1 \
+                 zplane 0.006 temperature 400\n\
+                 fix wx all wall/gran model hertz tangential history primitive type 2 \
+                 xplane 0.006 shear y 0.3\n\
+                 fix wy all wall/gran model hertz tangential no_history primitive type 2 \
+                 yplane 0.006\n\
+                 fix wc all wall/gran model hertz tangential history primitive type 1 \
+                 zcylinder 0.12 0.13 0.13 temperature 350\n\
+                 fix nve all nve/sphere\nrun 5\n";
+    // the state after the run and one more post_force of the walls, together or one by one
+    let run = |threads: usize, together: bool| {
+        let mut sim = setup(&data, "model hertz tangential history", "", threads);
+        sim.command(walls).unwrap_or_else(|e| panic!("{e}"));
+        let w = &mut sim.world;
+        let mut fixes: Vec<_> = sim
+            .fixes
+            .iter_mut()
+            .filter_map(|f| f.as_wall_gran())
+            .collect();
+        assert_eq!(fixes.len(), 4);
+        let near: usize = fixes.iter().map(|f| f.near_count()).sum();
+        assert!(near > 1000, "{near} near particles");
+        if threads > 1 {
+            assert!(!w.ranges.is_empty(), "the pass ran on one thread");
+        }
+        if together {
+            crate::fix::wall_gran::apply_walls(&mut fixes, w, true);
+        } else {
+            for f in fixes.iter_mut() {
+                f.post_force(w);
+            }
+        }
+        let mut out = state(&sim);
+        for f in &sim.fixes {
+            out.extend(
+                (1..=3)
+                    .filter_map(|k| f.vector(&sim.world, k))
+                    .map(f64::to_bits),
+            );
+        }
+        out
+    };
+    let want = run(1, false);
+    for (threads, together) in [(1, true), (2, false), (2, true), (3, true)] {
+        let got = run(threads, together);
+        let first = got.iter().zip(&want).position(|(a, b)| a != b);
+        assert!(
+            got.len() == want.len() && first.is_none(),
+            "{threads} threads, walls together {together}: first difference at value {first:?}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

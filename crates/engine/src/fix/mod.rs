@@ -103,6 +103,11 @@ pub trait Fix: Send {
     fn init(&mut self, _w: &mut World) -> Result<()> {
         Ok(())
     }
+    /// The primitive wall this fix is, if it is one (the step computes walls that follow
+    /// each other in one call, see `wall_gran::apply_walls`).
+    fn as_wall_gran(&mut self) -> Option<&mut wall_gran::WallGran> {
+        None
+    }
     /// Once at the start of a run, after the first force computation.
     fn setup(&mut self, w: &mut World) {
         if self.hooks().has(Hooks::POST_FORCE) {

@@ -2,7 +2,7 @@
 //!
 //! A rayon scope costs about 4.4 us per call in this VM over the work itself
 //! (`rayon::join` the same), while a cache line goes from one vCPU to the
-//! other and back in 0.31 us; a two-thread step makes about 11 calls. So with
+//! other and back in 0.31 us; a two-thread step makes about 7 calls. So with
 //! two threads the second task goes through a slot instead:
 //!
 //! * the caller writes the task into the slot and marks it `POSTED`, makes
@@ -16,8 +16,8 @@
 //! A posted task always has a server: one that stops polling (after
 //! [`super::KEEP_WARM`] without work) first looks at the slot once more, in a
 //! handshake with the caller's check of `serving`, so the two tasks of a call
-//! always run at the same time (the contact pass's tasks wait for each other
-//! at a barrier). The caller always either gets the task back or waits for it
+//! always run at the same time (tasks that wait for each other at a
+//! [`super::SpinBarrier`] need that). The caller always either gets the task back or waits for it
 //! to finish, so the task never outlives the call that borrows the caller's
 //! data. A panic in either task is caught and raised again in the caller once
 //! the other task has finished (tasks that wait for each other use a
@@ -131,7 +131,7 @@ impl Handoff {
         // SeqCst with the server's exit below (a Dekker handshake): either this swap sees
         // the exiting server's `false` and starts a new server, or that server sees POSTED
         // and goes on serving. A posted task always has a server: tasks that wait for each
-        // other (the contact pass's barrier) need both to run at once, so taking the task
+        // other (at a SpinBarrier) need both to run at once, so taking the task
         // back after the first one is not enough for them.
         self.state.store(POSTED, Ordering::SeqCst);
         if !self.serving.swap(true, Ordering::SeqCst) {

@@ -14,6 +14,8 @@
 //! moving the wall. `temperature TW` makes the wall exchange heat with a heat
 //! fix (see `fix heat/gran`).
 
+mod group;
+
 use super::{Fix, FixHeader, Hooks};
 use crate::contact::{ContactModel, PrimitiveWall, WallContact};
 use crate::contact_pass::prefetch::prefetch;
@@ -24,6 +26,8 @@ use crate::particles::{PropId, PropSpec};
 use crate::script::Args;
 use crate::timing::Part;
 use crate::world::World;
+pub use group::apply as apply_walls;
+use group::{WallStep, WallTask};
 
 /// A primitive granular wall.
 pub struct WallGran {
@@ -244,212 +248,40 @@ fn batched_walls() -> bool {
     }
 }
 
-/// Below this many particles near a wall its contacts are computed on one thread (as are
-/// those of every wall while the contact pass runs on one thread: `World::ranges` empty).
-/// A call on the workers costs about 2 us.
-const MIN_PARALLEL_NEAR: usize = 256;
-
 /// How many near particles ahead of the one computed their values are hinted.
 const NEAR_PREFETCH: usize = 8;
 
-/// The columns one thread's share of a wall's contacts writes: those of the particles
-/// `lo..lo + f.len()`.
-struct WallTask<'a> {
-    /// The near particles of the range (indices into the whole particle store).
-    near: &'a [u32],
-    lo: usize,
-    f: &'a mut [[f64; 3]],
-    torque: &'a mut [[f64; 3]],
-    /// The wall's contact history, `hl` values per particle (empty without history).
-    hist: &'a mut [f64],
-    /// Heat flow, conductance sum and wall coefficient columns (empty when not summed).
-    flux: &'a mut [f64],
-    g: &'a mut [f64],
-    wall_data: &'a mut [f64],
-    /// The force on each near particle of the range, for the wall's total.
-    force: &'a mut [[f64; 3]],
-}
-
-/// What every thread reads while computing a wall's contacts.
-struct WallStep<'a> {
-    p: &'a crate::particles::Particles,
-    mat: &'a crate::contact::MaterialTable,
-    hl: usize,
-    dt: f64,
-    update_history: bool,
-    /// Wall temperature, conduction set-up and the temperature column.
-    heat: Option<(f64, &'a crate::heat::Conduction, &'a [f64])>,
-    /// The batched kernel's settings, when it covers the wall's model.
-    batch: Option<WallBatch>,
-}
-
 impl WallGran {
-    /// Compute the contacts of the group's particles with the wall and add their forces,
-    /// torques and heat to the particles.
-    ///
-    /// Each particle's additions depend only on itself, so the near particles are cut into
-    /// equal shares run on the worker threads; the wall's total force
-    /// is then summed over the near particles in index order, on one thread, so that it
-    /// is the same to the bit for any thread count.
-    fn apply(&mut self, w: &mut World, update_history: bool) {
-        let Some(mat) = self.material.as_ref() else {
+    /// Make the list of near particles at a neighbor build (`builds`: the build count).
+    fn update_near(&mut self, p: &crate::particles::Particles, skin: f64, builds: u64) {
+        if self.near_build == Some(builds) {
             return;
-        };
-        let hl = self.model.history_len();
-        let skin = w.neighbor.settings.skin;
-        let builds = w.neighbor.builds;
-        let cond = w.conduction.as_ref().filter(|c| c.enabled);
-        let heat = self.temperature.zip(cond);
-        let sum_conductance = heat.is_some_and(|(_, c)| c.stability.due(builds));
-        // the columns written: history, heat flow, conductance sum, wall coefficient
-        let written = [
-            self.history,
-            heat.map(|(_, c)| c.flux),
-            heat.filter(|_| sum_conductance).map(|(_, c)| c.conductance),
-            heat.and_then(|(_, c)| c.wall_data),
-        ];
-        let p = &mut w.particles;
+        }
         let g = self.header.group;
-        if self.near_build != Some(builds) {
-            self.near.clear();
-            for i in 0..p.nlocal {
-                if p.mask[i] & g != 0 && self.wall.near(p.x[i], p.radius[i], skin) {
-                    self.near.push(i as u32);
-                }
-            }
-            self.near_build = Some(builds);
-        }
-        // the written columns leave the particle store for the duration of the loop
-        let [mut hist, mut flux, mut gsum, mut wall_data] =
-            written.map(|c| c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data)));
-        let mut f = std::mem::take(&mut p.f);
-        let mut torque = std::mem::take(&mut p.torque);
-        let mut force = std::mem::take(&mut self.near_force);
-        force.clear();
-        force.resize(self.near.len(), [0.0; 3]);
-        {
-            let n = p.nlocal;
-            let threads = if self.near.len() >= MIN_PARALLEL_NEAR && !w.ranges.is_empty() {
-                w.workers.threads()
-            } else {
-                1
-            };
-            let bounds = self.near_bounds(threads, n);
-            let step = WallStep {
-                p,
-                mat,
-                hl,
-                dt: w.dt,
-                update_history,
-                heat: heat.map(|(tw, c)| (tw, c, p.values(c.temp))),
-                batch: WallBatch::new(&self.model, hl, mat, w.dt, update_history)
-                    .filter(|_| batched_walls()),
-            };
-            let mut lanes = std::mem::take(&mut self.lanes);
-            if lanes.len() < threads {
-                lanes.resize_with(threads, WallLanes::default);
-            }
-            let tasks = self.tasks(
-                &bounds,
-                [&mut f[..n], &mut torque[..n]],
-                [&mut hist, &mut flux, &mut gsum, &mut wall_data],
-                &mut force,
-                &mut lanes,
-            );
-            let this = &*self;
-            w.workers
-                .run(tasks, |(t, lanes)| this.contacts(&step, t, lanes));
-            self.lanes = lanes;
-        }
-        let p = &mut w.particles;
-        p.f = f;
-        p.torque = torque;
-        for (c, v) in written.into_iter().zip([hist, flux, gsum, wall_data]) {
-            if let Some(c) = c {
-                p.extra[c.0].data = v;
+        self.near.clear();
+        for i in 0..p.nlocal {
+            if p.mask[i] & g != 0 && self.wall.near(p.x[i], p.radius[i], skin) {
+                self.near.push(i as u32);
             }
         }
-        self.force = [0.0; 3];
-        for fi in &force {
-            for d in 0..3 {
-                self.force[d] -= fi[d];
-            }
-        }
-        self.near_force = force;
+        self.near_build = Some(builds);
     }
 
-    /// Particle ranges (bounds from 0 to `n`) holding equal shares of the near particles:
-    /// the particles near a wall are not spread evenly over the step's particle ranges
-    /// (those near the floor may all lie in the first), so the wall cuts its own.
-    fn near_bounds(&self, threads: usize, n: usize) -> Vec<usize> {
-        let len = self.near.len();
-        let mut bounds: Vec<usize> = (0..threads)
-            .map(|t| match t * len / threads {
-                0 => 0,
-                k => self.near[k] as usize,
-            })
-            .collect();
-        bounds.push(n);
-        bounds
+    /// The number of particles near the wall (for tests).
+    #[cfg(test)]
+    pub(crate) fn near_count(&self) -> usize {
+        self.near.len()
     }
 
-    /// Cut the near particles and the columns at the particle ranges `bounds`.
-    fn tasks<'a>(
-        &'a self,
-        bounds: &[usize],
-        [f, torque]: [&'a mut [[f64; 3]]; 2],
-        [hist, flux, g, wall_data]: [&'a mut Vec<f64>; 4],
-        force: &'a mut [[f64; 3]],
-        lanes: &'a mut [WallLanes],
-    ) -> Vec<(WallTask<'a>, &'a mut WallLanes)> {
-        use crate::parallel::split_at_bounds as split;
-        let hl = self.model.history_len();
-        let cut = |v: &'a mut Vec<f64>, width: usize| {
-            let width = if v.is_empty() { 0 } else { width };
-            split(v.as_mut_slice(), width, bounds)
-        };
-        let mut hist = cut(hist, hl).into_iter();
-        let mut flux = cut(flux, 1).into_iter();
-        let mut g = cut(g, 1).into_iter();
-        let mut wall_data = cut(wall_data, 1).into_iter();
-        let mut torque = split(torque, 1, bounds).into_iter();
-        let mut lanes = lanes.iter_mut();
-        // the near particles (in index order) of each range
-        let at: Vec<usize> = bounds
-            .iter()
-            .map(|&b| self.near.partition_point(|&i| (i as usize) < b))
-            .collect();
-        let mut near = &self.near[..];
-        let mut force = force;
-        let mut tasks = Vec::with_capacity(bounds.len() - 1);
-        for ((f, r), a) in split(f, 1, bounds)
-            .into_iter()
-            .zip(bounds.windows(2))
-            .zip(at.windows(2))
-        {
-            let (mine, rest) = near.split_at(a[1] - a[0]);
-            let (fo, force_rest) = std::mem::take(&mut force).split_at_mut(a[1] - a[0]);
-            near = rest;
-            force = force_rest;
-            let task = WallTask {
-                near: mine,
-                lo: r[0],
-                f,
-                torque: torque.next().unwrap_or_default(),
-                hist: hist.next().unwrap_or_default(),
-                flux: flux.next().unwrap_or_default(),
-                g: g.next().unwrap_or_default(),
-                wall_data: wall_data.next().unwrap_or_default(),
-                force: fo,
-            };
-            tasks.push((task, lanes.next().expect("lane buffers for every thread")));
-        }
-        tasks
+    /// Compute the contacts of the group's particles with the wall and add their forces,
+    /// torques and heat to the particles (see [`group::apply`]).
+    fn apply(&mut self, w: &mut World, update_history: bool) {
+        group::apply(&mut [self], w, update_history);
     }
 
     /// The contacts of one task's near particles: through the lane kernel when it covers
     /// the model, else one at a time with the scalar model (the same bits).
-    fn contacts(&self, s: &WallStep<'_>, mut t: WallTask<'_>, lanes: &mut WallLanes) {
+    fn contacts(&self, s: &WallStep<'_>, mut t: WallTask<'_, '_>, lanes: &mut WallLanes) {
         let p = s.p;
         let hl = s.hl;
         let near = t.near;
@@ -458,7 +290,7 @@ impl WallGran {
                 self.prefetch(s, &t, a as usize);
             }
             let i = i as usize;
-            let k = i - t.lo;
+            let k = i - t.cols.lo;
             let x = p.x[i];
             let r = p.radius[i];
             let hist = if t.hist.is_empty() {
@@ -508,7 +340,7 @@ impl WallGran {
     /// `contact_pass::prefetch`): the near particles lie apart in the particle store, each
     /// on cache lines of its own that a bed larger than the caches has to fetch.
     #[inline(always)]
-    fn prefetch(&self, s: &WallStep<'_>, t: &WallTask<'_>, i: usize) {
+    fn prefetch(&self, s: &WallStep<'_>, t: &WallTask<'_, '_>, i: usize) {
         let p = s.p;
         for column in [&p.x, &p.v, &p.omega] {
             prefetch(column, i);
@@ -519,9 +351,9 @@ impl WallGran {
         if let Some((_, _, temp)) = s.heat {
             prefetch(temp, i);
         }
-        if let Some(k) = i.checked_sub(t.lo) {
-            prefetch(t.f, k);
-            prefetch(t.torque, k);
+        if let Some(k) = i.checked_sub(t.cols.lo) {
+            prefetch(t.cols.f, k);
+            prefetch(t.cols.torque, k);
             prefetch(t.hist, k * s.hl);
         }
     }
@@ -530,13 +362,13 @@ impl WallGran {
     fn finish_lanes(
         &self,
         s: &WallStep<'_>,
-        t: &mut WallTask<'_>,
+        t: &mut WallTask<'_, '_>,
         lanes: &mut WallLanes,
         b: &WallBatch,
     ) {
         lanes.evaluate(b, |lane| {
             let n = lane.tag as usize;
-            let k = t.near[n] as usize - t.lo;
+            let k = t.near[n] as usize - t.cols.lo;
             if s.hl == 3 {
                 t.hist[3 * k..3 * k + 3].copy_from_slice(&lane.shear);
             }
@@ -549,7 +381,7 @@ impl WallGran {
     fn add(
         &self,
         s: &WallStep<'_>,
-        t: &mut WallTask<'_>,
+        t: &mut WallTask<'_, '_>,
         n: usize,
         overlap: f64,
         force: [f64; 3],
@@ -557,24 +389,25 @@ impl WallGran {
     ) {
         let p = s.p;
         let i = t.near[n] as usize;
-        let k = i - t.lo;
+        let k = i - t.cols.lo;
         if let Some((tw, cond, temp)) = s.heat {
             let r = p.radius[i];
             let hc =
                 cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
-            t.flux[k] += hc * (tw - temp[i]);
+            let c = &mut *t.cols;
+            c.flux[k] += hc * (tw - temp[i]);
             // the wall's conductance counts in the explicit-Euler stability limit too
             // (summed on the steps the check runs, as in the contact pass)
-            if !t.g.is_empty() {
-                t.g[k] += hc;
+            if !c.g.is_empty() {
+                c.g[k] += hc;
             }
-            if !t.wall_data.is_empty() {
-                t.wall_data[k] += hc;
+            if !c.wall_data.is_empty() {
+                c.wall_data[k] += hc;
             }
         }
         for d in 0..3 {
-            t.f[k][d] += force[d];
-            t.torque[k][d] += torque[d];
+            t.cols.f[k][d] += force[d];
+            t.cols.torque[k][d] += torque[d];
         }
         t.force[n] = force;
     }
@@ -614,6 +447,9 @@ impl Fix for WallGran {
     fn particles_changed(&mut self, _w: &mut World) {}
     fn post_force(&mut self, w: &mut World) {
         self.apply(w, true);
+    }
+    fn as_wall_gran(&mut self) -> Option<&mut WallGran> {
+        Some(self)
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
         (1..=3).contains(&index).then(|| self.force[index - 1])

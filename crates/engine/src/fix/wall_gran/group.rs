@@ -1,0 +1,304 @@
+//! The contacts of a run of walls in one call on the worker threads.
+//!
+//! A script's walls follow each other in the step's `post_force` (a bed has
+//! a floor and four sides), and each adds only to its own near particles. The
+//! step therefore hands the walls that come one after the other to
+//! [`apply`] together: the particles are cut into one index range per thread,
+//! and each thread computes, for the particles of its range, the contacts of
+//! every wall in definition order. Every particle so receives its walls'
+//! forces, torques and heat in the order separate calls would add them, on
+//! one thread, and the results are the same to the bit for any number of
+//! threads and whether the walls are computed together or one by one.
+//!
+//! Together, the walls cost one call on the workers instead of one each
+//! (with two threads and the 10 648-particle bed, five calls of about
+//! 25 us took 1.3-1.6 times less than on one thread, most of it spent
+//! handing the work over and waiting for the slower thread), and the ranges
+//! are balanced over all the walls' near particles: one wall's near particles
+//! may all lie in one range (a side wall across the slowest axis of the
+//! sort), the sum over the walls rarely does.
+//!
+//! Each wall's total force is summed over its near particles in index order,
+//! on one thread, after the call.
+
+use super::{batched_walls, WallGran};
+use crate::contact::MaterialTable;
+use crate::contact_pass::{WallBatch, WallLanes};
+use crate::heat::Conduction;
+use crate::parallel::split_at_bounds as split;
+use crate::particles::Particles;
+use crate::world::World;
+
+/// Below this many near particles (all the call's walls together) the contacts are
+/// computed on one thread (as are those of every wall while the contact pass runs on one
+/// thread: `World::ranges` empty). A call on the workers costs about 2 us.
+const MIN_PARALLEL_NEAR: usize = 256;
+
+/// What every thread reads while computing one wall's contacts.
+pub(super) struct WallStep<'a> {
+    pub p: &'a Particles,
+    pub mat: &'a MaterialTable,
+    pub hl: usize,
+    pub dt: f64,
+    pub update_history: bool,
+    /// Wall temperature, conduction set-up and the temperature column.
+    pub heat: Option<(f64, &'a Conduction, &'a [f64])>,
+    /// The batched kernel's settings, when it covers the wall's model.
+    pub batch: Option<WallBatch>,
+}
+
+/// The columns the walls write for the particles `lo..lo + f.len()` (one thread's
+/// range); the heat columns are empty when no wall of the call sums them.
+pub(super) struct RangeColumns<'a> {
+    pub lo: usize,
+    pub f: &'a mut [[f64; 3]],
+    pub torque: &'a mut [[f64; 3]],
+    /// Heat flow, conductance sum and wall coefficient.
+    pub flux: &'a mut [f64],
+    pub g: &'a mut [f64],
+    pub wall_data: &'a mut [f64],
+}
+
+/// One wall's share of one thread's range.
+pub(super) struct WallTask<'s, 'a> {
+    /// The wall's near particles in the range (indices into the whole particle store).
+    pub near: &'a [u32],
+    /// The wall's contact history of the range, `hl` values per particle (empty
+    /// without history).
+    pub hist: &'a mut [f64],
+    /// The force on each near particle of the range, for the wall's total.
+    pub force: &'a mut [[f64; 3]],
+    pub cols: &'s mut RangeColumns<'a>,
+}
+
+/// One wall's part of one range: its near particles there, their history and their
+/// forces from the wall (the first three fields of a [`WallTask`]).
+type WallShare<'a> = (&'a [u32], &'a mut [f64], &'a mut [[f64; 3]]);
+
+/// The values one wall owns during a call (taken out of the wall and the particles).
+struct Own {
+    hist: Vec<f64>,
+    force: Vec<[f64; 3]>,
+}
+
+/// Compute the contacts of `walls` (in this order for every particle) and add their
+/// forces, torques and heat to the particles.
+pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
+    let mut walls: Vec<&mut WallGran> = walls
+        .iter_mut()
+        .filter(|x| x.material.is_some())
+        .map(|x| &mut **x)
+        .collect();
+    if walls.is_empty() {
+        return;
+    }
+    let skin = w.neighbor.settings.skin;
+    let builds = w.neighbor.builds;
+    for x in walls.iter_mut() {
+        x.update_near(&w.particles, skin, builds);
+    }
+    let cond = w.conduction.as_ref().filter(|c| c.enabled);
+    let heat = cond.filter(|_| walls.iter().any(|x| x.temperature.is_some()));
+    let sum_conductance = heat.is_some_and(|c| c.stability.due(builds));
+    // the shared columns written by the walls with a temperature
+    let shared = [
+        heat.map(|c| c.flux),
+        heat.filter(|_| sum_conductance).map(|c| c.conductance),
+        heat.and_then(|c| c.wall_data),
+    ];
+    let p = &mut w.particles;
+    let take = |p: &mut Particles, c: Option<crate::particles::PropId>| {
+        c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data))
+    };
+    let [mut flux, mut g, mut wall_data] = shared.map(|c| take(p, c));
+    let mut own: Vec<Own> = walls
+        .iter_mut()
+        .map(|x| {
+            let mut force = std::mem::take(&mut x.near_force);
+            force.clear();
+            force.resize(x.near.len(), [0.0; 3]);
+            Own {
+                hist: take(p, x.history),
+                force,
+            }
+        })
+        .collect();
+    let mut f = std::mem::take(&mut p.f);
+    let mut torque = std::mem::take(&mut p.torque);
+    let mut lanes = std::mem::take(&mut walls[0].lanes);
+    {
+        let p = &w.particles;
+        let n = p.nlocal;
+        let total: usize = walls.iter().map(|x| x.near.len()).sum();
+        let threads = if total >= MIN_PARALLEL_NEAR && !w.ranges.is_empty() {
+            w.workers.threads()
+        } else {
+            1
+        };
+        let walls: Vec<&WallGran> = walls.iter().map(|x| &**x).collect();
+        let bounds = near_bounds(&walls, threads, n);
+        let steps: Vec<WallStep<'_>> = walls
+            .iter()
+            .map(|x| {
+                let mat = x
+                    .material
+                    .as_ref()
+                    .expect("walls without material left out");
+                let hl = x.model.history_len();
+                WallStep {
+                    p,
+                    mat,
+                    hl,
+                    dt: w.dt,
+                    update_history,
+                    heat: x
+                        .temperature
+                        .zip(cond)
+                        .map(|(tw, c)| (tw, c, p.values(c.temp))),
+                    batch: WallBatch::new(&x.model, hl, mat, w.dt, update_history)
+                        .filter(|_| batched_walls()),
+                }
+            })
+            .collect();
+        if lanes.len() < threads {
+            lanes.resize_with(threads, WallLanes::default);
+        }
+        let ranges = range_columns(
+            &bounds,
+            [&mut f[..n], &mut torque[..n]],
+            [&mut flux, &mut g, &mut wall_data],
+        );
+        // each wall's share of each range
+        let mut shares: Vec<Vec<WallShare<'_>>> = (0..threads)
+            .map(|_| Vec::with_capacity(walls.len()))
+            .collect();
+        for ((x, o), step) in walls.iter().zip(own.iter_mut()).zip(&steps) {
+            for (t, share) in wall_shares(x, &bounds, step.hl, o).into_iter().enumerate() {
+                shares[t].push(share);
+            }
+        }
+        let tasks: Vec<_> = ranges
+            .into_iter()
+            .zip(shares)
+            .zip(lanes.iter_mut())
+            .collect();
+        let (walls, steps) = (&walls, &steps);
+        w.workers.run(tasks, |((mut cols, shares), lanes)| {
+            for (k, (near, hist, force)) in shares.into_iter().enumerate() {
+                let task = WallTask {
+                    near,
+                    hist,
+                    force,
+                    cols: &mut cols,
+                };
+                walls[k].contacts(&steps[k], task, lanes);
+            }
+        });
+    }
+    let p = &mut w.particles;
+    p.f = f;
+    p.torque = torque;
+    for (c, v) in shared.into_iter().zip([flux, g, wall_data]) {
+        if let Some(c) = c {
+            p.extra[c.0].data = v;
+        }
+    }
+    walls[0].lanes = lanes;
+    for (x, o) in walls.iter_mut().zip(own) {
+        if let Some(c) = x.history {
+            p.extra[c.0].data = o.hist;
+        }
+        x.force = [0.0; 3];
+        for fi in &o.force {
+            for d in 0..3 {
+                x.force[d] -= fi[d];
+            }
+        }
+        x.near_force = o.force;
+    }
+}
+
+/// Particle ranges (bounds from 0 to `n`) holding about equal shares of all the walls'
+/// near particles together.
+fn near_bounds(walls: &[&WallGran], threads: usize, n: usize) -> Vec<usize> {
+    let total: usize = walls.iter().map(|x| x.near.len()).sum();
+    // the near particles below particle index `b`, over all the walls
+    let below = |b: usize| -> usize {
+        walls
+            .iter()
+            .map(|x| x.near.partition_point(|&i| (i as usize) < b))
+            .sum()
+    };
+    let mut bounds = vec![0];
+    for t in 1..threads {
+        let want = t * total / threads;
+        let lo = *bounds.last().unwrap_or(&0);
+        // the first index at or after the last cut with `want` near particles below it
+        let (mut a, mut b) = (lo, n);
+        while a < b {
+            let m = a + (b - a) / 2;
+            if below(m) < want {
+                a = m + 1;
+            } else {
+                b = m;
+            }
+        }
+        bounds.push(a);
+    }
+    bounds.push(n);
+    bounds
+}
+
+/// Cut the shared columns at the particle ranges `bounds`.
+fn range_columns<'a>(
+    bounds: &[usize],
+    [f, torque]: [&'a mut [[f64; 3]]; 2],
+    [flux, g, wall_data]: [&'a mut Vec<f64>; 3],
+) -> Vec<RangeColumns<'a>> {
+    let cut = |v: &'a mut Vec<f64>| {
+        let width = usize::from(!v.is_empty());
+        split(v.as_mut_slice(), width, bounds).into_iter()
+    };
+    let (mut flux, mut g, mut wall_data) = (cut(flux), cut(g), cut(wall_data));
+    let mut torque = split(torque, 1, bounds).into_iter();
+    split(f, 1, bounds)
+        .into_iter()
+        .zip(bounds.windows(2))
+        .map(|(f, r)| RangeColumns {
+            lo: r[0],
+            f,
+            torque: torque.next().unwrap_or_default(),
+            flux: flux.next().unwrap_or_default(),
+            g: g.next().unwrap_or_default(),
+            wall_data: wall_data.next().unwrap_or_default(),
+        })
+        .collect()
+}
+
+/// Cut one wall's near particles, history and near forces at the particle ranges
+/// `bounds`.
+fn wall_shares<'a>(
+    x: &'a WallGran,
+    bounds: &[usize],
+    hl: usize,
+    own: &'a mut Own,
+) -> Vec<WallShare<'a>> {
+    let width = if own.hist.is_empty() { 0 } else { hl };
+    let mut hist = split(own.hist.as_mut_slice(), width, bounds).into_iter();
+    // the near particles (in index order) of each range
+    let at: Vec<usize> = bounds
+        .iter()
+        .map(|&b| x.near.partition_point(|&i| (i as usize) < b))
+        .collect();
+    let mut near = &x.near[..];
+    let mut force = own.force.as_mut_slice();
+    at.windows(2)
+        .map(|a| {
+            let (mine, rest) = near.split_at(a[1] - a[0]);
+            let (fo, force_rest) = std::mem::take(&mut force).split_at_mut(a[1] - a[0]);
+            near = rest;
+            force = force_rest;
+            (mine, hist.next().unwrap_or_default(), fo)
+        })
+        .collect()
+}
