@@ -82,19 +82,31 @@ impl PrimitiveWall {
     /// LIGGGHTS' rounding (see the module doc).
     #[inline]
     pub fn resolve(&self, x: [f64; 3], r: f64) -> (f64, [f64; 3]) {
-        // `d` is the vector LIGGGHTS' primitive returns (centre to wall); it
-        // is negated at the end, as fix wall/gran does.
-        let mut d = [0.0f64; 3];
-        let gap;
-        match *self {
+        // `d` is the vector LIGGGHTS' primitive returns (centre to wall); it is negated
+        // at the end, as fix wall/gran does. Its components are picked per axis rather
+        // than stored at a computed index: read back whole, values stored one by one at
+        // a run-time index could not be forwarded from the stores (a tenth of the walls'
+        // time went into that stall)
+        let pick = |at: [(usize, f64); 2]| -> [f64; 3] {
+            std::array::from_fn(|k| {
+                if k == at[0].0 {
+                    at[0].1
+                } else if k == at[1].0 {
+                    at[1].1
+                } else {
+                    0.0
+                }
+            })
+        };
+        let (gap, d) = match *self {
             PrimitiveWall::Plane { axis, position } => {
                 let p = x[axis];
-                d[axis] = position - p;
-                gap = if p > position {
+                let gap = if p > position {
                     p - position - r
                 } else {
                     position - p - r
                 };
+                (gap, pick([(axis, position - p), (3, 0.0)]))
             }
             PrimitiveWall::Cylinder {
                 axis,
@@ -110,18 +122,15 @@ impl PrimitiveWall {
                     return (0.0, [-0.0; 3]);
                 }
                 if dist > radius {
-                    gap = dist - radius - r;
                     let fact = (dist - radius) / dist;
-                    d[ay] = -dy * fact;
-                    d[az] = -dz * fact;
+                    let d = pick([(ay, -dy * fact), (az, -dz * fact)]);
+                    (dist - radius - r, d)
                 } else {
-                    gap = radius - dist - r;
                     let fact = (radius - dist) / dist;
-                    d[ay] = dy * fact;
-                    d[az] = dz * fact;
+                    (radius - dist - r, pick([(ay, dy * fact), (az, dz * fact)]))
                 }
             }
-        }
+        };
         (gap, [-d[0], -d[1], -d[2]])
     }
 

@@ -348,6 +348,7 @@ impl WallGran {
         for column in [&p.radius, &p.rmass] {
             prefetch(column, i);
         }
+        prefetch(&p.kind, i);
         if let Some((_, _, temp)) = s.heat {
             prefetch(temp, i);
         }
