@@ -355,6 +355,7 @@ impl WallGran {
         if let Some(k) = i.checked_sub(t.cols.lo) {
             prefetch(t.cols.f, k);
             prefetch(t.cols.torque, k);
+            prefetch(t.cols.flux, k);
             prefetch(t.hist, k * s.hl);
         }
     }
