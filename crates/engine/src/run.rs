@@ -202,7 +202,7 @@ fn hook(
 /// The fixes' `post_force` in definition order, primitive walls that follow each other
 /// (fixes without the hook between them left aside) in one call: the same additions to
 /// every particle in the same order, one call on the workers for all of them.
-fn post_force(sim: &mut Simulation) {
+pub(crate) fn post_force(sim: &mut Simulation) {
     let fixes = &mut sim.fixes;
     let mut k = 0;
     while k < fixes.len() {

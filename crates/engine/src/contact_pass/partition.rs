@@ -66,7 +66,8 @@ pub(super) struct Partition {
     after: Vec<CrossPairs>,
     /// Each thread's share of the list (sums to 1; equal at first).
     shares: Vec<f64>,
-    /// Nanoseconds each thread worked (barrier waits left out) since the last look.
+    /// Nanoseconds each thread worked (its whole task: the cross pairs reaching its range
+    /// and its segment) since the last look.
     busy: Vec<AtomicU64>,
     /// Passes since the last look.
     passes: u32,

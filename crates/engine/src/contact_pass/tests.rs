@@ -267,6 +267,15 @@ fn walls_in_one_call_equal_the_walls_one_by_one_on_any_thread_count() {
         if threads > 1 {
             assert!(!w.ranges.is_empty(), "the pass ran on one thread");
         }
+        // a new build count: the walls remake their near lists and, the heat fix's
+        // stability check being due again, sum the conductances too (that column compared)
+        w.neighbor.builds += 1;
+        assert!(w
+            .conduction
+            .as_ref()
+            .unwrap()
+            .stability
+            .due(w.neighbor.builds));
         if together {
             crate::fix::wall_gran::apply_walls(&mut fixes, w, true);
         } else {
@@ -291,6 +300,49 @@ fn walls_in_one_call_equal_the_walls_one_by_one_on_any_thread_count() {
         assert!(
             got.len() == want.len() && first.is_none(),
             "{threads} threads, walls together {together}: first difference at value {first:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_step_groups_only_walls_that_follow_each_other() {
+    // a gravity fix between the walls and a freeze after them: the step's post_force must
+    // add every fix's part in definition order, as calling each fix on its own does
+    use crate::fix::Hooks;
+    let (dir, data) = packing_file("wallorder", 26, 13);
+    let fixes = "fix wz all wall/gran model hertz tangential history primitive type 1 \
+                 zplane 0.006 temperature 400\n\
+                 fix g all gravity 9.81 vector 0.3 0.2 -1.0\n\
+                 fix wx all wall/gran model hertz tangential history primitive type 2 \
+                 xplane 0.006\n\
+                 fix nve all nve/sphere\n\
+                 fix wy all wall/gran model hertz tangential history primitive type 2 \
+                 yplane 0.006\n\
+                 fix fr2 frozen freeze\n\
+                 fix wc all wall/gran model hertz tangential history primitive type 1 \
+                 zcylinder 0.12 0.13 0.13 temperature 350\nrun 5\n";
+    let run = |threads: usize, step: bool| {
+        let mut sim = setup(&data, "model hertz tangential history", "", threads);
+        sim.command(fixes).unwrap_or_else(|e| panic!("{e}"));
+        if step {
+            crate::run::post_force(&mut sim);
+        } else {
+            for f in sim.fixes.iter_mut() {
+                if f.hooks().has(Hooks::POST_FORCE) {
+                    f.post_force(&mut sim.world);
+                }
+            }
+        }
+        state(&sim)
+    };
+    let want = run(1, false);
+    for (threads, step) in [(1, true), (2, true)] {
+        let got = run(threads, step);
+        let first = got.iter().zip(&want).position(|(a, b)| a != b);
+        assert!(
+            got.len() == want.len() && first.is_none(),
+            "{threads} threads, step {step}: first difference at value {first:?}"
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
