@@ -102,6 +102,17 @@ fn state(sim: &Simulation) -> Vec<u64> {
     out
 }
 
+/// Fail with `what` and the first differing value unless `got` and `want` hold the same bits.
+fn assert_same_bits(got: &[u64], want: &[u64], what: std::fmt::Arguments<'_>) {
+    let first = got.iter().zip(want).position(|(a, b)| a != b);
+    assert!(
+        got.len() == want.len() && first.is_none(),
+        "{what}: first difference at value {first:?} (of {} and {})",
+        got.len(),
+        want.len()
+    );
+}
+
 /// Run `passes` contact passes (forces cleared before each) and return the state after each.
 fn passes(sim: &mut Simulation, batched: bool, passes: usize) -> Vec<Vec<u64>> {
     passes_with(sim, batched, passes, &mut ContactScratch::default())
@@ -163,11 +174,10 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
             let mut sim = setup(&data, model, heat, threads);
             let got = passes(&mut sim, batched, 6);
             for (k, (g, w)) in got.iter().zip(&want).enumerate() {
-                let first = g.iter().zip(w).position(|(a, b)| a != b);
-                assert!(
-                    g.len() == w.len() && first.is_none(),
-                    "{model} {heat}: {threads} threads, batched {batched}, pass {k}: \
-                     first difference at value {first:?}"
+                assert_same_bits(
+                    g,
+                    w,
+                    format_args!("{model} {heat}: {threads} threads, batched {batched}, pass {k}"),
                 );
             }
         }
@@ -227,10 +237,10 @@ fn batched_walls_equal_the_scalar_walls_to_the_bit() {
     };
     let want = run(true);
     let got = run(false);
-    let first = got.iter().zip(&want).position(|(a, b)| a != b);
-    assert!(
-        got.len() == want.len() && first.is_none(),
-        "batched walls differ from the scalar walls, first at value {first:?}"
+    assert_same_bits(
+        &got,
+        &want,
+        format_args!("batched walls differ from the scalar walls"),
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -296,10 +306,10 @@ fn walls_in_one_call_equal_the_walls_one_by_one_on_any_thread_count() {
     let want = run(1, false);
     for (threads, together) in [(1, true), (2, false), (2, true), (3, true)] {
         let got = run(threads, together);
-        let first = got.iter().zip(&want).position(|(a, b)| a != b);
-        assert!(
-            got.len() == want.len() && first.is_none(),
-            "{threads} threads, walls together {together}: first difference at value {first:?}"
+        assert_same_bits(
+            &got,
+            &want,
+            format_args!("{threads} threads, walls together {together}"),
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -339,11 +349,7 @@ fn the_step_groups_only_walls_that_follow_each_other() {
     let want = run(1, false);
     for (threads, step) in [(1, true), (2, true)] {
         let got = run(threads, step);
-        let first = got.iter().zip(&want).position(|(a, b)| a != b);
-        assert!(
-            got.len() == want.len() && first.is_none(),
-            "{threads} threads, step {step}: first difference at value {first:?}"
-        );
+        assert_same_bits(&got, &want, format_args!("{threads} threads, step {step}"));
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
