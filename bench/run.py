@@ -8,6 +8,7 @@
     python3 bench/run.py --tutorial              # adds LIGGGHTS' heatTransfer_1 tutorial
     python3 bench/run.py --out docs/bench.md     # append the table and the machine
     python3 bench/run.py --repeat 5              # best of 5, and the median of the 5 rounds' ratios
+    python3 bench/run.py --scaling-rounds 12     # and thread scaling from 12 extra rounds of granroast alone
 
 Cases (see bench/in.bench_bed):
 
@@ -18,7 +19,11 @@ Cases (see bench/in.bench_bed):
 
 The figure is the `Loop time` line: particle-steps/s = particles x steps /
 loop time. LIGGGHTS runs serially (1 MPI process); granroast with each count
-given by --threads. Peak resident memory comes from /usr/bin/time -v when it
+given by --threads. On a shared machine one run's speed can drift by a third
+from one run to the next, so the ratio of two thread counts needs many rounds:
+--scaling-rounds N runs granroast N more times on 1 and on the largest thread
+count, the order swapped every round, and reports the median of the rounds'
+ratios with its quartiles. Peak resident memory comes from /usr/bin/time -v when it
 exists, else from the kernel's rusage of the child (os.wait4). Only the
 Python standard library is used. Tilings are written to bench/.cache/.
 """
@@ -165,6 +170,30 @@ def round_ratios(a_runs, b_runs):
             if a["ok"] and b["ok"] and a["loop"] > 0]
 
 
+def quartiles(xs):
+    """The first and third quartiles of `xs` (the medians of its lower and upper halves)."""
+    xs = sorted(xs)
+    h = len(xs) // 2
+    return median(xs[:h] or xs), median(xs[len(xs) - h:] or xs)
+
+
+def scaling(gr, args, cwd, label, top, rounds):
+    """`rounds` rounds of granroast on 1 and on `top` threads, the order swapped every round: the
+    note with the median of the rounds' ratios (one thread's loop time over `top` threads')."""
+    print("%s, thread scaling:" % label, file=sys.stderr)
+    ratios = []
+    for r in range(rounds):
+        order = [1, top] if r % 2 == 0 else [top, 1]
+        got = {t: one("granroast", [gr] + args + ["-threads", str(t)], cwd, "%d thr" % t) for t in order}
+        if got[1]["ok"] and got[top]["ok"] and got[top]["loop"] > 0:
+            ratios.append(got[1]["loop"] / got[top]["loop"])
+    if not ratios:
+        return "%s: thread scaling not measured (the runs failed)" % label
+    q1, q3 = quartiles(ratios)
+    return ("%s: %d threads against 1 over %d alternating rounds of granroast alone: %.2fx (median of the rounds' "
+            "ratios; quartiles %.2fx and %.2fx)" % (label, top, len(ratios), median(ratios), q1, q3))
+
+
 def machine_info(commit=""):
     info = {}
     try:
@@ -226,6 +255,9 @@ def main():
     ap.add_argument("--commit", default="",
                     help="label for the measured source (default: git rev-parse --short HEAD, marked when the tree has changes)")
     ap.add_argument("--out", default="", help="append the table and the machine info to this file")
+    ap.add_argument("--scaling-rounds", type=int, default=0,
+                    help="also run granroast this many rounds on 1 and on the largest --threads count (order "
+                         "swapped every round) and report the median ratio of the two (the bed cases)")
     a = ap.parse_args()
 
     cases = [c for c in a.cases.split(",") if c] or list(DEFAULT_CASES)
@@ -291,6 +323,9 @@ def main():
             rows.append((case, t, gb, lb))
         if lb is not None and not lb["ok"]:
             notes.append("%s: LIGGGHTS failed: %s" % (case, lb["error"].strip().split("\n")[-1]))
+        top = max(threads)
+        if a.scaling_rounds > 0 and n is not None and top > 1:
+            notes.append(scaling(gr, args, cwd, label, top, a.scaling_rounds))
 
     info = machine_info(a.commit)
     out = []
