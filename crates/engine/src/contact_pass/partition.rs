@@ -251,11 +251,9 @@ pub(super) fn run(
             after,
         } = task;
         acc.clear();
-        let (bp, bh) = (&before.pairs, &mut before.hist);
-        kernel::run(ev, kernel, block, bp, bh, hl, false, &mut acc);
+        before.add(ev, kernel, block, hl, &mut acc);
         kernel::run(ev, kernel, block, pairs, hist, hl, true, &mut acc);
-        let (ap, ah) = (&after.pairs, &mut after.hist);
-        kernel::run(ev, kernel, block, ap, ah, hl, false, &mut acc);
+        after.add(ev, kernel, block, hl, &mut acc);
         busy[t].fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
     });
 }
@@ -273,6 +271,27 @@ impl CrossPairs {
     fn clear(&mut self) {
         self.pairs.clear();
         self.pos.clear();
+    }
+
+    /// Evaluate the pairs on the copy of their history and add them to `acc`.
+    fn add(
+        &mut self,
+        ev: &PairEval<'_>,
+        kernel: Kernel,
+        block: &mut Block,
+        hl: usize,
+        acc: &mut Accumulator<'_>,
+    ) {
+        kernel::run(
+            ev,
+            kernel,
+            block,
+            &self.pairs,
+            &mut self.hist,
+            hl,
+            false,
+            acc,
+        );
     }
 
     /// Copy the history of the pairs from the list's `history` (`hl` values per pair).

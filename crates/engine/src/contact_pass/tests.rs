@@ -245,26 +245,29 @@ fn batched_walls_equal_the_scalar_walls_to_the_bit() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Four walls cutting into a [`packing`] of side 26: two with a temperature (the heat
+/// columns are shared by a call of several walls), a shearing one, one without history;
+/// the zplane's near particles all lie in the first thread's range (z is the sort's
+/// slowest axis).
+const FOUR_WALLS: [&str; 4] = [
+    "fix wz all wall/gran model hertz tangential history primitive type 1 \
+     zplane 0.006 temperature 400",
+    "fix wx all wall/gran model hertz tangential history primitive type 2 \
+     xplane 0.006 shear y 0.3",
+    "fix wy all wall/gran model hertz tangential no_history primitive type 2 yplane 0.006",
+    "fix wc all wall/gran model hertz tangential history primitive type 1 \
+     zcylinder 0.12 0.13 0.13 temperature 350",
+];
+
 #[test]
 fn walls_in_one_call_equal_the_walls_one_by_one_on_any_thread_count() {
     use crate::fix::Fix;
-    // four walls cutting into the packing: two with a temperature (the heat columns are
-    // shared by the call), a shearing one, one without history; the zplane's near
-    // particles all lie in the first thread's range (z is the sort's slowest axis)
     let (dir, data) = packing_file("wallgroup", 26, 9);
-    let walls = "fix wz all wall/gran model hertz tangential history primitive type 1 \
-                 zplane 0.006 temperature 400\n\
-                 fix wx all wall/gran model hertz tangential history primitive type 2 \
-                 xplane 0.006 shear y 0.3\n\
-                 fix wy all wall/gran model hertz tangential no_history primitive type 2 \
-                 yplane 0.006\n\
-                 fix wc all wall/gran model hertz tangential history primitive type 1 \
-                 zcylinder 0.12 0.13 0.13 temperature 350\n\
-                 fix nve all nve/sphere\nrun 5\n";
+    let walls = FOUR_WALLS.join("\n") + "\nfix nve all nve/sphere\nrun 5\n";
     // the state after the run and one more post_force of the walls, together or one by one
     let run = |threads: usize, together: bool| {
         let mut sim = setup(&data, "model hertz tangential history", "", threads);
-        sim.command(walls).unwrap_or_else(|e| panic!("{e}"));
+        sim.command(&walls).unwrap_or_else(|e| panic!("{e}"));
         let w = &mut sim.world;
         let mut fixes: Vec<_> = sim
             .fixes
@@ -321,20 +324,14 @@ fn the_step_groups_only_walls_that_follow_each_other() {
     // add every fix's part in definition order, as calling each fix on its own does
     use crate::fix::Hooks;
     let (dir, data) = packing_file("wallorder", 26, 13);
-    let fixes = "fix wz all wall/gran model hertz tangential history primitive type 1 \
-                 zplane 0.006 temperature 400\n\
-                 fix g all gravity 9.81 vector 0.3 0.2 -1.0\n\
-                 fix wx all wall/gran model hertz tangential history primitive type 2 \
-                 xplane 0.006\n\
-                 fix nve all nve/sphere\n\
-                 fix wy all wall/gran model hertz tangential history primitive type 2 \
-                 yplane 0.006\n\
-                 fix fr2 frozen freeze\n\
-                 fix wc all wall/gran model hertz tangential history primitive type 1 \
-                 zcylinder 0.12 0.13 0.13 temperature 350\nrun 5\n";
+    let [wz, wx, wy, wc] = FOUR_WALLS;
+    let fixes = format!(
+        "{wz}\nfix g all gravity 9.81 vector 0.3 0.2 -1.0\n{wx}\nfix nve all nve/sphere\n\
+         {wy}\nfix fr2 frozen freeze\n{wc}\nrun 5\n"
+    );
     let run = |threads: usize, step: bool| {
         let mut sim = setup(&data, "model hertz tangential history", "", threads);
-        sim.command(fixes).unwrap_or_else(|e| panic!("{e}"));
+        sim.command(&fixes).unwrap_or_else(|e| panic!("{e}"));
         if step {
             crate::run::post_force(&mut sim);
         } else {
