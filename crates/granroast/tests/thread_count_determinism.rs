@@ -1,31 +1,36 @@
 //! Results do not depend on the number of threads, to the bit: the
-//! benchmark bed (10648 spheres, tens of thousands of contacts, so the
-//! parallel contact pass is used) run with 1 and 2 threads gives identical dumps
+//! benchmark bed (10648 spheres, tens of thousands of contacts) and a corner
+//! of it (1500 spheres, a few thousand contacts: a small system, whose pass
+//! also runs on both threads) run with 1 and 2 threads give identical dumps
 //! (motion, forces, temperatures and heat flows: the contact pass, the walls
 //! and the per-particle loops that run on the threads) and identical thermo
 //! rows (the walls' force totals).
 
 mod common;
 use common::*;
+use std::path::Path;
 
-#[test]
-fn one_and_two_threads_give_identical_dumps() {
-    let dir = copy_case("bench");
-    let script = std::fs::read_to_string(dir.path().join("in.bench_bed")).unwrap();
+/// Run the benchmark script on `datafile` (in `dir`) for 40 steps with 1 and 2 threads,
+/// check that the thermo rows and the dumps are the same, and return the number of pairs
+/// in the neighbor list.
+fn same_for_one_and_two_threads(dir: &Path, datafile: &str) -> usize {
+    let script = std::fs::read_to_string(dir.join("in.bench_bed")).unwrap();
     // the benchmark script plus a dump of everything at the end
     let script = script.replace(
         "run ${nsteps}",
         "thermo_style custom step ke f_ht f_floor[1] f_floor[2] f_floor[3] f_wx0[1]\nthermo_modify format float %.17g\nthermo 10\n\
          dump d all custom 20 dump.${tag} id x y z vx vy vz omegax omegay omegaz fx fy fz f_Temp f_heatFlux f_directionalHeatFlux[1]\ndump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\nrun ${nsteps}",
     );
-    std::fs::write(dir.path().join("in.det"), script).unwrap();
+    std::fs::write(dir.join("in.det"), script).unwrap();
     let mut thermo = Vec::new();
+    let mut pairs = 0;
     for (tag, threads) in [("t1", "1"), ("t2", "2")] {
-        let out = run_bench_bed(
-            dir.path(),
-            "in.det",
-            "40",
-            &["-var", "tag", tag, "-threads", threads],
+        let out = granroast_ok(
+            dir,
+            &[
+                "-in", "in.det", "-var", "datafile", datafile, "-var", "L", "0.0924", "-var",
+                "nsteps", "40", "-log", "none", "-var", "tag", tag, "-threads", threads,
+            ],
         );
         // the thermo rows (the wall force totals among them), without the timings
         let rows: Vec<String> = out
@@ -38,14 +43,43 @@ fn one_and_two_threads_give_identical_dumps() {
             .map(String::from)
             .collect();
         thermo.push(rows);
+        pairs = out
+            .lines()
+            .find_map(|l| l.strip_prefix("Pairs in the neighbor list = "))
+            .and_then(|n| n.trim().parse().ok())
+            .expect("the pair count after the run");
     }
     assert_eq!(thermo[0].len(), 5, "thermo rows: {:?}", thermo[0]);
     assert_eq!(
         thermo[0], thermo[1],
         "thermo (wall forces) with 1 and 2 threads differ"
     );
-    let a = std::fs::read(dir.path().join("dump.t1")).unwrap();
-    let b = std::fs::read(dir.path().join("dump.t2")).unwrap();
-    assert!(a.len() > 100_000);
-    assert!(a == b, "dumps with 1 and 2 threads differ");
+    let a = std::fs::read(dir.join("dump.t1")).unwrap();
+    let b = std::fs::read(dir.join("dump.t2")).unwrap();
+    assert!(a.len() > 10_000, "{} bytes of dump", a.len());
+    assert!(a == b, "dumps with 1 and 2 threads differ ({datafile})");
+    pairs
+}
+
+#[test]
+fn one_and_two_threads_give_identical_dumps() {
+    let dir = copy_case("bench");
+    let pairs = same_for_one_and_two_threads(dir.path(), "data.bed10k");
+    assert!(pairs > 40_000, "{pairs} pairs");
+}
+
+#[test]
+fn a_small_bed_gives_identical_dumps_on_one_and_two_threads() {
+    let dir = copy_case("bench");
+    // the first 1500 spheres of the bed (a slab along the x = 0 wall), as a data file
+    let full = std::fs::read_to_string(dir.path().join("data.bed10k")).unwrap();
+    let (head, atoms) = full.split_once("Atoms\n").expect("an Atoms section");
+    let rows: Vec<&str> = atoms.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert!(rows.len() > 1500);
+    let head = head.replace("10648 atoms", "1500 atoms");
+    let small = format!("{head}Atoms\n\n{}\n", rows[..1500].join("\n"));
+    std::fs::write(dir.path().join("data.small"), small).unwrap();
+    let pairs = same_for_one_and_two_threads(dir.path(), "data.small");
+    // a small system by the pass's measure, which still runs on both threads
+    assert!((2_000..16_384).contains(&pairs), "{pairs} pairs");
 }

@@ -14,11 +14,13 @@
 //! * with T threads ([`partition`]) the particles are cut into T contiguous
 //!   index ranges and the list into the T segments whose first particle lies
 //!   in each range. A pair whose second particle lies in another range is a
-//!   *cross* pair. The cross pairs are evaluated first (in parallel, on a copy
-//!   of their history); then each thread, for the particles of its range
-//!   only, adds the cross pairs of the earlier segments, evaluates and adds
-//!   its own segment (writing its pairs' history), and adds the cross pairs
-//!   of the later segments: the contributions of every pair in list order.
+//!   *cross* pair. Each thread, for the particles of its range only, evaluates
+//!   and adds the cross pairs of the earlier segments that reach its range (on
+//!   a copy of their history), evaluates and adds its own segment (writing its
+//!   pairs' history), and evaluates and adds the cross pairs of the later
+//!   segments that reach its range: the contributions of every pair in list
+//!   order, with no thread waiting for another during the pass (a cross pair is
+//!   evaluated by the threads of both its particles, to the same bits).
 //!
 //! # Kernels
 //!
@@ -237,8 +239,17 @@ impl<'a> PairEval<'a> {
     }
 }
 
-/// Below this many pairs the pass runs on one thread whatever the thread count.
-const MIN_PARALLEL_PAIRS: usize = 16384;
+/// The fewest pairs a thread of the pass gets: a shorter list runs on fewer threads than
+/// there are (one below twice this), and so do the walls and the per-particle loops, which
+/// follow the pass's ranges.
+///
+/// A call on the second thread costs about 0.3 us (2-4 us through a rayon scope with more
+/// threads), and the threads never wait for each other inside the pass, so a share of 512
+/// pairs (about 20 us of work) gains: heatTransfer_1 (890 spheres, 4 100 pairs) and the
+/// roasting example (512 spheres, 1 344 pairs) ran 1.25 and 1.13 times faster on two
+/// threads than on one (medians of 8 and 14 alternating rounds, 2026-12-17). Before, the
+/// pass went parallel only from 16 384 pairs, and both ran on one thread.
+pub(crate) const MIN_PAIRS_PER_THREAD: usize = 512;
 
 /// Compute all particle-particle contacts: clear the forces, torques and the heat columns
 /// the pass adds to (heat flux, contact count and area; the directional flux when
@@ -285,11 +296,7 @@ fn compute_with(
         .filter(|c| c.enabled && update_history);
     let list = &mut w.neighbor.list;
     let hl = list.hist_len;
-    let threads = if list.pairs.len() >= MIN_PARALLEL_PAIRS {
-        w.workers.threads()
-    } else {
-        1
-    };
+    let threads = (list.pairs.len() / MIN_PAIRS_PER_THREAD).clamp(1, w.workers.threads());
     if scratch.blocks.len() < threads {
         scratch.blocks.resize_with(threads, Block::default);
     }

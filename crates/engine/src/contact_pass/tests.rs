@@ -157,7 +157,7 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
     for (model, heat) in models {
         let mut reference = setup(&data, model, heat, 1);
         let npairs = reference.world.neighbor.list.pairs.len();
-        assert!(npairs > 2 * super::MIN_PARALLEL_PAIRS, "{npairs} pairs");
+        assert!(npairs > 4 * super::MIN_PAIRS_PER_THREAD, "{npairs} pairs");
         let want = passes(&mut reference, false, 6);
         let touching = reference
             .world

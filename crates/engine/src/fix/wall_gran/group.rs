@@ -29,10 +29,12 @@ use crate::parallel::split_at_bounds as split;
 use crate::particles::Particles;
 use crate::world::World;
 
-/// Below this many near particles (all the call's walls together) the contacts are
-/// computed on one thread (as are those of every wall while the contact pass runs on one
-/// thread: `World::ranges` empty). A call on the workers costs about 2 us.
-const MIN_PARALLEL_NEAR: usize = 256;
+/// The fewest near particles (all the call's walls together) a thread gets: the contacts
+/// are computed on at most as many threads as the contact pass ran on (one when it ran on
+/// one: `World::ranges` empty), and on fewer when there are fewer than this many near
+/// particles per thread. A call on the workers costs about 0.3 us with two threads
+/// (`parallel::handoff`), 2-4 us with more (a rayon scope).
+const MIN_NEAR_PER_THREAD: usize = 128;
 
 /// What every thread reads while computing one wall's contacts.
 pub(super) struct WallStep<'a> {
@@ -130,11 +132,8 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
         let p = &w.particles;
         let n = p.nlocal;
         let total: usize = walls.iter().map(|x| x.near.len()).sum();
-        let threads = if total >= MIN_PARALLEL_NEAR && !w.ranges.is_empty() {
-            w.workers.threads()
-        } else {
-            1
-        };
+        let pass_threads = w.ranges.len().saturating_sub(1).max(1);
+        let threads = (total / MIN_NEAR_PER_THREAD).clamp(1, pass_threads);
         let walls: Vec<&WallGran> = walls.iter().map(|x| &**x).collect();
         let bounds = near_bounds(&walls, threads, n);
         let steps: Vec<WallStep<'_>> = walls
