@@ -245,10 +245,13 @@ impl<'a> PairEval<'a> {
 ///
 /// A call on the second thread costs about 0.3 us (2-4 us through a rayon scope with more
 /// threads), and the threads never wait for each other inside the pass, so a share of 512
-/// pairs (about 20 us of work) gains: heatTransfer_1 (890 spheres, 4 100 pairs) and the
-/// roasting example (512 spheres, 1 344 pairs) ran 1.25 and 1.13 times faster on two
-/// threads than on one (medians of 8 and 14 alternating rounds, 2026-12-17). Before, the
-/// pass went parallel only from 16 384 pairs, and both ran on one thread.
+/// pairs (about 20 us of work) gains: on two threads heatTransfer_1 (890 spheres, 4 100
+/// pairs; its pass 1.28 times faster) and the roasting example (512 spheres, 1 344 pairs)
+/// ran 1.05-1.25 and 1.13-1.19 times faster than on one (medians of 6 to 14 alternating
+/// rounds, 2026-12-17); before, the pass went parallel only from 16 384 pairs, and both
+/// ran on one thread. Their per-particle loops, about 1 us each, take longer on two
+/// threads (about 1.5 us more a call), but running them on one thread after a pass on two
+/// moved each range's values from core to core every step and cost as much.
 pub(crate) const MIN_PAIRS_PER_THREAD: usize = 512;
 
 /// Compute all particle-particle contacts: clear the forces, torques and the heat columns
