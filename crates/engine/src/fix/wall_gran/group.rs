@@ -13,10 +13,13 @@
 //! Together, the walls cost one call on the workers instead of one each
 //! (with two threads and the 10 648-particle bed, five calls of about
 //! 25 us took 1.3-1.6 times less than on one thread, most of it spent
-//! handing the work over and waiting for the slower thread), and the ranges
-//! are balanced over all the walls' near particles: one wall's near particles
-//! may all lie in one range (a side wall across the slowest axis of the
-//! sort), the sum over the walls rarely does.
+//! handing the work over and waiting for the slower thread). The ranges are
+//! the contact pass's own (so every particle stays with one core through the
+//! step) unless one of them would hold too large a share of the walls' near
+//! particles; then they are balanced over all the walls' near particles (one
+//! wall's near particles may all lie in one range, a side wall across the
+//! slowest axis of the sort; the sum over the walls rarely does). See
+//! [`wall_bounds`].
 //!
 //! Each wall's total force is summed over its near particles in index order,
 //! on one thread, after the call.
@@ -135,7 +138,8 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
         let pass_threads = w.ranges.len().saturating_sub(1).max(1);
         let threads = (total / MIN_NEAR_PER_THREAD).clamp(1, pass_threads);
         let walls: Vec<&WallGran> = walls.iter().map(|x| &**x).collect();
-        let bounds = near_bounds(&walls, threads, n);
+        let near: Vec<&[u32]> = walls.iter().map(|x| x.near.as_slice()).collect();
+        let bounds = wall_bounds(&near, &w.ranges, threads, n);
         let steps: Vec<WallStep<'_>> = walls
             .iter()
             .map(|x| {
@@ -217,17 +221,36 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
     }
 }
 
-/// Particle ranges (bounds from 0 to `n`) holding about equal shares of all the walls'
-/// near particles together.
-fn near_bounds(walls: &[&WallGran], threads: usize, n: usize) -> Vec<usize> {
-    let total: usize = walls.iter().map(|x| x.near.len()).sum();
+/// The particle ranges (bounds from 0 to `n`) the walls are computed on, one per thread:
+/// the contact pass's ranges `pass` (the particle store's ranges, also those of the
+/// per-particle loops) when there are `threads` of them and none holds more than 1.5
+/// times an even share of all the walls' `near` particles; else ranges with about equal
+/// shares of them.
+///
+/// On the pass's ranges every particle's values stay with one core through the step;
+/// cut elsewhere, the particles between the two cuts went from core to core twice a step
+/// (bed10k with two threads: the pass cut at 6 200-6 800 of 10 648 particles, balanced by
+/// the threads' speeds, the near particles' cut at 5 234; 1 100 particles apart, and the
+/// step 2.6 % slower, median of 16 alternating rounds). A wall across the sort's slowest
+/// axis puts all its near particles in one of the pass's ranges: then the work is cut evenly.
+fn wall_bounds(near: &[&[u32]], pass: &[usize], threads: usize, n: usize) -> Vec<usize> {
+    let total: usize = near.iter().map(|x| x.len()).sum();
     // the near particles below particle index `b`, over all the walls
     let below = |b: usize| -> usize {
-        walls
-            .iter()
-            .map(|x| x.near.partition_point(|&i| (i as usize) < b))
+        near.iter()
+            .map(|x| x.partition_point(|&i| (i as usize) < b))
             .sum()
     };
+    if threads > 1 && pass.len() == threads + 1 && pass.last() == Some(&n) {
+        let most = pass
+            .windows(2)
+            .map(|r| below(r[1]) - below(r[0]))
+            .max()
+            .unwrap_or(0);
+        if 2 * most * threads <= 3 * total {
+            return pass.to_vec();
+        }
+    }
     let mut bounds = vec![0];
     for t in 1..threads {
         let want = t * total / threads;
@@ -300,4 +323,36 @@ fn wall_shares<'a>(
             (mine, hist.next().unwrap_or_default(), fo)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wall_bounds;
+
+    #[test]
+    fn the_walls_take_the_pass_ranges_unless_one_would_hold_too_many_near_particles() {
+        // 100 particles; near particles spread (every 5th) and all in the first fifth
+        let spread: Vec<u32> = (0..100).step_by(5).collect();
+        let low: Vec<u32> = (0..20).collect();
+        // the pass cut at 60: 12 and 8 of the 20 spread ones (at most 1.5 x 10): kept
+        assert_eq!(wall_bounds(&[&spread], &[0, 60, 100], 2, 100), [0, 60, 100]);
+        // a floor and a side wall together: 20 + 12 below 60, 8 above (32 > 1.5 x 20)
+        let cut = wall_bounds(&[&low, &spread], &[0, 60, 100], 2, 100);
+        assert_ne!(cut, [0, 60, 100]);
+        assert_eq!(cut.len(), 3);
+        // the even cut: 20 of the 40 near particles below it
+        let below = |b: usize| {
+            low.partition_point(|&i| (i as usize) < b)
+                + spread.partition_point(|&i| (i as usize) < b)
+        };
+        assert_eq!(below(cut[1]), 20);
+        // no pass ranges (the pass ran on one thread), or another count: the even cut (the
+        // first index with 10 of the 20 spread ones below it)
+        assert_eq!(wall_bounds(&[&spread], &[], 2, 100), [0, 46, 100]);
+        assert_eq!(
+            wall_bounds(&[&spread], &[0, 30, 60, 100], 2, 100),
+            [0, 46, 100]
+        );
+        assert_eq!(wall_bounds(&[&spread], &[0, 60, 100], 1, 100), [0, 100]);
+    }
 }
