@@ -22,7 +22,7 @@
 //! [`wall_bounds`].
 //!
 //! Each wall's total force is summed over its near particles in index order,
-//! on one thread, after the call.
+//! on one thread, when it is read (`WallGran::vector`): on most steps nobody does.
 
 use super::{batched_walls, WallGran};
 use crate::contact::MaterialTable;
@@ -211,12 +211,7 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
         if let Some(c) = x.history {
             p.extra[c.0].data = o.hist;
         }
-        x.force = [0.0; 3];
-        for fi in &o.force {
-            for d in 0..3 {
-                x.force[d] -= fi[d];
-            }
-        }
+        // the wall's total force is summed from these when it is read (`WallGran::vector`)
         x.near_force = o.force;
     }
 }

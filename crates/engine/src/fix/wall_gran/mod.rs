@@ -43,14 +43,14 @@ pub struct WallGran {
     /// Contact area of wall conduction (`contact_area`, default overlap as LIGGGHTS).
     area: AreaMode,
     history: Option<PropId>,
-    /// Total force the wall received from the particles (global vector 1..3).
-    force: [f64; 3],
     /// Particles of the group within `radius + skin` of the wall at the last neighbor
     /// build: only they can touch it before the next build (they move less than skin/2).
     near: Vec<u32>,
     /// `neighbor.builds` when `near` was made.
     near_build: Option<u64>,
-    /// The force each near particle received from the wall in the last step (scratch).
+    /// The force each near particle received from the wall in the last step; their sum in
+    /// index order, negated, is the wall's total force (global vector 1..3), summed only
+    /// when read.
     near_force: Vec<[f64; 3]>,
     /// Lane buffers of the batched wall kernel, one per thread.
     lanes: Vec<WallLanes>,
@@ -222,7 +222,6 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         temperature,
         area,
         history,
-        force: [0.0; 3],
         near: Vec::new(),
         near_build: None,
         near_force: Vec::new(),
@@ -454,6 +453,12 @@ impl Fix for WallGran {
         Some(self)
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
-        (1..=3).contains(&index).then(|| self.force[index - 1])
+        (1..=3).contains(&index).then(|| {
+            let mut total = 0.0;
+            for f in &self.near_force {
+                total -= f[index - 1];
+            }
+            total
+        })
     }
 }
