@@ -15,11 +15,21 @@ use std::path::Path;
 /// in the neighbor list.
 fn same_for_one_and_two_threads(dir: &Path, datafile: &str) -> usize {
     let script = std::fs::read_to_string(dir.join("in.bench_bed")).unwrap();
-    // the benchmark script plus a dump of everything at the end
+    same_for_one_and_two_threads_with(dir, datafile, &script, "f_wx0[1]")
+}
+
+/// [`same_for_one_and_two_threads`] with the script `script` and more thermo columns `more`.
+fn same_for_one_and_two_threads_with(
+    dir: &Path,
+    datafile: &str,
+    script: &str,
+    more: &str,
+) -> usize {
+    // the script plus a dump of everything at the end
     let script = script.replace(
         "run ${nsteps}",
-        "thermo_style custom step ke f_ht f_floor[1] f_floor[2] f_floor[3] f_wx0[1]\nthermo_modify format float %.17g\nthermo 10\n\
-         dump d all custom 20 dump.${tag} id x y z vx vy vz omegax omegay omegaz fx fy fz f_Temp f_heatFlux f_directionalHeatFlux[1]\ndump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\nrun ${nsteps}",
+        &format!("thermo_style custom step ke f_ht f_floor[1] f_floor[2] f_floor[3] {more}\nthermo_modify format float %.17g\nthermo 10\n\
+         dump d all custom 20 dump.${{tag}} id x y z vx vy vz omegax omegay omegaz fx fy fz f_Temp f_heatFlux f_directionalHeatFlux[1]\ndump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\nrun ${{nsteps}}"),
     );
     std::fs::write(dir.join("in.det"), script).unwrap();
     let mut thermo = Vec::new();
@@ -68,18 +78,41 @@ fn one_and_two_threads_give_identical_dumps() {
     assert!(pairs > 40_000, "{pairs} pairs");
 }
 
-#[test]
-fn a_small_bed_gives_identical_dumps_on_one_and_two_threads() {
-    let dir = copy_case("bench");
-    // the first 1500 spheres of the bed (a slab along the x = 0 wall), as a data file
-    let full = std::fs::read_to_string(dir.path().join("data.bed10k")).unwrap();
+/// Write the first 1500 spheres of the bed (a slab along the x = 0 wall, across the whole
+/// box in y) into `dir` as `data.small`.
+fn write_small_bed(dir: &Path) {
+    let full = std::fs::read_to_string(dir.join("data.bed10k")).unwrap();
     let (head, atoms) = full.split_once("Atoms\n").expect("an Atoms section");
     let rows: Vec<&str> = atoms.lines().filter(|l| !l.trim().is_empty()).collect();
     assert!(rows.len() > 1500);
     let head = head.replace("10648 atoms", "1500 atoms");
     let small = format!("{head}Atoms\n\n{}\n", rows[..1500].join("\n"));
-    std::fs::write(dir.path().join("data.small"), small).unwrap();
+    std::fs::write(dir.join("data.small"), small).unwrap();
+}
+
+#[test]
+fn a_small_bed_gives_identical_dumps_on_one_and_two_threads() {
+    let dir = copy_case("bench");
+    write_small_bed(dir.path());
     let pairs = same_for_one_and_two_threads(dir.path(), "data.small");
     // a small system by the pass's measure, which still runs on both threads
+    assert!((2_000..16_384).contains(&pairs), "{pairs} pairs");
+}
+
+#[test]
+fn a_periodic_bed_gives_identical_dumps_on_one_and_two_threads() {
+    // the small bed periodic in x and y (the side walls removed): ghost particles, pairs
+    // across the boundary, the walls on the pass's ranges of the owned particles
+    let dir = copy_case("bench");
+    write_small_bed(dir.path());
+    let script = std::fs::read_to_string(dir.path().join("in.bench_bed")).unwrap();
+    assert!(script.contains("boundary f f f"));
+    let script: String = script
+        .replace("boundary f f f", "boundary p p f")
+        .lines()
+        .filter(|l| !l.starts_with("fix wx") && !l.starts_with("fix wy"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let pairs = same_for_one_and_two_threads_with(dir.path(), "data.small", &script, "");
     assert!((2_000..16_384).contains(&pairs), "{pairs} pairs");
 }

@@ -239,9 +239,10 @@ impl<'a> PairEval<'a> {
     }
 }
 
-/// The fewest pairs a thread of the pass gets: a shorter list runs on fewer threads than
-/// there are (one below twice this), and so do the walls and the per-particle loops, which
-/// follow the pass's ranges.
+/// Pairs per thread of the pass below which it uses fewer threads: a shorter list runs on
+/// fewer threads than there are (one below twice this), and so do the walls and the
+/// per-particle loops, which follow the pass's ranges (the balance by the threads' speeds
+/// may then give a thread fewer than this).
 ///
 /// A call on the second thread costs about 0.3 us (2-4 us through a rayon scope with more
 /// threads), and the threads never wait for each other inside the pass, so a share of 512

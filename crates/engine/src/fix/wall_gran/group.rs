@@ -32,11 +32,13 @@ use crate::parallel::split_at_bounds as split;
 use crate::particles::Particles;
 use crate::world::World;
 
-/// The fewest near particles (all the call's walls together) a thread gets: the contacts
-/// are computed on at most as many threads as the contact pass ran on (one when it ran on
-/// one: `World::ranges` empty), and on fewer when there are fewer than this many near
-/// particles per thread. A call on the workers costs about 0.3 us with two threads
-/// (`parallel::handoff`), 2-4 us with more (a rayon scope).
+/// Near particles (all the call's walls together) per thread below which fewer threads
+/// are used: the contacts are computed on at most as many threads as the contact pass ran
+/// on (one when it ran on one: `World::ranges` empty), and on fewer when there are fewer
+/// than this many near particles per thread (a range may still hold fewer: the pass's
+/// ranges are taken when none holds more than 1.5 even shares, see [`wall_bounds`]). A
+/// call on the workers costs about 0.3 us with two threads (`parallel::handoff`), 2-4 us
+/// with more (a rayon scope).
 const MIN_NEAR_PER_THREAD: usize = 128;
 
 /// What every thread reads while computing one wall's contacts.
@@ -139,7 +141,10 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
         let threads = (total / MIN_NEAR_PER_THREAD).clamp(1, pass_threads);
         let walls: Vec<&WallGran> = walls.iter().map(|x| &**x).collect();
         let near: Vec<&[u32]> = walls.iter().map(|x| x.near.as_slice()).collect();
-        let bounds = wall_bounds(&near, &w.ranges, threads, n);
+        // the pass cut owned particles and ghosts together: its ranges of the owned ones,
+        // as the per-particle loops take them
+        let pass = crate::parallel::range_bounds(&w.ranges, n);
+        let bounds = wall_bounds(&near, &pass, threads, n);
         let steps: Vec<WallStep<'_>> = walls
             .iter()
             .map(|x| {
@@ -216,11 +221,11 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
     }
 }
 
-/// The particle ranges (bounds from 0 to `n`) the walls are computed on, one per thread:
-/// the contact pass's ranges `pass` (the particle store's ranges, also those of the
-/// per-particle loops) when there are `threads` of them and none holds more than 1.5
-/// times an even share of all the walls' `near` particles; else ranges with about equal
-/// shares of them.
+/// The particle ranges (bounds from 0 to `n`, the owned particles) the walls are computed
+/// on, one per thread: the contact pass's ranges `pass` (cut to the owned particles, as the
+/// per-particle loops take them) when there are `threads` of them and none holds more than
+/// 1.5 times an even share of all the walls' `near` particles; else ranges with about
+/// equal shares of them.
 ///
 /// On the pass's ranges every particle's values stay with one core through the step;
 /// cut elsewhere, the particles between the two cuts went from core to core twice a step
