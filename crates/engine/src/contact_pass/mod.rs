@@ -253,7 +253,25 @@ impl<'a> PairEval<'a> {
 /// ran on one thread. Their per-particle loops, about 1 us each, take longer on two
 /// threads (about 1.5 us more a call), but running them on one thread after a pass on two
 /// moved each range's values from core to core every step and cost as much.
+///
+/// With more than two threads a call goes through a rayon scope (2-4 us, against 0.3 us
+/// for the two-thread slot): then each thread takes at least [`SCOPE_PAIRS_PER_THREAD`]
+/// (not measured here: the benchmark machine has two cores).
 pub(crate) const MIN_PAIRS_PER_THREAD: usize = 512;
+
+/// [`MIN_PAIRS_PER_THREAD`] when the workers are more than two (a call costs about ten
+/// times as much).
+const SCOPE_PAIRS_PER_THREAD: usize = 4 * MIN_PAIRS_PER_THREAD;
+
+/// The threads the pass runs on for `pairs` pairs with `workers` threads.
+fn pass_threads(pairs: usize, workers: usize) -> usize {
+    let per = if workers > 2 {
+        SCOPE_PAIRS_PER_THREAD
+    } else {
+        MIN_PAIRS_PER_THREAD
+    };
+    (pairs / per).clamp(1, workers.max(1))
+}
 
 /// Compute all particle-particle contacts: clear the forces, torques and the heat columns
 /// the pass adds to (heat flux, contact count and area; the directional flux when
@@ -300,7 +318,7 @@ fn compute_with(
         .filter(|c| c.enabled && update_history);
     let list = &mut w.neighbor.list;
     let hl = list.hist_len;
-    let threads = (list.pairs.len() / MIN_PAIRS_PER_THREAD).clamp(1, w.workers.threads());
+    let threads = pass_threads(list.pairs.len(), w.workers.threads());
     if scratch.blocks.len() < threads {
         scratch.blocks.resize_with(threads, Block::default);
     }

@@ -157,7 +157,8 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
     for (model, heat) in models {
         let mut reference = setup(&data, model, heat, 1);
         let npairs = reference.world.neighbor.list.pairs.len();
-        assert!(npairs > 4 * super::MIN_PAIRS_PER_THREAD, "{npairs} pairs");
+        // enough pairs for the pass to use all four threads of the last case
+        assert_eq!(super::pass_threads(npairs, 4), 4, "{npairs} pairs");
         let want = passes(&mut reference, false, 6);
         let touching = reference
             .world
@@ -410,4 +411,20 @@ fn lane_buffers_start_on_their_own_cache_lines() {
     for l in &lanes {
         assert!((l as *const super::WallLanes as usize).is_multiple_of(128));
     }
+}
+
+#[test]
+fn small_lists_run_on_fewer_threads() {
+    use super::pass_threads;
+    // two workers: a thread from 512 pairs each
+    assert_eq!(pass_threads(0, 2), 1);
+    assert_eq!(pass_threads(1023, 2), 1);
+    assert_eq!(pass_threads(1024, 2), 2);
+    assert_eq!(pass_threads(1_000_000, 2), 2);
+    assert_eq!(pass_threads(5000, 1), 1);
+    // more workers (rayon scopes): 2 048 pairs each
+    assert_eq!(pass_threads(4100, 16), 2);
+    assert_eq!(pass_threads(4095, 4), 1);
+    assert_eq!(pass_threads(20_000, 4), 4);
+    assert_eq!(pass_threads(20_000, 16), 9);
 }
