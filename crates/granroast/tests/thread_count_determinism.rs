@@ -35,12 +35,12 @@ fn same_for_one_and_two_threads_with(
     let mut thermo = Vec::new();
     let mut pairs = 0;
     for (tag, threads) in [("t1", "1"), ("t2", "2")] {
-        let out = granroast_ok(
+        let out = run_bed(
             dir,
-            &[
-                "-in", "in.det", "-var", "datafile", datafile, "-var", "L", "0.0924", "-var",
-                "nsteps", "40", "-log", "none", "-var", "tag", tag, "-threads", threads,
-            ],
+            "in.det",
+            datafile,
+            "40",
+            &["-var", "tag", tag, "-threads", threads],
         );
         // the thermo rows (the wall force totals among them), without the timings
         let rows: Vec<String> = out

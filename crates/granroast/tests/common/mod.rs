@@ -69,20 +69,14 @@ pub fn granroast_ok(dir: &Path, args: &[&str]) -> String {
 /// Run `script` (a file in `dir`, a copy of the `bench` case) on the 10k benchmark bed for
 /// `nsteps` steps, with the extra command-line arguments `more`; returns stdout.
 pub fn run_bench_bed(dir: &Path, script: &str, nsteps: &str, more: &[&str]) -> String {
+    run_bed(dir, script, "data.bed10k", nsteps, more)
+}
+
+/// [`run_bench_bed`] on the data file `datafile` (in `dir`, in the 10k bed's box).
+pub fn run_bed(dir: &Path, script: &str, datafile: &str, nsteps: &str, more: &[&str]) -> String {
     let mut args = vec![
-        "-in",
-        script,
-        "-var",
-        "datafile",
-        "data.bed10k",
-        "-var",
-        "L",
-        "0.0924",
-        "-var",
-        "nsteps",
-        nsteps,
-        "-log",
-        "none",
+        "-in", script, "-var", "datafile", datafile, "-var", "L", "0.0924", "-var", "nsteps",
+        nsteps, "-log", "none",
     ];
     args.extend_from_slice(more);
     granroast_ok(dir, &args)
