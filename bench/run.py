@@ -23,7 +23,11 @@ given by --threads. On a shared machine one run's speed can drift by a third
 from one run to the next, so the ratio of two thread counts needs many rounds:
 --scaling-rounds N runs granroast N more times on 1 and on the largest thread
 count, the order swapped every round, and reports the median of the rounds'
-ratios with its quartiles. Peak resident memory comes from /usr/bin/time -v when it
+ratios with its quartiles; each of those rounds also runs one one-thread
+copy per CPU at once, each pinned to its CPU, for the machine's ceiling at
+that moment (what it gives independent jobs: t1 x sum(1/t_copy), 2.0 on two
+idle cores) and granroast's efficiency against it (--no-ceiling skips them).
+Peak resident memory comes from /usr/bin/time -v when it
 exists, else from the kernel's rusage of the child (os.wait4). Only the
 Python standard library is used. Tilings are written to bench/.cache/.
 """
@@ -177,21 +181,60 @@ def quartiles(xs):
     return median(xs[:h] or xs), median(xs[len(xs) - h:] or xs)
 
 
-def scaling(gr, args, cwd, label, top, rounds):
+def copies_at_once(gr, args, cwd, cpus):
+    """One one-thread granroast per CPU of `cpus`, each pinned to its CPU, all started at once:
+    their loop times (None when one failed)."""
+    procs = []
+    for c in cpus:
+        procs.append(subprocess.Popen([gr] + args + ["-threads", "1"], cwd=cwd, stdout=subprocess.PIPE,
+                                      stderr=subprocess.STDOUT, text=True, errors="replace",
+                                      preexec_fn=lambda c=c: os.sched_setaffinity(0, {c})))
+    times = []
+    for p in procs:
+        out = p.communicate()[0]
+        loop = parse_loop(out)
+        times.append(loop[0] if p.returncode == 0 and loop and loop[0] > 0 else None)
+    return None if None in times else times
+
+
+def scaling(gr, args, cwd, label, top, rounds, ceiling):
     """`rounds` rounds of granroast on 1 and on `top` threads, the order swapped every round: the
-    note with the median of the rounds' ratios (one thread's loop time over `top` threads')."""
+    note with the median of the rounds' ratios (one thread's loop time over `top` threads').
+
+    With `ceiling`, each round also runs `top` one-thread copies at once, one pinned to each of
+    `top` CPUs: what the machine gives `top` independent jobs at that moment,
+    `t1 * sum(1 / t_copy)` times one job's throughput (2.0 on two idle cores), and the note adds
+    its median and the median of the rounds' efficiencies (ratio over ceiling)."""
     print("%s, thread scaling:" % label, file=sys.stderr)
-    ratios = []
+    cpus = sorted(os.sched_getaffinity(0))[:top] if hasattr(os, "sched_getaffinity") else []
+    ceiling = ceiling and len(cpus) == top
+    ratios, ceilings, effs = [], [], []
     for r in range(rounds):
         order = [1, top] if r % 2 == 0 else [top, 1]
         got = {t: one("granroast", [gr] + args + ["-threads", str(t)], cwd, "%d thr" % t) for t in order}
-        if got[1]["ok"] and got[top]["ok"] and got[top]["loop"] > 0:
-            ratios.append(got[1]["loop"] / got[top]["loop"])
+        if not (got[1]["ok"] and got[top]["ok"] and got[top]["loop"] > 0):
+            continue
+        ratio = got[1]["loop"] / got[top]["loop"]
+        ratios.append(ratio)
+        if ceiling:
+            times = copies_at_once(gr, args, cwd, cpus)
+            if times:
+                c = got[1]["loop"] * sum(1.0 / t for t in times)
+                ceilings.append(c)
+                effs.append(ratio / c)
+                print("  %d one-thread copies at once: %s s loop; ceiling %.2fx, efficiency %.2f"
+                      % (top, ", ".join("%.3f" % t for t in times), c, ratio / c), file=sys.stderr)
     if not ratios:
         return "%s: thread scaling not measured (the runs failed)" % label
     q1, q3 = quartiles(ratios)
-    return ("%s: %d threads against 1 over %d alternating rounds of granroast alone: %.2fx (median of the rounds' "
+    note = ("%s: %d threads against 1 over %d alternating rounds of granroast alone: %.2fx (median of the rounds' "
             "ratios; quartiles %.2fx and %.2fx)" % (label, top, len(ratios), median(ratios), q1, q3))
+    if ceilings:
+        c1, c3 = quartiles(ceilings)
+        note += ("; %d one-thread copies pinned one per CPU, at once, in the same rounds: ceiling %.2fx (quartiles "
+                 "%.2fx and %.2fx), efficiency %.2f (median of the rounds' ratio over ceiling)"
+                 % (top, median(ceilings), c1, c3, median(effs)))
+    return note
 
 
 def machine_info(commit=""):
@@ -258,6 +301,8 @@ def main():
     ap.add_argument("--scaling-rounds", type=int, default=0,
                     help="also run granroast this many rounds on 1 and on the largest --threads count (order "
                          "swapped every round) and report the median ratio of the two (the bed cases)")
+    ap.add_argument("--no-ceiling", action="store_true",
+                    help="in the scaling rounds, skip the one-thread copies run at once (the machine's ceiling)")
     a = ap.parse_args()
 
     cases = [c for c in a.cases.split(",") if c] or list(DEFAULT_CASES)
@@ -325,7 +370,7 @@ def main():
             notes.append("%s: LIGGGHTS failed: %s" % (case, lb["error"].strip().split("\n")[-1]))
         top = max(threads)
         if a.scaling_rounds > 0 and n is not None and top > 1:
-            notes.append(scaling(gr, args, cwd, label, top, a.scaling_rounds))
+            notes.append(scaling(gr, args, cwd, label, top, a.scaling_rounds, not a.no_ceiling))
 
     info = machine_info(a.commit)
     out = []

@@ -1,6 +1,7 @@
 //! Adding pair results to the particles: forces, torques and the heat columns,
 //! for the particles of one index range (all of them with one thread).
 
+use super::batch::LANES;
 use super::kernel::Lanes;
 use super::prefetch::prefetch;
 use super::PairResult;
@@ -251,6 +252,8 @@ fn add_force_lanes<const FLUX: bool>(
     let mut held = len;
     let (mut hf, mut ht, mut hq) = ([0.0; 3], [0.0; 3], 0.0);
     for (l, &k) in lanes.pos.iter().enumerate() {
+        // `l` < LANES: the mask changes nothing, but shows the lane arrays' checks away
+        let l = l & (LANES - 1);
         let [i, j] = pairs[k as usize];
         let force = [o.fx[l], o.fy[l], o.fz[l]];
         let (q, conducting) = if FLUX {
@@ -359,6 +362,7 @@ impl HeatSlices<'_> {
         let len = self.flux.len();
         let (a, o) = (lanes.inputs, lanes.outputs);
         for (l, &k) in lanes.pos.iter().enumerate() {
+            let l = l & (LANES - 1);
             if !lanes.conducting[l] {
                 continue;
             }

@@ -20,7 +20,7 @@ pub(super) trait Sink {
     fn take_lanes(&mut self, pairs: &[[u32; 2]], lanes: &Lanes<'_>) {
         for (l, &k) in lanes.pos.iter().enumerate() {
             let k = k as usize;
-            self.take(k, pairs[k], &lanes.result(l));
+            self.take(k, pairs[k], &lanes.result(l & (LANES - 1)));
         }
     }
 }
@@ -139,25 +139,36 @@ pub(super) fn run(
             // made every pair wait for the previous pair's store of it)
             let mut n = 0;
             let mut front = 0;
-            for (k, &pr) in pairs.iter().enumerate() {
-                if let Some(q) = pairs.get(k + prefetch::DISTANCE) {
-                    let j = q[1] as usize;
-                    // only a particle beyond the highest one met so far: the others
-                    // were read a short while ago and are still in the cache (a hint
-                    // for every pair cost more than it saved)
-                    if j > front {
-                        front = j;
-                        prefetch_particle(&cols, j);
-                        sink.prefetch(j);
+            // test pair `k`, and evaluate the block when its lanes are full
+            macro_rules! take {
+                ($k:expr, $pr:expr) => {
+                    n = test(&cols, &mut block.inputs, &mut block.pos, n, $k, $pr);
+                    if n == LANES {
+                        block.n = n;
+                        gather(ev, &cols, block, pairs, hist, hl, uniform);
+                        scatter(params, block, pairs, hist, hl, write, sink);
+                        n = 0;
                     }
+                };
+            }
+            // the pairs with one `DISTANCE` pairs after them, walked together with that one
+            // (no check per pair for the end of the list), then the last `DISTANCE`
+            let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
+            let (hinted, last) = pairs.split_at(ahead.len());
+            for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
+                let j = q[1] as usize;
+                // only a particle beyond the highest one met so far: the others
+                // were read a short while ago and are still in the cache (a hint
+                // for every pair cost more than it saved)
+                if j > front {
+                    front = j;
+                    prefetch_particle(&cols, j);
+                    sink.prefetch(j);
                 }
-                n = test(&cols, &mut block.inputs, &mut block.pos, n, k, pr);
-                if n == LANES {
-                    block.n = n;
-                    gather(ev, &cols, block, pairs, hist, hl, uniform);
-                    scatter(params, block, pairs, hist, hl, write, sink);
-                    n = 0;
-                }
+                take!(k, pr);
+            }
+            for (k, &pr) in last.iter().enumerate() {
+                take!(hinted.len() + k, pr);
             }
             if n > 0 {
                 block.n = n;
@@ -218,6 +229,10 @@ fn all_conduct(ev: &PairEval<'_>) -> bool {
 ///
 /// `FROZEN`: a particle can be frozen (else the frozen inputs are left as they are: the
 /// kernel does not read them); `ALL_CONDUCT`: see [`all_conduct`].
+///
+/// One loop over the lanes reads each pair's two indices once, the heat inputs with the
+/// rest (a second loop for them read the pair and checked its indices again: 13
+/// instructions a touching pair, a tenth of the gather).
 #[inline(never)]
 fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
     ev: &PairEval<'_>,
@@ -237,13 +252,16 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
     let a = &mut *b.inputs;
     let pos = &b.pos[..n];
     // the batched kernel reads the history only with three values per pair (see
-    // Kernel::choose)
-    let with_history = hl == 3;
-    let hist: &[[f64; 3]] = if with_history {
+    // Kernel::choose); without, the pairs find none (`get` gives None)
+    let hist: &[[f64; 3]] = if hl == 3 {
         &hist.as_chunks::<3>().0[..pairs.len()]
     } else {
         &[]
     };
+    // the temperatures are cut to `np` too when heat flows (else never read)
+    let heat = ev.cond.map(|c| (c, &cols.temp[..np]));
+    // all the lanes (not only the `n` filled): the masked lane index needs no check
+    let conducting = &mut b.conducting;
     for (l, &k) in pos.iter().enumerate() {
         let k = k as usize;
         let [i, j] = pairs[k];
@@ -272,8 +290,7 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         a.wjx[l] = wj[0];
         a.wjy[l] = wj[1];
         a.wjz[l] = wj[2];
-        if with_history {
-            let h = hist[k];
+        if let Some(h) = hist.get(k) {
             a.sx[l] = h[0];
             a.sy[l] = h[1];
             a.sz[l] = h[2];
@@ -281,27 +298,20 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         if !uniform {
             batch::set_coefficients(a, l, ev.mat, cols.kind[i] - 1, cols.kind[j] - 1);
         }
-    }
-    let Some(c) = ev.cond else {
-        b.conducting[..n].fill(false);
-        return;
-    };
-    let temp = &cols.temp[..np];
-    let conducting = &mut b.conducting[..n];
-    for (l, &k) in pos.iter().enumerate() {
-        let [i, j] = pairs[k as usize];
-        let (i, j) = (i as usize, j as usize);
-        assert!(i < np && j < np, "pair ({i}, {j}) out of range");
-        let l = l & (LANES - 1);
-        conducting[l] = ALL_CONDUCT || (cols.mask[i] | cols.mask[j]) & c.group != 0;
-        a.dtemp[l] = temp[j] - temp[i];
-        if !uniform {
-            let t = (cols.kind[i] - 1) * c.ntypes + (cols.kind[j] - 1);
-            a.factor[l] = b.factors[t];
-            if let Some(f) = &c.area_factor {
-                a.area_factor[l] = f[t];
+        if let Some((c, temp)) = heat {
+            conducting[l] = ALL_CONDUCT || (cols.mask[i] | cols.mask[j]) & c.group != 0;
+            a.dtemp[l] = temp[j] - temp[i];
+            if !uniform {
+                let t = (cols.kind[i] - 1) * c.ntypes + (cols.kind[j] - 1);
+                a.factor[l] = b.factors[t];
+                if let Some(f) = &c.area_factor {
+                    a.area_factor[l] = f[t];
+                }
             }
         }
+    }
+    if heat.is_none() {
+        conducting[..n].fill(false);
     }
 }
 
@@ -321,15 +331,19 @@ fn scatter(
         inputs: &b.inputs,
         outputs: &b.outputs,
         pos: &b.pos[..b.n],
-        conducting: &b.conducting[..b.n],
+        conducting: &b.conducting,
     };
-    if write {
+    // the batched kernel writes history only with three values per pair (see
+    // Kernel::choose)
+    if write && hl == 3 {
+        let hist = hist.as_chunks_mut::<3>().0;
         for (l, &k) in lanes.pos.iter().enumerate() {
-            let k = k as usize;
-            let h = &mut hist[k * hl..k * hl + 3];
-            h[0] = lanes.outputs.sx[l];
-            h[1] = lanes.outputs.sy[l];
-            h[2] = lanes.outputs.sz[l];
+            let l = l & (LANES - 1);
+            hist[k as usize] = [
+                lanes.outputs.sx[l],
+                lanes.outputs.sy[l],
+                lanes.outputs.sz[l],
+            ];
         }
     }
     sink.take_lanes(pairs, &lanes);
@@ -340,9 +354,11 @@ fn scatter(
 pub(super) struct Lanes<'a> {
     pub inputs: &'a Inputs,
     pub outputs: &'a Outputs,
-    /// Index in the run of pairs of each lane's pair.
+    /// Index in the run of pairs of each lane's pair (one per filled lane).
     pub pos: &'a [u32],
-    pub conducting: &'a [bool],
+    /// Whether each lane's pair conducts (all the block's lanes: those past the filled ones
+    /// are never read; the whole array lets a masked lane index go unchecked).
+    pub conducting: &'a [bool; LANES],
 }
 
 impl Lanes<'_> {

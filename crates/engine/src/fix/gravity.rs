@@ -60,13 +60,18 @@ impl Fix for Gravity {
         let tasks = range_tasks(&mut p.f, &bounds);
         let (mask, rmass) = (&p.mask, &p.rmass);
         w.workers.run(tasks, |(f, r)| {
-            for ((f, &mask), &m) in f.iter_mut().zip(&mask[r.clone()]).zip(&rmass[r]) {
-                if mask & g != 0 {
-                    for d in 0..3 {
-                        f[d] += m * acc[d];
+            crate::simd::widest(
+                #[inline(always)]
+                || {
+                    for ((f, &mask), &m) in f.iter_mut().zip(&mask[r.clone()]).zip(&rmass[r]) {
+                        if mask & g != 0 {
+                            for d in 0..3 {
+                                f[d] += m * acc[d];
+                            }
+                        }
                     }
-                }
-            }
+                },
+            );
         });
     }
     /// Potential energy of the group in the field, `-sum m (a . x)` (as LIGGGHTS reports it).

@@ -72,11 +72,16 @@ impl NveSphere {
                         .zip(&radius[r.clone()])
                         .zip(&mask[r]),
                 );
-            for ((((x, v), omega), (f, t)), ((&m, &r), &mask)) in rows {
-                if mask & s.group != 0 {
-                    s.particle(x, v, omega, f, t, m, r);
-                }
-            }
+            crate::simd::widest(
+                #[inline(always)]
+                || {
+                    for ((((x, v), omega), (f, t)), ((&m, &r), &mask)) in rows {
+                        if mask & s.group != 0 {
+                            s.particle(x, v, omega, f, t, m, r);
+                        }
+                    }
+                },
+            );
         });
     }
 }

@@ -214,10 +214,15 @@ impl Neighbor {
 /// a plain search.
 fn moved_beyond(x: &[[f64; 3]], x0: &[[f64; 3]], trigger: f64) -> bool {
     const CHUNK: usize = 256;
-    x.chunks(CHUNK).zip(x0.chunks(CHUNK)).any(|(x, x0)| {
-        x.iter().zip(x0).fold(false, |moved, (x, x0)| {
-            let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
-            moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
-        })
-    })
+    crate::simd::widest(
+        #[inline(always)]
+        || {
+            x.chunks(CHUNK).zip(x0.chunks(CHUNK)).any(|(x, x0)| {
+                x.iter().zip(x0).fold(false, |moved, (x, x0)| {
+                    let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+                    moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
+                })
+            })
+        },
+    )
 }

@@ -406,9 +406,12 @@ impl WallGran {
                 c.wall_data[k] += hc;
             }
         }
+        // the particle's two rows taken once (indexed inside the loop, the columns were
+        // looked up and checked again for every component)
+        let (f, tq) = (&mut t.cols.f[k], &mut t.cols.torque[k]);
         for d in 0..3 {
-            t.cols.f[k][d] += force[d];
-            t.cols.torque[k][d] += torque[d];
+            f[d] += force[d];
+            tq[d] += torque[d];
         }
         t.force[n] = force;
     }
