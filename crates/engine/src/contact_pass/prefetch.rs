@@ -10,15 +10,21 @@
 /// How many pairs ahead of the one being tested the hints are issued.
 pub(super) const DISTANCE: usize = 64;
 
-/// Hint that `column[index]` will be read soon (nothing when `index` is out of range).
+/// Hint that `column[index]` will be read soon (`index` may be out of range: a hint for an
+/// address outside the column, or outside memory, is dropped by the CPU).
+///
+/// No bounds check: a prefetch hint reads nothing in the program's terms and cannot
+/// fault, so the address is only computed (a check for every hint, with its branch, cost
+/// three instructions each, nine hints per wall contact).
 #[inline(always)]
 pub(crate) fn prefetch<T>(column: &[T], index: usize) {
     #[cfg(target_arch = "x86_64")]
-    if let Some(value) = column.get(index) {
+    {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        // SAFETY: a prefetch hint reads nothing and cannot fault; the pointer is to a
-        // live element anyway
-        unsafe { _mm_prefetch::<_MM_HINT_T0>((value as *const T).cast::<i8>()) };
+        // `wrapping_add` computes the address without claiming it points into the column
+        let at = column.as_ptr().wrapping_add(index).cast::<i8>();
+        // SAFETY: prefetching is a hint: it dereferences nothing, whatever the address
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(at) };
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (column, index);
