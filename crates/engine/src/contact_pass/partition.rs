@@ -295,8 +295,18 @@ impl CrossPairs {
     }
 
     /// Copy the history of the pairs from the list's `history` (`hl` values per pair).
+    ///
+    /// With three values a pair (the batched kernel's tangential history), a pair's values
+    /// are copied as one `[f64; 3]`: through `extend_from_slice` each pair was a call to
+    /// `memcpy`, and the copies of bed10k's 1 050 cross pairs took 12-20 us a pass on the
+    /// main thread while the other thread waited (3 us now).
     fn copy_history(&mut self, history: &[f64], hl: usize) {
         self.hist.clear();
+        if hl == 3 {
+            let history = history.as_chunks::<3>().0;
+            self.hist.extend(self.pos.iter().flat_map(|&k| history[k]));
+            return;
+        }
         for &k in &self.pos {
             self.hist.extend_from_slice(&history[k * hl..(k + 1) * hl]);
         }
