@@ -28,7 +28,16 @@ pub struct Workers {
     pool: Option<Arc<rayon::ThreadPool>>,
     /// The slot of the second task, with two threads.
     handoff: Arc<handoff::Handoff>,
+    /// Nanoseconds the per-particle loops on the contact pass's ranges took on each range
+    /// since the pass's balance last looked ([`Workers::run_ranges`]).
+    range_busy: Arc<Vec<RangeBusy>>,
 }
+
+/// One range's account of [`Workers::range_busy`], on two cache lines of its own (each
+/// thread adds to its range's after every loop).
+#[repr(align(128))]
+#[derive(Default)]
+struct RangeBusy(AtomicU64);
 
 impl std::fmt::Debug for Workers {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -52,7 +61,40 @@ impl Workers {
             threads,
             pool,
             handoff: Arc::new(handoff::Handoff::new()),
+            range_busy: Arc::new((0..threads).map(|_| RangeBusy::default()).collect()),
         }
+    }
+
+    /// [`Workers::run`] for a per-particle loop on the contact pass's ranges, task `t` on
+    /// range `t` (`on_pass_ranges` false: a plain [`Workers::run`]). Each task's time is
+    /// added to its range's account, which the pass's balance reads
+    /// ([`Workers::take_range_busy`]): the pass's cut then evens out the threads' whole
+    /// step, not only their pass (the particles of one range may cost more per pair, and
+    /// these loops cost per particle).
+    pub fn run_ranges<T: Send>(&self, on_pass_ranges: bool, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+        if !on_pass_ranges || tasks.len() < 2 || tasks.len() > self.range_busy.len() {
+            return self.run(tasks, job);
+        }
+        let busy = &self.range_busy;
+        let tasks: Vec<(usize, T)> = tasks.into_iter().enumerate().collect();
+        self.run(tasks, |(t, task)| {
+            let start = Instant::now();
+            job(task);
+            let ns = u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX);
+            busy[t].0.fetch_add(ns, Ordering::Relaxed);
+        });
+    }
+
+    /// The time [`Workers::run_ranges`] spent on each of the first `n` ranges since the
+    /// last call, in nanoseconds (and zero from now on).
+    pub fn take_range_busy(&self, n: usize) -> Vec<u64> {
+        (0..n)
+            .map(|t| {
+                self.range_busy
+                    .get(t)
+                    .map_or(0, |b| b.0.swap(0, Ordering::Relaxed))
+            })
+            .collect()
     }
 
     /// Number of threads, the calling one included.
@@ -255,6 +297,29 @@ fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn loops_on_the_pass_ranges_are_counted_per_range_until_taken() {
+        let workers = Workers::new(2);
+        let spin = |us: u64| {
+            let start = Instant::now();
+            while start.elapsed() < Duration::from_micros(us) {
+                std::hint::spin_loop();
+            }
+        };
+        // not on the pass's ranges: nothing counted
+        workers.run_ranges(false, vec![200u64, 200], spin);
+        assert_eq!(workers.take_range_busy(2), [0, 0]);
+        // task t on range t: at least the time each task spun
+        workers.run_ranges(true, vec![300u64, 1000], spin);
+        workers.run_ranges(true, vec![300u64, 1000], spin);
+        let busy = workers.take_range_busy(2);
+        assert!(busy[0] >= 600_000 && busy[1] >= 2_000_000, "{busy:?}");
+        assert_eq!(workers.take_range_busy(2), [0, 0], "taking starts over");
+        // one task (one thread's worth of work): nothing to balance, nothing counted
+        workers.run_ranges(true, vec![100u64], spin);
+        assert_eq!(workers.take_range_busy(3), [0, 0, 0]);
+    }
 
     #[test]
     fn every_task_runs_once_on_any_thread_count() {

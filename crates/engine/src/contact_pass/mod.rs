@@ -346,7 +346,7 @@ fn compute_with(
         let out = Accumulator::new(&mut f, &mut torque, heat.as_mut());
         if threads > 1 {
             let part = &mut scratch.partition;
-            part.update(w.neighbor.builds, &list.pairs, p.len(), threads);
+            part.update(w.neighbor.builds, &list.pairs, p.len(), threads, &w.workers);
             partition::run(
                 &ev,
                 kernel,

@@ -75,13 +75,24 @@ pub(super) struct Partition {
 
 impl Partition {
     /// Make the partition for `pairs` over `nparticles` particles and `threads` threads,
-    /// unless the current one was made for the same list.
-    pub fn update(&mut self, builds: u64, pairs: &[[u32; 2]], nparticles: usize, threads: usize) {
+    /// unless the current one was made for the same list. The balance counts the time of
+    /// the per-particle loops on `workers` that ran on the pass's ranges too
+    /// ([`Workers::run_ranges`]).
+    pub fn update(
+        &mut self,
+        builds: u64,
+        pairs: &[[u32; 2]],
+        nparticles: usize,
+        threads: usize,
+        workers: &Workers,
+    ) {
         let stamp = (builds, pairs.len(), nparticles, threads);
         if self.shares.len() != threads {
             self.start_from(vec![1.0 / threads as f64; threads]);
+            // what the loops took on the ranges of another partition
+            workers.take_range_busy(threads);
         }
-        let moved = self.rebalance();
+        let moved = self.rebalance(workers);
         if self.stamp == stamp && !self.bounds.is_empty() && !moved {
             return;
         }
@@ -154,18 +165,26 @@ impl Partition {
     }
 
     /// Every [`REBALANCE`] passes: make each thread's share proportional to its measured
-    /// speed (pairs per second) over those passes; true when a cut moves by more than
-    /// [`MIN_SHIFT`] of the list (the partition must then be rebuilt).
-    fn rebalance(&mut self) -> bool {
+    /// speed over those passes, its pairs over its time in the passes and in the
+    /// per-particle loops on its range (`workers`' account); true when a cut moves by more
+    /// than [`MIN_SHIFT`] of the list (the partition must then be rebuilt).
+    ///
+    /// With the loops counted, the cut evens out the threads' time over the whole step: on
+    /// bed10k the first range's pairs cost 39-42 ns, the second's 44-51 ns, so a cut by the
+    /// pass alone gave the first range 55-64 % of the particles, and the loops (half kicks,
+    /// gravity, walls, temperatures, the rebuild check) ran about 16 % longer on its thread.
+    fn rebalance(&mut self, workers: &Workers) -> bool {
         self.passes += 1;
         if self.passes < REBALANCE || self.segments.len() != self.shares.len() + 1 {
             return false;
         }
         self.passes = 0;
+        let loops = workers.take_range_busy(self.busy.len());
         let busy: Vec<f64> = self
             .busy
             .iter()
-            .map(|b| b.swap(0, Ordering::Relaxed) as f64)
+            .zip(loops)
+            .map(|(b, l)| b.swap(0, Ordering::Relaxed).saturating_add(l) as f64)
             .collect();
         let speed: Vec<f64> = self
             .segments
