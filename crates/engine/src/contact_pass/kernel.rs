@@ -151,8 +151,8 @@ pub(super) fn run(
                     }
                 };
             }
-            // the pairs with one `DISTANCE` pairs after them, walked together with that one
-            // (no check per pair for the end of the list), then the last `DISTANCE`
+            // the pairs that have a pair `DISTANCE` places after them, walked together with
+            // that one (no check per pair for the end of the list), then the last `DISTANCE`
             let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
             let (hinted, last) = pairs.split_at(ahead.len());
             for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
