@@ -345,11 +345,7 @@ pub fn evaluate(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
         || evaluate_lanes(p, a, o),
     );
     if p.model.has_history() {
-        for l in 0..n {
-            if o.sliding[l] != 0.0 {
-                o.finish_sliding(l, p.update_history);
-            }
-        }
+        o.finish_sliding_lanes(n, p.update_history);
     }
 }
 
@@ -361,11 +357,7 @@ pub fn evaluate_walls(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
         || forces_of::<true>(p, a, o),
     );
     if p.model.has_history() {
-        for l in 0..n {
-            if o.sliding[l] != 0.0 {
-                o.finish_sliding(l, p.update_history);
-            }
-        }
+        o.finish_sliding_lanes(n, p.update_history);
     }
 }
 
@@ -700,6 +692,33 @@ impl Outputs {
         self.tjx[l] = 0.0 + -crj * torx;
         self.tjy[l] = 0.0 + -crj * tory;
         self.tjz[l] = 0.0 + -crj * torz;
+    }
+
+    /// [`Outputs::finish_sliding`] for every sliding lane of the first `n`, in lane order.
+    ///
+    /// Few lanes slide (one in 25 in the 10k benchmark bed): the lanes' flags are turned
+    /// into one bit per lane in vector registers (`simd::widest`), and only the set bits
+    /// are visited (a test and a branch for each lane were 2 % of the step's instructions).
+    pub fn finish_sliding_lanes(&mut self, n: usize, update_history: bool) {
+        const _: () = assert!(LANES <= 64);
+        let sliding = &self.sliding;
+        let mut mask = crate::simd::widest(
+            #[inline(always)]
+            || {
+                sliding
+                    .iter()
+                    .enumerate()
+                    .fold(0u64, |m, (l, &s)| m | (u64::from(s != 0.0) << l))
+            },
+        );
+        if n < 64 {
+            mask &= (1u64 << n) - 1;
+        }
+        while mask != 0 {
+            let l = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            self.finish_sliding(l, update_history);
+        }
     }
 
     /// Finish a sliding lane (tangential history): the tangential force is cut back to
