@@ -66,13 +66,12 @@ impl Workers {
     }
 
     /// [`Workers::run`] for a per-particle loop on the contact pass's ranges, task `t` on
-    /// range `t` (`on_pass_ranges` false: a plain [`Workers::run`]). Each task's time is
-    /// added to its range's account, which the pass's balance reads
-    /// ([`Workers::take_range_busy`]): the pass's cut then evens out the threads' whole
-    /// step, not only their pass (the particles of one range may cost more per pair, and
-    /// these loops cost per particle).
-    pub fn run_ranges<T: Send>(&self, on_pass_ranges: bool, tasks: Vec<T>, job: impl Fn(T) + Sync) {
-        if !on_pass_ranges || tasks.len() < 2 || tasks.len() > self.range_busy.len() {
+    /// range `t`. Each task's time is added to its range's account, which the pass's
+    /// balance reads ([`Workers::take_range_busy`]): the pass's cut then evens out the
+    /// threads' whole step, not only their pass (the particles of one range may cost more
+    /// per pair, and these loops cost per particle).
+    pub fn run_ranges<T: Send>(&self, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+        if tasks.len() < 2 || tasks.len() > self.range_busy.len() {
             return self.run(tasks, job);
         }
         let busy = &self.range_busy;
@@ -307,17 +306,17 @@ mod tests {
                 std::hint::spin_loop();
             }
         };
-        // not on the pass's ranges: nothing counted
-        workers.run_ranges(false, vec![200u64, 200], spin);
+        // a plain call: nothing counted
+        workers.run(vec![200u64, 200], spin);
         assert_eq!(workers.take_range_busy(2), [0, 0]);
         // task t on range t: at least the time each task spun
-        workers.run_ranges(true, vec![300u64, 1000], spin);
-        workers.run_ranges(true, vec![300u64, 1000], spin);
+        workers.run_ranges(vec![300u64, 1000], spin);
+        workers.run_ranges(vec![300u64, 1000], spin);
         let busy = workers.take_range_busy(2);
         assert!(busy[0] >= 600_000 && busy[1] >= 2_000_000, "{busy:?}");
         assert_eq!(workers.take_range_busy(2), [0, 0], "taking starts over");
         // one task (one thread's worth of work): nothing to balance, nothing counted
-        workers.run_ranges(true, vec![100u64], spin);
+        workers.run_ranges(vec![100u64], spin);
         assert_eq!(workers.take_range_busy(3), [0, 0, 0]);
     }
 

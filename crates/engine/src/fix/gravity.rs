@@ -59,7 +59,7 @@ impl Fix for Gravity {
         let bounds = range_bounds(&w.ranges, p.nlocal);
         let tasks = range_tasks(&mut p.f, &bounds);
         let (mask, rmass) = (&p.mask, &p.rmass);
-        w.workers.run_ranges(true, tasks, |(f, r)| {
+        w.workers.run_ranges(tasks, |(f, r)| {
             crate::simd::widest(
                 #[inline(always)]
                 || {

@@ -390,7 +390,7 @@ pub fn integrate_temperature(w: &mut World, group: u32, capacity: &[f64], cols: 
     let (flux, source) = (p.values(cols.flux), p.values(cols.source));
     let (mask, kind, rmass) = (&p.mask, &p.kind, &p.rmass);
     // each thread its range of particles (each is updated on its own)
-    w.workers.run_ranges(true, tasks, |(temp, r)| {
+    w.workers.run_ranges(tasks, |(temp, r)| {
         let c = TempColumns {
             flux: &flux[r.clone()],
             source: &source[r.clone()],

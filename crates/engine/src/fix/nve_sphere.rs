@@ -60,7 +60,7 @@ impl NveSphere {
             .map(|(((x, r), v), omega)| (x, v, omega, r))
             .collect();
         let (f, torque, rmass, radius, mask) = (&p.f, &p.torque, &p.rmass, &p.radius, &p.mask);
-        w.workers.run_ranges(true, tasks, |(x, v, omega, r)| {
+        w.workers.run_ranges(tasks, |(x, v, omega, r)| {
             let rows = x
                 .iter_mut()
                 .zip(v.iter_mut())

@@ -108,7 +108,7 @@ impl Neighbor {
         let found: Vec<AtomicBool> = (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
         let tasks: Vec<_> = found.iter().zip(bounds.windows(2)).collect();
         let (x, x0) = (&p.x[..n], &self.x_at_build[..n]);
-        workers.run_ranges(true, tasks, |(found, r)| {
+        workers.run_ranges(tasks, |(found, r)| {
             let range = r[0]..r[1];
             let moved = moved_beyond(&x[range.clone()], &x0[range], trigger);
             found.store(moved, Ordering::Relaxed);

@@ -191,20 +191,26 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
             .zip(lanes.iter_mut())
             .collect();
         let (walls, steps) = (&walls, &steps);
+        let job = |((mut cols, shares), lanes): (
+            (RangeColumns<'_>, Vec<WallShare<'_>>),
+            &mut WallLanes,
+        )| {
+            for (k, (near, hist, force)) in shares.into_iter().enumerate() {
+                let task = WallTask {
+                    near,
+                    hist,
+                    force,
+                    cols: &mut cols,
+                };
+                walls[k].contacts(&steps[k], task, lanes);
+            }
+        };
         // on the pass's ranges, the walls' time counts in the pass's balance
-        let on_pass = bounds == pass;
-        w.workers
-            .run_ranges(on_pass, tasks, |((mut cols, shares), lanes)| {
-                for (k, (near, hist, force)) in shares.into_iter().enumerate() {
-                    let task = WallTask {
-                        near,
-                        hist,
-                        force,
-                        cols: &mut cols,
-                    };
-                    walls[k].contacts(&steps[k], task, lanes);
-                }
-            });
+        if bounds == pass {
+            w.workers.run_ranges(tasks, job);
+        } else {
+            w.workers.run(tasks, job);
+        }
     }
     let p = &mut w.particles;
     p.f = f;
