@@ -56,7 +56,7 @@ pub fn history_len(sim: &Simulation) -> usize {
 pub fn rebuild_neighbor_list(sim: &mut Simulation) {
     let hl = history_len(sim);
     let w = &mut sim.world;
-    w.neighbor.build(w.step, &w.particles, hl);
+    w.neighbor.build(w.step, &w.particles, hl, &w.workers);
 }
 
 /// Clear forces and torques, then one contact pass (forces, torques, heat)

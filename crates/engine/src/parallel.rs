@@ -15,10 +15,21 @@
 
 mod handoff;
 
+use smallvec::SmallVec;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+/// Up to this many threads, the per-thread lists a step makes (tasks, range bounds,
+/// columns cut at them) stay on the stack: the step allocates nothing.
+pub const STACK_THREADS: usize = 8;
+
+/// One value per thread or range: a task, a range's slice of a column.
+pub type PerThread<T> = SmallVec<[T; STACK_THREADS]>;
+
+/// Range bounds, one more than the ranges.
+pub type Bounds = SmallVec<[usize; STACK_THREADS + 1]>;
 
 /// The threads of a run: the calling thread and `threads - 1` pool workers.
 #[derive(Clone)]
@@ -70,13 +81,18 @@ impl Workers {
     /// balance reads ([`Workers::take_range_busy`]): the pass's cut then evens out the
     /// threads' whole step, not only their pass (the particles of one range may cost more
     /// per pair, and these loops cost per particle).
-    pub fn run_ranges<T: Send>(&self, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+    pub fn run_ranges<I>(&self, tasks: I, job: impl Fn(I::Item) + Sync)
+    where
+        I: IntoIterator,
+        I::IntoIter: ExactSizeIterator,
+        I::Item: Send,
+    {
+        let tasks = tasks.into_iter();
         if tasks.len() < 2 || tasks.len() > self.range_busy.len() {
             return self.run(tasks, job);
         }
         let busy = &self.range_busy;
-        let tasks: Vec<(usize, T)> = tasks.into_iter().enumerate().collect();
-        self.run(tasks, |(t, task)| {
+        self.run(tasks.enumerate(), |(t, task)| {
             let start = Instant::now();
             job(task);
             let ns = u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX);
@@ -86,7 +102,7 @@ impl Workers {
 
     /// The time [`Workers::run_ranges`] spent on each of the first `n` ranges since the
     /// last call, in nanoseconds (and zero from now on).
-    pub fn take_range_busy(&self, n: usize) -> Vec<u64> {
+    pub fn take_range_busy(&self, n: usize) -> PerThread<u64> {
         (0..n)
             .map(|t| {
                 self.range_busy
@@ -103,33 +119,51 @@ impl Workers {
 
     /// Run `job` on every task, at most [`Workers::threads`] of them: the first on this
     /// thread, the others on the workers; return when all are done.
-    pub fn run<T: Send>(&self, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+    ///
+    /// The tasks come as any iterator that knows its length (a [`PerThread`] list, or
+    /// lists zipped together): nothing is collected on the way.
+    pub fn run<I>(&self, tasks: I, job: impl Fn(I::Item) + Sync)
+    where
+        I: IntoIterator,
+        I::IntoIter: ExactSizeIterator,
+        I::Item: Send,
+    {
+        let mut tasks = tasks.into_iter();
         debug_assert!(tasks.len() <= self.threads);
         match &self.pool {
             Some(pool) if tasks.len() == 2 && self.threads == 2 => {
-                let Ok([first, second]) = <[T; 2]>::try_from(tasks) else {
+                let (Some(first), Some(second)) = (tasks.next(), tasks.next()) else {
                     unreachable!("the guard checked for two tasks");
                 };
                 // another call using the slot at the same time (a task calling `run`):
                 // that one goes through a scope
                 if let Err((first, second)) = self.handoff.run_two(pool, first, second, &job) {
-                    in_parallel(pool, vec![first, second], job);
+                    in_parallel(pool, [first, second].into_iter(), job);
                 }
             }
             Some(pool) if tasks.len() > 1 => in_parallel(pool, tasks, job),
-            _ => tasks.into_iter().for_each(job),
+            _ => tasks.for_each(job),
         }
     }
 }
 
+/// How many times, so far in this process, a two-thread run's worker was started: on
+/// the first call, and again after it went idle (no call for [`KEEP_WARM`]). Each start
+/// hands rayon a job, which is one allocation; otherwise runs on one or two threads
+/// allocate nothing in a step that neither rebuilds the neighbor list nor writes output
+/// (more threads go through a rayon scope, which allocates its jobs).
+pub fn worker_starts() -> u64 {
+    handoff::SERVER_STARTS.load(Ordering::Relaxed)
+}
+
 /// Cut `0..n` at `bounds` (increasing, from 0; the last bound is taken as `n`), into the
 /// ranges' lengths: `bounds` clamped to `n`, or one range when `bounds` does not fit.
-pub fn range_bounds(bounds: &[usize], n: usize) -> Vec<usize> {
+pub fn range_bounds(bounds: &[usize], n: usize) -> Bounds {
     let fits = bounds.len() >= 2 && bounds[0] == 0 && bounds.windows(2).all(|w| w[0] <= w[1]);
     if !fits {
-        return vec![0, n];
+        return smallvec::smallvec![0, n];
     }
-    let mut b: Vec<usize> = bounds.iter().map(|&x| x.min(n)).collect();
+    let mut b: Bounds = bounds.iter().map(|&x| x.min(n)).collect();
     if let Some(last) = b.last_mut() {
         *last = n;
     }
@@ -141,8 +175,8 @@ pub fn split_at_bounds<'a, T>(
     mut s: &'a mut [T],
     width: usize,
     bounds: &[usize],
-) -> Vec<&'a mut [T]> {
-    let mut parts = Vec::with_capacity(bounds.len().saturating_sub(1));
+) -> PerThread<&'a mut [T]> {
+    let mut parts = PerThread::with_capacity(bounds.len().saturating_sub(1));
     for w in bounds.windows(2) {
         let (a, b) = std::mem::take(&mut s).split_at_mut((w[1] - w[0]) * width);
         parts.push(a);
@@ -153,7 +187,10 @@ pub fn split_at_bounds<'a, T>(
 
 /// One task per range for a per-particle loop over `s` (one value per particle): the
 /// range's values and its particle indices.
-pub fn range_tasks<'a, T>(s: &'a mut [T], bounds: &[usize]) -> Vec<(&'a mut [T], Range<usize>)> {
+pub fn range_tasks<'a, T>(
+    s: &'a mut [T],
+    bounds: &[usize],
+) -> PerThread<(&'a mut [T], Range<usize>)> {
     split_at_bounds(s, 1, bounds)
         .into_iter()
         .zip(bounds.windows(2))
@@ -248,12 +285,16 @@ impl Drop for CountOnDrop<'_> {
 }
 
 /// [`Workers::run`] with a pool.
-fn in_parallel<T: Send>(pool: &rayon::ThreadPool, tasks: Vec<T>, job: impl Fn(T) + Sync) {
+fn in_parallel<T: Send>(
+    pool: &rayon::ThreadPool,
+    tasks: impl Iterator<Item = T>,
+    job: impl Fn(T) + Sync,
+) {
     let call = CALLS.fetch_add(1, Ordering::SeqCst) + 1;
     // called from one of the pool's own threads (a task calling `run`), the scope's own wait
     // must run the spawned tasks: spinning here would keep them from that thread
     let on_pool = pool.current_thread_index().is_some();
-    let mut all = tasks.into_iter();
+    let mut all = tasks;
     let first = all.next();
     let done = AtomicUsize::new(0);
     let mut spawned = 0;
@@ -308,16 +349,20 @@ mod tests {
         };
         // a plain call: nothing counted
         workers.run(vec![200u64, 200], spin);
-        assert_eq!(workers.take_range_busy(2), [0, 0]);
+        assert_eq!(workers.take_range_busy(2).to_vec(), [0, 0]);
         // task t on range t: at least the time each task spun
         workers.run_ranges(vec![300u64, 1000], spin);
         workers.run_ranges(vec![300u64, 1000], spin);
-        let busy = workers.take_range_busy(2);
+        let busy = workers.take_range_busy(2).to_vec();
         assert!(busy[0] >= 600_000 && busy[1] >= 2_000_000, "{busy:?}");
-        assert_eq!(workers.take_range_busy(2), [0, 0], "taking starts over");
+        assert_eq!(
+            workers.take_range_busy(2).to_vec(),
+            [0, 0],
+            "taking starts over"
+        );
         // one task (one thread's worth of work): nothing to balance, nothing counted
         workers.run_ranges(vec![100u64], spin);
-        assert_eq!(workers.take_range_busy(3), [0, 0, 0]);
+        assert_eq!(workers.take_range_busy(3).to_vec(), [0, 0, 0]);
     }
 
     #[test]
@@ -326,7 +371,7 @@ mod tests {
             let w = Workers::new(threads);
             let hits: Vec<AtomicUsize> = (0..threads).map(|_| AtomicUsize::new(0)).collect();
             for _ in 0..50 {
-                w.run((0..threads).collect(), |t| {
+                w.run(0..threads, |t| {
                     hits[t].fetch_add(1, Ordering::Relaxed);
                 });
             }
@@ -451,10 +496,10 @@ mod tests {
 
     #[test]
     fn range_bounds_clamp_or_fall_back_to_one_range() {
-        assert_eq!(range_bounds(&[0, 5, 10], 8), vec![0, 5, 8]);
-        assert_eq!(range_bounds(&[0, 5, 10], 12), vec![0, 5, 12]);
-        assert_eq!(range_bounds(&[], 7), vec![0, 7]);
-        assert_eq!(range_bounds(&[2, 5], 7), vec![0, 7]);
+        assert_eq!(range_bounds(&[0, 5, 10], 8).to_vec(), vec![0, 5, 8]);
+        assert_eq!(range_bounds(&[0, 5, 10], 12).to_vec(), vec![0, 5, 12]);
+        assert_eq!(range_bounds(&[], 7).to_vec(), vec![0, 7]);
+        assert_eq!(range_bounds(&[2, 5], 7).to_vec(), vec![0, 7]);
         let mut v: Vec<u32> = (0..12).collect();
         let parts = split_at_bounds(&mut v, 2, &[0, 1, 6]);
         assert_eq!(

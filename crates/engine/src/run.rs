@@ -113,7 +113,7 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
     }
     w.domain.make_ghosts(&mut w.particles, cutoff);
     let step = w.step;
-    w.neighbor.build(step, &w.particles, hl);
+    w.neighbor.build(step, &w.particles, hl, &w.workers);
     w.timers.add(Part::Neighbor, t);
     Ok(())
 }
@@ -218,7 +218,7 @@ pub(crate) fn post_force(sim: &mut Simulation) {
             end += 1;
         }
         if end > k {
-            let mut walls: Vec<_> = fixes[k..end]
+            let mut walls: crate::fix::wall_gran::PerWall<_> = fixes[k..end]
                 .iter_mut()
                 .filter_map(|f| f.as_wall_gran())
                 .collect();

@@ -5,7 +5,7 @@ use super::batch::LANES;
 use super::kernel::Lanes;
 use super::prefetch::prefetch;
 use super::PairResult;
-use crate::parallel::split_at_bounds as split;
+use crate::parallel::{split_at_bounds as split, PerThread};
 use crate::particles::{Particles, PropId};
 
 /// The per-particle heat columns the pass writes (None: not summed in this pass, left as
@@ -124,12 +124,12 @@ impl<'a> Accumulator<'a> {
     }
 
     /// One accumulator per range `bounds[t]..bounds[t + 1]` (`bounds` runs from 0 to all particles).
-    pub fn split(self, bounds: &[usize]) -> Vec<Accumulator<'a>> {
+    pub fn split(self, bounds: &[usize]) -> PerThread<Accumulator<'a>> {
         debug_assert_eq!((bounds[0], *bounds.last().unwrap_or(&0)), (0, self.hi));
         let n = bounds.len() - 1;
         let f = split(self.f, 1, bounds);
         let torque = split(self.torque, 1, bounds);
-        let mut heat: Vec<Option<HeatSlices<'a>>> = match self.heat {
+        let mut heat: PerThread<Option<HeatSlices<'a>>> = match self.heat {
             None => (0..n).map(|_| None).collect(),
             Some(h) => {
                 let on = h.on;

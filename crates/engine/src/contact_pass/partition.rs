@@ -42,7 +42,7 @@
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
 use super::PairEval;
-use crate::parallel::Workers;
+use crate::parallel::{PerThread, Workers};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -180,13 +180,13 @@ impl Partition {
         }
         self.passes = 0;
         let loops = workers.take_range_busy(self.busy.len());
-        let busy: Vec<f64> = self
+        let busy: PerThread<f64> = self
             .busy
             .iter()
             .zip(loops)
             .map(|(b, l)| b.swap(0, Ordering::Relaxed).saturating_add(l) as f64)
             .collect();
-        let speed: Vec<f64> = self
+        let speed: PerThread<f64> = self
             .segments
             .windows(2)
             .zip(&busy)
@@ -199,9 +199,9 @@ impl Partition {
         // no thread's share drops below a tenth of an equal one (a thread that got no
         // pairs would measure no speed, and never get pairs back)
         let floor = 0.1 / speed.len() as f64;
-        let new: Vec<f64> = speed.iter().map(|v| (v / total).max(floor)).collect();
+        let new: PerThread<f64> = speed.iter().map(|v| (v / total).max(floor)).collect();
         let sum: f64 = new.iter().sum();
-        let new: Vec<f64> = new.iter().map(|v| v / sum).collect();
+        let new: PerThread<f64> = new.iter().map(|v| v / sum).collect();
         // the largest move of a cut: cumulative shares compared
         let (mut a, mut b, mut shift) = (0.0, 0.0, 0.0f64);
         for (o, n) in self.shares.iter().zip(&new) {
@@ -212,7 +212,8 @@ impl Partition {
         if shift <= MIN_SHIFT {
             return false;
         }
-        self.shares = new;
+        self.shares.clear();
+        self.shares.extend_from_slice(&new);
         true
     }
 }
@@ -237,7 +238,7 @@ pub(super) fn run(
     }
     let accs = out.split(&part.bounds);
     let mut hist_rest = history;
-    let mut tasks = Vec::with_capacity(blocks.len());
+    let mut tasks = PerThread::with_capacity(blocks.len());
     for (t, ((acc, block), (before, after))) in accs
         .into_iter()
         .zip(blocks.iter_mut())

@@ -53,12 +53,11 @@ impl NveSphere {
         let bounds = range_bounds(&w.ranges, p.nlocal);
         let v = split_at_bounds(&mut p.v, 1, &bounds);
         let omega = split_at_bounds(&mut p.omega, 1, &bounds);
-        let tasks: Vec<_> = range_tasks(&mut p.x, &bounds)
+        let tasks = range_tasks(&mut p.x, &bounds)
             .into_iter()
             .zip(v)
             .zip(omega)
-            .map(|(((x, r), v), omega)| (x, v, omega, r))
-            .collect();
+            .map(|(((x, r), v), omega)| (x, v, omega, r));
         let (f, torque, rmass, radius, mask) = (&p.f, &p.torque, &p.rmass, &p.radius, &p.mask);
         w.workers.run_ranges(tasks, |(x, v, omega, r)| {
             let rows = x

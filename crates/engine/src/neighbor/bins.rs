@@ -2,6 +2,7 @@
 //! every candidate pair lies in the same or an adjacent cell.
 
 use crate::particles::Particles;
+use std::ops::Range;
 
 /// Cells over the bounding box of all particles (local and ghost).
 #[derive(Clone, Debug, Default)]
@@ -13,6 +14,8 @@ pub struct Bins {
     start: Vec<usize>,
     members: Vec<u32>,
     cell_of: Vec<usize>,
+    /// The next free place of each cell while the members are filled in.
+    fill: Vec<usize>,
 }
 
 /// Cells are at least this wide relative to the cutoff; the grid is limited to this many cells.
@@ -62,18 +65,23 @@ impl Bins {
         for c in 0..ncell {
             self.start[c + 1] += self.start[c];
         }
-        let mut fill = self.start.clone();
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start);
         self.members.clear();
         self.members.resize(n, 0);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.members[fill[c]] = i as u32;
-            fill[c] += 1;
+            self.members[self.fill[c]] = i as u32;
+            self.fill[c] += 1;
         }
     }
 
+    /// The cell coordinate along `d`: `floor((x - lo) / width)` clamped to the grid. The
+    /// conversion truncates, which is the floor for the values at or above zero and
+    /// saturates to 0 below (as the clamp would): a call to `floor` is left out (it is not
+    /// an instruction without SSE4.1).
+    #[inline]
     fn coord(&self, x: &[f64; 3], d: usize) -> usize {
-        let k = ((x[d] - self.lo[d]) * self.inv).floor();
-        (k.max(0.0) as usize).min(self.dims[d] - 1)
+        (((x[d] - self.lo[d]) * self.inv) as usize).min(self.dims[d] - 1)
     }
 
     fn cell(&self, x: &[f64; 3]) -> usize {
@@ -81,27 +89,89 @@ impl Bins {
         (c * self.dims[1] + b) * self.dims[0] + a
     }
 
-    /// Call `f(i, j)` with `i < j` for every pair in the same or adjacent cells where
-    /// at least one of the two is a local particle.
-    pub fn for_each_candidate(&self, p: &Particles, mut f: impl FnMut(usize, usize)) {
-        let nl = p.nlocal;
-        for i in 0..nl {
-            let x = &p.x[i];
-            let (a, b, c) = (self.coord(x, 0), self.coord(x, 1), self.coord(x, 2));
-            for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[2] - 1) {
-                for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[1] - 1) {
-                    for cx in a.saturating_sub(1)..=(a + 1).min(self.dims[0] - 1) {
-                        let cell = (cz * self.dims[1] + cy) * self.dims[0] + cx;
-                        for &j in &self.members[self.start[cell]..self.start[cell + 1]] {
-                            let j = j as usize;
-                            // each local-local pair once (from the lower index); local-ghost from the local side
-                            if j > i {
-                                f(i, j);
-                            }
-                        }
+    /// The positions in [`Bins::members`] of the particles in the 27 cells around the
+    /// point `x` (its own and the adjacent ones, fewer at the grid's faces), as at most
+    /// nine runs: the cells of a row along x have consecutive indices, so each row of three
+    /// is one run. Fills `runs` from the start and returns how many it filled (written
+    /// into the caller's array: returned by value, the array was copied by `memcpy`).
+    #[inline]
+    pub fn stencil_runs(&self, x: &[f64; 3], runs: &mut [Range<usize>; 9]) -> usize {
+        let (a, b, c) = (self.coord(x, 0), self.coord(x, 1), self.coord(x, 2));
+        let (x0, x1) = (a.saturating_sub(1), (a + 1).min(self.dims[0] - 1));
+        let mut used = 0;
+        for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[2] - 1) {
+            for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[1] - 1) {
+                let row = (cz * self.dims[1] + cy) * self.dims[0];
+                runs[used] = self.start[row + x0]..self.start[row + x1 + 1];
+                used += 1;
+            }
+        }
+        used
+    }
+
+    /// The particle indices in cell order: the particles of cell `c` are
+    /// `members[start[c]..start[c + 1]]`, in index order.
+    pub fn members(&self) -> &[u32] {
+        &self.members
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::NewParticle;
+
+    #[test]
+    fn the_stencil_runs_hold_exactly_the_particles_of_the_adjacent_cells() {
+        // a 5 x 4 x 3 grid of unit cells, one particle near the middle of each cell and
+        // a second one in some
+        let mut p = Particles::default();
+        let mut k = 0;
+        for z in 0..3 {
+            for y in 0..4 {
+                for x in 0..5 {
+                    for extra in 0..1 + usize::from((x + y + z) % 3 == 0) {
+                        let at = [
+                            x as f64 + 0.5,
+                            y as f64 + 0.25 + 0.5 * extra as f64,
+                            z as f64 + 0.5,
+                        ];
+                        p.push_local(
+                            NewParticle {
+                                tag: k + 1,
+                                kind: 1,
+                                radius: 0.1,
+                                density: 1.0,
+                                x: at,
+                                v: [0.0; 3],
+                                omega: [0.0; 3],
+                            },
+                            1,
+                        );
+                        k += 1;
                     }
                 }
             }
+        }
+        let mut bins = Bins::default();
+        bins.setup(&p, 1.0);
+        let cell = |x: &[f64; 3]| [0, 1, 2].map(|d| x[d].floor() as i64);
+        for i in 0..p.len() {
+            let mut runs: [Range<usize>; 9] = Default::default();
+            let used = bins.stencil_runs(&p.x[i], &mut runs);
+            let mut got: Vec<usize> = runs[..used]
+                .iter()
+                .flat_map(|r| bins.members()[r.clone()].iter().map(|&j| j as usize))
+                .collect();
+            got.sort_unstable();
+            let ci = cell(&p.x[i]);
+            let want: Vec<usize> = (0..p.len())
+                .filter(|&j| {
+                    let cj = cell(&p.x[j]);
+                    (0..3).all(|d| (ci[d] - cj[d]).abs() <= 1)
+                })
+                .collect();
+            assert_eq!(got, want, "particle {i}");
         }
     }
 }

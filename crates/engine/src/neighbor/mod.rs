@@ -12,10 +12,12 @@
 //! pair's atom IDs, so it survives re-ordering and re-wrapping.
 
 pub mod bins;
+mod build;
+mod history;
 pub mod sort;
 
+use crate::parallel::Workers;
 use crate::particles::Particles;
-use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// `neighbor` and `neigh_modify` settings.
@@ -105,8 +107,9 @@ impl Neighbor {
         let trigger = 0.25 * s.skin * s.skin;
         let n = p.nlocal;
         let bounds = crate::parallel::range_bounds(ranges, n);
-        let found: Vec<AtomicBool> = (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
-        let tasks: Vec<_> = found.iter().zip(bounds.windows(2)).collect();
+        let found: crate::parallel::PerThread<AtomicBool> =
+            (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
+        let tasks = found.iter().zip(bounds.windows(2));
         let (x, x0) = (&p.x[..n], &self.x_at_build[..n]);
         workers.run_ranges(tasks, |(found, r)| {
             let range = r[0]..r[1];
@@ -126,85 +129,31 @@ impl Neighbor {
         2.0 * p.max_radius() + self.settings.skin
     }
 
-    /// Rebuild the list (ghosts must already exist), carrying contact history by atom IDs.
-    pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize) {
-        let old_keys = self.history_by_ids(hist_len);
-        let skin = self.settings.skin;
-        let mut pairs = std::mem::take(&mut self.list.pairs);
-        pairs.clear();
+    /// Rebuild the list (ghosts must already exist), carrying contact history by atom IDs
+    /// ([`build`]: the search, on `workers`; [`history`]: the carry).
+    pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize, workers: &Workers) {
         self.bins.setup(p, self.cutoff(p));
-        self.bins.for_each_candidate(p, |i, j| {
-            // i < j as indices; at least i is local
-            let (a, b) = if p.tag[i] < p.tag[j] { (i, j) } else { (j, i) };
-            let nl = p.nlocal;
-            if a >= nl {
-                return; // the lower ID is a ghost: the pair is kept on the other side
-            }
-            if p.tag[a] == p.tag[b] {
-                return; // an image of itself
-            }
-            let d = [
-                p.x[a][0] - p.x[b][0],
-                p.x[a][1] - p.x[b][1],
-                p.x[a][2] - p.x[b][2],
-            ];
-            let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            let cut = p.radius[a] + p.radius[b] + skin;
-            if rsq < cut * cut {
-                pairs.push([a as u32, b as u32]);
-            }
-        });
-        pairs.sort_unstable();
-        let mut history = vec![0.0; pairs.len() * hist_len];
-        if hist_len > 0 && !old_keys.is_empty() {
-            for (k, pr) in pairs.iter().enumerate() {
-                let (a, b) = (pr[0] as usize, pr[1] as usize);
-                let key = (p.tag[a], p.tag[b]);
-                // as LIGGGHTS 3.8.0: history survives a rebuild only for pairs touching now
-                let d = [
-                    p.x[a][0] - p.x[b][0],
-                    p.x[a][1] - p.x[b][1],
-                    p.x[a][2] - p.x[b][2],
-                ];
-                let radsum = p.radius[a] + p.radius[b];
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= radsum * radsum {
-                    continue;
-                }
-                if let Some(h) = old_keys.get(&key) {
-                    history[k * hist_len..(k + 1) * hist_len].copy_from_slice(h);
-                }
-            }
-        }
-        let ids = pairs
-            .iter()
-            .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]])
-            .collect();
-        self.list = PairList {
-            pairs,
-            history,
+        let old = history::OldPairs::index(&self.list, hist_len);
+        let found = build::find_pairs(
+            p,
+            &self.bins,
+            self.settings.skin,
+            old.as_ref(),
             hist_len,
-            ids,
+            workers,
+        );
+        drop(old);
+        self.list = PairList {
+            pairs: found.pairs,
+            history: found.history,
+            hist_len,
+            ids: found.ids,
         };
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&p.x[..p.nlocal]);
         self.last_build = step;
         self.builds += 1;
         self.force_rebuild = false;
-    }
-
-    /// Non-zero history of the current list, keyed by the pair's atom IDs.
-    fn history_by_ids(&self, hist_len: usize) -> HashMap<(i64, i64), Vec<f64>> {
-        let mut map = HashMap::new();
-        if hist_len == 0 || self.list.hist_len != hist_len {
-            return map;
-        }
-        for (k, id) in self.list.ids.iter().enumerate() {
-            let h = &self.list.history[k * hist_len..(k + 1) * hist_len];
-            if h.iter().any(|&v| v != 0.0) {
-                map.insert((id[0], id[1]), h.to_vec());
-            }
-        }
-        map
     }
 }
 
@@ -226,3 +175,6 @@ fn moved_beyond(x: &[[f64; 3]], x0: &[[f64; 3]], trigger: f64) -> bool {
         },
     )
 }
+
+#[cfg(test)]
+mod tests;

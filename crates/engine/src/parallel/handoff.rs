@@ -35,6 +35,10 @@ use std::time::Instant;
 pub(super) static EXIT_PAUSE_US: std::sync::atomic::AtomicU64 =
     std::sync::atomic::AtomicU64::new(0);
 
+/// Servers started so far, by all slots (see [`super::worker_starts`]).
+pub(super) static SERVER_STARTS: std::sync::atomic::AtomicU64 =
+    std::sync::atomic::AtomicU64::new(0);
+
 const EMPTY: u8 = 0;
 const POSTED: u8 = 1;
 const TAKEN: u8 = 2;
@@ -136,6 +140,7 @@ impl Handoff {
         self.state.store(POSTED, Ordering::SeqCst);
         if !self.serving.swap(true, Ordering::SeqCst) {
             let me = Arc::clone(self);
+            SERVER_STARTS.fetch_add(1, Ordering::Relaxed);
             pool.spawn(move || me.serve());
         }
         let mine = catch_unwind(AssertUnwindSafe(|| job(first)));

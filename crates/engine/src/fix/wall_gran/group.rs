@@ -28,9 +28,14 @@ use super::{batched_walls, WallGran};
 use crate::contact::MaterialTable;
 use crate::contact_pass::{WallBatch, WallLanes};
 use crate::heat::Conduction;
-use crate::parallel::split_at_bounds as split;
+use crate::parallel::{split_at_bounds as split, Bounds, PerThread};
 use crate::particles::Particles;
 use crate::world::World;
+use smallvec::SmallVec;
+
+/// One value per wall of a call: on the stack for up to eight walls (a bed's floor and
+/// four sides), so that the call allocates nothing.
+pub(crate) type PerWall<T> = SmallVec<[T; 8]>;
 
 /// Near particles (all the call's walls together) per thread below which fewer threads
 /// are used: the contacts are computed on at most as many threads as the contact pass ran
@@ -91,7 +96,7 @@ struct Own {
 /// Compute the contacts of `walls` (in this order for every particle) and add their
 /// forces, torques and heat to the particles.
 pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
-    let mut walls: Vec<&mut WallGran> = walls
+    let mut walls: PerWall<&mut WallGran> = walls
         .iter_mut()
         .filter(|x| x.material.is_some())
         .map(|x| &mut **x)
@@ -118,7 +123,7 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
         c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data))
     };
     let [mut flux, mut g, mut wall_data] = shared.map(|c| take(p, c));
-    let mut own: Vec<Own> = walls
+    let mut own: PerWall<Own> = walls
         .iter_mut()
         .map(|x| {
             let mut force = std::mem::take(&mut x.near_force);
@@ -139,13 +144,13 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
         let total: usize = walls.iter().map(|x| x.near.len()).sum();
         let pass_threads = w.ranges.len().saturating_sub(1).max(1);
         let threads = (total / MIN_NEAR_PER_THREAD).clamp(1, pass_threads);
-        let walls: Vec<&WallGran> = walls.iter().map(|x| &**x).collect();
-        let near: Vec<&[u32]> = walls.iter().map(|x| x.near.as_slice()).collect();
+        let walls: PerWall<&WallGran> = walls.iter().map(|x| &**x).collect();
+        let near: PerWall<&[u32]> = walls.iter().map(|x| x.near.as_slice()).collect();
         // the pass cut owned particles and ghosts together: its ranges of the owned ones,
         // as the per-particle loops take them
         let pass = crate::parallel::range_bounds(&w.ranges, n);
         let bounds = wall_bounds(&near, &pass, threads, n);
-        let steps: Vec<WallStep<'_>> = walls
+        let steps: PerWall<WallStep<'_>> = walls
             .iter()
             .map(|x| {
                 let mat = x
@@ -177,22 +182,17 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
             [&mut flux, &mut g, &mut wall_data],
         );
         // each wall's share of each range
-        let mut shares: Vec<Vec<WallShare<'_>>> = (0..threads)
-            .map(|_| Vec::with_capacity(walls.len()))
-            .collect();
+        let mut shares: PerThread<PerWall<WallShare<'_>>> =
+            (0..threads).map(|_| PerWall::new()).collect();
         for ((x, o), step) in walls.iter().zip(own.iter_mut()).zip(&steps) {
             for (t, share) in wall_shares(x, &bounds, step.hl, o).into_iter().enumerate() {
                 shares[t].push(share);
             }
         }
-        let tasks: Vec<_> = ranges
-            .into_iter()
-            .zip(shares)
-            .zip(lanes.iter_mut())
-            .collect();
+        let tasks = ranges.into_iter().zip(shares).zip(lanes.iter_mut());
         let (walls, steps) = (&walls, &steps);
         let job = |((mut cols, shares), lanes): (
-            (RangeColumns<'_>, Vec<WallShare<'_>>),
+            (RangeColumns<'_>, PerWall<WallShare<'_>>),
             &mut WallLanes,
         )| {
             for (k, (near, hist, force)) in shares.into_iter().enumerate() {
@@ -242,7 +242,7 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
 /// the threads' speeds, the near particles' cut at 5 234; 1 100 particles apart, and the
 /// step 2.6 % slower, median of 16 alternating rounds). A wall across the sort's slowest
 /// axis puts all its near particles in one of the pass's ranges: then the work is cut evenly.
-fn wall_bounds(near: &[&[u32]], pass: &[usize], threads: usize, n: usize) -> Vec<usize> {
+fn wall_bounds(near: &[&[u32]], pass: &[usize], threads: usize, n: usize) -> Bounds {
     let total: usize = near.iter().map(|x| x.len()).sum();
     // the near particles below particle index `b`, over all the walls
     let below = |b: usize| -> usize {
@@ -257,10 +257,10 @@ fn wall_bounds(near: &[&[u32]], pass: &[usize], threads: usize, n: usize) -> Vec
             .max()
             .unwrap_or(0);
         if 2 * most * threads <= 3 * total {
-            return pass.to_vec();
+            return pass.iter().copied().collect();
         }
     }
-    let mut bounds = vec![0];
+    let mut bounds: Bounds = smallvec::smallvec![0];
     for t in 1..threads {
         let want = t * total / threads;
         let lo = *bounds.last().unwrap_or(&0);
@@ -285,7 +285,7 @@ fn range_columns<'a>(
     bounds: &[usize],
     [f, torque]: [&'a mut [[f64; 3]]; 2],
     [flux, g, wall_data]: [&'a mut Vec<f64>; 3],
-) -> Vec<RangeColumns<'a>> {
+) -> PerThread<RangeColumns<'a>> {
     let cut = |v: &'a mut Vec<f64>| {
         let width = usize::from(!v.is_empty());
         split(v.as_mut_slice(), width, bounds).into_iter()
@@ -313,11 +313,11 @@ fn wall_shares<'a>(
     bounds: &[usize],
     hl: usize,
     own: &'a mut Own,
-) -> Vec<WallShare<'a>> {
+) -> PerThread<WallShare<'a>> {
     let width = if own.hist.is_empty() { 0 } else { hl };
     let mut hist = split(own.hist.as_mut_slice(), width, bounds).into_iter();
     // the near particles (in index order) of each range
-    let at: Vec<usize> = bounds
+    let at: Bounds = bounds
         .iter()
         .map(|&b| x.near.partition_point(|&i| (i as usize) < b))
         .collect();
@@ -344,9 +344,12 @@ mod tests {
         let spread: Vec<u32> = (0..100).step_by(5).collect();
         let low: Vec<u32> = (0..20).collect();
         // the pass cut at 60: 12 and 8 of the 20 spread ones (at most 1.5 x 10): kept
-        assert_eq!(wall_bounds(&[&spread], &[0, 60, 100], 2, 100), [0, 60, 100]);
+        assert_eq!(
+            wall_bounds(&[&spread], &[0, 60, 100], 2, 100).to_vec(),
+            [0, 60, 100]
+        );
         // a floor and a side wall together: 20 + 12 below 60, 8 above (32 > 1.5 x 20)
-        let cut = wall_bounds(&[&low, &spread], &[0, 60, 100], 2, 100);
+        let cut = wall_bounds(&[&low, &spread], &[0, 60, 100], 2, 100).to_vec();
         assert_ne!(cut, [0, 60, 100]);
         assert_eq!(cut.len(), 3);
         // the even cut: 20 of the 40 near particles below it
@@ -357,11 +360,14 @@ mod tests {
         assert_eq!(below(cut[1]), 20);
         // no pass ranges (the pass ran on one thread), or another count: the even cut (the
         // first index with 10 of the 20 spread ones below it)
-        assert_eq!(wall_bounds(&[&spread], &[], 2, 100), [0, 46, 100]);
+        assert_eq!(wall_bounds(&[&spread], &[], 2, 100).to_vec(), [0, 46, 100]);
         assert_eq!(
-            wall_bounds(&[&spread], &[0, 30, 60, 100], 2, 100),
+            wall_bounds(&[&spread], &[0, 30, 60, 100], 2, 100).to_vec(),
             [0, 46, 100]
         );
-        assert_eq!(wall_bounds(&[&spread], &[0, 60, 100], 1, 100), [0, 100]);
+        assert_eq!(
+            wall_bounds(&[&spread], &[0, 60, 100], 1, 100).to_vec(),
+            [0, 100]
+        );
     }
 }

@@ -1,0 +1,164 @@
+//! The search for the list's pairs, on the worker threads.
+//!
+//! Each owned particle `a`, in index order, takes the particles `b` of the 27
+//! cells around it ([`Bins::stencil_runs`]) that have a larger atom ID (owned
+//! or ghost) and lie within reach, `|x_a - x_b| < r_a + r_b + skin`. Every
+//! pair is so found once, lower ID first; a pair whose lower ID is a ghost is
+//! left to the ghost's owner (its own image pair, found from the other side).
+//! The pairs come out grouped by first particle in index order: sorting each
+//! group by second particle (a few pairs) sorts the whole list.
+//!
+//! The owned particles are cut into one contiguous range per thread; each
+//! thread finds its range's pairs, their touching flags, IDs and carried
+//! history ([`super::history`]) into lists of its own, which are joined in
+//! range order. Every pair is found by the same arithmetic whatever the cut,
+//! so the list is the same for any number of threads.
+//!
+//! The candidate test is branch-free: each candidate is written at the end of
+//! the list and kept by moving the end. Half the candidates fail the ID test
+//! and many the distance test, at random, so branches on them would be
+//! mispredicted often.
+
+use super::bins::Bins;
+use super::history::OldPairs;
+use crate::parallel::{PerThread, Workers};
+use crate::particles::Particles;
+use std::ops::Range;
+
+/// Owned particles per thread below which fewer threads search (a call on the workers
+/// costs a few microseconds, a particle's search about 0.2 us). The unit tests cut their
+/// few hundred particles too.
+const MIN_PARTICLES_PER_THREAD: usize = if cfg!(test) { 64 } else { 2048 };
+
+/// The pairs one thread found, and what goes with them.
+#[derive(Default)]
+pub(super) struct Found {
+    pub pairs: Vec<[u32; 2]>,
+    pub ids: Vec<[i64; 2]>,
+    pub history: Vec<f64>,
+    /// Whether each pair touches now (only those keep their history).
+    touching: Vec<bool>,
+}
+
+/// What every thread reads.
+struct Search<'a> {
+    p: &'a Particles,
+    bins: &'a Bins,
+    /// Position, radius and ID of the particles in cell order (`bins.members()`).
+    binned: &'a [([f64; 3], f64, i64)],
+    skin: f64,
+    old: Option<&'a OldPairs<'a>>,
+    hist_len: usize,
+}
+
+/// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
+/// `old` carried over. Returns the pairs, their IDs
+/// and their history, in list order.
+pub(super) fn find_pairs(
+    p: &Particles,
+    bins: &Bins,
+    skin: f64,
+    old: Option<&OldPairs<'_>>,
+    hist_len: usize,
+    workers: &Workers,
+) -> Found {
+    let binned: Vec<([f64; 3], f64, i64)> = bins
+        .members()
+        .iter()
+        .map(|&j| {
+            let j = j as usize;
+            (p.x[j], p.radius[j], p.tag[j])
+        })
+        .collect();
+    let s = Search {
+        p,
+        bins,
+        binned: &binned,
+        skin,
+        old,
+        hist_len,
+    };
+    let n = p.nlocal;
+    let threads = (n / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
+    let mut parts: PerThread<Found> = (0..threads).map(|_| Found::default()).collect();
+    let cuts: PerThread<Range<usize>> = (0..threads)
+        .map(|t| t * n / threads..(t + 1) * n / threads)
+        .collect();
+    workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
+        s.search(range, found);
+    });
+    let mut all = std::mem::take(&mut parts[0]);
+    for part in &parts[1..] {
+        all.pairs.extend_from_slice(&part.pairs);
+        all.ids.extend_from_slice(&part.ids);
+        all.history.extend_from_slice(&part.history);
+    }
+    all.touching = Vec::new();
+    all
+}
+
+impl Search<'_> {
+    /// The pairs of the owned particles `range`, with their IDs and history.
+    fn search(&self, range: Range<usize>, out: &mut Found) {
+        let p = self.p;
+        let Found {
+            pairs, touching, ..
+        } = out;
+        pairs.clear();
+        touching.clear();
+        let members = self.bins.members();
+        let mut len = 0;
+        let mut runs: [Range<usize>; 9] = Default::default();
+        for a in range {
+            let (xa, ra, ta) = (p.x[a], p.radius[a], p.tag[a]);
+            let first = len;
+            let used = self.bins.stencil_runs(&xa, &mut runs);
+            let runs = &runs[..used];
+            let most = len + runs.iter().map(|r| r.len()).sum::<usize>();
+            if pairs.len() < most {
+                pairs.resize(most, [0, 0]);
+                touching.resize(most, false);
+            }
+            let (list, touch) = (&mut pairs[..most], &mut touching[..most]);
+            for run in runs {
+                let cells = self.binned[run.clone()].iter().zip(&members[run.clone()]);
+                for (&(xb, rb, tb), &b) in cells {
+                    let d = [xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]];
+                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    let cut = ra + rb + self.skin;
+                    let radsum = ra + rb;
+                    list[len] = [a as u32, b];
+                    touch[len] = rsq < radsum * radsum;
+                    len += usize::from((tb > ta) & (rsq < cut * cut));
+                }
+            }
+            sort_group(&mut pairs[first..len], &mut touching[first..len]);
+        }
+        pairs.truncate(len);
+        touching.truncate(len);
+        out.ids.clear();
+        out.ids.extend(
+            out.pairs
+                .iter()
+                .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]]),
+        );
+        out.history.clear();
+        out.history.resize(out.pairs.len() * self.hist_len, 0.0);
+        if let Some(old) = self.old {
+            old.carry(&out.pairs, &out.touching, &out.ids, &mut out.history);
+        }
+    }
+}
+
+/// Sort one particle's pairs by second particle, with their touching flags (a few pairs:
+/// an insertion sort).
+fn sort_group(pairs: &mut [[u32; 2]], touching: &mut [bool]) {
+    for k in 1..pairs.len() {
+        let mut m = k;
+        while m > 0 && pairs[m - 1][1] > pairs[m][1] {
+            pairs.swap(m - 1, m);
+            touching.swap(m - 1, m);
+            m -= 1;
+        }
+    }
+}

@@ -1,0 +1,154 @@
+//! The list build against a direct search over all pairs, and the history carried
+//! across a rebuild against a map of the pairs' IDs.
+
+use super::*;
+use crate::particles::NewParticle;
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+
+const BOX: [f64; 3] = [6.0, 5.0, 4.0];
+const SKIN: f64 = 0.3;
+
+/// `n` spheres (radii 0.3-0.6, overlaps allowed) in the box with shuffled IDs (spread
+/// out by `id_step`), and for those within 1.5 of the x = 0 face a ghost image one box
+/// length away along x (as a periodic boundary makes).
+fn spheres(rng: &mut ChaCha8Rng, n: usize, id_step: i64) -> Particles {
+    let mut ids: Vec<i64> = (1..=n as i64).map(|k| k * id_step).collect();
+    ids.shuffle(rng);
+    let mut p = Particles::default();
+    for &tag in &ids {
+        let x = [0, 1, 2].map(|d| rng.random_range(0.0..BOX[d]));
+        let radius = rng.random_range(0.3..0.6);
+        let new = NewParticle {
+            tag,
+            kind: 1,
+            radius,
+            density: 1.0,
+            x,
+            v: [0.0; 3],
+            omega: [0.0; 3],
+        };
+        p.push_local(new, 1);
+    }
+    add_ghosts(&mut p);
+    p
+}
+
+fn add_ghosts(p: &mut Particles) {
+    for i in 0..p.nlocal {
+        if p.x[i][0] < 1.5 {
+            p.push_ghost(i, [BOX[0], 0.0, 0.0]);
+        }
+    }
+}
+
+fn dist2(p: &Particles, a: usize, b: usize) -> f64 {
+    (0..3).map(|d| (p.x[a][d] - p.x[b][d]).powi(2)).sum()
+}
+
+/// Every pair within reach, lower ID first, the lower one owned, in index order.
+fn direct_search(p: &Particles) -> Vec<[u32; 2]> {
+    let mut pairs = Vec::new();
+    for a in 0..p.nlocal {
+        for b in 0..p.len() {
+            let cut = p.radius[a] + p.radius[b] + SKIN;
+            if p.tag[a] < p.tag[b] && dist2(p, a, b) < cut * cut {
+                pairs.push([a as u32, b as u32]);
+            }
+        }
+    }
+    pairs
+}
+
+fn neighbor() -> Neighbor {
+    let mut nb = Neighbor::default();
+    nb.settings.skin = SKIN;
+    nb
+}
+
+#[test]
+fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let cases = [
+        (0, 1, 1),
+        (1, 1, 2),
+        (400, 1, 1),
+        (400, 1, 2),
+        (400, 1_000_003, 3),
+    ];
+    for (n, id_step, threads) in cases {
+        let p = spheres(&mut rng, n, id_step);
+        let mut nb = neighbor();
+        nb.build(0, &p, 3, &Workers::new(threads));
+        let want = direct_search(&p);
+        assert!(
+            n < 400 || want.len() > 2 * n,
+            "a dense enough test: {}",
+            want.len()
+        );
+        assert_eq!(
+            nb.list.pairs, want,
+            "{n} spheres, IDs {id_step} apart, {threads} thread(s)"
+        );
+        assert_eq!(nb.list.history, vec![0.0; 3 * want.len()]);
+        let ids: Vec<[i64; 2]> = want
+            .iter()
+            .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]])
+            .collect();
+        assert_eq!(nb.list.ids, ids);
+    }
+}
+
+#[test]
+fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
+    for (id_step, threads) in [(1, 1), (1, 2), (1_000_003, 1), (1_000_003, 3)] {
+        let workers = Workers::new(threads);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut p = spheres(&mut rng, 500, id_step);
+        let mut nb = neighbor();
+        nb.build(0, &p, 3, &workers);
+        // history on two thirds of the pairs (the others keep zeros)
+        let mut by_ids = HashMap::new();
+        for k in 0..nb.list.pairs.len() {
+            if k % 3 != 0 {
+                let h = [0, 1, 2].map(|_| rng.random_range(-1.0..1.0));
+                nb.list.history[3 * k..3 * k + 3].copy_from_slice(&h);
+                by_ids.insert(nb.list.ids[k], h);
+            }
+        }
+        // the particles move a little and are re-ordered; the ghosts are made again
+        p.clear_ghosts();
+        for x in p.x.iter_mut() {
+            for c in x.iter_mut() {
+                *c += rng.random_range(-0.1..0.1);
+            }
+        }
+        let mut order: Vec<usize> = (0..p.nlocal).collect();
+        order.shuffle(&mut rng);
+        p.permute(&order);
+        add_ghosts(&mut p);
+        nb.build(1, &p, 3, &workers);
+        assert_eq!(nb.list.pairs, direct_search(&p));
+        let (mut kept, mut dropped) = (0, 0);
+        for (k, pr) in nb.list.pairs.iter().enumerate() {
+            let (a, b) = (pr[0] as usize, pr[1] as usize);
+            let radsum = p.radius[a] + p.radius[b];
+            let old = by_ids.get(&[p.tag[a], p.tag[b]]);
+            let want = match old {
+                Some(h) if dist2(&p, a, b) < radsum * radsum => {
+                    kept += 1;
+                    *h
+                }
+                Some(_) => {
+                    dropped += 1;
+                    [0.0; 3]
+                }
+                None => [0.0; 3],
+            };
+            assert_eq!(nb.list.history[3 * k..3 * k + 3], want, "pair {k}");
+        }
+        assert!(kept > 100 && dropped > 10, "kept {kept}, dropped {dropped}");
+    }
+}
