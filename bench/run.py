@@ -6,6 +6,7 @@
     python3 bench/run.py --cases bed10k --steps 200 --threads 1
     python3 bench/run.py --large                 # adds bed10x10 (1.06 million spheres; slow)
     python3 bench/run.py --tutorial              # adds LIGGGHTS' heatTransfer_1 tutorial
+    python3 bench/run.py --rebuild               # adds bed10k with the list rebuilt every 10 steps
     python3 bench/run.py --out docs/bench.md     # append the table and the machine
     python3 bench/run.py --repeat 5              # best of 5, and the median of the 5 rounds' ratios
     python3 bench/run.py --scaling-rounds 12     # and thread scaling from 12 extra rounds of granroast alone
@@ -15,6 +16,11 @@ Cases (see bench/in.bench_bed):
     bed10k     in.bench_bed on tests/data/bench/data.bed10k (10648 spheres, L 0.0924)
     bed3x3     in.bench_bed on the 3 x 3 tiling (95832 spheres, L 0.2772)
     bed10x10   in.bench_bed on the 10 x 10 tiling (1064800 spheres, L 0.924)
+    rebuild10k in.bench_bed on data.bed10k with `neigh_modify delay 0 every 10
+               check no`: the list rebuilt every 10 steps, as a flowing bed (a drum,
+               a hopper) needs it; the settled bed itself rebuilds once in 2000 steps,
+               so this case is what measures the rebuild (sort, ghosts, bins, search,
+               history carried)
     heat1      Tutorials_public/heatTransfer_1/in.heatGran, its dump line removed
 
 The figure is the `Loop time` line: particle-steps/s = particles x steps /
@@ -53,11 +59,31 @@ CASES = {
     "bed10k": (1, 1000),
     "bed3x3": (3, 200),
     "bed10x10": (10, 20),
+    "rebuild10k": (1, 1000),
     "heat1": (None, None),
 }
+# cases that run in.bench_bed with its neigh_modify line replaced
+NEIGH_MODIFY = {"rebuild10k": "neigh_modify delay 0 every 10 check no"}
 DEFAULT_CASES = ["bed10k", "bed3x3"]
 
 LOOP_RE = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+def case_script(case):
+    """in.bench_bed, or for a case of NEIGH_MODIFY a copy in bench/.cache with its
+    neigh_modify line replaced."""
+    if case not in NEIGH_MODIFY:
+        return SCRIPT
+    with open(SCRIPT) as f:
+        lines = f.read().split("\n")
+    out = [NEIGH_MODIFY[case] if l.startswith("neigh_modify") else l for l in lines]
+    if out == lines:
+        sys.exit("%s has no neigh_modify line to replace" % SCRIPT)
+    os.makedirs(CACHE, exist_ok=True)
+    path = os.path.join(CACHE, "in.bench_bed.%s" % case)
+    with open(path, "w") as f:
+        f.write("\n".join(out))
+    return path
 
 
 def data_file(n):
@@ -288,6 +314,7 @@ def main():
     ap.add_argument("--cases", default="", help="comma-separated case names (default bed10k,bed3x3; see --help)")
     ap.add_argument("--large", action="store_true", help="also run bed10x10 (1.06 million spheres; slow)")
     ap.add_argument("--tutorial", action="store_true", help="also run LIGGGHTS' heatTransfer_1 tutorial (heat1)")
+    ap.add_argument("--rebuild", action="store_true", help="also run rebuild10k (bed10k, the list rebuilt every 10 steps)")
     ap.add_argument("--tutorial-dir", default=TUTORIAL, help="where heatTransfer_1/in.heatGran is")
     ap.add_argument("--repeat", type=int, default=1, help="run each program this many times per case and keep the fastest")
     ap.add_argument("--granroast", default=os.path.join(ROOT, "target", "release", "granroast"),
@@ -308,6 +335,8 @@ def main():
     cases = [c for c in a.cases.split(",") if c] or list(DEFAULT_CASES)
     if a.large and "bed10x10" not in cases:
         cases.append("bed10x10")
+    if a.rebuild and "rebuild10k" not in cases:
+        cases.append("rebuild10k")
     if a.tutorial and "heat1" not in cases:
         cases.append("heat1")
     for c in cases:
@@ -320,7 +349,7 @@ def main():
                 k, v = kv.split("=")
                 steps[k] = int(v)
         else:
-            for k in ("bed10k", "bed3x3", "bed10x10"):
+            for k in ("bed10k", "bed3x3", "bed10x10", "rebuild10k"):
                 steps[k] = int(a.steps)
     threads = [int(t) for t in a.threads.split(",") if t]
     gr = os.path.abspath(a.granroast)
@@ -341,7 +370,7 @@ def main():
             data = data_file(n)
             os.makedirs(CACHE, exist_ok=True)
             cwd = CACHE
-            args = ["-in", SCRIPT, "-var", "datafile", data, "-var", "L", "%g" % (n * SIDE),
+            args = ["-in", case_script(case), "-var", "datafile", data, "-var", "L", "%g" % (n * SIDE),
                     "-var", "nsteps", str(steps[case]), "-log", "none"]
             label = case
         print("%s:" % label, file=sys.stderr)
