@@ -10,6 +10,10 @@ pub struct Bins {
     lo: [f64; 3],
     inv: f64,
     dims: [usize; 3],
+    /// The axes from the fastest in the cell order to the slowest (the fewest cells
+    /// fastest, as in the spatial sort, so that the particles a sorted list takes one
+    /// after the other read mostly the same cells).
+    axes: [usize; 3],
     /// `start[c]..start[c+1]` indexes `members` for cell c.
     start: Vec<usize>,
     members: Vec<u32>,
@@ -53,6 +57,7 @@ impl Bins {
         self.lo = lo;
         self.inv = 1.0 / width;
         self.dims = dims;
+        self.axes = super::sort::axis_order(dims.map(|d| d as u64));
         let ncell = dims[0] * dims[1] * dims[2];
         self.start.clear();
         self.start.resize(ncell + 1, 0);
@@ -85,23 +90,25 @@ impl Bins {
     }
 
     fn cell(&self, x: &[f64; 3]) -> usize {
-        let (a, b, c) = (self.coord(x, 0), self.coord(x, 1), self.coord(x, 2));
-        (c * self.dims[1] + b) * self.dims[0] + a
+        let [fast, mid, slow] = self.axes;
+        let (a, b, c) = (self.coord(x, fast), self.coord(x, mid), self.coord(x, slow));
+        (c * self.dims[mid] + b) * self.dims[fast] + a
     }
 
     /// The positions in [`Bins::members`] of the particles in the 27 cells around the
     /// point `x` (its own and the adjacent ones, fewer at the grid's faces), as at most
-    /// nine runs: the cells of a row along x have consecutive indices, so each row of three
-    /// is one run. Fills `runs` from the start and returns how many it filled (written
+    /// nine runs: the cells of a row along the fastest axis have consecutive indices, so
+    /// each row of three is one run. Fills `runs` from the start and returns how many it filled (written
     /// into the caller's array: returned by value, the array was copied by `memcpy`).
     #[inline]
     pub fn stencil_runs(&self, x: &[f64; 3], runs: &mut [Range<usize>; 9]) -> usize {
-        let (a, b, c) = (self.coord(x, 0), self.coord(x, 1), self.coord(x, 2));
-        let (x0, x1) = (a.saturating_sub(1), (a + 1).min(self.dims[0] - 1));
+        let [fast, mid, slow] = self.axes;
+        let (a, b, c) = (self.coord(x, fast), self.coord(x, mid), self.coord(x, slow));
+        let (x0, x1) = (a.saturating_sub(1), (a + 1).min(self.dims[fast] - 1));
         let mut used = 0;
-        for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[2] - 1) {
-            for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[1] - 1) {
-                let row = (cz * self.dims[1] + cy) * self.dims[0];
+        for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[slow] - 1) {
+            for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[mid] - 1) {
+                let row = (cz * self.dims[mid] + cy) * self.dims[fast];
                 runs[used] = self.start[row + x0]..self.start[row + x1 + 1];
                 used += 1;
             }

@@ -54,7 +54,7 @@ pub fn spatial_sort(p: &mut Particles, cell: f64) {
 
 /// The axes from the one with the fewest cells (fastest in the order) to the one with the
 /// most (slowest); ties in x, y, z order.
-fn axis_order(dims: [u64; 3]) -> [usize; 3] {
+pub(super) fn axis_order(dims: [u64; 3]) -> [usize; 3] {
     let mut axes = [0, 1, 2];
     axes.sort_by_key(|&d| dims[d]);
     axes
