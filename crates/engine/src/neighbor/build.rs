@@ -47,8 +47,6 @@ struct Search<'a> {
     /// Position, radius and ID of the particles in cell order (`bins.members()`).
     binned: &'a [([f64; 3], f64, i64)],
     skin: f64,
-    old: Option<&'a OldPairs<'a>>,
-    hist_len: usize,
 }
 
 /// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
@@ -75,8 +73,6 @@ pub(super) fn find_pairs(
         bins,
         binned: &binned,
         skin,
-        old,
-        hist_len,
     };
     let n = p.nlocal;
     let threads = (n / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
@@ -87,18 +83,47 @@ pub(super) fn find_pairs(
     workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
         s.search(range, found);
     });
+    // the cell-ordered copy goes before the IDs and the history are made: the peak
+    // memory of a build is then the particles, the old list and the new one
+    drop(binned);
+    workers.run(parts.iter_mut(), |found| {
+        finish(p, old, hist_len, found);
+    });
     let mut all = std::mem::take(&mut parts[0]);
+    let total: usize = parts.iter().map(|f| f.pairs.len()).sum::<usize>() + all.pairs.len();
+    all.pairs.reserve_exact(total - all.pairs.len());
+    all.ids.reserve_exact(total - all.ids.len());
+    all.history
+        .reserve_exact(total * hist_len - all.history.len());
     for part in &parts[1..] {
         all.pairs.extend_from_slice(&part.pairs);
         all.ids.extend_from_slice(&part.ids);
         all.history.extend_from_slice(&part.history);
     }
-    all.touching = Vec::new();
     all
 }
 
+/// The IDs and the carried history of the pairs `found` (and its touching flags dropped).
+fn finish(p: &Particles, old: Option<&OldPairs<'_>>, hist_len: usize, found: &mut Found) {
+    found.ids = found
+        .pairs
+        .iter()
+        .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]])
+        .collect();
+    found.history = vec![0.0; found.pairs.len() * hist_len];
+    if let Some(old) = old {
+        old.carry(
+            &found.pairs,
+            &found.touching,
+            &found.ids,
+            &mut found.history,
+        );
+    }
+    found.touching = Vec::new();
+}
+
 impl Search<'_> {
-    /// The pairs of the owned particles `range`, with their IDs and history.
+    /// The pairs of the owned particles `range`, and whether each touches.
     fn search(&self, range: Range<usize>, out: &mut Found) {
         let p = self.p;
         let Found {
@@ -136,17 +161,8 @@ impl Search<'_> {
         }
         pairs.truncate(len);
         touching.truncate(len);
-        out.ids.clear();
-        out.ids.extend(
-            out.pairs
-                .iter()
-                .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]]),
-        );
-        out.history.clear();
-        out.history.resize(out.pairs.len() * self.hist_len, 0.0);
-        if let Some(old) = self.old {
-            old.carry(&out.pairs, &out.touching, &out.ids, &mut out.history);
-        }
+        // the list grew by doubling: give back what it did not use
+        pairs.shrink_to_fit();
     }
 }
 
