@@ -21,7 +21,7 @@
 
 use super::bins::Bins;
 use super::history::OldPairs;
-use crate::parallel::{PerThread, Workers};
+use crate::parallel::{split_at_bounds, Bounds, PerThread, Workers};
 use crate::particles::Particles;
 use std::ops::Range;
 
@@ -30,13 +30,13 @@ use std::ops::Range;
 /// few hundred particles too.
 const MIN_PARTICLES_PER_THREAD: usize = if cfg!(test) { 64 } else { 2048 };
 
-/// The pairs one thread found, and what goes with them.
+/// The pairs one thread found (with whether each touches now: only those keep their
+/// history), or the whole list (with the pairs' IDs and history).
 #[derive(Default)]
 pub(super) struct Found {
     pub pairs: Vec<[u32; 2]>,
     pub ids: Vec<[i64; 2]>,
     pub history: Vec<f64>,
-    /// Whether each pair touches now (only those keep their history).
     touching: Vec<bool>,
 }
 
@@ -86,40 +86,41 @@ pub(super) fn find_pairs(
     // the cell-ordered copy goes before the IDs and the history are made: the peak
     // memory of a build is then the particles, the old list and the new one
     drop(binned);
-    workers.run(parts.iter_mut(), |found| {
-        finish(p, old, hist_len, found);
-    });
-    let mut all = std::mem::take(&mut parts[0]);
-    let total: usize = parts.iter().map(|f| f.pairs.len()).sum::<usize>() + all.pairs.len();
-    all.pairs.reserve_exact(total - all.pairs.len());
-    all.ids.reserve_exact(total - all.ids.len());
-    all.history
-        .reserve_exact(total * hist_len - all.history.len());
-    for part in &parts[1..] {
-        all.pairs.extend_from_slice(&part.pairs);
-        all.ids.extend_from_slice(&part.ids);
-        all.history.extend_from_slice(&part.history);
+    // the list's columns, made once at their size: each thread fills its part's place
+    let mut bounds: Bounds = smallvec::smallvec![0];
+    for f in &parts {
+        bounds.push(bounds[bounds.len() - 1] + f.pairs.len());
     }
-    all
-}
-
-/// The IDs and the carried history of the pairs `found` (and its touching flags dropped).
-fn finish(p: &Particles, old: Option<&OldPairs<'_>>, hist_len: usize, found: &mut Found) {
-    found.ids = found
-        .pairs
-        .iter()
-        .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]])
-        .collect();
-    found.history = vec![0.0; found.pairs.len() * hist_len];
-    if let Some(old) = old {
-        old.carry(
-            &found.pairs,
-            &found.touching,
-            &found.ids,
-            &mut found.history,
-        );
-    }
-    found.touching = Vec::new();
+    let total = bounds[threads];
+    let mut list = Found {
+        pairs: if threads == 1 {
+            std::mem::take(&mut parts[0].pairs)
+        } else {
+            vec![[0, 0]; total]
+        },
+        ids: vec![[0, 0]; total],
+        history: vec![0.0; total * hist_len],
+        touching: Vec::new(),
+    };
+    let places = split_at_bounds(&mut list.pairs, 1, &bounds)
+        .into_iter()
+        .zip(split_at_bounds(&mut list.ids, 1, &bounds))
+        .zip(split_at_bounds(&mut list.history, hist_len, &bounds));
+    workers.run(
+        parts.iter().zip(places),
+        |(part, ((pairs, ids), history))| {
+            if threads > 1 {
+                pairs.copy_from_slice(&part.pairs);
+            }
+            for (id, pr) in ids.iter_mut().zip(pairs.iter()) {
+                *id = [p.tag[pr[0] as usize], p.tag[pr[1] as usize]];
+            }
+            if let Some(old) = old {
+                old.carry(&part.touching, ids, history);
+            }
+        },
+    );
+    list
 }
 
 impl Search<'_> {

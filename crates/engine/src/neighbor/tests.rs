@@ -103,7 +103,16 @@ fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
 
 #[test]
 fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
-    for (id_step, threads) in [(1, 1), (1, 2), (1_000_003, 1), (1_000_003, 3)] {
+    // dense and sparse IDs; a list in another order than the build's (its first IDs not
+    // in runs: the index falls back to a map of the pairs)
+    let cases = [
+        (1, 1, false),
+        (1, 2, false),
+        (1_000_003, 1, false),
+        (1_000_003, 3, false),
+        (1, 2, true),
+    ];
+    for (id_step, threads, shuffled) in cases {
         let workers = Workers::new(threads);
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut p = spheres(&mut rng, 500, id_step);
@@ -117,6 +126,20 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
                 nb.list.history[3 * k..3 * k + 3].copy_from_slice(&h);
                 by_ids.insert(nb.list.ids[k], h);
             }
+        }
+        if shuffled {
+            let mut order: Vec<usize> = (0..nb.list.pairs.len()).collect();
+            order.shuffle(&mut rng);
+            let l = &nb.list;
+            let history = order
+                .iter()
+                .flat_map(|&k| l.history[3 * k..3 * k + 3].to_vec());
+            nb.list = PairList {
+                pairs: order.iter().map(|&k| l.pairs[k]).collect(),
+                ids: order.iter().map(|&k| l.ids[k]).collect(),
+                history: history.collect(),
+                hist_len: 3,
+            };
         }
         // the particles move a little and are re-ordered; the ghosts are made again
         p.clear_ghosts();
