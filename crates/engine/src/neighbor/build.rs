@@ -50,7 +50,8 @@ struct Search<'a> {
 }
 
 /// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
-/// `old` carried over. Returns the pairs, their IDs
+/// `old` carried over; about `expected` pairs are expected (the old list's count: the
+/// threads' lists are made that large at once, not grown by doubling). Returns the pairs, their IDs
 /// and their history, in list order.
 pub(super) fn find_pairs(
     p: &Particles,
@@ -58,6 +59,7 @@ pub(super) fn find_pairs(
     skin: f64,
     old: Option<&OldPairs<'_>>,
     hist_len: usize,
+    expected: usize,
     workers: &Workers,
 ) -> Found {
     let binned: Vec<([f64; 3], f64, i64)> = bins
@@ -81,6 +83,11 @@ pub(super) fn find_pairs(
         .map(|t| t * n / threads..(t + 1) * n / threads)
         .collect();
     workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
+        // an eighth more than the range's share of the old count, and a particle's
+        // candidates
+        let want = expected / n.max(1) * range.len() * 9 / 8 + 64;
+        found.pairs.reserve(want);
+        found.touching.reserve(want);
         s.search(range, found);
     });
     // the cell-ordered copy goes before the IDs and the history are made: the peak

@@ -140,6 +140,7 @@ impl Neighbor {
             self.settings.skin,
             old.as_ref(),
             hist_len,
+            self.list.pairs.len(),
             workers,
         );
         drop(old);
