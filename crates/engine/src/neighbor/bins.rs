@@ -1,5 +1,12 @@
-//! Binning: particles sorted into cubic cells at least one cutoff wide, so
-//! every candidate pair lies in the same or an adjacent cell.
+//! Binning: particles sorted into cells at least one cutoff wide, and half
+//! as wide along the fastest axis of the cell order, so that every candidate
+//! pair lies in the same or an adjacent row of cells, within one cell width
+//! along the rows.
+//!
+//! A particle's candidates are the particles of nine runs of consecutive
+//! cells ([`Bins::stencil_runs`]): along the fastest axis, the cells that
+//! reach from one width below it to one width above, 2 to 2.5 widths instead
+//! of the 3 of cubic cells (a quarter fewer candidates to test).
 
 use crate::particles::Particles;
 use std::ops::Range;
@@ -8,7 +15,10 @@ use std::ops::Range;
 #[derive(Clone, Debug, Default)]
 pub struct Bins {
     lo: [f64; 3],
-    inv: f64,
+    /// Cells per unit length along each axis.
+    inv: [f64; 3],
+    /// The width of a cubic cell (at least the cutoff): the reach along the rows.
+    width: f64,
     dims: [usize; 3],
     /// The axes from the fastest in the cell order to the slowest (the fewest cells
     /// fastest, as in the spatial sort, so that the particles a sorted list takes one
@@ -55,9 +65,15 @@ impl Bins {
             width *= 2.0;
         }
         self.lo = lo;
-        self.inv = 1.0 / width;
-        self.dims = dims;
         self.axes = super::sort::axis_order(dims.map(|d| d as u64));
+        // half-width cells along the rows (the fastest axis)
+        let fast = self.axes[0];
+        let half = 0.5 * width;
+        dims[fast] = (((hi[fast] - lo[fast]) / half).floor() as usize + 1).max(1);
+        self.inv = [1.0 / width; 3];
+        self.inv[fast] = 1.0 / half;
+        self.width = width;
+        self.dims = dims;
         let ncell = dims[0] * dims[1] * dims[2];
         self.start.clear();
         self.start.resize(ncell + 1, 0);
@@ -86,7 +102,13 @@ impl Bins {
     /// an instruction without SSE4.1).
     #[inline]
     fn coord(&self, x: &[f64; 3], d: usize) -> usize {
-        (((x[d] - self.lo[d]) * self.inv) as usize).min(self.dims[d] - 1)
+        self.coord_of(x[d], d)
+    }
+
+    /// [`Bins::coord`] of the value `v` along `d`.
+    #[inline]
+    fn coord_of(&self, v: f64, d: usize) -> usize {
+        (((v - self.lo[d]) * self.inv[d]) as usize).min(self.dims[d] - 1)
     }
 
     fn cell(&self, x: &[f64; 3]) -> usize {
@@ -103,8 +125,11 @@ impl Bins {
     #[inline]
     pub fn stencil_runs(&self, x: &[f64; 3], runs: &mut [Range<usize>; 9]) -> usize {
         let [fast, mid, slow] = self.axes;
-        let (a, b, c) = (self.coord(x, fast), self.coord(x, mid), self.coord(x, slow));
-        let (x0, x1) = (a.saturating_sub(1), (a + 1).min(self.dims[fast] - 1));
+        let (b, c) = (self.coord(x, mid), self.coord(x, slow));
+        // the cells within one width along the row (monotonic in the value, so every
+        // particle that close lies in them)
+        let x0 = self.coord_of(x[fast] - self.width, fast);
+        let x1 = self.coord_of(x[fast] + self.width, fast);
         let mut used = 0;
         for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[slow] - 1) {
             for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[mid] - 1) {
@@ -129,40 +154,36 @@ mod tests {
     use crate::particles::NewParticle;
 
     #[test]
-    fn the_stencil_runs_hold_exactly_the_particles_of_the_adjacent_cells() {
-        // a 5 x 4 x 3 grid of unit cells, one particle near the middle of each cell and
-        // a second one in some
+    fn the_stencil_runs_hold_every_particle_within_one_width_once() {
+        // a box of 5 x 4 x 3 unit cells (the third axis the fastest), particles spread at
+        // random
+        let mut rng_state = 12345u64;
+        let mut uniform = move |hi: f64| {
+            rng_state = rng_state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            hi * ((rng_state >> 11) as f64 / (1u64 << 53) as f64)
+        };
         let mut p = Particles::default();
-        let mut k = 0;
-        for z in 0..3 {
-            for y in 0..4 {
-                for x in 0..5 {
-                    for extra in 0..1 + usize::from((x + y + z) % 3 == 0) {
-                        let at = [
-                            x as f64 + 0.5,
-                            y as f64 + 0.25 + 0.5 * extra as f64,
-                            z as f64 + 0.5,
-                        ];
-                        p.push_local(
-                            NewParticle {
-                                tag: k + 1,
-                                kind: 1,
-                                radius: 0.1,
-                                density: 1.0,
-                                x: at,
-                                v: [0.0; 3],
-                                omega: [0.0; 3],
-                            },
-                            1,
-                        );
-                        k += 1;
-                    }
-                }
-            }
+        for k in 0..400 {
+            let at = [uniform(5.0), uniform(4.0), uniform(3.0)];
+            let new = NewParticle {
+                tag: k + 1,
+                kind: 1,
+                radius: 0.1,
+                density: 1.0,
+                x: at,
+                v: [0.0; 3],
+                omega: [0.0; 3],
+            };
+            p.push_local(new, 1);
         }
         let mut bins = Bins::default();
         bins.setup(&p, 1.0);
-        let cell = |x: &[f64; 3]| [0, 1, 2].map(|d| x[d].floor() as i64);
+        assert_eq!(
+            bins.axes[0], 2,
+            "the axis of the fewest cells is the fastest"
+        );
         for i in 0..p.len() {
             let mut runs: [Range<usize>; 9] = Default::default();
             let used = bins.stencil_runs(&p.x[i], &mut runs);
@@ -171,14 +192,18 @@ mod tests {
                 .flat_map(|r| bins.members()[r.clone()].iter().map(|&j| j as usize))
                 .collect();
             got.sort_unstable();
-            let ci = cell(&p.x[i]);
-            let want: Vec<usize> = (0..p.len())
-                .filter(|&j| {
-                    let cj = cell(&p.x[j]);
-                    (0..3).all(|d| (ci[d] - cj[d]).abs() <= 1)
-                })
-                .collect();
-            assert_eq!(got, want, "particle {i}");
+            let len = got.len();
+            got.dedup();
+            assert_eq!(got.len(), len, "particle {i}: a particle twice");
+            let dx = |j: usize, d: usize| (p.x[j][d] - p.x[i][d]).abs();
+            for j in 0..p.len() {
+                let near = (0..3).all(|d| dx(j, d) < 1.0);
+                let taken = got.binary_search(&j).is_ok();
+                assert!(!near || taken, "particle {i}: {j} within reach left out");
+                // what is taken lies in the adjacent rows, and within 1.5 widths along them
+                let close = dx(j, 0) < 2.0 && dx(j, 1) < 2.0 && dx(j, 2) < 1.5;
+                assert!(!taken || close, "particle {i}: {j} taken from too far");
+            }
         }
     }
 }
