@@ -149,7 +149,8 @@ impl Workers {
 
 /// How many times, so far in this process, a two-thread run's worker was started: on
 /// the first call, and again after it went idle (no call for [`KEEP_WARM`]). Each start
-/// hands rayon a job, which is one allocation; otherwise runs on one or two threads
+/// hands rayon a job (an allocation, and now and then one more for its queue); otherwise
+/// runs on one or two threads
 /// allocate nothing in a step that neither rebuilds the neighbor list nor writes output
 /// (more threads go through a rayon scope, which allocates its jobs).
 pub fn worker_starts() -> u64 {

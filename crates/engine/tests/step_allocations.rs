@@ -5,7 +5,8 @@
 //! a run of `long` steps must allocate exactly as much as a run of `short` steps from
 //! the same state, so the steps between them allocated nothing. On two threads the
 //! worker may go idle and be started again (when the test machine stops this thread
-//! for a while), and each start is one allocation: those are counted and allowed, as
+//! for a while), and each start allocates (its job, now and then a block of rayon's
+//! queue): the starts are counted and allowed, as
 //! are a few more for the cross pairs' lists (see `steps_allocate_nothing`).
 
 use granroast_engine::output::Log;

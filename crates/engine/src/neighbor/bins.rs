@@ -5,8 +5,9 @@
 //!
 //! A particle's candidates are the particles of nine runs of consecutive
 //! cells ([`Bins::stencil_runs`]): along the fastest axis, the cells that
-//! reach from one width below it to one width above, 2 to 2.5 widths instead
-//! of the 3 of cubic cells (a quarter fewer candidates to test).
+//! reach from one width below it to one width above, five half cells (2.5
+//! widths, fewer at the grid's faces) instead of the three cubic cells (3
+//! widths): a sixth fewer candidates to test.
 
 use crate::particles::Particles;
 use std::ops::Range;
@@ -24,19 +25,19 @@ pub struct Bins {
     /// fastest, as in the spatial sort, so that the particles a sorted list takes one
     /// after the other read mostly the same cells).
     axes: [usize; 3],
-    /// `start[c]..start[c+1]` indexes `members` for cell c.
-    start: Vec<usize>,
+    /// `start[c]..start[c+1]` indexes `members` for cell c (u32: 4 bytes a cell; a
+    /// million-sphere bed has a million cells).
+    start: Vec<u32>,
     members: Vec<u32>,
-    cell_of: Vec<usize>,
-    /// The next free place of each cell while the members are filled in.
-    fill: Vec<usize>,
+    cell_of: Vec<u32>,
 }
 
 /// Cells are at least this wide relative to the cutoff; the grid is limited to this many cells.
 const MAX_CELLS: usize = 1 << 24;
 
 impl Bins {
-    /// Sort all particles into cells of width >= `cutoff`.
+    /// Sort all particles into cells at least `cutoff` wide (half that along the fastest
+    /// axis).
     pub fn setup(&mut self, p: &Particles, cutoff: f64) {
         let n = p.len();
         let mut lo = [f64::INFINITY; 3];
@@ -59,7 +60,8 @@ impl Bins {
                 dims[d] = (((hi[d] - lo[d]) / width).floor() as usize + 1).max(1);
                 total = total.saturating_mul(dims[d]);
             }
-            if total <= MAX_CELLS.max(2 * n) {
+            // (the fastest axis is cut in two below)
+            if total.saturating_mul(2) <= MAX_CELLS.max(2 * n) {
                 break;
             }
             width *= 2.0;
@@ -75,25 +77,34 @@ impl Bins {
         self.width = width;
         self.dims = dims;
         let ncell = dims[0] * dims[1] * dims[2];
+        // counts, then exclusive prefix sums: start[c] is where cell c begins
         self.start.clear();
         self.start.resize(ncell + 1, 0);
         self.cell_of.clear();
         for x in &p.x {
             let c = self.cell(x);
-            self.cell_of.push(c);
-            self.start[c + 1] += 1;
+            self.cell_of.push(c as u32);
+            self.start[c] += 1;
         }
-        for c in 0..ncell {
-            self.start[c + 1] += self.start[c];
+        let mut sum = 0u32;
+        for s in self.start.iter_mut() {
+            let count = *s;
+            *s = sum;
+            sum += count;
         }
-        self.fill.clear();
-        self.fill.extend_from_slice(&self.start);
+        // filled in index order, start[c] moves to the end of cell c (where c + 1 begins);
+        // then every start is moved up one cell (no second array for the fill)
         self.members.clear();
         self.members.resize(n, 0);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.members[self.fill[c]] = i as u32;
-            self.fill[c] += 1;
+            let c = c as usize;
+            self.members[self.start[c] as usize] = i as u32;
+            self.start[c] += 1;
         }
+        for c in (1..=ncell).rev() {
+            self.start[c] = self.start[c - 1];
+        }
+        self.start[0] = 0;
     }
 
     /// The cell coordinate along `d`: `floor((x - lo) / width)` clamped to the grid. The
@@ -117,10 +128,10 @@ impl Bins {
         (c * self.dims[mid] + b) * self.dims[fast] + a
     }
 
-    /// The positions in [`Bins::members`] of the particles in the 27 cells around the
-    /// point `x` (its own and the adjacent ones, fewer at the grid's faces), as at most
-    /// nine runs: the cells of a row along the fastest axis have consecutive indices, so
-    /// each row of three is one run. Fills `runs` from the start and returns how many it filled (written
+    /// The positions in [`Bins::members`] of the particles around the point `x`, as at
+    /// most nine runs: its own row of cells along the fastest axis and the adjacent rows
+    /// (fewer at the grid's faces), each from one cell width below `x` to one width above
+    /// along the row (the cells of a row have consecutive indices, so each is one run). Fills `runs` from the start and returns how many it filled (written
     /// into the caller's array: returned by value, the array was copied by `memcpy`).
     #[inline]
     pub fn stencil_runs(&self, x: &[f64; 3], runs: &mut [Range<usize>; 9]) -> usize {
@@ -134,7 +145,7 @@ impl Bins {
         for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[slow] - 1) {
             for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[mid] - 1) {
                 let row = (cz * self.dims[mid] + cy) * self.dims[fast];
-                runs[used] = self.start[row + x0]..self.start[row + x1 + 1];
+                runs[used] = self.start[row + x0] as usize..self.start[row + x1 + 1] as usize;
                 used += 1;
             }
         }

@@ -1,18 +1,21 @@
 //! The search for the list's pairs, on the worker threads.
 //!
-//! Each owned particle `a`, in index order, takes the particles `b` of the 27
-//! cells around it ([`Bins::stencil_runs`]) that have a larger atom ID (owned
+//! Each owned particle `a`, in index order, takes the particles `b` of the
+//! nine runs of cells around it ([`Bins::stencil_runs`]: the adjacent rows,
+//! one cell width either side along them) that have a larger atom ID (owned
 //! or ghost) and lie within reach, `|x_a - x_b| < r_a + r_b + skin`. Every
 //! pair is so found once, lower ID first; a pair whose lower ID is a ghost is
 //! left to the ghost's owner (its own image pair, found from the other side).
 //! The pairs come out grouped by first particle in index order: sorting each
 //! group by second particle (a few pairs) sorts the whole list.
 //!
-//! The owned particles are cut into one contiguous range per thread; each
-//! thread finds its range's pairs, their touching flags, IDs and carried
-//! history ([`super::history`]) into lists of its own, which are joined in
-//! range order. Every pair is found by the same arithmetic whatever the cut,
-//! so the list is the same for any number of threads.
+//! The owned particles are cut into one contiguous range per thread, and the
+//! work is two calls on the workers: each thread finds its range's pairs and
+//! into a list of its own; then the list's columns are
+//! made at their size, and each thread writes its pairs, their IDs and their
+//! carried history ([`super::history`]) into its part of them, in range
+//! order. Every pair is found by the same arithmetic whatever the cut, so the
+//! list is the same for any number of threads.
 //!
 //! The candidate test is branch-free: each candidate is written at the end of
 //! the list and kept by moving the end. Half the candidates fail the ID test
@@ -30,14 +33,12 @@ use std::ops::Range;
 /// few hundred particles too.
 const MIN_PARTICLES_PER_THREAD: usize = if cfg!(test) { 64 } else { 2048 };
 
-/// The pairs one thread found (with whether each touches now: only those keep their
-/// history), or the whole list (with the pairs' IDs and history).
+/// The pairs one thread found, or the whole list (with the pairs' IDs and history).
 #[derive(Default)]
 pub(super) struct Found {
     pub pairs: Vec<[u32; 2]>,
     pub ids: Vec<[i64; 2]>,
     pub history: Vec<f64>,
-    touching: Vec<bool>,
 }
 
 /// What every thread reads.
@@ -85,60 +86,57 @@ pub(super) fn find_pairs(
     workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
         // an eighth more than the range's share of the old count, and a particle's
         // candidates
-        let want = expected / n.max(1) * range.len() * 9 / 8 + 64;
+        let share = (expected as u128 * range.len() as u128 / n.max(1) as u128) as usize;
+        let want = share.saturating_add(share / 8).saturating_add(64);
         found.pairs.reserve(want);
-        found.touching.reserve(want);
         s.search(range, found);
     });
     // the cell-ordered copy goes before the IDs and the history are made: the peak
     // memory of a build is then the particles, the old list and the new one
     drop(binned);
-    // the list's columns, made once at their size: each thread fills its part's place
     let mut bounds: Bounds = smallvec::smallvec![0];
     for f in &parts {
         bounds.push(bounds[bounds.len() - 1] + f.pairs.len());
     }
     let total = bounds[threads];
-    let mut list = Found {
-        pairs: if threads == 1 {
-            std::mem::take(&mut parts[0].pairs)
-        } else {
-            vec![[0, 0]; total]
-        },
-        ids: vec![[0, 0]; total],
-        history: vec![0.0; total * hist_len],
-        touching: Vec::new(),
-    };
-    let places = split_at_bounds(&mut list.pairs, 1, &bounds)
-        .into_iter()
-        .zip(split_at_bounds(&mut list.ids, 1, &bounds))
-        .zip(split_at_bounds(&mut list.history, hist_len, &bounds));
-    workers.run(
-        parts.iter().zip(places),
-        |(part, ((pairs, ids), history))| {
-            if threads > 1 {
-                pairs.copy_from_slice(&part.pairs);
-            }
-            for (id, pr) in ids.iter_mut().zip(pairs.iter()) {
-                *id = [p.tag[pr[0] as usize], p.tag[pr[1] as usize]];
-            }
-            if let Some(old) = old {
-                old.carry(&part.touching, ids, history);
-            }
-        },
-    );
-    list
+    // the first thread's pairs become the list's, the others' appended (and freed) before
+    // the IDs and the history are made: the build's peak memory stays that of the list
+    let mut pairs = std::mem::take(&mut parts[0].pairs);
+    pairs.reserve_exact(total - pairs.len());
+    for part in parts[1..].iter_mut() {
+        pairs.extend_from_slice(&part.pairs);
+        part.pairs = Vec::new();
+    }
+    pairs.shrink_to_fit();
+    // the other columns made once at their size: each thread fills its part in place
+    let mut ids = vec![[0, 0]; total];
+    let mut history = vec![0.0; total * hist_len];
+    let places = bounds
+        .windows(2)
+        .map(|b| &pairs[b[0]..b[1]])
+        .zip(split_at_bounds(&mut ids, 1, &bounds))
+        .zip(split_at_bounds(&mut history, hist_len, &bounds));
+    workers.run(places, |((pairs, ids), history)| {
+        for (id, pr) in ids.iter_mut().zip(pairs) {
+            *id = [p.tag[pr[0] as usize], p.tag[pr[1] as usize]];
+        }
+        if let Some(old) = old {
+            old.carry(p, pairs, ids, history);
+        }
+    });
+    Found {
+        pairs,
+        ids,
+        history,
+    }
 }
 
 impl Search<'_> {
-    /// The pairs of the owned particles `range`, and whether each touches.
+    /// The pairs of the owned particles `range`.
     fn search(&self, range: Range<usize>, out: &mut Found) {
         let p = self.p;
-        let Found {
-            pairs, touching, ..
-        } = out;
+        let Found { pairs, .. } = out;
         pairs.clear();
-        touching.clear();
         let members = self.bins.members();
         let mut len = 0;
         let mut runs: [Range<usize>; 9] = Default::default();
@@ -150,38 +148,30 @@ impl Search<'_> {
             let most = len + runs.iter().map(|r| r.len()).sum::<usize>();
             if pairs.len() < most {
                 pairs.resize(most, [0, 0]);
-                touching.resize(most, false);
             }
-            let (list, touch) = (&mut pairs[..most], &mut touching[..most]);
+            let list = &mut pairs[..most];
             for run in runs {
                 let cells = self.binned[run.clone()].iter().zip(&members[run.clone()]);
                 for (&(xb, rb, tb), &b) in cells {
                     let d = [xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]];
                     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                     let cut = ra + rb + self.skin;
-                    let radsum = ra + rb;
                     list[len] = [a as u32, b];
-                    touch[len] = rsq < radsum * radsum;
                     len += usize::from((tb > ta) & (rsq < cut * cut));
                 }
             }
-            sort_group(&mut pairs[first..len], &mut touching[first..len]);
+            sort_group(&mut pairs[first..len]);
         }
         pairs.truncate(len);
-        touching.truncate(len);
-        // the list grew by doubling: give back what it did not use
-        pairs.shrink_to_fit();
     }
 }
 
-/// Sort one particle's pairs by second particle, with their touching flags (a few pairs:
-/// an insertion sort).
-fn sort_group(pairs: &mut [[u32; 2]], touching: &mut [bool]) {
+/// Sort one particle's pairs by second particle (a few pairs: an insertion sort).
+fn sort_group(pairs: &mut [[u32; 2]]) {
     for k in 1..pairs.len() {
         let mut m = k;
         while m > 0 && pairs[m - 1][1] > pairs[m][1] {
             pairs.swap(m - 1, m);
-            touching.swap(m - 1, m);
             m -= 1;
         }
     }

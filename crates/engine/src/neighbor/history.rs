@@ -16,10 +16,12 @@
 //! its history when it is not zero: what a map of the pairs with non-zero
 //! history, filled in list order, would give. No pair is hashed and nothing
 //! is allocated per pair (a map of the pairs took 38 % of a rebuild of the
-//! 10 648-sphere bed). A list whose first IDs are not in runs (none that this
-//! program makes) goes through such a map of the pairs.
+//! 10 648-sphere bed). A list whose first IDs are not in runs goes through
+//! such a map of the pairs: after `reset_atom_ids`, which gives the pairs of
+//! deleted particles the IDs `[0, 0]`, or a list longer than `u32` counts.
 
 use super::PairList;
+use crate::particles::Particles;
 use std::collections::HashMap;
 
 /// No run (an ID that no old pair starts with).
@@ -37,7 +39,7 @@ enum Index {
     Runs(Runs),
     /// The last pair with non-zero history of each pair of IDs (lists whose first IDs are
     /// not in runs).
-    Pairs(HashMap<[i64; 2], u32>),
+    Pairs(HashMap<[i64; 2], usize>),
 }
 
 /// The old list, indexed by the pairs' first IDs.
@@ -47,8 +49,9 @@ pub(super) struct OldPairs<'a> {
 }
 
 /// IDs are taken as indices when the largest is below this many per old pair (and a fixed
-/// allowance): the runs then cost at most a few bytes per pair.
-const DENSE_IDS_PER_PAIR: usize = 8;
+/// allowance): the runs (8 bytes an ID) then cost at most 16 bytes per pair, a third of
+/// what the list itself takes (a bed numbered from 1 has about one ID per four pairs).
+const DENSE_IDS_PER_PAIR: usize = 2;
 const DENSE_IDS_ALLOWANCE: usize = 4096;
 
 impl<'a> OldPairs<'a> {
@@ -70,7 +73,9 @@ impl<'a> OldPairs<'a> {
         } else {
             Runs::Sparse(HashMap::new())
         };
-        let index = match find_runs(old, runs) {
+        // runs are kept as u32 positions
+        let fits = u32::try_from(old.ids.len()).is_ok();
+        let index = match fits.then(|| find_runs(old, runs)).flatten() {
             Some(runs) => Index::Runs(runs),
             None => Index::Pairs(pairs_by_ids(old)),
         };
@@ -94,18 +99,24 @@ impl<'a> OldPairs<'a> {
                     self.old.ids[k][1] == second && history(k).iter().any(|&v| v != 0.0)
                 })?
             }
-            Index::Pairs(m) => *m.get(&[first, second])? as usize,
+            Index::Pairs(m) => *m.get(&[first, second])?,
         };
         Some(history(k))
     }
 
-    /// Fill `history` (`hl` values per new pair, zeros) with the old list's value for each
-    /// pair that touches now (`touching`) and had a non-zero one; `ids` are the pairs'
+    /// Fill `history` (`hl` values per new pair of `pairs`, zeros) with the old list's
+    /// value for each pair that touches now and had a non-zero one; `ids` are the pairs'
     /// atom IDs.
-    pub(super) fn carry(&self, touching: &[bool], ids: &[[i64; 2]], history: &mut [f64]) {
+    pub(super) fn carry(
+        &self,
+        p: &Particles,
+        pairs: &[[u32; 2]],
+        ids: &[[i64; 2]],
+        history: &mut [f64],
+    ) {
         let hl = self.old.hist_len;
-        let new = touching.iter().zip(ids).zip(history.chunks_exact_mut(hl));
-        for ((_, id), h) in new.filter(|((&touch, _), _)| touch) {
+        let new = pairs.iter().zip(ids).zip(history.chunks_exact_mut(hl));
+        for ((_, id), h) in new.filter(|((pr, _), _)| touches(p, **pr)) {
             if let Some(old_h) = self.find(id[0], id[1]) {
                 // three values (Hertz's tangential history) copied as one chunk: a
                 // `copy_from_slice` of unknown length calls `memcpy`
@@ -119,6 +130,20 @@ impl<'a> OldPairs<'a> {
             }
         }
     }
+}
+
+/// Whether the pair touches: `|x_a - x_b| < r_a + r_b`, with LIGGGHTS' arithmetic (the
+/// squared distance against the squared radius sum).
+#[inline]
+fn touches(p: &Particles, [a, b]: [u32; 2]) -> bool {
+    let (a, b) = (a as usize, b as usize);
+    let d = [
+        p.x[a][0] - p.x[b][0],
+        p.x[a][1] - p.x[b][1],
+        p.x[a][2] - p.x[b][2],
+    ];
+    let radsum = p.radius[a] + p.radius[b];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum
 }
 
 /// Each first ID's run of the old list, or None when an ID starts two runs.
@@ -145,12 +170,12 @@ fn find_runs(old: &PairList, mut runs: Runs) -> Option<Runs> {
 }
 
 /// The last pair with non-zero history of each pair of IDs.
-fn pairs_by_ids(old: &PairList) -> HashMap<[i64; 2], u32> {
+fn pairs_by_ids(old: &PairList) -> HashMap<[i64; 2], usize> {
     let hl = old.hist_len;
     let mut m = HashMap::new();
     for (k, id) in old.ids.iter().enumerate() {
         if old.history[k * hl..(k + 1) * hl].iter().any(|&v| v != 0.0) {
-            m.insert(*id, k as u32);
+            m.insert(*id, k);
         }
     }
     m

@@ -11,15 +11,35 @@ use std::collections::HashMap;
 const BOX: [f64; 3] = [6.0, 5.0, 4.0];
 const SKIN: f64 = 0.3;
 
-/// `n` spheres (radii 0.3-0.6, overlaps allowed) in the box with shuffled IDs (spread
-/// out by `id_step`), and for those within 1.5 of the x = 0 face a ghost image one box
-/// length away along x (as a periodic boundary makes).
-fn spheres(rng: &mut ChaCha8Rng, n: usize, id_step: i64) -> Particles {
-    let mut ids: Vec<i64> = (1..=n as i64).map(|k| k * id_step).collect();
-    ids.shuffle(rng);
+/// The IDs of [`spheres`]: `k * step + offset` for k = 1..=n.
+#[derive(Clone, Copy)]
+struct Ids {
+    step: i64,
+    offset: i64,
+}
+
+const IDS: Ids = Ids { step: 1, offset: 0 };
+const SPARSE_IDS: Ids = Ids {
+    step: 1_000_003,
+    offset: 0,
+};
+/// Negative, zero and positive IDs.
+const SIGNED_IDS: Ids = Ids {
+    step: 7,
+    offset: -1_500,
+};
+
+/// `n` spheres (radii 0.3-0.6, overlaps allowed) in the box, `BOX` but `length` along x,
+/// with shuffled IDs; for those within 1.5 of the x = 0 face, a ghost image one length
+/// away along x (as a periodic boundary makes). In a box shorter than twice the reach a
+/// sphere may reach both another one and its image: the same pair of IDs twice.
+fn spheres_in(rng: &mut ChaCha8Rng, n: usize, ids: Ids, length: f64) -> Particles {
+    let mut tags: Vec<i64> = (1..=n as i64).map(|k| k * ids.step + ids.offset).collect();
+    tags.shuffle(rng);
     let mut p = Particles::default();
-    for &tag in &ids {
-        let x = [0, 1, 2].map(|d| rng.random_range(0.0..BOX[d]));
+    let size = [length, BOX[1], BOX[2]];
+    for &tag in &tags {
+        let x = [0, 1, 2].map(|d| rng.random_range(0.0..size[d]));
         let radius = rng.random_range(0.3..0.6);
         let new = NewParticle {
             tag,
@@ -32,14 +52,18 @@ fn spheres(rng: &mut ChaCha8Rng, n: usize, id_step: i64) -> Particles {
         };
         p.push_local(new, 1);
     }
-    add_ghosts(&mut p);
+    add_ghosts(&mut p, length);
     p
 }
 
-fn add_ghosts(p: &mut Particles) {
+fn spheres(rng: &mut ChaCha8Rng, n: usize, ids: Ids) -> Particles {
+    spheres_in(rng, n, ids, BOX[0])
+}
+
+fn add_ghosts(p: &mut Particles, length: f64) {
     for i in 0..p.nlocal {
         if p.x[i][0] < 1.5 {
-            p.push_ghost(i, [BOX[0], 0.0, 0.0]);
+            p.push_ghost(i, [length, 0.0, 0.0]);
         }
     }
 }
@@ -72,14 +96,15 @@ fn neighbor() -> Neighbor {
 fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let cases = [
-        (0, 1, 1),
-        (1, 1, 2),
-        (400, 1, 1),
-        (400, 1, 2),
-        (400, 1_000_003, 3),
+        (0, IDS, 1),
+        (1, IDS, 2),
+        (400, IDS, 1),
+        (400, IDS, 2),
+        (400, SPARSE_IDS, 3),
+        (400, SIGNED_IDS, 2),
     ];
-    for (n, id_step, threads) in cases {
-        let p = spheres(&mut rng, n, id_step);
+    for (n, ids, threads) in cases {
+        let p = spheres(&mut rng, n, ids);
         let mut nb = neighbor();
         nb.build(0, &p, 3, &Workers::new(threads));
         let want = direct_search(&p);
@@ -90,7 +115,8 @@ fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
         );
         assert_eq!(
             nb.list.pairs, want,
-            "{n} spheres, IDs {id_step} apart, {threads} thread(s)"
+            "{n} spheres, IDs {} apart from {}, {threads} thread(s)",
+            ids.step, ids.offset
         );
         assert_eq!(nb.list.history, vec![0.0; 3 * want.len()]);
         let ids: Vec<[i64; 2]> = want
@@ -105,17 +131,21 @@ fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
 fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
     // dense and sparse IDs; a list in another order than the build's (its first IDs not
     // in runs: the index falls back to a map of the pairs)
+    // (IDs, threads, list shuffled, box length along x, spheres)
     let cases = [
-        (1, 1, false),
-        (1, 2, false),
-        (1_000_003, 1, false),
-        (1_000_003, 3, false),
-        (1, 2, true),
+        (IDS, 1, false, BOX[0], 500),
+        (IDS, 2, false, BOX[0], 500),
+        (SPARSE_IDS, 1, false, BOX[0], 500),
+        (SPARSE_IDS, 3, false, BOX[0], 500),
+        (SIGNED_IDS, 2, false, BOX[0], 500),
+        (IDS, 2, true, BOX[0], 500),
+        // a box 1.6 long: pairs with a sphere and with its image, the same IDs twice
+        (IDS, 2, false, 1.6, 160),
     ];
-    for (id_step, threads, shuffled) in cases {
+    for (ids, threads, shuffled, length, n) in cases {
         let workers = Workers::new(threads);
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let mut p = spheres(&mut rng, 500, id_step);
+        let mut p = spheres_in(&mut rng, n, ids, length);
         let mut nb = neighbor();
         nb.build(0, &p, 3, &workers);
         // history on two thirds of the pairs (the others keep zeros)
@@ -151,7 +181,7 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
         let mut order: Vec<usize> = (0..p.nlocal).collect();
         order.shuffle(&mut rng);
         p.permute(&order);
-        add_ghosts(&mut p);
+        add_ghosts(&mut p, length);
         nb.build(1, &p, 3, &workers);
         assert_eq!(nb.list.pairs, direct_search(&p));
         let (mut kept, mut dropped) = (0, 0);
@@ -173,5 +203,10 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
             assert_eq!(nb.list.history[3 * k..3 * k + 3], want, "pair {k}");
         }
         assert!(kept > 100 && dropped > 10, "kept {kept}, dropped {dropped}");
+        if length < 2.0 {
+            let mut seen = std::collections::HashSet::new();
+            let twice = nb.list.ids.iter().filter(|id| !seen.insert(**id)).count();
+            assert!(twice > 5, "pairs of IDs listed twice: {twice}");
+        }
     }
 }
