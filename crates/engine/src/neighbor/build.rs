@@ -17,6 +17,12 @@
 //! order. Every pair is found by the same arithmetic whatever the cut, so the
 //! list is the same for any number of threads.
 //!
+//! On one thread the search tests each candidate once instead
+//! ([`Search::search_half`]): every particle takes only the candidates at
+//! later positions in the bins, and the pairs are then put in order by first
+//! particle. Both searches make the same list to the bit; the full one keeps
+//! each thread's pairs in its own range, which the half one cannot.
+//!
 //! The candidate test is branch-free: each candidate is written at the end of
 //! the list and kept by moving the end. Half the candidates fail the ID test
 //! and many the distance test, at random, so branches on them would be
@@ -83,14 +89,18 @@ pub(super) fn find_pairs(
     let cuts: PerThread<Range<usize>> = (0..threads)
         .map(|t| t * n / threads..(t + 1) * n / threads)
         .collect();
-    workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
-        // an eighth more than the range's share of the old count, and a particle's
-        // candidates
-        let share = (expected as u128 * range.len() as u128 / n.max(1) as u128) as usize;
-        let want = share.saturating_add(share / 8).saturating_add(64);
-        found.pairs.reserve(want);
-        s.search(range, found);
-    });
+    if threads == 1 {
+        s.search_half(&mut parts[0].pairs, expected);
+    } else {
+        workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
+            // an eighth more than the range's share of the old count, and a particle's
+            // candidates
+            let share = (expected as u128 * range.len() as u128 / n.max(1) as u128) as usize;
+            let want = share.saturating_add(share / 8).saturating_add(64);
+            found.pairs.reserve(want);
+            s.search(range, found);
+        });
+    }
     // the cell-ordered copy goes before the IDs and the history are made: the peak
     // memory of a build is then the particles, the old list and the new one
     drop(binned);
@@ -163,6 +173,71 @@ impl Search<'_> {
             sort_group(&mut pairs[first..len]);
         }
         pairs.truncate(len);
+    }
+}
+
+impl Search<'_> {
+    /// All the pairs on one thread, each candidate tested once: every particle, owned or
+    /// ghost, in the bins' member order, takes the candidates of its stencil at later
+    /// member positions. A pair within reach lies in both its particles' stencils (the
+    /// reach is below a cell width), so exactly one of the two finds it; it is kept, lower
+    /// ID first, when that particle is owned. The pairs are then put in order: counted per
+    /// first particle, placed, and each particle's few sorted by second particle. The
+    /// distance test is the full search's to the bit (`(x_a - x_b)^2` and `r_a + r_b` do
+    /// not depend on which particle comes first).
+    fn search_half(&self, out: &mut Vec<[u32; 2]>, expected: usize) {
+        let p = self.p;
+        let owned = p.nlocal;
+        let members = self.bins.members();
+        let mut found: Vec<[u32; 2]> = Vec::with_capacity(expected + expected / 8 + 64);
+        let mut len = 0;
+        let mut runs: [Range<usize>; 9] = Default::default();
+        for (k, (&(xa, ra, ta), &a)) in self.binned.iter().zip(members).enumerate() {
+            let used = self.bins.stencil_runs(&xa, &mut runs);
+            // the later member positions of each run
+            for run in runs[..used].iter_mut() {
+                run.start = run.start.max(k + 1).min(run.end);
+            }
+            let runs = &runs[..used];
+            let most = len + runs.iter().map(|r| r.len()).sum::<usize>();
+            if found.len() < most {
+                found.resize(most, [0, 0]);
+            }
+            let list = &mut found[..most];
+            for run in runs {
+                let cells = self.binned[run.clone()].iter().zip(&members[run.clone()]);
+                for (&(xb, rb, tb), &b) in cells {
+                    let d = [xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]];
+                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    let cut = ra + rb + self.skin;
+                    let (lo, hi) = if tb < ta { (b, a) } else { (a, b) };
+                    list[len] = [lo, hi];
+                    let keep = (tb != ta) & (rsq < cut * cut) & ((lo as usize) < owned);
+                    len += usize::from(keep);
+                }
+            }
+        }
+        found.truncate(len);
+        // by first particle: counts, places, then each particle's pairs sorted
+        let mut start = vec![0u32; owned + 1];
+        for pr in &found {
+            start[pr[0] as usize + 1] += 1;
+        }
+        for i in 0..owned {
+            start[i + 1] += start[i];
+        }
+        out.clear();
+        out.resize(found.len(), [0, 0]);
+        let mut next = start.clone();
+        for pr in &found {
+            let at = &mut next[pr[0] as usize];
+            out[*at as usize] = *pr;
+            *at += 1;
+        }
+        drop(found);
+        for i in 0..owned {
+            sort_group(&mut out[start[i] as usize..start[i + 1] as usize]);
+        }
     }
 }
 

@@ -95,6 +95,7 @@ fn neighbor() -> Neighbor {
 #[test]
 fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
+    // one thread: the half search; more: the full one on each thread's range
     let cases = [
         (0, IDS, 1),
         (1, IDS, 2),
@@ -141,6 +142,7 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
         (IDS, 2, true, BOX[0], 500),
         // a box 1.6 long: pairs with a sphere and with its image, the same IDs twice
         (IDS, 2, false, 1.6, 160),
+        (IDS, 1, false, 1.6, 160),
     ];
     for (ids, threads, shuffled, length, n) in cases {
         let workers = Workers::new(threads);
