@@ -1,27 +1,30 @@
 //! The search for the list's pairs, on the worker threads.
 //!
-//! Each owned particle `a`, in index order, takes the particles `b` of the
-//! nine runs of cells around it ([`Bins::stencil_runs`]: the adjacent rows,
-//! one cell width either side along them) that have a larger atom ID (owned
-//! or ghost) and lie within reach, `|x_a - x_b| < r_a + r_b + skin`. Every
-//! pair is so found once, lower ID first; a pair whose lower ID is a ghost is
-//! left to the ghost's owner (its own image pair, found from the other side).
-//! The pairs come out grouped by first particle in index order: sorting each
-//! group by second particle (a few pairs) sorts the whole list.
+//! The list holds every pair within reach, `|x_a - x_b| < r_a + r_b + skin`,
+//! once, lower atom ID first, the first particle owned (a pair whose lower ID
+//! is a ghost is left to the ghost's owner, which has its own image pair),
+//! sorted by first and then second particle index.
 //!
-//! The owned particles are cut into one contiguous range per thread, and the
-//! work is two calls on the workers: each thread finds its range's pairs and
-//! into a list of its own; then the list's columns are
-//! made at their size, and each thread writes its pairs, their IDs and their
-//! carried history ([`super::history`]) into its part of them, in range
-//! order. Every pair is found by the same arithmetic whatever the cut, so the
-//! list is the same for any number of threads.
+//! Each candidate is tested once. Every particle, owned or ghost, in the
+//! bins' member order, takes the particles of the nine runs of cells around it
+//! ([`Bins::stencil_runs`]: the adjacent rows, one cell width either side
+//! along them) at later member positions. A pair within reach lies in both
+//! its particles' stencils (the reach is below a cell width), so exactly one
+//! of the two finds it. The distance test does not depend on which one: the
+//! squared difference and the radius sum are the same either way round.
 //!
-//! On one thread the search tests each candidate once instead
-//! ([`Search::search_half`]): every particle takes only the candidates at
-//! later positions in the bins, and the pairs are then put in order by first
-//! particle. Both searches make the same list to the bit; the full one keeps
-//! each thread's pairs in its own range, which the half one cannot.
+//! Three calls on the workers make the list:
+//! 1. the search: each thread takes an equal part of the member positions,
+//!    and counts the pairs it found per first particle;
+//! 2. the order: the counts, summed per particle in thread order, give every
+//!    pair its place. Each thread places the pairs of an equal range of owned
+//!    particles, from every thread's finds, and sorts each particle's few by
+//!    second particle;
+//! 3. the pairs' IDs and their carried history ([`super::history`]), each
+//!    thread its part of the columns, in place.
+//!
+//! Every pair is found by the same arithmetic and placed by its indices, so
+//! the list is the same for any number of threads.
 //!
 //! The candidate test is branch-free: each candidate is written at the end of
 //! the list and kept by moving the end. Half the candidates fail the ID test
@@ -39,12 +42,20 @@ use std::ops::Range;
 /// few hundred particles too.
 const MIN_PARTICLES_PER_THREAD: usize = if cfg!(test) { 64 } else { 2048 };
 
-/// The pairs one thread found, or the whole list (with the pairs' IDs and history).
+/// The whole list: the pairs, their IDs and their history.
 #[derive(Default)]
 pub(super) struct Found {
     pub pairs: Vec<[u32; 2]>,
     pub ids: Vec<[i64; 2]>,
     pub history: Vec<f64>,
+}
+
+/// One thread's part of the search: the pairs its particles found (in the order found),
+/// and how many of them start with each owned particle.
+#[derive(Default)]
+struct Share {
+    found: Vec<[u32; 2]>,
+    count: Vec<usize>,
 }
 
 /// What every thread reads.
@@ -58,8 +69,8 @@ struct Search<'a> {
 
 /// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
 /// `old` carried over; about `expected` pairs are expected (the old list's count: the
-/// threads' lists are made that large at once, not grown by doubling). Returns the pairs, their IDs
-/// and their history, in list order.
+/// threads' lists are made that large at once, not grown by doubling). Returns the pairs,
+/// their IDs and their history, in list order.
 pub(super) fn find_pairs(
     p: &Particles,
     bins: &Bins,
@@ -83,42 +94,77 @@ pub(super) fn find_pairs(
         binned: &binned,
         skin,
     };
-    let n = p.nlocal;
-    let threads = (n / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
-    let mut parts: PerThread<Found> = (0..threads).map(|_| Found::default()).collect();
-    let cuts: PerThread<Range<usize>> = (0..threads)
-        .map(|t| t * n / threads..(t + 1) * n / threads)
+    let owned = p.nlocal;
+    let all = binned.len();
+    let threads = (owned / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
+    // 1. the search, each thread over an equal part of the bins' member positions
+    let mut shares: PerThread<Share> = (0..threads).map(|_| Share::default()).collect();
+    let members: PerThread<Range<usize>> = (0..threads)
+        .map(|t| t * all / threads..(t + 1) * all / threads)
         .collect();
-    if threads == 1 {
-        s.search_half(&mut parts[0].pairs, expected);
-    } else {
-        workers.run(parts.iter_mut().zip(cuts), |(found, range)| {
-            // an eighth more than the range's share of the old count, and a particle's
-            // candidates
-            let share = (expected as u128 * range.len() as u128 / n.max(1) as u128) as usize;
-            let want = share.saturating_add(share / 8).saturating_add(64);
-            found.pairs.reserve(want);
-            s.search(range, found);
+    workers.run(shares.iter_mut().zip(members), |(share, range)| {
+        // an eighth more than the range's part of the old count, and a particle's
+        // candidates
+        let part = (expected as u128 * range.len() as u128 / all.max(1) as u128) as usize;
+        share
+            .found
+            .reserve(part.saturating_add(part / 8).saturating_add(64));
+        s.search(range, share);
+    });
+    // the cell-ordered copy goes before the list is made: the peak memory of a build is
+    // then the particles, the old list and the new one
+    drop(binned);
+    // 2. where each owned particle's pairs begin, and each share's first place for them
+    // (the shares in thread order)
+    let mut start = vec![0usize; owned + 1];
+    let mut sum = 0;
+    for (i, at) in start[..owned].iter_mut().enumerate() {
+        *at = sum;
+        for share in shares.iter_mut() {
+            let c = share.count[i];
+            share.count[i] = sum;
+            sum += c;
+        }
+    }
+    start[owned] = sum;
+    let total = sum;
+    // 3. the pairs in list order: each thread places those of an equal range of owned
+    // particles (from every share, in share order) and sorts each particle's few
+    let cuts: Bounds = (0..=threads).map(|t| t * owned / threads).collect();
+    let bounds: Bounds = cuts.iter().map(|&i| start[i]).collect();
+    let mut pairs = vec![[0u32, 0]; total];
+    {
+        let mut found: PerThread<&[[u32; 2]]> = PerThread::new();
+        let mut next: PerThread<PerThread<&mut [usize]>> =
+            (0..threads).map(|_| PerThread::new()).collect();
+        for Share { found: f, count } in shares.iter_mut() {
+            found.push(f);
+            for (t, part) in split_at_bounds(count, 1, &cuts).into_iter().enumerate() {
+                next[t].push(part);
+            }
+        }
+        let places = split_at_bounds(&mut pairs, 1, &bounds)
+            .into_iter()
+            .zip(next)
+            .zip(cuts.windows(2));
+        let (found, start) = (&found, &start);
+        workers.run(places, |((out, mut next), cut)| {
+            let range = cut[0]..cut[1];
+            let (lo, base) = (range.start, start[range.start]);
+            for (f, next) in found.iter().zip(next.iter_mut()) {
+                for pr in f.iter().filter(|pr| range.contains(&(pr[0] as usize))) {
+                    let at = &mut next[pr[0] as usize - lo];
+                    out[*at - base] = *pr;
+                    *at += 1;
+                }
+            }
+            for i in range {
+                sort_group(&mut out[start[i] - base..start[i + 1] - base]);
+            }
         });
     }
-    // the cell-ordered copy goes before the IDs and the history are made: the peak
-    // memory of a build is then the particles, the old list and the new one
-    drop(binned);
-    let mut bounds: Bounds = smallvec::smallvec![0];
-    for f in &parts {
-        bounds.push(bounds[bounds.len() - 1] + f.pairs.len());
-    }
-    let total = bounds[threads];
-    // the first thread's pairs become the list's, the others' appended (and freed) before
-    // the IDs and the history are made: the build's peak memory stays that of the list
-    let mut pairs = std::mem::take(&mut parts[0].pairs);
-    pairs.reserve_exact(total - pairs.len());
-    for part in parts[1..].iter_mut() {
-        pairs.extend_from_slice(&part.pairs);
-        part.pairs = Vec::new();
-    }
-    pairs.shrink_to_fit();
-    // the other columns made once at their size: each thread fills its part in place
+    drop(shares);
+    // 4. the other columns made once at their size: each thread fills its part in place
     let mut ids = vec![[0, 0]; total];
     let mut history = vec![0.0; total * hist_len];
     let places = bounds
@@ -142,57 +188,22 @@ pub(super) fn find_pairs(
 }
 
 impl Search<'_> {
-    /// The pairs of the owned particles `range`.
-    fn search(&self, range: Range<usize>, out: &mut Found) {
-        let p = self.p;
-        let Found { pairs, .. } = out;
-        pairs.clear();
-        let members = self.bins.members();
-        let mut len = 0;
-        let mut runs: [Range<usize>; 9] = Default::default();
-        for a in range {
-            let (xa, ra, ta) = (p.x[a], p.radius[a], p.tag[a]);
-            let first = len;
-            let used = self.bins.stencil_runs(&xa, &mut runs);
-            let runs = &runs[..used];
-            let most = len + runs.iter().map(|r| r.len()).sum::<usize>();
-            if pairs.len() < most {
-                pairs.resize(most, [0, 0]);
-            }
-            let list = &mut pairs[..most];
-            for run in runs {
-                let cells = self.binned[run.clone()].iter().zip(&members[run.clone()]);
-                for (&(xb, rb, tb), &b) in cells {
-                    let d = [xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]];
-                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    let cut = ra + rb + self.skin;
-                    list[len] = [a as u32, b];
-                    len += usize::from((tb > ta) & (rsq < cut * cut));
-                }
-            }
-            sort_group(&mut pairs[first..len]);
-        }
-        pairs.truncate(len);
-    }
-}
-
-impl Search<'_> {
-    /// All the pairs on one thread, each candidate tested once: every particle, owned or
-    /// ghost, in the bins' member order, takes the candidates of its stencil at later
-    /// member positions. A pair within reach lies in both its particles' stencils (the
-    /// reach is below a cell width), so exactly one of the two finds it; it is kept, lower
-    /// ID first, when that particle is owned. The pairs are then put in order: counted per
-    /// first particle, placed, and each particle's few sorted by second particle. The
-    /// distance test is the full search's to the bit (`(x_a - x_b)^2` and `r_a + r_b` do
+    /// The pairs found from the particles at the bins' member positions `range`, each
+    /// candidate tested once: every particle, owned or ghost, takes the candidates of its
+    /// stencil at later member positions. A pair within reach lies in both its particles'
+    /// stencils (the reach is below a cell width), so exactly one of the two finds it; it
+    /// is kept, lower ID first, when that particle is owned. The distance test is that of
+    /// a search from the lower ID's side to the bit (`(x_a - x_b)^2` and `r_a + r_b` do
     /// not depend on which particle comes first).
-    fn search_half(&self, out: &mut Vec<[u32; 2]>, expected: usize) {
-        let p = self.p;
-        let owned = p.nlocal;
+    fn search(&self, range: Range<usize>, share: &mut Share) {
+        let owned = self.p.nlocal;
         let members = self.bins.members();
-        let mut found: Vec<[u32; 2]> = Vec::with_capacity(expected + expected / 8 + 64);
+        let found = &mut share.found;
+        found.clear();
         let mut len = 0;
         let mut runs: [Range<usize>; 9] = Default::default();
-        for (k, (&(xa, ra, ta), &a)) in self.binned.iter().zip(members).enumerate() {
+        for k in range {
+            let ((xa, ra, ta), a) = (self.binned[k], members[k]);
             let used = self.bins.stencil_runs(&xa, &mut runs);
             // the later member positions of each run
             for run in runs[..used].iter_mut() {
@@ -218,25 +229,9 @@ impl Search<'_> {
             }
         }
         found.truncate(len);
-        // by first particle: counts, places, then each particle's pairs sorted
-        let mut start = vec![0u32; owned + 1];
-        for pr in &found {
-            start[pr[0] as usize + 1] += 1;
-        }
-        for i in 0..owned {
-            start[i + 1] += start[i];
-        }
-        out.clear();
-        out.resize(found.len(), [0, 0]);
-        let mut next = start.clone();
-        for pr in &found {
-            let at = &mut next[pr[0] as usize];
-            out[*at as usize] = *pr;
-            *at += 1;
-        }
-        drop(found);
-        for i in 0..owned {
-            sort_group(&mut out[start[i] as usize..start[i + 1] as usize]);
+        share.count = vec![0; owned];
+        for pr in found.iter() {
+            share.count[pr[0] as usize] += 1;
         }
     }
 }
