@@ -95,7 +95,7 @@ fn neighbor() -> Neighbor {
 #[test]
 fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    // one thread: the half search; more: the full one on each thread's range
+    // one to three threads: the search, the order and the history split between them
     let cases = [
         (0, IDS, 1),
         (1, IDS, 2),
