@@ -150,9 +150,9 @@ impl Workers {
 /// How many times, so far in this process, a two-thread run's worker was started: on
 /// the first call, and again after it went idle (no call for [`KEEP_WARM`]). Each start
 /// hands rayon a job (an allocation, and now and then one more for its queue); otherwise
-/// runs on one or two threads
-/// allocate nothing in a step that neither rebuilds the neighbor list nor writes output
-/// (more threads go through a rayon scope, which allocates its jobs).
+/// runs on one or two threads allocate nothing in a step that neither rebuilds the
+/// neighbor list nor writes output (more threads go through a rayon scope, which
+/// allocates its jobs).
 pub fn worker_starts() -> u64 {
     handoff::SERVER_STARTS.load(Ordering::Relaxed)
 }
@@ -288,19 +288,18 @@ impl Drop for CountOnDrop<'_> {
 /// [`Workers::run`] with a pool.
 fn in_parallel<T: Send>(
     pool: &rayon::ThreadPool,
-    tasks: impl Iterator<Item = T>,
+    mut tasks: impl Iterator<Item = T>,
     job: impl Fn(T) + Sync,
 ) {
     let call = CALLS.fetch_add(1, Ordering::SeqCst) + 1;
     // called from one of the pool's own threads (a task calling `run`), the scope's own wait
     // must run the spawned tasks: spinning here would keep them from that thread
     let on_pool = pool.current_thread_index().is_some();
-    let mut all = tasks;
-    let first = all.next();
+    let first = tasks.next();
     let done = AtomicUsize::new(0);
     let mut spawned = 0;
     pool.in_place_scope(|scope| {
-        for t in all {
+        for t in tasks {
             let (job, done) = (&job, &done);
             spawned += 1;
             scope.spawn(move |_| {

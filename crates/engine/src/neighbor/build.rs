@@ -33,6 +33,7 @@
 
 use super::bins::Bins;
 use super::history::OldPairs;
+use super::PairList;
 use crate::parallel::{split_at_bounds, Bounds, PerThread, Workers};
 use crate::particles::Particles;
 use std::ops::Range;
@@ -41,14 +42,6 @@ use std::ops::Range;
 /// costs a few microseconds, a particle's search about 0.2 us). The unit tests cut their
 /// few hundred particles too.
 const MIN_PARTICLES_PER_THREAD: usize = if cfg!(test) { 64 } else { 2048 };
-
-/// The whole list: the pairs, their IDs and their history.
-#[derive(Default)]
-pub(super) struct Found {
-    pub pairs: Vec<[u32; 2]>,
-    pub ids: Vec<[i64; 2]>,
-    pub history: Vec<f64>,
-}
 
 /// One thread's part of the search: the pairs its particles found (in the order found),
 /// and how many of them start with each owned particle.
@@ -60,7 +53,8 @@ struct Share {
 
 /// What every thread reads.
 struct Search<'a> {
-    p: &'a Particles,
+    /// Owned particles (those at lower indices).
+    owned: usize,
     bins: &'a Bins,
     /// Position, radius and ID of the particles in cell order (`bins.members()`).
     binned: &'a [([f64; 3], f64, i64)],
@@ -69,8 +63,8 @@ struct Search<'a> {
 
 /// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
 /// `old` carried over; about `expected` pairs are expected (the old list's count: the
-/// threads' lists are made that large at once, not grown by doubling). Returns the pairs,
-/// their IDs and their history, in list order.
+/// threads' lists are made that large at once, not grown by doubling). Returns the new
+/// list, `hist_len` history values per pair.
 pub(super) fn find_pairs(
     p: &Particles,
     bins: &Bins,
@@ -79,7 +73,7 @@ pub(super) fn find_pairs(
     hist_len: usize,
     expected: usize,
     workers: &Workers,
-) -> Found {
+) -> PairList {
     let binned: Vec<([f64; 3], f64, i64)> = bins
         .members()
         .iter()
@@ -89,7 +83,7 @@ pub(super) fn find_pairs(
         })
         .collect();
     let s = Search {
-        p,
+        owned: p.nlocal,
         bins,
         binned: &binned,
         skin,
@@ -114,8 +108,8 @@ pub(super) fn find_pairs(
     // the cell-ordered copy goes before the list is made: the peak memory of a build is
     // then the particles, the old list and the new one
     drop(binned);
-    // 2. where each owned particle's pairs begin, and each share's first place for them
-    // (the shares in thread order)
+    // 2. the order: where each owned particle's pairs begin, and each share's first place
+    // for them (the shares in thread order)
     let mut start = vec![0usize; owned + 1];
     let mut sum = 0;
     for (i, at) in start[..owned].iter_mut().enumerate() {
@@ -128,7 +122,7 @@ pub(super) fn find_pairs(
     }
     start[owned] = sum;
     let total = sum;
-    // 3. the pairs in list order: each thread places those of an equal range of owned
+    // then the pairs in list order: each thread places those of an equal range of owned
     // particles (from every share, in share order) and sorts each particle's few
     let cuts: Bounds = (0..=threads).map(|t| t * owned / threads).collect();
     let bounds: Bounds = cuts.iter().map(|&i| start[i]).collect();
@@ -164,7 +158,8 @@ pub(super) fn find_pairs(
         });
     }
     drop(shares);
-    // 4. the other columns made once at their size: each thread fills its part in place
+    // 3. the IDs and the history, made once at their size: each thread fills its part in
+    // place
     let mut ids = vec![[0, 0]; total];
     let mut history = vec![0.0; total * hist_len];
     let places = bounds
@@ -180,10 +175,11 @@ pub(super) fn find_pairs(
             old.carry(p, pairs, ids, history);
         }
     });
-    Found {
+    PairList {
         pairs,
-        ids,
         history,
+        hist_len,
+        ids,
     }
 }
 
@@ -196,7 +192,7 @@ impl Search<'_> {
     /// a search from the lower ID's side to the bit (`(x_a - x_b)^2` and `r_a + r_b` do
     /// not depend on which particle comes first).
     fn search(&self, range: Range<usize>, share: &mut Share) {
-        let owned = self.p.nlocal;
+        let owned = self.owned;
         let members = self.bins.members();
         let found = &mut share.found;
         found.clear();

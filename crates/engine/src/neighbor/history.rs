@@ -61,7 +61,7 @@ impl<'a> OldPairs<'a> {
         if hl == 0 || old.hist_len != hl || old.ids.is_empty() {
             return None;
         }
-        if old.history.iter().all(|&v| v == 0.0) {
+        if !nonzero(&old.history) {
             return None;
         }
         let (lo, hi) = old.ids.iter().fold((i64::MAX, i64::MIN), |(lo, hi), id| {
@@ -95,9 +95,9 @@ impl<'a> OldPairs<'a> {
                         .unwrap_or(NO_RUN),
                     Runs::Sparse(m) => m.get(&first).copied().unwrap_or(NO_RUN),
                 };
-                (a as usize..b as usize).rev().find(|&k| {
-                    self.old.ids[k][1] == second && history(k).iter().any(|&v| v != 0.0)
-                })?
+                (a as usize..b as usize)
+                    .rev()
+                    .find(|&k| self.old.ids[k][1] == second && nonzero(history(k)))?
             }
             Index::Pairs(m) => *m.get(&[first, second])?,
         };
@@ -130,6 +130,11 @@ impl<'a> OldPairs<'a> {
             }
         }
     }
+}
+
+/// Whether any value is not zero (a pair's history worth carrying).
+fn nonzero(values: &[f64]) -> bool {
+    values.iter().any(|&v| v != 0.0)
 }
 
 /// Whether the pair touches: `|x_a - x_b| < r_a + r_b`, with LIGGGHTS' arithmetic (the
@@ -174,7 +179,7 @@ fn pairs_by_ids(old: &PairList) -> HashMap<[i64; 2], usize> {
     let hl = old.hist_len;
     let mut m = HashMap::new();
     for (k, id) in old.ids.iter().enumerate() {
-        if old.history[k * hl..(k + 1) * hl].iter().any(|&v| v != 0.0) {
+        if nonzero(&old.history[k * hl..(k + 1) * hl]) {
             m.insert(*id, k);
         }
     }

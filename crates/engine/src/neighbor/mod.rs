@@ -134,7 +134,7 @@ impl Neighbor {
     pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize, workers: &Workers) {
         self.bins.setup(p, self.cutoff(p));
         let old = history::OldPairs::index(&self.list, hist_len);
-        let found = build::find_pairs(
+        self.list = build::find_pairs(
             p,
             &self.bins,
             self.settings.skin,
@@ -143,13 +143,6 @@ impl Neighbor {
             self.list.pairs.len(),
             workers,
         );
-        drop(old);
-        self.list = PairList {
-            pairs: found.pairs,
-            history: found.history,
-            hist_len,
-            ids: found.ids,
-        };
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&p.x[..p.nlocal]);
         self.last_build = step;
