@@ -131,8 +131,9 @@ impl Bins {
     /// The positions in [`Bins::members`] of the particles around the point `x`, as at
     /// most nine runs: its own row of cells along the fastest axis and the adjacent rows
     /// (fewer at the grid's faces), each from one cell width below `x` to one width above
-    /// along the row (the cells of a row have consecutive indices, so each is one run). Fills `runs` from the start and returns how many it filled (written
-    /// into the caller's array: returned by value, the array was copied by `memcpy`).
+    /// along the row (the cells of a row have consecutive indices, so each is one run).
+    /// Fills `runs` from the start and returns how many it filled (written into the
+    /// caller's array: returned by value, the array was copied by `memcpy`).
     #[inline]
     pub fn stencil_runs(&self, x: &[f64; 3], runs: &mut [Range<usize>; 9]) -> usize {
         let [fast, mid, slow] = self.axes;
