@@ -248,7 +248,23 @@ impl SpinBarrier {
     ///
     /// When another task panicked while holding its guard.
     pub fn wait(&self) {
+        self.arrive();
+        self.wait_all();
+    }
+
+    /// Count this task as arrived, without waiting for the others (what it did before is
+    /// seen by every task that returns from [`SpinBarrier::wait_all`]).
+    pub fn arrive(&self) {
         self.arrived.fetch_add(1, Ordering::AcqRel);
+    }
+
+    /// Wait until all `n` tasks have arrived ([`SpinBarrier::arrive`] or
+    /// [`SpinBarrier::wait`]).
+    ///
+    /// # Panics
+    ///
+    /// When another task panicked while holding its guard.
+    pub fn wait_all(&self) {
         let mut spins = 0u32;
         while self.arrived.load(Ordering::Acquire) < self.n {
             if self.broken.load(Ordering::Acquire) {
@@ -261,7 +277,7 @@ impl SpinBarrier {
 
 /// One round of a spin wait; yields the CPU after a while (more threads than cores).
 #[inline]
-fn spin(spins: &mut u32) {
+pub(crate) fn spin(spins: &mut u32) {
     *spins = spins.wrapping_add(1);
     if *spins < 1 << 14 {
         std::hint::spin_loop();

@@ -35,6 +35,7 @@ mod batch;
 mod kernel;
 mod partition;
 pub(crate) mod prefetch;
+mod steal;
 mod wall_lanes;
 
 pub use wall_lanes::{WallBatch, WallLane, WallLanes};

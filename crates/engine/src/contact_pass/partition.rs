@@ -41,15 +41,16 @@
 
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
+use super::steal::{Claims, Segment, SharedHistory};
 use super::PairEval;
-use crate::parallel::{PerThread, Workers};
+use crate::parallel::{PerThread, SpinBarrier, Workers};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// Passes between two looks at the threads' times.
-const REBALANCE: u32 = 8;
+const REBALANCE: u32 = 32;
 /// The smallest move of a cut (as a share of the list) worth rebuilding the partition.
-const MIN_SHIFT: f64 = 0.01;
+const MIN_SHIFT: f64 = 0.02;
 
 /// The thread partition of one pair list.
 #[derive(Default)]
@@ -66,11 +67,27 @@ pub(super) struct Partition {
     after: Vec<CrossPairs>,
     /// Each thread's share of the list (sums to 1; equal at first).
     shares: Vec<f64>,
-    /// Nanoseconds each thread worked (its whole task: the cross pairs reaching its range
-    /// and its segment) since the last look.
+    /// Nanoseconds each thread worked (its whole task: the cross pairs reaching its range,
+    /// its segment, and the chunks it took from others) since the last look.
     busy: Vec<AtomicU64>,
+    /// Pairs of the list each thread evaluated since the last look (its segment's less
+    /// those others took, and those it took from others).
+    evaluated: Vec<AtomicU64>,
+    /// Each segment's chunks, shared by its owner and the threads that finish first.
+    claims: Vec<Claims>,
+    /// For each segment, the list position of its first cross pair (the segment's end
+    /// when it has none): its history must not be written before the threads that
+    /// evaluate the pair for its second particle have copied it.
+    first_cross: Vec<usize>,
     /// Passes since the last look.
     passes: u32,
+    /// Chunks the threads took from other threads' segments, since the partition was made.
+    pub chunks_taken: AtomicU64,
+    /// Tests: a thread that starts its segment late, and by how much (the others then
+    /// take chunks of its segment); and whether it is late with its copies of the cross
+    /// pairs' history too (the others then wait for them before they write any).
+    #[cfg(test)]
+    pub late: Option<(usize, std::time::Duration, bool)>,
 }
 
 impl Partition {
@@ -116,18 +133,24 @@ impl Partition {
         }
         self.bounds.push(nparticles);
         self.segments.push(n);
+        for (claims, s) in self.claims.iter_mut().zip(self.segments.windows(2)) {
+            claims.make_room(super::steal::chunk_len(s[1] - s[0]));
+        }
         self.before.resize_with(threads, CrossPairs::default);
         self.after.resize_with(threads, CrossPairs::default);
         for c in self.before.iter_mut().chain(self.after.iter_mut()) {
             c.clear();
         }
+        self.first_cross.clear();
         for t in 0..threads {
             let (lo, hi) = (self.bounds[t], self.bounds[t + 1]);
+            self.first_cross.push(self.segments[t + 1]);
             for k in self.segments[t]..self.segments[t + 1] {
                 let j = pairs[k][1] as usize;
                 if j >= lo && j < hi {
                     continue;
                 }
+                self.first_cross[t] = self.first_cross[t].min(k);
                 let owner = self.bounds.partition_point(|&b| b <= j) - 1;
                 let list = if owner > t {
                     &mut self.before[owner]
@@ -153,6 +176,10 @@ impl Partition {
     /// Start over from the given shares of the list (the cuts are made at the next update).
     fn start_from(&mut self, shares: Vec<f64>) {
         self.busy = shares.iter().map(|_| AtomicU64::new(0)).collect();
+        self.evaluated = shares.iter().map(|_| AtomicU64::new(0)).collect();
+        if self.claims.len() != shares.len() {
+            self.claims = shares.iter().map(|_| Claims::default()).collect();
+        }
         self.shares = shares;
         self.passes = 0;
         self.bounds.clear();
@@ -187,10 +214,10 @@ impl Partition {
             .map(|(b, l)| b.swap(0, Ordering::Relaxed).saturating_add(l) as f64)
             .collect();
         let speed: PerThread<f64> = self
-            .segments
-            .windows(2)
+            .evaluated
+            .iter()
             .zip(&busy)
-            .map(|(s, &ns)| (s[1] - s[0]) as f64 / ns.max(1.0))
+            .map(|(pairs, &ns)| pairs.swap(0, Ordering::Relaxed) as f64 / ns.max(1.0))
             .collect();
         let total: f64 = speed.iter().sum();
         if !(total > 0.0 && total.is_finite()) {
@@ -232,49 +259,106 @@ pub(super) fn run(
     hl: usize,
     workers: &Workers,
 ) {
-    // the cross pairs' history as it is before any thread writes its segment's back
-    for c in part.before.iter_mut().chain(part.after.iter_mut()) {
-        c.copy_history(history, hl);
-    }
     let accs = out.split(&part.bounds);
-    let mut hist_rest = history;
-    let mut tasks = PerThread::with_capacity(blocks.len());
-    for (t, ((acc, block), (before, after))) in accs
+    let shared = SharedHistory::new(history, pairs.len(), hl);
+    let segments: PerThread<Segment<'_>> = part
+        .segments
+        .windows(2)
+        .zip(&part.claims)
+        .zip(&part.first_cross)
+        .map(|((s, claims), &first_cross)| {
+            claims.reset();
+            Segment::new(s[0]..s[1], first_cross, claims)
+        })
+        .collect();
+    // every thread copies the history of the cross pairs it evaluates for their second
+    // particles first; the cross pairs' own threads write it only once all have
+    let copied = SpinBarrier::new(blocks.len());
+    let tasks = accs
         .into_iter()
         .zip(blocks.iter_mut())
         .zip(part.before.iter_mut().zip(part.after.iter_mut()))
         .enumerate()
-    {
-        let (s0, s1) = (part.segments[t], part.segments[t + 1]);
-        let (h, rest) = std::mem::take(&mut hist_rest).split_at_mut((s1 - s0) * hl);
-        hist_rest = rest;
-        tasks.push(Task {
+        .map(|(t, ((acc, block), (before, after)))| Task {
             t,
             acc,
             block,
-            pairs: &pairs[s0..s1],
-            hist: h,
             before,
             after,
         });
-    }
-    let busy = &part.busy;
+    let (busy, evaluated, chunks_taken) = (&part.busy, &part.evaluated, &part.chunks_taken);
+    #[cfg(test)]
+    let late = part.late;
+    let (segments, shared, copied) = (&segments, &shared, &copied);
     workers.run(tasks, |task| {
         let start = Instant::now();
         let Task {
             t,
             mut acc,
             block,
-            pairs,
-            hist,
             before,
             after,
         } = task;
+        #[cfg(test)]
+        let late = |copies: bool| {
+            if let Some((late, by, with_copies)) = late {
+                if late == t && with_copies == copies {
+                    std::thread::sleep(by);
+                }
+            }
+        };
+        {
+            let _breaks = copied.guard();
+            #[cfg(test)]
+            late(true);
+            before.copy_history(shared);
+            after.copy_history(shared);
+            copied.arrive();
+        }
+        #[cfg(test)]
+        late(false);
+        // whether this thread has seen every copy made
+        let mut seen = false;
+        let mut may_write = |s: &Segment<'_>, r: &std::ops::Range<usize>| {
+            if !seen && s.holds_cross_pairs(r) {
+                copied.wait_all();
+                seen = true;
+            }
+        };
         acc.clear();
         before.add(ev, kernel, block, hl, &mut acc);
-        kernel::run(ev, kernel, block, pairs, hist, hl, true, &mut acc);
+        let own = segments[t];
+        let mut done = 0;
+        while let Some(r) = own.claim_front() {
+            may_write(&own, &r);
+            // SAFETY: the chunks of `r` are this thread's claim, and the cross pairs among
+            // them have been copied
+            let hist = unsafe { shared.of(r.clone()) };
+            let (run, next) = pairs[r.start..own.end()].split_at(r.len());
+            kernel::run_before(ev, kernel, block, run, next, hist, hl, true, &mut acc);
+            done += r.len();
+        }
+        let taken = own.take_stolen(|pr, r| acc.add(pr, r));
+        chunks_taken.fetch_add(taken as u64, Ordering::Relaxed);
         after.add(ev, kernel, block, hl, &mut acc);
+        // then the chunks left in the other segments, most first
+        while let Some((r, back, victim)) = segments
+            .iter()
+            .filter(|s| s.free() > 0)
+            .max_by_key(|s| s.free())
+            .and_then(|s| s.claim_back().map(|(r, back)| (r, back, s)))
+        {
+            may_write(victim, &r);
+            victim.steal(back, |keep| {
+                // SAFETY: the chunk of `r` is this thread's claim, and the cross pairs
+                // among them have been copied
+                let hist = unsafe { shared.of(r.clone()) };
+                kernel::run(ev, kernel, block, &pairs[r.clone()], hist, hl, true, keep);
+            });
+            done += r.len();
+        }
         busy[t].fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        evaluated[t].fetch_add(done as u64, Ordering::Relaxed);
     });
 }
 
@@ -314,21 +398,29 @@ impl CrossPairs {
         );
     }
 
-    /// Copy the history of the pairs from the list's `history` (`hl` values per pair).
+    /// Copy the history of the pairs from the list's (`hl` values per pair), before their
+    /// own threads may write it.
     ///
     /// With three values a pair (the batched kernel's tangential history), a pair's values
     /// are copied as one `[f64; 3]`: through `extend_from_slice` each pair was a call to
     /// `memcpy`, and the copies of bed10k's 1 050 cross pairs took 12-20 us a pass on the
-    /// main thread while the other thread waited (3 us now).
-    fn copy_history(&mut self, history: &[f64], hl: usize) {
+    /// main thread while the other thread waited (3 us then; since then each thread copies
+    /// its own at the start of its task).
+    fn copy_history(&mut self, history: &SharedHistory<'_>) {
         self.hist.clear();
-        if hl == 3 {
-            let history = history.as_chunks::<3>().0;
-            self.hist.extend(self.pos.iter().flat_map(|&k| history[k]));
+        // SAFETY: nobody writes a cross pair's history before every thread has copied
+        // what it needs (`run`)
+        if history.hl() == 3 {
+            self.hist.extend(
+                self.pos
+                    .iter()
+                    .flat_map(|&k| unsafe { history.read::<3>(k) }),
+            );
             return;
         }
         for &k in &self.pos {
-            self.hist.extend_from_slice(&history[k * hl..(k + 1) * hl]);
+            self.hist
+                .extend_from_slice(unsafe { history.read_slice(k) });
         }
     }
 }
@@ -338,8 +430,6 @@ struct Task<'a, 'b> {
     t: usize,
     acc: Accumulator<'a>,
     block: &'b mut Block,
-    pairs: &'b [[u32; 2]],
-    hist: &'b mut [f64],
     before: &'b mut CrossPairs,
     after: &'b mut CrossPairs,
 }

@@ -215,6 +215,41 @@ fn uneven_thread_shares_give_the_same_bits() {
 }
 
 #[test]
+fn chunks_taken_by_other_threads_give_the_same_bits() {
+    // a thread that starts late has chunks of its segment taken by the others, which
+    // evaluate them and hand it their results: the same bits as one thread
+    let (dir, data) = packing_file("steal", 26, 13);
+    let model = "model hertz tangential history";
+    for batched in [true, false] {
+        let mut reference = setup(&data, model, "", 1);
+        let want = passes(&mut reference, batched, 4);
+        let cases = [(2, 1, false), (2, 0, false), (3, 0, false), (3, 2, false)];
+        // late with the copies too: the others wait for them before writing history
+        let late_copies = [(2, 0, true), (3, 1, true)];
+        for (threads, late, copies) in cases.into_iter().chain(late_copies) {
+            let mut sim = setup(&data, model, "", threads);
+            let mut scratch = ContactScratch::default();
+            let by = std::time::Duration::from_millis(30);
+            scratch.partition.late = Some((late, by, copies));
+            let got = passes_with(&mut sim, batched, 4, &mut scratch);
+            let what = format!(
+                "{threads} threads, thread {late} late (copies too: {copies}), batched {batched}"
+            );
+            assert!(got == want, "{what}: the results changed");
+            let taken = scratch
+                .partition
+                .chunks_taken
+                .load(std::sync::atomic::Ordering::Relaxed);
+            // every pass, the late segment gives up chunks (all it may, up to
+            // `MAX_STOLEN`, unless the machine is loaded: then the others may not get to
+            // all of them in time)
+            assert!(copies || taken >= 4, "{what}: {taken} chunks taken");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn batched_walls_equal_the_scalar_walls_to_the_bit() {
     use crate::fix::wall_gran::SCALAR_WALLS;
     let (dir, data) = packing_file("walls", 10, 5);
