@@ -126,8 +126,8 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
     let mut own: PerWall<Own> = walls
         .iter_mut()
         .map(|x| {
+            // zeroed by the threads, each its range's (only the length is set here)
             let mut force = std::mem::take(&mut x.near_force);
-            force.clear();
             force.resize(x.near.len(), [0.0; 3]);
             Own {
                 hist: take(p, x.history),
@@ -196,6 +196,8 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
             &mut WallLanes,
         )| {
             for (k, (near, hist, force)) in shares.into_iter().enumerate() {
+                // a near particle out of contact gets no force from the wall
+                force.fill([0.0; 3]);
                 let task = WallTask {
                     near,
                     hist,
