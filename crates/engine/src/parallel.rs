@@ -277,7 +277,7 @@ impl SpinBarrier {
 
 /// One round of a spin wait; yields the CPU after a while (more threads than cores).
 #[inline]
-pub(crate) fn spin(spins: &mut u32) {
+fn spin(spins: &mut u32) {
     *spins = spins.wrapping_add(1);
     if *spins < 1 << 14 {
         std::hint::spin_loop();

@@ -91,24 +91,6 @@ pub(super) fn run(
     keep_history: bool,
     sink: &mut impl Sink,
 ) {
-    run_before(ev, kernel, block, pairs, &[], hist, hl, keep_history, sink);
-}
-
-/// [`run`] for a run of pairs that the pairs `next` follow in the list: the hints for the
-/// particles of the run's last pairs are taken from those (the run is one of several
-/// pieces of a list, see [`super::steal`]). `next` is only read for hints.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn run_before(
-    ev: &PairEval<'_>,
-    kernel: Kernel,
-    block: &mut Block,
-    pairs: &[[u32; 2]],
-    next: &[[u32; 2]],
-    hist: &mut [f64],
-    hl: usize,
-    keep_history: bool,
-    sink: &mut impl Sink,
-) {
     match kernel {
         Kernel::Scalar => {
             let mut copy = [0.0; 8];
@@ -169,40 +151,24 @@ pub(super) fn run_before(
                     }
                 };
             }
-            // hint the particle of the pair `DISTANCE` places ahead, only when it lies
-            // beyond the highest one met so far: the others were read a short while ago
-            // and are still in the cache (a hint for every pair cost more than it saved)
-            macro_rules! hint {
-                ($q:expr) => {
-                    let j = $q[1] as usize;
-                    if j > front {
-                        front = j;
-                        prefetch_particle(&cols, j);
-                        sink.prefetch(j);
-                    }
-                };
-            }
-            // the pairs that have a pair of the run `DISTANCE` places after them, walked
-            // together with that one (no check per pair for the end of the run), then those
-            // whose pair `DISTANCE` places after them is in `next`, then the rest
-            let within = pairs.len().saturating_sub(prefetch::DISTANCE);
-            let (hinted, last) = pairs.split_at(within);
-            let ahead = &pairs[pairs.len() - within..];
+            // the pairs that have a pair `DISTANCE` places after them, walked together with
+            // that one (no check per pair for the end of the list), then the last `DISTANCE`
+            let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
+            let (hinted, last) = pairs.split_at(ahead.len());
             for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
-                hint!(q);
+                let j = q[1] as usize;
+                // only a particle beyond the highest one met so far: the others
+                // were read a short while ago and are still in the cache (a hint
+                // for every pair cost more than it saved)
+                if j > front {
+                    front = j;
+                    prefetch_particle(&cols, j);
+                    sink.prefetch(j);
+                }
                 take!(k, pr);
             }
-            let beyond = next
-                .get(within + prefetch::DISTANCE - pairs.len()..)
-                .unwrap_or(&[]);
-            let (hinted_next, last) = last.split_at(last.len().min(beyond.len()));
-            for (k, (&pr, q)) in hinted_next.iter().zip(beyond).enumerate() {
-                hint!(q);
-                take!(within + k, pr);
-            }
-            let done = within + hinted_next.len();
             for (k, &pr) in last.iter().enumerate() {
-                take!(done + k, pr);
+                take!(hinted.len() + k, pr);
             }
             if n > 0 {
                 block.n = n;

@@ -19,8 +19,9 @@
 //!   a copy of their history), evaluates and adds its own segment (writing its
 //!   pairs' history), and evaluates and adds the cross pairs of the later
 //!   segments that reach its range: the contributions of every pair in list
-//!   order, with no thread waiting for another during the pass (a cross pair is
-//!   evaluated by the threads of both its particles, to the same bits).
+//!   order, the threads hardly ever waiting for each other during the pass (a
+//!   cross pair is evaluated by the threads of both its particles, to the same
+//!   bits).
 //!
 //! # Kernels
 //!
@@ -35,7 +36,7 @@ mod batch;
 mod kernel;
 mod partition;
 pub(crate) mod prefetch;
-mod steal;
+mod shared_history;
 mod wall_lanes;
 
 pub use wall_lanes::{WallBatch, WallLane, WallLanes};
@@ -246,7 +247,7 @@ impl<'a> PairEval<'a> {
 /// may then give a thread fewer than this).
 ///
 /// A call on the second thread costs about 0.3 us (2-4 us through a rayon scope with more
-/// threads), and the threads never wait for each other inside the pass, so a share of 512
+/// threads), and the threads hardly wait for each other inside the pass, so a share of 512
 /// pairs (about 20 us of work) gains: on two threads heatTransfer_1 (890 spheres, 4 100
 /// pairs; its pass 1.28 times faster) and the roasting example (512 spheres, 1 344 pairs)
 /// ran 1.05-1.25 and 1.13-1.19 times faster than on one (medians of 6 to 14 alternating

@@ -18,10 +18,14 @@
 //! Every particle so receives the contributions of all its pairs in list
 //! order, as with one thread, wherever the ranges are cut. A cross pair is
 //! evaluated twice, by the threads of its two particles, from the same history
-//! to the same bits; the copies of the cross pairs' history are taken before
-//! the threads start, so a thread never reads what another one writes, and the
-//! threads never wait for each other during the pass (with two threads and the
-//! 10 648-particle bed, about 1 050 of the 44 635 pairs are cross pairs).
+//! to the same bits (with two threads and the 10 648-particle bed, about 1 050
+//! of the 44 635 pairs are cross pairs). Each thread copies the history of the
+//! cross pairs it evaluates first thing in its task (the main thread copied
+//! them all before the call while the other thread waited, 3 us a pass on
+//! bed10k), and writes its own segment's history up to the segment's first
+//! cross pair at once, the rest only once every thread has copied (a
+//! [`SpinBarrier`] arrival: the others have long copied by then, so the
+//! threads hardly ever wait for each other during the pass).
 //!
 //! # Balance
 //!
@@ -41,16 +45,16 @@
 
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
-use super::steal::{Claims, Segment, SharedHistory};
+use super::shared_history::SharedHistory;
 use super::PairEval;
 use crate::parallel::{PerThread, SpinBarrier, Workers};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// Passes between two looks at the threads' times.
-const REBALANCE: u32 = 32;
+const REBALANCE: u32 = 8;
 /// The smallest move of a cut (as a share of the list) worth rebuilding the partition.
-const MIN_SHIFT: f64 = 0.02;
+const MIN_SHIFT: f64 = 0.01;
 
 /// The thread partition of one pair list.
 #[derive(Default)]
@@ -65,29 +69,21 @@ pub(super) struct Partition {
     /// segments, whose second particle it holds.
     before: Vec<CrossPairs>,
     after: Vec<CrossPairs>,
+    /// For each segment, the list position of its first cross pair (the segment's end
+    /// when it has none): its history from there on must not be written before the
+    /// threads that evaluate those pairs for their second particles have copied it.
+    first_cross: Vec<usize>,
     /// Each thread's share of the list (sums to 1; equal at first).
     shares: Vec<f64>,
-    /// Nanoseconds each thread worked (its whole task: the cross pairs reaching its range,
-    /// its segment, and the chunks it took from others) since the last look.
+    /// Nanoseconds each thread worked (its whole task: the cross pairs reaching its range
+    /// and its segment) since the last look.
     busy: Vec<AtomicU64>,
-    /// Pairs of the list each thread evaluated since the last look (its segment's less
-    /// those others took, and those it took from others).
-    evaluated: Vec<AtomicU64>,
-    /// Each segment's chunks, shared by its owner and the threads that finish first.
-    claims: Vec<Claims>,
-    /// For each segment, the list position of its first cross pair (the segment's end
-    /// when it has none): its history must not be written before the threads that
-    /// evaluate the pair for its second particle have copied it.
-    first_cross: Vec<usize>,
     /// Passes since the last look.
     passes: u32,
-    /// Chunks the threads took from other threads' segments, since the partition was made.
-    pub chunks_taken: AtomicU64,
-    /// Tests: a thread that starts its segment late, and by how much (the others then
-    /// take chunks of its segment); and whether it is late with its copies of the cross
-    /// pairs' history too (the others then wait for them before they write any).
+    /// Tests: a thread that copies its cross pairs' history late, and by how much (the
+    /// others then wait for it before they write theirs).
     #[cfg(test)]
-    pub late: Option<(usize, std::time::Duration, bool)>,
+    pub late: Option<(usize, std::time::Duration)>,
 }
 
 impl Partition {
@@ -133,9 +129,6 @@ impl Partition {
         }
         self.bounds.push(nparticles);
         self.segments.push(n);
-        for (claims, s) in self.claims.iter_mut().zip(self.segments.windows(2)) {
-            claims.make_room(super::steal::chunk_len(s[1] - s[0]));
-        }
         self.before.resize_with(threads, CrossPairs::default);
         self.after.resize_with(threads, CrossPairs::default);
         for c in self.before.iter_mut().chain(self.after.iter_mut()) {
@@ -176,10 +169,6 @@ impl Partition {
     /// Start over from the given shares of the list (the cuts are made at the next update).
     fn start_from(&mut self, shares: Vec<f64>) {
         self.busy = shares.iter().map(|_| AtomicU64::new(0)).collect();
-        self.evaluated = shares.iter().map(|_| AtomicU64::new(0)).collect();
-        if self.claims.len() != shares.len() {
-            self.claims = shares.iter().map(|_| Claims::default()).collect();
-        }
         self.shares = shares;
         self.passes = 0;
         self.bounds.clear();
@@ -214,10 +203,10 @@ impl Partition {
             .map(|(b, l)| b.swap(0, Ordering::Relaxed).saturating_add(l) as f64)
             .collect();
         let speed: PerThread<f64> = self
-            .evaluated
-            .iter()
+            .segments
+            .windows(2)
             .zip(&busy)
-            .map(|(pairs, &ns)| pairs.swap(0, Ordering::Relaxed) as f64 / ns.max(1.0))
+            .map(|(s, &ns)| (s[1] - s[0]) as f64 / ns.max(1.0))
             .collect();
         let total: f64 = speed.iter().sum();
         if !(total > 0.0 && total.is_finite()) {
@@ -261,16 +250,6 @@ pub(super) fn run(
 ) {
     let accs = out.split(&part.bounds);
     let shared = SharedHistory::new(history, pairs.len(), hl);
-    let segments: PerThread<Segment<'_>> = part
-        .segments
-        .windows(2)
-        .zip(&part.claims)
-        .zip(&part.first_cross)
-        .map(|((s, claims), &first_cross)| {
-            claims.reset();
-            Segment::new(s[0]..s[1], first_cross, claims)
-        })
-        .collect();
     // every thread copies the history of the cross pairs it evaluates for their second
     // particles first; the cross pairs' own threads write it only once all have
     let copied = SpinBarrier::new(blocks.len());
@@ -286,10 +265,10 @@ pub(super) fn run(
             before,
             after,
         });
-    let (busy, evaluated, chunks_taken) = (&part.busy, &part.evaluated, &part.chunks_taken);
+    let (busy, shared, copied) = (&part.busy, &shared, &copied);
+    let (segments, first_cross) = (&part.segments, &part.first_cross);
     #[cfg(test)]
     let late = part.late;
-    let (segments, shared, copied) = (&segments, &shared, &copied);
     workers.run(tasks, |task| {
         let start = Instant::now();
         let Task {
@@ -299,66 +278,52 @@ pub(super) fn run(
             before,
             after,
         } = task;
-        #[cfg(test)]
-        let late = |copies: bool| {
-            if let Some((late, by, with_copies)) = late {
-                if late == t && with_copies == copies {
-                    std::thread::sleep(by);
-                }
-            }
-        };
         {
             let _breaks = copied.guard();
             #[cfg(test)]
-            late(true);
+            if let Some((late, by)) = late {
+                if late == t {
+                    std::thread::sleep(by);
+                }
+            }
             before.copy_history(shared);
             after.copy_history(shared);
             copied.arrive();
         }
-        #[cfg(test)]
-        late(false);
-        // whether this thread has seen every copy made
-        let mut seen = false;
-        let mut may_write = |s: &Segment<'_>, r: &std::ops::Range<usize>| {
-            if !seen && s.holds_cross_pairs(r) {
-                copied.wait_all();
-                seen = true;
-            }
-        };
         acc.clear();
         before.add(ev, kernel, block, hl, &mut acc);
-        let own = segments[t];
-        let mut done = 0;
-        while let Some(r) = own.claim_front() {
-            may_write(&own, &r);
-            // SAFETY: the chunks of `r` are this thread's claim, and the cross pairs among
-            // them have been copied
-            let hist = unsafe { shared.of(r.clone()) };
-            let (run, next) = pairs[r.start..own.end()].split_at(r.len());
-            kernel::run_before(ev, kernel, block, run, next, hist, hl, true, &mut acc);
-            done += r.len();
+        let (s0, cross, s1) = (segments[t], first_cross[t], segments[t + 1]);
+        // SAFETY: the segment's pairs are this thread's, and those before its first cross
+        // pair no other thread reads
+        let hist = unsafe { shared.of(s0..cross) };
+        kernel::run(
+            ev,
+            kernel,
+            block,
+            &pairs[s0..cross],
+            hist,
+            hl,
+            true,
+            &mut acc,
+        );
+        if cross < s1 {
+            copied.wait_all();
+            // SAFETY: the segment's pairs are this thread's, and every thread has copied
+            // the history of those it reads
+            let hist = unsafe { shared.of(cross..s1) };
+            kernel::run(
+                ev,
+                kernel,
+                block,
+                &pairs[cross..s1],
+                hist,
+                hl,
+                true,
+                &mut acc,
+            );
         }
-        let taken = own.take_stolen(|pr, r| acc.add(pr, r));
-        chunks_taken.fetch_add(taken as u64, Ordering::Relaxed);
         after.add(ev, kernel, block, hl, &mut acc);
-        // then the chunks left in the other segments, most first
-        while let Some((r, back, victim)) = segments
-            .iter()
-            .filter(|s| s.free() > 0)
-            .max_by_key(|s| s.free())
-            .and_then(|s| s.claim_back().map(|(r, back)| (r, back, s)))
-        {
-            may_write(victim, &r);
-            victim.steal(back, |keep| {
-                // SAFETY: the chunk of `r` is this thread's claim, and the cross pairs
-                // among them have been copied
-                let hist = unsafe { shared.of(r.clone()) };
-                kernel::run(ev, kernel, block, &pairs[r.clone()], hist, hl, true, keep);
-            });
-            done += r.len();
-        }
         busy[t].fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
-        evaluated[t].fetch_add(done as u64, Ordering::Relaxed);
     });
 }
 
@@ -408,14 +373,12 @@ impl CrossPairs {
     /// its own at the start of its task).
     fn copy_history(&mut self, history: &SharedHistory<'_>) {
         self.hist.clear();
-        // SAFETY: nobody writes a cross pair's history before every thread has copied
-        // what it needs (`run`)
+        // SAFETY (both reads): nobody writes a cross pair's history before every thread
+        // has copied what it needs (`run`)
         if history.hl() == 3 {
-            self.hist.extend(
-                self.pos
-                    .iter()
-                    .flat_map(|&k| unsafe { history.read::<3>(k) }),
-            );
+            let pairs = self.pos.iter();
+            self.hist
+                .extend(pairs.flat_map(|&k| unsafe { history.read::<3>(k) }));
             return;
         }
         for &k in &self.pos {

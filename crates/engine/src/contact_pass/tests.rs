@@ -215,35 +215,25 @@ fn uneven_thread_shares_give_the_same_bits() {
 }
 
 #[test]
-fn chunks_taken_by_other_threads_give_the_same_bits() {
-    // a thread that starts late has chunks of its segment taken by the others, which
-    // evaluate them and hand it their results: the same bits as one thread
-    let (dir, data) = packing_file("steal", 26, 13);
+fn a_thread_late_with_its_copies_gives_the_same_bits() {
+    // each thread copies the history of the cross pairs it evaluates for their second
+    // particles at the start of its task; a thread that is late with them keeps the
+    // others from writing those pairs' history until it has (else it would copy values
+    // of this pass): the same bits as one thread, whichever thread is late
+    let (dir, data) = packing_file("late", 26, 13);
     let model = "model hertz tangential history";
     for batched in [true, false] {
         let mut reference = setup(&data, model, "", 1);
         let want = passes(&mut reference, batched, 4);
-        let cases = [(2, 1, false), (2, 0, false), (3, 0, false), (3, 2, false)];
-        // late with the copies too: the others wait for them before writing history
-        let late_copies = [(2, 0, true), (3, 1, true)];
-        for (threads, late, copies) in cases.into_iter().chain(late_copies) {
+        for (threads, late) in [(2, 0), (2, 1), (3, 0), (3, 1), (3, 2)] {
             let mut sim = setup(&data, model, "", threads);
             let mut scratch = ContactScratch::default();
-            let by = std::time::Duration::from_millis(30);
-            scratch.partition.late = Some((late, by, copies));
+            scratch.partition.late = Some((late, std::time::Duration::from_millis(20)));
             let got = passes_with(&mut sim, batched, 4, &mut scratch);
-            let what = format!(
-                "{threads} threads, thread {late} late (copies too: {copies}), batched {batched}"
+            assert!(
+                got == want,
+                "{threads} threads, thread {late} late, batched {batched}: the results changed"
             );
-            assert!(got == want, "{what}: the results changed");
-            let taken = scratch
-                .partition
-                .chunks_taken
-                .load(std::sync::atomic::Ordering::Relaxed);
-            // every pass, the late segment gives up chunks (all it may, up to
-            // `MAX_STOLEN`, unless the machine is loaded: then the others may not get to
-            // all of them in time)
-            assert!(copies || taken >= 4, "{what}: {taken} chunks taken");
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
