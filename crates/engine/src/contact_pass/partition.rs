@@ -293,34 +293,19 @@ pub(super) fn run(
         acc.clear();
         before.add(ev, kernel, block, hl, &mut acc);
         let (s0, cross, s1) = (segments[t], first_cross[t], segments[t + 1]);
-        // SAFETY: the segment's pairs are this thread's, and those before its first cross
-        // pair no other thread reads
-        let hist = unsafe { shared.of(s0..cross) };
-        kernel::run(
-            ev,
-            kernel,
-            block,
-            &pairs[s0..cross],
-            hist,
-            hl,
-            true,
-            &mut acc,
-        );
-        if cross < s1 {
-            copied.wait_all();
-            // SAFETY: the segment's pairs are this thread's, and every thread has copied
-            // the history of those it reads
-            let hist = unsafe { shared.of(cross..s1) };
-            kernel::run(
-                ev,
-                kernel,
-                block,
-                &pairs[cross..s1],
-                hist,
-                hl,
-                true,
-                &mut acc,
-            );
+        // the segment's pairs before its first cross pair (no other thread reads them) at
+        // once, the rest once every thread has copied the history of those it reads
+        for (r, after_copies) in [(s0..cross, false), (cross..s1, true)] {
+            if r.is_empty() {
+                continue;
+            }
+            if after_copies {
+                copied.wait_all();
+            }
+            // SAFETY: the segment's pairs are this thread's alone to write, and no other
+            // thread reads these now (see above)
+            let hist = unsafe { shared.of(r.clone()) };
+            kernel::run(ev, kernel, block, &pairs[r], hist, hl, true, &mut acc);
         }
         after.add(ev, kernel, block, hl, &mut acc);
         busy[t].fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
