@@ -10,6 +10,7 @@
     python3 bench/run.py --out docs/bench.md     # append the table and the machine
     python3 bench/run.py --repeat 5              # best of 5, and the median of the 5 rounds' ratios
     python3 bench/run.py --scaling-rounds 12     # and thread scaling from 12 extra rounds of granroast alone
+    python3 bench/run.py --compare OLD --threads 2 --cases bed10k   # this build against another, paired rounds
 
 Cases (see bench/in.bench_bed):
 
@@ -33,6 +34,11 @@ ratios with its quartiles; each of those rounds also runs one one-thread
 copy per CPU at once, each pinned to its CPU, for the machine's ceiling at
 that moment (what it gives independent jobs: t1 x sum(1/t_copy), 2.0 on two
 idle cores) and granroast's efficiency against it (--no-ceiling skips them).
+A change of a few per cent is below that drift: --compare OTHER runs the
+--granroast build and OTHER one right after the other, the order swapped
+every round, --compare-rounds times (default 24) per case and thread count,
+and prints the median of the rounds' loop-time ratios (OTHER over this build)
+with its quartiles; nothing else is run.
 Peak resident memory comes from /usr/bin/time -v when it
 exists, else from the kernel's rusage of the child (os.wait4). Only the
 Python standard library is used. Tilings are written to bench/.cache/.
@@ -263,6 +269,27 @@ def scaling(gr, args, cwd, label, top, rounds, ceiling):
     return note
 
 
+def compare(gr, other, args, cwd, label, threads, rounds):
+    """`rounds` paired rounds of the builds `gr` and `other` on `threads` threads, the order
+    swapped every round: the note with the median of the rounds' ratios of `other`'s loop time
+    over `gr`'s (below 1: `other` is faster) and its quartiles."""
+    print("%s, %d thread(s), %s against %s:" % (label, threads, other, gr), file=sys.stderr)
+    ratios = []
+    for r in range(rounds):
+        order = [("this", gr), ("other", other)]
+        if r % 2:
+            order.reverse()
+        got = {name: one(name, [exe] + args + ["-threads", str(threads)], cwd, "%d thr" % threads)
+               for name, exe in order}
+        if got["this"]["ok"] and got["other"]["ok"] and got["this"]["loop"] > 0:
+            ratios.append(got["other"]["loop"] / got["this"]["loop"])
+    if not ratios:
+        return "%s, %d thread(s): not compared (the runs failed)" % (label, threads)
+    q1, q3 = quartiles(ratios)
+    return ("%s, %d thread(s): %s takes %.4f of %s's loop time (median of %d paired rounds; "
+            "quartiles %.4f and %.4f)" % (label, threads, other, median(ratios), gr, len(ratios), q1, q3))
+
+
 def machine_info(commit=""):
     info = {}
     try:
@@ -330,6 +357,11 @@ def main():
                          "swapped every round) and report the median ratio of the two (the bed cases)")
     ap.add_argument("--no-ceiling", action="store_true",
                     help="in the scaling rounds, skip the one-thread copies run at once (the machine's ceiling)")
+    ap.add_argument("--compare", default="",
+                    help="another granroast executable: run it and --granroast in paired rounds (order swapped "
+                         "every round) on each bed case and --threads count, print the median ratio of their "
+                         "loop times, and nothing else")
+    ap.add_argument("--compare-rounds", type=int, default=24, help="rounds of --compare (default 24)")
     a = ap.parse_args()
 
     cases = [c for c in a.cases.split(",") if c] or list(DEFAULT_CASES)
@@ -356,6 +388,21 @@ def main():
     if not os.path.exists(gr):
         sys.exit("no granroast at %s: build it with cargo build --release" % gr)
     lg = "" if a.no_liggghts else a.liggghts
+    if a.compare:
+        other = os.path.abspath(a.compare)
+        if not os.path.exists(other):
+            sys.exit("no granroast at %s (--compare)" % other)
+        for case in cases:
+            n, _ = CASES[case]
+            if n is None:
+                print("%s: not compared (only the bed cases are)" % case)
+                continue
+            os.makedirs(CACHE, exist_ok=True)
+            args = ["-in", case_script(case), "-var", "datafile", data_file(n), "-var", "L",
+                    "%g" % (n * SIDE), "-var", "nsteps", str(steps[case]), "-log", "none"]
+            for t in threads:
+                print("- " + compare(gr, other, args, CACHE, case, t, max(1, a.compare_rounds)))
+        return
 
     rows, notes = [], []
     for case in cases:
