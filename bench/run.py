@@ -269,6 +269,14 @@ def scaling(gr, args, cwd, label, top, rounds, ceiling):
     return note
 
 
+def bed_args(case, n, steps):
+    """The command-line arguments (less the program and -threads) of bed case `case` on the
+    n x n tiling for `steps` steps, run in CACHE (which this makes)."""
+    os.makedirs(CACHE, exist_ok=True)
+    return ["-in", case_script(case), "-var", "datafile", data_file(n), "-var", "L", "%g" % (n * SIDE),
+            "-var", "nsteps", str(steps), "-log", "none"]
+
+
 def compare(gr, other, args, cwd, label, threads, rounds):
     """`rounds` paired rounds of the builds `gr` and `other` on `threads` threads, the order
     swapped every round: the note with the median of the rounds' ratios of `other`'s loop time
@@ -397,9 +405,7 @@ def main():
             if n is None:
                 print("%s: not compared (only the bed cases are)" % case)
                 continue
-            os.makedirs(CACHE, exist_ok=True)
-            args = ["-in", case_script(case), "-var", "datafile", data_file(n), "-var", "L",
-                    "%g" % (n * SIDE), "-var", "nsteps", str(steps[case]), "-log", "none"]
+            args = bed_args(case, n, steps[case])
             for t in threads:
                 print("- " + compare(gr, other, args, CACHE, case, t, max(1, a.compare_rounds)))
         return
@@ -414,11 +420,8 @@ def main():
                 continue
             cwd, args, label = d, ["-in", "in.heatGran", "-log", "none"], "heat1"
         else:
-            data = data_file(n)
-            os.makedirs(CACHE, exist_ok=True)
             cwd = CACHE
-            args = ["-in", case_script(case), "-var", "datafile", data, "-var", "L", "%g" % (n * SIDE),
-                    "-var", "nsteps", str(steps[case]), "-log", "none"]
+            args = bed_args(case, n, steps[case])
             label = case
         print("%s:" % label, file=sys.stderr)
         g_runs = {t: [] for t in threads}
