@@ -33,6 +33,7 @@ pub mod contact;
 pub mod contact_pass;
 pub mod domain;
 pub mod error;
+pub mod finite_check;
 pub mod fix;
 pub mod heat;
 pub mod neighbor;

@@ -16,7 +16,8 @@
 //! 4. fixes `post_force` (gravity, walls, freeze), in definition order
 //! 5. fixes `final_integrate` (second half kick, temperatures)
 //! 6. fixes `end_of_step`
-//! 7. thermo and dumps when due
+//! 7. thermo and dumps when due (a thermo row first checks that the state is finite:
+//!    [`crate::finite_check`])
 
 use crate::contact::MaterialTable;
 use crate::error::{InputError, Result, Span};
@@ -60,6 +61,7 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
     for f in sim.fixes.iter_mut() {
         f.init(&mut sim.world).map_err(|e| e.or_at(span))?;
     }
+    warn_integrated_twice(sim);
     for (i, t) in sim.world.particles.kind.iter().enumerate() {
         if *t == 0 || *t > sim.world.domain.ntypes {
             return Err(InputError::at(
@@ -72,6 +74,33 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Warn (as LAMMPS does) when particles are in the groups of more than one integrator:
+/// each would move them, so they move twice as far a step.
+fn warn_integrated_twice(sim: &mut Simulation) {
+    let integrators: Vec<(u32, &str)> = sim
+        .fixes
+        .iter()
+        .filter(|f| f.header().style.starts_with("nve"))
+        .map(|f| (f.header().group, f.header().id.as_str()))
+        .collect();
+    if integrators.len() < 2 {
+        return;
+    }
+    let p = &sim.world.particles;
+    let twice = p.mask[..p.nlocal]
+        .iter()
+        .filter(|&&m| integrators.iter().filter(|(g, _)| m & g != 0).count() > 1)
+        .count();
+    if twice > 0 {
+        let ids: Vec<&str> = integrators.iter().map(|(_, id)| *id).collect();
+        let msg = format!(
+            "{twice} particle(s) are integrated by more than one fix ({}): they are moved once by each",
+            ids.join(", ")
+        );
+        sim.log.warn(&msg);
+    }
 }
 
 /// History values per pair needed by the current pair style.
@@ -159,6 +188,10 @@ fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
     let step = sim.world.step;
     let every = sim.thermo.every;
     if first || last || (every > 0 && step % every == 0) {
+        // a state that is no longer made of numbers stops the run (see finite_check)
+        if let Some(msg) = crate::finite_check::first_non_finite(&sim.world) {
+            return Err(InputError::new(format!("step {step}: {msg}")));
+        }
         let row = sim.thermo.row(sim).map_err(InputError::new)?;
         sim.log.line(&row);
     }

@@ -47,8 +47,8 @@ struct Cli {
     #[arg(long = "screen", value_name = "none")]
     screen: Option<String>,
     /// Number of threads (default: all cores). Results do not depend on it.
-    #[arg(long = "threads", value_name = "N")]
-    threads: Option<usize>,
+    #[arg(long = "threads", value_name = "N", allow_negative_numbers = true)]
+    threads: Option<i64>,
 }
 
 /// LIGGGHTS writes options with one dash; clap wants two for long names.
@@ -157,14 +157,17 @@ fn main() -> ExitCode {
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
-    let threads = cli.threads.unwrap_or(cores);
     let max_threads = MAX_THREADS.max(cores);
-    if threads == 0 || threads > max_threads {
-        eprintln!(
-            "ERROR: -threads must be between 1 and {max_threads} (this machine has {cores} core(s)), found {threads}"
-        );
-        return ExitCode::from(1);
-    }
+    let asked = cli.threads.unwrap_or(cores as i64);
+    let threads = match usize::try_from(asked) {
+        Ok(n) if (1..=max_threads).contains(&n) => n,
+        _ => {
+            eprintln!(
+                "ERROR: -threads must be between 1 and {max_threads} (this machine has {cores} core(s)), found {asked}"
+            );
+            return ExitCode::from(1);
+        }
+    };
     let mut log = Log::screen_only();
     if cli.screen.as_deref() == Some("none") {
         log.screen = false;

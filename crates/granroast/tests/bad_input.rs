@@ -403,6 +403,58 @@ const CASES: &[Case] = &[
     case("dump interval 0", "{P}\ndump d all custom ⟦0⟧ dump.x id", "dump interval N must be positive"),
     case("dump twice", "{P}\ndump d all custom 1 dump.x id\ndump ⟦d⟧ all custom 1 dump.y id", "dump d already exists"),
     case("dump fields missing", "{P}\ndump d all custom 1 dump.x ⟦⟧", "missing argument: expected dump fields"),
+    // ---- found by mutating the reference scripts (2026-12-17)
+    case_with(
+        "data file: Atoms cut short by the next section",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n2 atoms\n2 atom types\n\n⟦Atoms⟧\n\n1 1 0.01 2500 0 0 0\n\nVelocities\n\n1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n")],
+        "the Atoms section has 1 lines but the header says 2 atoms",
+    ),
+    case_with(
+        "data file: an atom twice in Velocities",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n2 atoms\n2 atom types\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n2 2 0.008 7800 0.0095 0.001 0.0005\n\nVelocities\n\n1 0 0 0 0 0 0\n⟦1⟧ 1 0 0 0 0 0\n")],
+        "duplicate atom ID 1 in the Velocities section (its first line is line 13)",
+    ),
+    case_with(
+        "data file: a header item twice",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n1 atoms\n1 atom types\n-1 1 xlo xhi\n⟦-2 2 xlo xhi⟧\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n")],
+        "a second 'xlo xhi' header line: the first is line 5",
+    ),
+    case_with(
+        "data file: tilt factors",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n1 atoms\n1 atom types\n0.01 0 0 ⟦xy⟧ xz yz\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n")],
+        "triclinic boxes are not supported yet",
+    ),
+    case_with(
+        "data file: an atom outside a fixed boundary",
+        "{P}",
+        &[("data.two", "bad data\n\n2 atoms\n2 atom types\n-0.05 0.05 xlo xhi\n-0.05 0.05 ylo yhi\n-0.05 0.05 zlo zhi\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n2 2 0.008 7800 ⟦0.0095 0.001 0.5⟧\n")],
+        "atom 2 lies outside the box: z = 0.5 is above zhi = 0.05 of a fixed boundary",
+    ),
+    case_with(
+        "data file: more atoms than memory",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n⟦99999999999999⟧ atoms\n1 atom types\n")],
+        "99999999999999 particles are more than granroast can hold",
+    ),
+    case("property defined by two fixes", "{P}\nfix m1 all property/global youngsModulus peratomtype 5e6 2e7\nfix m1b all property/global ⟦youngsModulus⟧ peratomtype 5e9 2e10", "youngsModulus is already defined by fix m1: one fix per property"),
+    case("run past the largest step", "{P}\n{M}\nreset_timestep 9223372036854775000\nrun ⟦1000⟧", "1000 steps from step 9223372036854775000 would take the step counter past its largest value"),
+    case("run count too large", "{P}\n{M}\nrun ⟦99999999999999999999⟧", "number of steps 99999999999999999999 is too large"),
+    case("run count as a real", "{P}\n{M}\nrun ⟦1e6⟧", "(write it without a decimal point or exponent)"),
+    case("thermo float format %d", "{P}\nthermo_modify format float ⟦%d⟧", "format '%d' is an integer conversion, but float columns hold real values"),
+    case("thermo column format %d", "{P}\nthermo_style custom step ke\nthermo_modify format 2 ⟦%5d⟧", "column 2 (ke) holds real values"),
+    case("peratomtypepair count overflows", "{P}\nfix p all property/global foo peratomtypepair ⟦4294967296⟧ 1", "needs 18446744073709551616 values"),
+    case("write_dump into a missing folder", "{P}\nwrite_dump all custom ⟦/no/such/dir/w.x⟧ id", "cannot write /no/such/dir/w.x"),
+    case("dump of a global compute", "{P}\ncompute k all ke\ndump d all custom 1 dump.x id ⟦c_k⟧", "compute k (ke) has no per-particle value c_k: it gives global values"),
+    case_with(
+        "two particles at the same position",
+        "{P}\n{M}\n⟦run⟧ 10",
+        &[("data.two", "bad data\n\n2 atoms\n2 atom types\n-0.05 0.05 xlo xhi\n-0.05 0.05 ylo yhi\n-0.05 0.05 zlo zhi\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n2 2 0.008 7800 0 0 0\n")],
+        "step 0: particle 1 has a non-finite force (NaN, NaN, NaN): the simulation became unstable",
+    ),
 ];
 
 /// Replace the `{P}`, `{M}`, `{H}` placeholders.

@@ -318,11 +318,52 @@ fn bad_input_points_at_the_word() {
             "unknown fix insert/pack keyword 'colour'",
             "colour",
         ),
+        // a count no memory can hold is an error before anything is sized by it (it
+        // aborted the process: "memory allocation of 893353197568 bytes failed")
+        (
+            "fix pdd2 all particledistribution/discrete 15485863 2147483648 pts1 0.3 pts2 0.7",
+            "2147483648 templates declared, but 2 template and weight pair(s) follow",
+            "2147483648",
+        ),
+        (
+            "fix ins all insert/pack seed 32452867 distributiontemplate pdd1 insert_every once overlapcheck no region reg particles_in_region 2000000000",
+            "2000000000 particles need at least",
+            "2000000000",
+        ),
+        (
+            "fix ins all insert/pack seed 32452867 distributiontemplate pdd1 insert_every once overlapcheck no region reg particles_in_region 5000000000",
+            "more than granroast can hold",
+            "5000000000",
+        ),
+        // all_in no: the region's bounding box, grown by the largest radius (it hung,
+        // trying to place ten million spheres a step)
+        (
+            "fix ins all insert/rate/region seed 32452867 distributiontemplate pdd1 nparticles INF particlerate 1e12 insert_every 1 region reg",
+            "cannot hold one batch",
+            "1e12",
+        ),
+        (
+            "region far block 1 2 1 2 1 2 units box\nfix ins all insert/pack seed 32452867 distributiontemplate pdd1 insert_every once region far particles_in_region 10",
+            "region far lies outside the simulation box: its x runs from 1 to 2",
+            "far",
+        ),
+        (
+            "fix ins all insert/pack seed 32452867 distributiontemplate pdd1 insert_every once region reg particles_in_region 10 set_property Temp -5",
+            "set_property: Temp must be >= 0 K, found -5",
+            "-5",
+        ),
     ];
-    let nsetup = SETUP.lines().count();
-    for (line, msg, word) in cases {
+    for (lines, msg, word) in cases {
+        // the case's last line is the one at fault
+        let (before, line) = lines.rsplit_once('\n').unwrap_or(("", lines));
+        let before = if before.is_empty() {
+            String::new()
+        } else {
+            format!("{before}\n")
+        };
+        let nsetup = SETUP.lines().count() + before.lines().count();
         let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("in.t"), format!("{SETUP}{line}\n")).unwrap();
+        std::fs::write(dir.path().join("in.t"), format!("{SETUP}{before}{line}\n")).unwrap();
         let out = granroast(dir.path(), &["-in", "in.t", "-log", "none"]);
         assert!(!out.status.success(), "{line}");
         let text = format!(

@@ -93,7 +93,12 @@ impl<'a> DataLines<'a> {
     fn new(file: &str, text: &'a str) -> Self {
         DataLines {
             file: file.into(),
-            lines: text.lines().collect(),
+            // a byte-order mark is not part of the title line
+            lines: text
+                .strip_prefix('\u{feff}')
+                .unwrap_or(text)
+                .lines()
+                .collect(),
         }
     }
 
@@ -149,6 +154,37 @@ fn int(w: &(String, Span), what: &str) -> Result<i64> {
 }
 
 /// `read_data FILE`: granular data file (header counts and box, `Atoms` as
+/// Where a particle at `x` lies outside a fixed (`f`) face of the box, as the end of an
+/// error message; None when it is inside, or beyond only periodic or shrink-wrapped faces
+/// (a periodic position is wrapped, a shrink-wrapped face moves to it).
+fn outside_fixed_face(dom: &crate::domain::Domain, x: [f64; 3]) -> Option<String> {
+    use crate::domain::Face;
+    let b = dom.bounds.as_ref()?;
+    (0..3).find_map(|d| {
+        let name = ["x", "y", "z"][d];
+        if x[d] < b.lo[d] && dom.faces[d][0] == Face::Fixed {
+            Some(format!(
+                "lies outside the box: {name} = {} is below {name}lo = {} of a fixed boundary (boundary f)",
+                x[d], b.lo[d]
+            ))
+        } else if x[d] > b.hi[d] && dom.faces[d][1] == Face::Fixed {
+            Some(format!(
+                "lies outside the box: {name} = {} is above {name}hi = {} of a fixed boundary (boundary f)",
+                x[d], b.hi[d]
+            ))
+        } else {
+            None
+        }
+    })
+}
+
+/// Whether a data line starts a section (`Atoms`, `Velocities`, ...: a capitalised word),
+/// which ends the section before it.
+fn is_section_name(ws: &[(String, Span)]) -> bool {
+    ws.first()
+        .is_some_and(|w| w.0.starts_with(|c: char| c.is_ascii_uppercase()))
+}
+
 /// `id type diameter density x y z [ix iy iz]`, optional `Velocities` as
 /// `id vx vy vz wx wy wz`).
 pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
@@ -180,7 +216,8 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let mut lo = [-0.5; 3];
     let mut hi = [0.5; 3];
     let mut k = 1; // first line is the title
-                   // header
+                   // header: each item at most once (the line of each, for the error)
+    let mut header_lines: Vec<(String, usize)> = Vec::new();
     while k < lines.len() {
         let ws = &lines.words(k);
         if ws.is_empty() {
@@ -188,6 +225,20 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             continue;
         }
         let kw: Vec<&str> = ws.iter().skip(1).map(|w| w.0.as_str()).collect();
+        if !ws[0].0.starts_with(|c: char| c.is_ascii_uppercase()) {
+            let item = kw.iter().filter(|w| w.parse::<f64>().is_err()).copied();
+            let item = item.collect::<Vec<_>>().join(" ");
+            if let Some((_, first)) = header_lines.iter().find(|(i, _)| *i == item) {
+                let mut span = ws[0].1.clone();
+                let last = &ws[ws.len() - 1].1;
+                span.len = last.col + last.len - span.col;
+                return Err(InputError::at(
+                    span,
+                    format!("a second '{item}' header line: the first is line {first}; give each header item once"),
+                ));
+            }
+            header_lines.push((item, ws[0].1.line));
+        }
         match kw.as_slice() {
             ["atoms"] => {
                 let n = int(&ws[0], "number of atoms")?;
@@ -196,6 +247,9 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         ws[0].1.clone(),
                         format!("the number of atoms must not be negative, found {n}"),
                     ));
+                }
+                if let Some(msg) = crate::particles::capacity_error(n as usize) {
+                    return Err(InputError::at(ws[0].1.clone(), msg));
                 }
                 natoms = Some(n);
             }
@@ -243,7 +297,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     ));
                 }
             }
-            [_, "xy", "xz", "yz"] => {
+            [_, _, "xy", "xz", "yz"] => {
                 return Err(InputError::at(
                     ws[3].1.clone(),
                     "triclinic boxes are not supported yet by granroast",
@@ -311,6 +365,9 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 atoms_span = Some(span.clone());
                 while k < lines.len() && read_atoms < natoms {
                     let ws = &lines.words(k);
+                    if is_section_name(ws) {
+                        break;
+                    }
                     k += 1;
                     if ws.is_empty() {
                         continue;
@@ -344,6 +401,11 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         return Err(InputError::at(ws[3].1.clone(), "density must be positive"));
                     }
                     let x = [num(&ws[4], "x")?, num(&ws[5], "y")?, num(&ws[6], "z")?];
+                    if let Some(msg) = outside_fixed_face(&sim.world.domain, x) {
+                        let mut span = ws[4].1.clone();
+                        span.len = ws[6].1.col + ws[6].1.len - span.col;
+                        return Err(InputError::at(span, format!("atom {tag} {msg}")));
+                    }
                     let mut image = [0i32; 3];
                     if ws.len() == 10 {
                         for d in 0..3 {
@@ -382,8 +444,13 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
             "Velocities" => {
                 let mut count = 0;
+                let mut velocity_line: std::collections::HashMap<i64, usize> =
+                    std::collections::HashMap::new();
                 while k < lines.len() && count < natoms {
                     let ws = &lines.words(k);
+                    if is_section_name(ws) {
+                        break;
+                    }
                     k += 1;
                     if ws.is_empty() {
                         continue;
@@ -408,6 +475,12 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                             format!("Velocities for unknown atom ID {tag}"),
                         ));
                     };
+                    if let Some(first) = velocity_line.insert(tag, ws[0].1.line) {
+                        return Err(InputError::at(
+                            ws[0].1.clone(),
+                            format!("duplicate atom ID {tag} in the Velocities section (its first line is line {first}): give one line per atom"),
+                        ));
+                    }
                     for d in 0..3 {
                         p.v[i][d] = num(&ws[1 + d], "velocity")?;
                         p.omega[i][d] = num(&ws[4 + d], "angular velocity")?;

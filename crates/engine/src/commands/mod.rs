@@ -8,7 +8,7 @@
 
 mod box_cmds;
 mod output_cmds;
-mod particle_cmds;
+pub(crate) mod particle_cmds;
 mod restart_cmds;
 
 pub use restart_cmds::{periodic_restart, PeriodicRestart};

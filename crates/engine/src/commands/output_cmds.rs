@@ -105,6 +105,29 @@ fn numeric_format(w: &Word, text: &str) -> Result<Format> {
     Ok(f)
 }
 
+/// A format for real values: an integer conversion (`%d`, `%x`, ...) would print them
+/// truncated (0 for most), so it is an error.
+fn float_format(w: &Word, text: &str, what: &str) -> Result<Format> {
+    let f = numeric_format(w, text)?;
+    if f.kinds()[0] == 'd' {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!("format '{text}' is an integer conversion, but {what} real values: use %g, %e or %f (e.g. %14.8g)"),
+        ));
+    }
+    Ok(f)
+}
+
+/// The format of thermo column `n` (1-based): real-valued columns need a float conversion.
+fn column_format(sim: &Simulation, w: &Word, text: &str, n: usize) -> Result<Format> {
+    match sim.thermo.keywords.get(n - 1) {
+        Some(k) if !crate::output::thermo::is_int_keyword(k) => {
+            float_format(w, text, &format!("column {n} ({k}) holds"))
+        }
+        _ => numeric_format(w, text),
+    }
+}
+
 /// `thermo_modify lost ignore|warn|error | norm yes|no | format int|float|line|N fmt | flush yes|no`.
 pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if args.is_done() {
@@ -143,7 +166,9 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 let fw = args.word("C format string")?;
                 match which.text.as_str() {
                     "int" => sim.thermo.int_format = parse_format(fw)?,
-                    "float" => sim.thermo.float_format = parse_format(fw)?,
+                    "float" => {
+                        sim.thermo.float_format = float_format(fw, &fw.text, "float columns hold")?
+                    }
                     "line" => {
                         let parts: Vec<&str> = fw.text.split_whitespace().collect();
                         let mut formats = Vec::new();
@@ -155,7 +180,7 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                             ));
                         }
                         for (k, part) in parts.iter().enumerate() {
-                            formats.push((k + 1, numeric_format(fw, part)?));
+                            formats.push((k + 1, column_format(sim, fw, part, k + 1)?));
                         }
                         sim.thermo.column_formats = formats;
                     }
@@ -175,7 +200,7 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                                 format!("column {n} does not exist: thermo has {ncols} columns (set thermo_style first)"),
                             ));
                         }
-                        let f = parse_format(fw)?;
+                        let f = column_format(sim, fw, &fw.text, n)?;
                         sim.thermo.column_formats.retain(|(c, _)| *c != n);
                         sim.thermo.column_formats.push((n, f));
                     }
@@ -443,7 +468,7 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
         }
         args.finish()?;
-        return d.write(sim).map_err(|e| InputError::at(gw.span.clone(), e));
+        return d.write(sim).map_err(|e| InputError::at(fw.span.clone(), e));
     }
     if sw.text != "custom" {
         return Err(InputError::at(
@@ -454,7 +479,8 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ),
         ));
     }
-    let file = args.str("file name")?.to_string();
+    let file_word = args.word("file name")?;
+    let file = file_word.text.clone();
     let fields = read_fields(sim, args)?;
     let mut d = Dump::new(
         "write_dump".into(),
@@ -487,7 +513,11 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     args.finish()?;
     let text = dump::snapshot(sim, d.group, &d.fields, &d.formats, d.sort)
         .map_err(|e| InputError::at(gw.span.clone(), e))?;
-    std::fs::write(&d.file, text)
-        .map_err(|e| InputError::at(gw.span.clone(), format!("cannot write {}: {e}", d.file)))?;
+    std::fs::write(&d.file, text).map_err(|e| {
+        InputError::at(
+            file_word.span.clone(),
+            format!("cannot write {}: {e}", d.file),
+        )
+    })?;
     Ok(())
 }

@@ -516,8 +516,9 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
-/// Range rules of per-particle properties set by `set ... property/atom`.
-fn property_range_error(name: &str, v: f64) -> Option<String> {
+/// Range rules of per-particle properties set by `set ... property/atom` (and by the
+/// insertion fixes' `set_property`).
+pub(crate) fn property_range_error(name: &str, v: f64) -> Option<String> {
     match name {
         "roastDegree" if !(0.0..=1.0).contains(&v) => {
             Some(format!("roastDegree must be between 0 and 1, found {v}"))

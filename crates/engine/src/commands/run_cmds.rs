@@ -103,6 +103,7 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if n < 0 {
         return Err(args.error_last("the number of steps must not be negative"));
     }
+    let nword = args.last().span.clone();
     let mut opts = RunOptions {
         steps: n,
         pre: true,
@@ -130,6 +131,17 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 )))
             }
         }
+    }
+    if sim.world.step.checked_add(opts.steps).is_none() {
+        return Err(InputError::at(
+            nword,
+            format!(
+                "{} steps from step {} would take the step counter past its largest value {}: run fewer steps or reset_timestep first",
+                opts.steps,
+                sim.world.step,
+                i64::MAX
+            ),
+        ));
     }
     crate::run::run(sim, &opts, &span)
 }

@@ -84,6 +84,11 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             c.header.style
         )));
     };
+    if let Target::Particles(n) = &target {
+        if let Some(msg) = crate::particles::capacity_error(*n) {
+            return Err(InputError::at(tspan, msg));
+        }
+    }
     // a target no packing without overlaps can reach is an error
     let region = w.region(&c.region).expect("checked by parse_common");
     let rmax = c.dist.r_max();

@@ -161,20 +161,38 @@ impl InsertRateRegion {
     /// One batch that cannot fit in the region at all is an error.
     fn check_capacity(&self, w: &World) -> Result<()> {
         let region = w.region(&self.c.region).expect("checked");
-        let space = region.volume().expect("bounded");
+        // with all_in no a sphere centred in the region may stick out of it by its radius
+        let space = if self.c.all_in {
+            region.volume().expect("bounded")
+        } else {
+            let b = region.bounding_box().expect("bounded");
+            let rmax = self.c.dist.r_max();
+            (0..3).map(|k| b.hi[k] - b.lo[k] + 2.0 * rmax).product()
+        };
         let per = self.per_insertion(w).ceil();
         let per = self.ntotal.map_or(per, |n| per.min(n as f64));
         let wanted = per * self.c.dist.volume_expect();
-        if self.c.overlapcheck && self.c.all_in && wanted >= space {
+        if self.c.overlapcheck && wanted >= space {
+            let what = if self.c.all_in {
+                "the region's"
+            } else {
+                "what spheres centred in the region can fill,"
+            };
             return Err(InputError::at(
                 self.rate_span.clone(),
                 format!(
-                    "region {} cannot hold one batch: {per} particles every {} steps need a volume of {}, more than the region's {}",
+                    "region {} cannot hold one batch: {per} particles every {} steps need a volume of {}, more than {what} {}",
                     self.c.region,
                     self.every(),
                     insertion::fmt_e(wanted),
                     insertion::fmt_e(space)
                 ),
+            ));
+        }
+        if let Some(msg) = crate::particles::capacity_error(per.min(usize::MAX as f64) as usize) {
+            return Err(InputError::at(
+                self.rate_span.clone(),
+                format!("one batch of {per} particles: {msg}"),
             ));
         }
         Ok(())

@@ -632,6 +632,11 @@ pub fn parse_common(
             "set_property" => {
                 let name = args.word("set_property name (a per-particle property such as Temp)")?;
                 let v = args.f64(&format!("value of {}", name.text))?;
+                if let Some(msg) =
+                    crate::commands::particle_cmds::property_range_error(&name.text, v)
+                {
+                    return Err(args.error_last(format!("set_property: {msg}")));
+                }
                 c.set_property.push((name.text.clone(), v, name.span.clone()));
             }
             "region" => {
@@ -708,6 +713,15 @@ pub fn parse_common(
             ),
         ));
     }
+    if let Some(msg) = outside_box(region, &w.domain) {
+        return Err(InputError::at(
+            rw.span.clone(),
+            format!(
+                "region {} {msg}: no particle can be inserted there",
+                c.region
+            ),
+        ));
+    }
     if c.all_in {
         let r = c.dist.r_max();
         let fit = inradius(&region.shape);
@@ -722,6 +736,22 @@ pub fn parse_common(
         }
     }
     Ok(c)
+}
+
+/// How a (bounded) region lies wholly outside the box, as the end of a message: the
+/// insertion takes centres inside the box only (see [`insert_batch`]), so such a region
+/// never gets a particle, whatever the boundary style.
+fn outside_box(region: &crate::domain::Region, dom: &crate::domain::Domain) -> Option<String> {
+    let (b, r) = (dom.bounds.as_ref()?, region.bounding_box()?);
+    (0..3).find_map(|k| {
+        let name = ["x", "y", "z"][k];
+        (r.lo[k] >= b.hi[k] || r.hi[k] <= b.lo[k]).then(|| {
+            format!(
+                "lies outside the simulation box: its {name} runs from {} to {}, the box's from {} to {}",
+                r.lo[k], r.hi[k], b.lo[k], b.hi[k]
+            )
+        })
+    })
 }
 
 /// Radius of the largest ball inside a (side in) shape.
@@ -837,6 +867,12 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
         ));
     };
     let rbox = region.bounding_box().expect("bounded region");
+    if let Some(msg) = crate::particles::capacity_error(w.particles.nlocal.saturating_add(n)) {
+        return Err(InputError::at(
+            c.span.clone(),
+            format!("inserting {n} particles: {msg}"),
+        ));
+    }
     // the columns set_property names
     let mut props = Vec::new();
     for (name, v, span) in &c.set_property {

@@ -41,6 +41,14 @@ pub fn parse(
     let number_based = header.style.ends_with("/numberbased");
     let seed = insertion::seed(args, "seed")?;
     let n = args.positive("number of templates N")?;
+    // N template and weight pairs must follow: checked before anything is sized by N
+    if args.remaining() / 2 < n {
+        return Err(args.error_last(format!(
+            "{n} templates declared, but {} template and weight pair(s) follow: expected N \
+             pairs 'template-ID weight'",
+            args.remaining() / 2
+        )));
+    }
     let mut comps: Vec<Component> = Vec::with_capacity(n);
     let mut weights = Vec::with_capacity(n);
     for k in 1..=n {
@@ -225,7 +233,8 @@ Fix particledistribution/discrete (id pdd1): distribution based on number%:
         mass weight of pts1 must be positive ; fix pdd1 all particledistribution/discrete 7 1 pts1 @-1
         mass weight of pts1 must be positive ; fix pdd1 all particledistribution/discrete 7 1 pts1 @0
         template pts1 is used twice ; fix pdd1 all particledistribution/discrete 7 2 pts1 0.5 @pts1 0.5
-        missing argument: expected ID of template 2 of 2 ; fix pdd1 all particledistribution/discrete 7 2 pts1 1 @
+        2 templates declared, but 1 template and weight pair(s) follow ; fix pdd1 all particledistribution/discrete 7 @2 pts1 1
+        2147483648 templates declared, but 2 template ; fix pdd1 all particledistribution/discrete 7 @2147483648 pts1 1 pts2 1
         unexpected extra argument 'pts2' ; fix pdd1 all particledistribution/discrete 7 1 pts1 1 @pts2 1
         number of templates N must be positive ; fix pdd1 all particledistribution/discrete 7 @0";
 

@@ -75,13 +75,13 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             let n = args.positive("number of atom types N")?;
             let nspan = args.last().span.clone();
             let vals = read_rest(args, &mut spans)?;
-            if vals.len() != n * n {
+            if n.checked_mul(n) != Some(vals.len()) {
                 return Err(InputError::at(
                     nspan,
                     format!(
                         "{} peratomtypepair {n} needs {} values ({n} x {n}), found {}",
                         name_word.text,
-                        n * n,
+                        n as u128 * n as u128,
                         vals.len()
                     ),
                 ));
@@ -104,6 +104,16 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             GlobalValue::Matrix { cols, values: vals }
         }
     };
+    // as LIGGGHTS: one fix per property name (a second one would silently win)
+    if let Some(other) = w.props.get(&name_word.text) {
+        return Err(InputError::at(
+            name_word.span.clone(),
+            format!(
+                "{} is already defined by fix {}: one fix per property (unfix {} first, or define fix {} again to replace it)",
+                name_word.text, other.fix_id, other.fix_id, other.fix_id
+            ),
+        ));
+    }
     w.props.define(GlobalProperty {
         name: name_word.text.clone(),
         fix_id: header.id.clone(),

@@ -50,7 +50,7 @@ impl Default for Thermo {
 }
 
 /// Keywords that are integers.
-fn is_int_keyword(k: &str) -> bool {
+pub(crate) fn is_int_keyword(k: &str) -> bool {
     matches!(k, "step" | "atoms" | "elapsed")
 }
 

@@ -67,13 +67,17 @@ pub fn check_per_particle(sim: &Simulation, name: &str) -> std::result::Result<(
         )),
         Some(Err(e)) => Err(e),
         Some(Ok(r)) => match r.kind {
-            'c' => {
-                if sim.computes.iter().any(|c| c.header().id == r.id) {
-                    Ok(())
-                } else {
-                    Err(format!("unknown compute ID '{}' in '{name}'", r.id))
-                }
-            }
+            'c' => match sim.computes.iter().find(|c| c.header().id == r.id) {
+                None => Err(format!("unknown compute ID '{}' in '{name}'", r.id)),
+                // asked once here (property/atom reads its columns), so that a global
+                // compute is named at the command that uses it, not at `run`
+                Some(c) if c.per_particle(sim, r.index.unwrap_or(0)).is_none() => Err(format!(
+                    "compute {} ({}) has no per-particle value {name}: it gives global values (use them in thermo_style or a variable)",
+                    r.id,
+                    c.header().style
+                )),
+                Some(_) => Ok(()),
+            },
             'f' => column_of(sim, r.id, r.index).map(|_| ()),
             _ => atom_variable(sim, name, r.id, r.index).map(|_| ()),
         },

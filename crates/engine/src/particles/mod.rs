@@ -12,8 +12,10 @@
 //! loops use the handle, never the name. Deleting or re-ordering particles
 //! permutes every column together, so nothing can fall out of step.
 
+mod capacity;
 pub mod groups;
 
+pub use capacity::{capacity_error, MAX_PARTICLES};
 pub use groups::Groups;
 
 /// Moment of inertia factor of a solid sphere: I = 2/5 m r^2.

@@ -213,11 +213,22 @@ pub fn parse_f64(w: &Word, what: &str) -> Result<f64> {
 
 /// Parse a word as an integer.
 pub fn parse_i64(w: &Word, what: &str) -> Result<i64> {
-    w.text.parse::<i64>().map_err(|_| {
-        InputError::at(
-            w.span.clone(),
-            format!("expected an integer for {what}, found '{}'", w.text),
-        )
+    w.text.parse::<i64>().map_err(|e| {
+        use std::num::IntErrorKind;
+        let t = &w.text;
+        let msg = match e.kind() {
+            IntErrorKind::PosOverflow | IntErrorKind::NegOverflow => format!(
+                "{what} {t} is too large: an integer here must lie between {} and {}",
+                i64::MIN,
+                i64::MAX
+            ),
+            // `1e6`, `100.0`: a whole number written as a real one
+            _ if t.parse::<f64>().is_ok_and(|v| v.is_finite() && v.fract() == 0.0) => format!(
+                "expected an integer for {what}, found '{t}' (write it without a decimal point or exponent)"
+            ),
+            _ => format!("expected an integer for {what}, found '{t}'"),
+        };
+        InputError::at(w.span.clone(), msg)
     })
 }
 

@@ -110,6 +110,8 @@ pub fn logical_lines(file: &str, src: &str) -> Vec<RawLine> {
     let file: Arc<str> = file.into();
     let mut out = Vec::new();
     let mut pending: Option<(usize, String)> = None;
+    // a byte-order mark (editors on Windows write one) is not part of the first command
+    let src = src.strip_prefix('\u{feff}').unwrap_or(src);
     for (i, phys) in src.lines().enumerate() {
         let phys = phys.strip_suffix('\r').unwrap_or(phys);
         let trimmed = phys.trim_end();
@@ -386,6 +388,14 @@ mod tests {
         assert_eq!(l.words[0].span.col, 3);
         assert_eq!(l.words[1].span.col, 11);
         assert_eq!(l.words[1].span.len, 2);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_first_command() {
+        assert_eq!(words("\u{feff}units si"), ["units", "si"]);
+        let lines = logical_lines("t", "\u{feff}units si");
+        let mut s = |_r: Substitution<'_>| -> Result<String> { Ok(String::new()) };
+        assert_eq!(parse_line(&lines[0], &mut s).unwrap().words[0].span.col, 1);
     }
 
     #[test]

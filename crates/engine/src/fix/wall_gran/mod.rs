@@ -55,6 +55,8 @@ pub struct WallGran {
     near_force: Vec<[f64; 3]>,
     /// Lane buffers of the batched wall kernel, one per thread.
     lanes: Vec<WallLanes>,
+    /// Whether the warning that the wall's temperature has no effect was given.
+    warned_no_heat: bool,
 }
 
 fn dim_of(c: u8) -> usize {
@@ -227,6 +229,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         near_build: None,
         near_force: Vec::new(),
         lanes: Vec::new(),
+        warned_no_heat: false,
     }))
 }
 
@@ -447,6 +450,14 @@ impl Fix for WallGran {
         Ok(())
     }
     fn setup(&mut self, w: &mut World) {
+        // every fix's init has run: a heat fix would have made the conduction model
+        if let (Some(tw), None, false) = (self.temperature, &w.conduction, self.warned_no_heat) {
+            self.warned_no_heat = true;
+            w.warnings.push(format!(
+                "fix {} wall/gran: the wall's temperature {tw} has no effect: no fix heat/gran/conduction (or heat/gran/roasting) conducts heat",
+                self.header.id
+            ));
+        }
         self.apply(w, false);
     }
     fn particles_changed(&mut self, _w: &mut World) {}
