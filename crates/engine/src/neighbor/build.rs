@@ -191,6 +191,7 @@ impl Search<'_> {
     /// is kept, lower ID first, when that particle is owned. The distance test is that of
     /// a search from the lower ID's side to the bit (`(x_a - x_b)^2` and `r_a + r_b` do
     /// not depend on which particle comes first).
+    #[inline(never)]
     fn search(&self, range: Range<usize>, share: &mut Share) {
         let owned = self.owned;
         let members = self.bins.members();

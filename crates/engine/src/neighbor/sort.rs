@@ -49,7 +49,8 @@ pub fn spatial_sort(p: &mut Particles, cell: f64) {
     }
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by_key(|&i| keys[i]);
-    p.permute(&order);
+    // in place, along the permutation's cycles: between two rebuilds few particles move
+    p.reorder(&order);
 }
 
 /// The axes from the one with the fewest cells (fastest in the order) to the one with the

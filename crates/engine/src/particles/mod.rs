@@ -14,6 +14,7 @@
 
 mod capacity;
 pub mod groups;
+mod reorder;
 
 pub use capacity::{capacity_error, MAX_PARTICLES};
 pub use groups::Groups;
