@@ -461,3 +461,29 @@ fn run_progress_functions() {
         String::from_utf8_lossy(&out.stderr).contains("ramp() can only be evaluated during a run")
     );
 }
+
+/// Input that runs but cannot mean what it says gets a warning.
+#[test]
+fn a_wall_temperature_without_heat_conduction_is_warned_about_once() {
+    let floor = "fix floor all wall/gran model hertz tangential history primitive type 1 zplane -0.05 temperature 600\nrun 10\n";
+    let out = run_ok(&format!("{SETUP}{floor}"), &["-in", "in.x", "-log", "none"]);
+    let warning = "WARNING: fix floor wall/gran: the wall's temperature 600 has no effect";
+    assert_eq!(out.matches(warning).count(), 1, "{out}");
+    let heat = "fix k all property/global thermalConductivity peratomtype 10 2
+fix c all property/global thermalCapacity peratomtype 10 8
+fix ht all heat/gran/conduction initial_temperature 300\n";
+    let out = run_ok(
+        &format!("{SETUP}{heat}{floor}"),
+        &["-in", "in.x", "-log", "none"],
+    );
+    assert!(!out.contains("WARNING"), "{out}");
+}
+
+#[test]
+fn particles_integrated_by_two_fixes_are_warned_about() {
+    let args = ["-in", "in.x", "-log", "none"];
+    let out = run_ok(&format!("{SETUP}fix again all nve/sphere\nrun 10\n"), &args);
+    let warning = "WARNING: 2 particle(s) are integrated by more than one fix (integr, again)";
+    assert!(out.contains(warning), "{out}");
+    assert!(!run_ok(&format!("{SETUP}run 10\n"), &args).contains("WARNING"));
+}

@@ -240,21 +240,15 @@ mod tests {
                 c.x.iter().map(|x| x.map(f64::to_bits)).collect::<Vec<_>>(),
                 a.x.iter().map(|x| x.map(f64::to_bits)).collect::<Vec<_>>()
             );
-            let second: Vec<u64> = c.extra[1]
-                .data
-                .iter()
-                .skip(1)
-                .step_by(2)
-                .map(|x| x.to_bits())
-                .collect();
-            let want: Vec<u64> = a.extra[1]
-                .data
-                .iter()
-                .skip(1)
-                .step_by(2)
-                .map(|x| x.to_bits())
-                .collect();
-            assert_eq!(second, want);
+            let every_second = |p: &Particles| -> Vec<u64> {
+                let data = &p.extra[1].data;
+                data.iter()
+                    .skip(1)
+                    .step_by(2)
+                    .map(|x| x.to_bits())
+                    .collect()
+            };
+            assert_eq!(every_second(&c), every_second(&a));
         }
     }
 
