@@ -153,7 +153,6 @@ fn int(w: &(String, Span), what: &str) -> Result<i64> {
     })
 }
 
-/// `read_data FILE`: granular data file (header counts and box, `Atoms` as
 /// Where a particle at `x` lies outside a fixed (`f`) face of the box, as the end of an
 /// error message; None when it is inside, or beyond only periodic or shrink-wrapped faces
 /// (a periodic position is wrapped, a shrink-wrapped face moves to it).
@@ -185,6 +184,7 @@ fn is_section_name(ws: &[(String, Span)]) -> bool {
         .is_some_and(|w| w.0.starts_with(|c: char| c.is_ascii_uppercase()))
 }
 
+/// `read_data FILE`: granular data file (header counts and box, `Atoms` as
 /// `id type diameter density x y z [ix iy iz]`, optional `Velocities` as
 /// `id vx vy vz wx wy wz`).
 pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
