@@ -199,6 +199,9 @@ impl Simulation {
     /// The text a `${name}` reference turns into.
     pub fn variable_text(&self, name: &str) -> Result<String> {
         match self.variables.get(name) {
+            None if name.contains(['$', '{']) => Err(InputError::new(format!(
+                "'${{{name}}}': a variable name cannot hold '$' or '{{' (nested ${{}} is not supported)"
+            ))),
             None => Err(InputError::new(format!("substitution of undefined variable '{name}': define it with the variable command or -var"))),
             Some(VarKind::Equal { .. }) => {
                 let v = self.equal_value(name, 0)?;
@@ -213,7 +216,7 @@ impl Simulation {
     pub fn equal_value(&self, name: &str, depth: usize) -> Result<f64> {
         if depth > 64 {
             return Err(InputError::new(format!(
-                "{CYCLE} variable {name} refers to itself (directly or through other variables)"
+                "{CYCLE} variable {name} refers to itself (directly or through other variables), or variables are nested more than 64 deep"
             )));
         }
         match self.variables.get(name) {
@@ -285,7 +288,7 @@ impl Simulation {
         let nest = Nest(&self.atom_depth);
         if nest.0.fetch_add(1, Ordering::Relaxed) >= MAX_ATOM_NESTING {
             return Err(format!(
-                "{CYCLE} variable {name} refers to itself (directly or through other variables or computes)"
+                "{CYCLE} variable {name} refers to itself (directly or through other variables or computes), or atom-style variables are nested more than {MAX_ATOM_NESTING} deep"
             ));
         }
         let (text, expr) = match self.variables.get(name) {

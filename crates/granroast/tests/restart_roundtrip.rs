@@ -82,6 +82,54 @@ fn restart_errors() {
         .contains("write_restart before the simulation box exists"));
 }
 
+/// A damaged restart file is an error that says so, never a panic or a run on garbage.
+#[test]
+fn damaged_restart_files_are_refused() {
+    let dir = copy_case("liggghts/settle");
+    let d = dir.path();
+    let first = format!("{START}{DEFINITIONS}run 10\nwrite_restart r.good\n");
+    std::fs::write(d.join("in.first"), first).unwrap();
+    granroast_ok(d, &["-in", "in.first", "-log", "none", "-screen", "none"]);
+    let good = std::fs::read(d.join("r.good")).unwrap();
+    // the header: magic (20 bytes), units, the box and its initial size (12 values),
+    // six boundary codes, then the number of atom types
+    let types_at = 20 + 8 + 12 * 8 + 6 * 8;
+    let damage = |f: &dyn Fn(&mut Vec<u8>)| {
+        let mut b = good.clone();
+        f(&mut b);
+        b
+    };
+    let cases: [(Vec<u8>, &str); 5] = [
+        (
+            damage(&|b| b[types_at..types_at + 8].fill(0xff)),
+            "the file is damaged: impossible number of atom types 18446744073709551615",
+        ),
+        (
+            damage(&|b| b[28..36].fill(0xff)),
+            "the file is damaged: box bounds NaN to",
+        ),
+        (
+            damage(&|b| b.extend_from_slice(b"garbage")),
+            "the file is damaged: 7 bytes after its end",
+        ),
+        (
+            damage(&|b| b[18] = b'2'),
+            "restart format version 2 is not one this granroast reads (it reads version 1)",
+        ),
+        (damage(&|b| b.truncate(b.len() - 3)), "the file is truncated"),
+    ];
+    for (bytes, msg) in cases {
+        std::fs::write(d.join("r.bad"), bytes).unwrap();
+        let script = "atom_style granular\nnewton off\nunits si\nread_restart r.bad\n";
+        std::fs::write(d.join("in.x"), script).unwrap();
+        let out = granroast(d, &["-in", "in.x", "-log", "none"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{msg}: {err}");
+        assert!(err.contains("in.x:4:14: restart file r.bad: "), "{err}");
+        assert!(err.contains(msg), "expected '{msg}' in {err}");
+    }
+}
+
 #[test]
 fn periodic_restart_files() {
     let dir = copy_case("liggghts/settle");

@@ -11,6 +11,7 @@ mod output_cmds;
 pub(crate) mod particle_cmds;
 mod restart_cmds;
 
+pub use box_cmds::MAX_TYPES;
 pub use restart_cmds::{periodic_restart, PeriodicRestart};
 mod run_cmds;
 mod script_cmds;

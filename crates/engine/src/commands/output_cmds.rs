@@ -105,6 +105,33 @@ fn numeric_format(w: &Word, text: &str) -> Result<Format> {
     Ok(f)
 }
 
+/// One format per dump column; a real-valued column (anything but id, type, ix, iy, iz)
+/// needs a float conversion.
+fn dump_formats(w: &Word, parts: &[&str], fields: &[String]) -> Result<Vec<Format>> {
+    parts
+        .iter()
+        .zip(fields)
+        .map(|(part, field)| {
+            if values::is_integer(field) {
+                numeric_format(w, part)
+            } else {
+                float_format(w, part, &format!("column {field} holds"))
+            }
+        })
+        .collect()
+}
+
+/// `pad N`: digits of the step in file names, at most 20 (a step has at most 19).
+fn pad(args: &mut Args) -> Result<usize> {
+    let n = args.usize("pad (digits of the step in file names)")?;
+    if n > 20 {
+        return Err(args.error_last(format!(
+            "pad must be at most 20 (a step has at most 19 digits), found {n}"
+        )));
+    }
+    Ok(n)
+}
+
 /// A format for real values: an integer conversion (`%d`, `%x`, ...) would print them
 /// truncated (0 for most), so it is an error.
 fn float_format(w: &Word, text: &str, what: &str) -> Result<Format> {
@@ -375,10 +402,7 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         ),
                     ));
                 }
-                let mut formats = Vec::new();
-                for p in parts {
-                    formats.push(numeric_format(fw, p)?);
-                }
+                let formats = dump_formats(fw, &parts, &d.fields)?;
                 d.formats = formats;
             }
             "sort" => {
@@ -396,7 +420,7 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
             "every" => sim.dumps[k].every = args.positive("dump interval")? as i64,
             "first" => sim.dumps[k].first = args.yes_no("first")?,
-            "pad" => sim.dumps[k].pad = args.usize("pad (digits of the step in file names)")?,
+            "pad" => sim.dumps[k].pad = pad(args)?,
             "label" if vtk => {
                 let w = args.word("label (header line of legacy VTK files)")?;
                 if let Style::Vtk(v) = &mut sim.dumps[k].style {
@@ -457,7 +481,7 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             while !args.is_done() {
                 match args.choice("modify keyword", &["sort", "pad", "label"])? {
                     "sort" => d.sort = args.choice("sort", &["id", "off"])? == "id",
-                    "pad" => d.pad = args.usize("pad")?,
+                    "pad" => d.pad = pad(args)?,
                     _ => {
                         let w = args.word("label")?;
                         if let Style::Vtk(v) = &mut d.style {
@@ -498,13 +522,14 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     if parts.len() != d.fields.len() {
                         return Err(InputError::at(
                             fw.span.clone(),
-                            "one conversion per column is needed",
+                            format!(
+                                "the format has {} conversions but the dump has {} columns",
+                                parts.len(),
+                                d.fields.len()
+                            ),
                         ));
                     }
-                    d.formats = parts
-                        .iter()
-                        .map(|p| numeric_format(fw, p))
-                        .collect::<Result<_>>()?;
+                    d.formats = dump_formats(fw, &parts, &d.fields)?;
                 }
                 _ => d.sort = args.choice("sort", &["id", "off"])? == "id",
             }

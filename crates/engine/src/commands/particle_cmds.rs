@@ -375,7 +375,7 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 match args.choice("velocity keyword", &["sum", "units"])? {
                     "sum" => sum = args.yes_no("sum")?,
                     _ => {
-                        args.choice("units", &["box"])?;
+                        args.choice("units", &["box", "lattice"])?; // lattice: spacing 1 (no lattice command), as LIGGGHTS
                     }
                 }
             }
@@ -501,7 +501,7 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     let d = [args.f64("dx")?, args.f64("dy")?, args.f64("dz")?];
     if args.eat("units") {
-        args.choice("units", &["box"])?;
+        args.choice("units", &["box", "lattice"])?; // lattice: spacing 1 (no lattice command), as LIGGGHTS
     }
     args.finish()?;
     let p = &mut sim.world.particles;
@@ -639,7 +639,7 @@ fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Resu
                 args.choice("loop style", &["all", "local", "geom"])?;
             }
             "units" => {
-                args.choice("units", &["box"])?;
+                args.choice("units", &["box", "lattice"])?; // lattice: spacing 1 (no lattice command), as LIGGGHTS
             }
             kw => {
                 return Err(args.error_last(format!(

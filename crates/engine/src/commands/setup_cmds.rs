@@ -81,20 +81,26 @@ pub fn atom_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 }
 
 /// `atom_modify map array|hash|yes [sort N BIN] [first group]`: the ID map is always available here.
-pub fn atom_modify(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+pub fn atom_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if args.is_done() {
         return Err(args.error_next("missing argument: expected a keyword (map, sort)"));
     }
     while !args.is_done() {
         match args.choice("atom_modify keyword", &["map", "sort", "first", "id"])? {
             "map" => {
+                // as LIGGGHTS: "Atom_modify map command after simulation box is defined"
+                if sim.world.domain.bounds.is_some() {
+                    return Err(args.error_last(
+                        "atom_modify map must come before the simulation box is created (create_box or read_data)",
+                    ));
+                }
                 args.choice("map style", &["array", "hash", "yes"])?;
             }
             "sort" => {
                 // granroast sorts particles spatially at every neighbor rebuild; `sort 0 ...` turns it off
                 let every = args.usize("sort frequency")?;
                 args.f64_where("sort bin size", ">= 0", |v| v >= 0.0)?;
-                _sim.world.spatial_sort = every > 0;
+                sim.world.spatial_sort = every > 0;
             }
             "id" => {
                 args.yes_no("id")?;

@@ -29,6 +29,9 @@
 
 use std::fmt::Write as _;
 
+/// The widest field (and the longest precision) a conversion may ask for.
+pub const MAX_FIELD: usize = 1000;
+
 /// One argument for a conversion.
 #[derive(Clone, Copy, Debug)]
 pub enum Arg<'a> {
@@ -77,7 +80,8 @@ fn parse_num(b: &[u8], i: &mut usize) -> usize {
 }
 
 impl Format {
-    /// Parse; Err(message) names the bad conversion (e.g. unsupported %n, incomplete "%").
+    /// Parse; Err(message) names the bad conversion (e.g. unsupported %n, incomplete "%", a
+    /// width or precision above [`MAX_FIELD`]).
     pub fn parse(fmt: &str) -> Result<Format, String> {
         let b = fmt.as_bytes();
         let mut pieces = Vec::new();
@@ -113,6 +117,13 @@ impl Format {
             if i < b.len() && b[i] == b'.' {
                 i += 1;
                 s.prec = Some(parse_num(b, &mut i));
+            }
+            // a field of a billion characters per value is a typo, not a layout
+            if s.width > MAX_FIELD || s.prec.is_some_and(|p| p > MAX_FIELD) {
+                let spec = &fmt[start..i.min(fmt.len())];
+                return Err(format!(
+                    "width or precision above {MAX_FIELD} in \"{spec}\" of format \"{fmt}\""
+                ));
             }
             while i < b.len() && b"hlLqjzt".contains(&b[i]) {
                 i += 1;

@@ -205,6 +205,17 @@ pub fn write(sim: &Simulation) -> R<Vec<u8>> {
 /// Restore the state of a restart file into a simulation that has no box yet.
 pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
     if !data.starts_with(MAGIC) {
+        // a later format says which it is
+        let head = &data[..data.len().min(64)];
+        if let Some(rest) = head.strip_prefix(&MAGIC[..MAGIC.len() - 2]) {
+            let version: String = String::from_utf8_lossy(rest)
+                .chars()
+                .take_while(|c| !c.is_whitespace())
+                .collect();
+            return Err(format!(
+                "restart format version {version} is not one this granroast reads (it reads version 1)"
+            ));
+        }
         return Err("not a granroast restart file (LIGGGHTS restart files cannot be read)".into());
     }
     let mut r = Reader {
@@ -221,6 +232,14 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
         for d in 0..3 {
             b.lo[d] = r.f64()?;
             b.hi[d] = r.f64()?;
+            if !(b.lo[d].is_finite() && b.hi[d].is_finite() && b.lo[d] < b.hi[d]) {
+                return Err(format!(
+                    "the file is damaged: box bounds {} to {} along {}",
+                    b.lo[d],
+                    b.hi[d],
+                    ["x", "y", "z"][d]
+                ));
+            }
         }
         boxes.push(b);
     }
@@ -230,10 +249,21 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
             *s = face_of(r.u64()?)?;
         }
     }
-    let ntypes = r.u64()? as usize;
+    let ntypes = r.u64()?;
+    if ntypes == 0 || ntypes > crate::commands::MAX_TYPES as u64 {
+        return Err(format!(
+            "the file is damaged: impossible number of atom types {ntypes}"
+        ));
+    }
+    let ntypes = ntypes as usize;
     let step = r.i64()?;
     let time = r.f64()?;
     let dt = r.f64()?;
+    if step < 0 || !time.is_finite() || !(dt.is_finite() && dt > 0.0) {
+        return Err(format!(
+            "the file is damaged: step {step}, time {time}, time step {dt}"
+        ));
+    }
     let ngroups = r.len("group")?;
     let mut names = Vec::new();
     for _ in 0..ngroups {
@@ -270,6 +300,20 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
         }
         let (radius, rmass, density) = (r.f64()?, r.f64()?, r.f64()?);
         let image = [r.i64()? as i32, r.i64()? as i32, r.i64()? as i32];
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let state_finite = v3.iter().flatten().all(|x| x.is_finite());
+        if kind == 0
+            || kind > ntypes
+            || !positive(radius)
+            || !positive(rmass)
+            || !positive(density)
+            || !state_finite
+        {
+            return Err(format!(
+                "the file is damaged: particle {tag} has type {kind}, radius {radius}, mass {rmass}, density {density}, position {:?}",
+                v3[0]
+            ));
+        }
         p.push_local(
             crate::particles::NewParticle {
                 tag,
@@ -294,7 +338,7 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
         let forward = r.u64()? == 1;
         let reverse = r.u64()? == 1;
         let data = r.f64s()?;
-        if data.len() != n * width {
+        if n.checked_mul(width) != Some(data.len()) {
             return Err(format!(
                 "the file is damaged: column {name} has the wrong size"
             ));
@@ -310,7 +354,13 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
             data,
         });
     }
-    let hl = r.u64()? as usize;
+    let hl = r.u64()?;
+    if hl > 16 {
+        return Err(format!(
+            "the file is damaged: impossible contact history length {hl}"
+        ));
+    }
+    let hl = hl as usize;
     let npairs = r.len("pair")?;
     let list = &mut w.neighbor.list;
     list.hist_len = hl;
@@ -332,6 +382,12 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
         let style = r.str()?;
         let s = r.f64s()?;
         w.restart_states.insert((id, style), s);
+    }
+    if r.pos != data.len() {
+        return Err(format!(
+            "the file is damaged: {} bytes after its end",
+            data.len() - r.pos
+        ));
     }
     Ok(n)
 }

@@ -300,6 +300,10 @@ pub fn group_function(
             Ok(if hi { it.fold(f64::NEG_INFINITY, f64::max) } else { it.fold(f64::INFINITY, f64::min) })
         }
         "ramp" | "vdisplace" | "swiggle" | "cwiggle" => time_function(sim, func, args),
+        // LAMMPS' special functions of a global vector (`max(c_ID)`, `sum(f_ID)`, ...)
+        "min" | "max" | "sum" | "ave" | "trap" | "slope" => Err(format!(
+            "{func}() of one argument (LAMMPS' {func} over a compute's or fix's vector) is not supported yet by granroast: min() and max() take two or more numbers"
+        )),
         _ => Err(format!(
             "unknown function '{func}()': granroast has sqrt exp ln log abs sin cos tan asin acos atan atan2 floor ceil round min max, ramp vdisplace swiggle cwiggle, and the group functions count mass ke xcm vcm bound"
         )),
