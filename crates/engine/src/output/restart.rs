@@ -234,7 +234,7 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
             b.hi[d] = r.f64()?;
             if !(b.lo[d].is_finite() && b.hi[d].is_finite() && b.lo[d] < b.hi[d]) {
                 return Err(format!(
-                    "the file is damaged: box bounds {} to {} along {}",
+                    "the file is damaged: box bounds {:?} to {:?} along {}",
                     b.lo[d],
                     b.hi[d],
                     ["x", "y", "z"][d]
