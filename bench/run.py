@@ -229,6 +229,28 @@ def copies_at_once(gr, args, cwd, cpus):
     return None if None in times else times
 
 
+# the cross-core round trip (crates/bench/src/bin/core_round_trip.rs) above which the two
+# vCPUs count as far apart: 80-200 ns near, 350-680 ns far on the 2026-12-17/18 machine
+FAR_NS = 250.0
+
+
+def round_trip(gr):
+    """The cross-core round trip in ns from core_round_trip next to granroast (built once
+    with cargo when it is not there), or None."""
+    probe = os.path.join(os.path.dirname(gr), "core_round_trip")
+    if not os.path.exists(probe) and not getattr(round_trip, "tried", False):
+        round_trip.tried = True
+        subprocess.run(["cargo", "build", "--release", "-p", "granroast-bench", "--bin", "core_round_trip"],
+                       cwd=ROOT, capture_output=True)
+    if not os.path.exists(probe):
+        return None
+    try:
+        out = subprocess.run([probe], capture_output=True, text=True, timeout=30).stdout
+        return float(out.strip())
+    except (OSError, ValueError, subprocess.TimeoutExpired):
+        return None
+
+
 def scaling(gr, args, cwd, label, top, rounds, ceiling):
     """`rounds` rounds of granroast on 1 and on `top` threads, the order swapped every round: the
     note with the median of the rounds' ratios (one thread's loop time over `top` threads').
@@ -236,18 +258,27 @@ def scaling(gr, args, cwd, label, top, rounds, ceiling):
     With `ceiling`, each round also runs `top` one-thread copies at once, one pinned to each of
     `top` CPUs: what the machine gives `top` independent jobs at that moment,
     `t1 * sum(1 / t_copy)` times one job's throughput (2.0 on two idle cores), and the note adds
-    its median and the median of the rounds' efficiencies (ratio over ceiling)."""
+    its median and the median of the rounds' efficiencies (ratio over ceiling).
+
+    Each round first times a cache line's round trip between two cores (`core_round_trip`,
+    built with the workspace); the note gives the ratio of the rounds with the cores near each
+    other and of those with them far apart (above FAR_NS), when both kinds occur."""
     print("%s, thread scaling:" % label, file=sys.stderr)
     cpus = sorted(os.sched_getaffinity(0))[:top] if hasattr(os, "sched_getaffinity") else []
     ceiling = ceiling and len(cpus) == top
-    ratios, ceilings, effs = [], [], []
+    ratios, ceilings, effs, trips = [], [], [], []
     for r in range(rounds):
+        trip = round_trip(gr)
+        if trip is not None:
+            print("  cores: a line's round trip %.0f ns (%s)" % (trip, "far" if trip > FAR_NS else "near"),
+                  file=sys.stderr)
         order = [1, top] if r % 2 == 0 else [top, 1]
         got = {t: one("granroast", [gr] + args + ["-threads", str(t)], cwd, "%d thr" % t) for t in order}
         if not (got[1]["ok"] and got[top]["ok"] and got[top]["loop"] > 0):
             continue
         ratio = got[1]["loop"] / got[top]["loop"]
         ratios.append(ratio)
+        trips.append(trip)
         if ceiling:
             times = copies_at_once(gr, args, cwd, cpus)
             if times:
@@ -266,6 +297,13 @@ def scaling(gr, args, cwd, label, top, rounds, ceiling):
         note += ("; %d one-thread copies pinned one per CPU, at once, in the same rounds: ceiling %.2fx (quartiles "
                  "%.2fx and %.2fx), efficiency %.2f (median of the rounds' ratio over ceiling)"
                  % (top, median(ceilings), c1, c3, median(effs)))
+    near = [x for x, t in zip(ratios, trips) if t is not None and t <= FAR_NS]
+    far = [x for x, t in zip(ratios, trips) if t is not None and t > FAR_NS]
+    if near or far:
+        note += "; by the cores' round trip (above %.0f ns: far):" % FAR_NS
+        for name, group in (("near", near), ("far", far)):
+            if group:
+                note += " %s %d round(s) %.2fx" % (name, len(group), median(group))
     return note
 
 

@@ -116,7 +116,10 @@ fn damaged_restart_files_are_refused() {
             damage(&|b| b[18] = b'2'),
             "restart format version 2 is not one this granroast reads (it reads version 1)",
         ),
-        (damage(&|b| b.truncate(b.len() - 3)), "the file is truncated"),
+        (
+            damage(&|b| b.truncate(b.len() - 3)),
+            "the file is truncated",
+        ),
     ];
     for (bytes, msg) in cases {
         std::fs::write(d.join("r.bad"), bytes).unwrap();
