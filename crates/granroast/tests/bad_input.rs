@@ -448,6 +448,7 @@ const CASES: &[Case] = &[
     case("variable of another style", "{P}\nvariable a equal 1\nvariable a ⟦string⟧ y", "variable a is already equal-style: it cannot be defined again as string-style"),
     case("atom_modify map after the box", "{P}\natom_modify ⟦map⟧ hash", "atom_modify map must come before the simulation box is created"),
     case("min of one argument", "{P}\nvariable a equal min(1)\nprint \"⟦${a}⟧\"", "min() of one argument (LAMMPS' min over a compute's or fix's vector) is not supported yet"),
+    case("a vector compute used as a scalar", "{P}\ncompute s all reduce sum x y\nthermo_style custom step ⟦c_s⟧", "compute s has no global scalar: it gives a global vector (use c_s[1], c_s[2], ...)"),
     case("run past the largest step", "{P}\n{M}\nreset_timestep 9223372036854775000\nrun ⟦1000⟧", "1000 steps from step 9223372036854775000 would take the step counter past its largest value"),
     case("run count too large", "{P}\n{M}\nrun ⟦99999999999999999999⟧", "number of steps 99999999999999999999 is too large"),
     case("run count as a real", "{P}\n{M}\nrun ⟦1e6⟧", "(write it without a decimal point or exponent)"),

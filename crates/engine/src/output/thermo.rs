@@ -188,6 +188,10 @@ pub fn keyword_value(
                     };
                     v.unwrap_or_else(|| {
                         Err(match r.index {
+                            None if c.vector(sim, 1, depth).is_some() => format!(
+                                "compute {id} has no global scalar: it gives a global vector (use c_{id}[1], c_{id}[2], ...)",
+                                id = r.id
+                            ),
                             None => format!("compute {} has no global scalar: it gives per-particle values (use it in a dump or compute reduce)", r.id),
                             Some(i) => format!("compute {} has no global vector element {i}", r.id),
                         })
