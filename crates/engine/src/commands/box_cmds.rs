@@ -157,24 +157,26 @@ fn int(w: &(String, Span), what: &str) -> Result<i64> {
 /// error message; None when it is inside, or beyond only periodic or shrink-wrapped faces
 /// (a periodic position is wrapped, a shrink-wrapped face moves to it).
 fn outside_fixed_face(dom: &crate::domain::Domain, x: [f64; 3]) -> Option<String> {
-    use crate::domain::Face;
     let b = dom.bounds.as_ref()?;
-    (0..3).find_map(|d| {
-        let name = ["x", "y", "z"][d];
-        if x[d] < b.lo[d] && dom.faces[d][0] == Face::Fixed {
-            Some(format!(
-                "lies outside the box: {name} = {} is below {name}lo = {} of a fixed boundary (boundary f)",
-                x[d], b.lo[d]
-            ))
-        } else if x[d] > b.hi[d] && dom.faces[d][1] == Face::Fixed {
-            Some(format!(
-                "lies outside the box: {name} = {} is above {name}hi = {} of a fixed boundary (boundary f)",
-                x[d], b.hi[d]
-            ))
-        } else {
-            None
-        }
-    })
+    let (d, side) = dom.fixed_face_crossed(b, &x)?;
+    let name = ["x", "y", "z"][d];
+    let (how, face, at) = if side == 0 {
+        ("below", "lo", b.lo[d])
+    } else {
+        ("above", "hi", b.hi[d])
+    };
+    Some(format!(
+        "lies outside the box: {name} = {} is {how} {name}{face} = {at} of a fixed boundary (boundary f)",
+        x[d]
+    ))
+}
+
+/// The span from the first to the last of `ws` (for an error about several words).
+fn words_span(ws: &[(String, Span)]) -> Span {
+    let mut span = ws[0].1.clone();
+    let last = &ws[ws.len() - 1].1;
+    span.len = last.col + last.len - span.col;
+    span
 }
 
 /// Whether a data line starts a section (`Atoms`, `Velocities`, ...: a capitalised word),
@@ -225,15 +227,12 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             continue;
         }
         let kw: Vec<&str> = ws.iter().skip(1).map(|w| w.0.as_str()).collect();
-        if !ws[0].0.starts_with(|c: char| c.is_ascii_uppercase()) {
+        if !is_section_name(ws) {
             let item = kw.iter().filter(|w| w.parse::<f64>().is_err()).copied();
             let item = item.collect::<Vec<_>>().join(" ");
             if let Some((_, first)) = header_lines.iter().find(|(i, _)| *i == item) {
-                let mut span = ws[0].1.clone();
-                let last = &ws[ws.len() - 1].1;
-                span.len = last.col + last.len - span.col;
                 return Err(InputError::at(
-                    span,
+                    words_span(ws),
                     format!("a second '{item}' header line: the first is line {first}; give each header item once"),
                 ));
             }
@@ -303,13 +302,10 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     "triclinic boxes are not supported yet by granroast",
                 ));
             }
-            _ if ws[0].0.starts_with(|c: char| c.is_ascii_uppercase()) => break,
+            _ if is_section_name(ws) => break,
             _ => {
-                let mut span = ws[0].1.clone();
-                let last = &ws[ws.len() - 1].1;
-                span.len = last.col + last.len - span.col;
                 return Err(InputError::at(
-                    span,
+                    words_span(ws),
                     "unrecognised data file header line: expected 'N atoms', 'N atom types', 'LO HI xlo xhi' (ylo yhi, zlo zhi) or a section name (Atoms, Velocities)",
                 ));
             }
@@ -402,8 +398,7 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     }
                     let x = [num(&ws[4], "x")?, num(&ws[5], "y")?, num(&ws[6], "z")?];
                     if let Some(msg) = outside_fixed_face(&sim.world.domain, x) {
-                        let mut span = ws[4].1.clone();
-                        span.len = ws[6].1.col + ws[6].1.len - span.col;
+                        let span = words_span(&ws[4..7]);
                         return Err(InputError::at(span, format!("atom {tag} {msg}")));
                     }
                     let mut image = [0i32; 3];

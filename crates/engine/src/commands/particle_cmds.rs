@@ -375,7 +375,7 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 match args.choice("velocity keyword", &["sum", "units"])? {
                     "sum" => sum = args.yes_no("sum")?,
                     _ => {
-                        args.choice("units", &["box", "lattice"])?; // lattice: spacing 1 (no lattice command), as LIGGGHTS
+                        units(args)?;
                     }
                 }
             }
@@ -501,7 +501,7 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     let d = [args.f64("dx")?, args.f64("dy")?, args.f64("dz")?];
     if args.eat("units") {
-        args.choice("units", &["box", "lattice"])?; // lattice: spacing 1 (no lattice command), as LIGGGHTS
+        units(args)?;
     }
     args.finish()?;
     let p = &mut sim.world.particles;
@@ -514,6 +514,12 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     sim.world.neighbor.force_rebuild = true;
     Ok(())
+}
+
+/// The value of a `units` keyword: `box`, or `lattice`, which is the same here (there is no
+/// `lattice` command, so the spacing is 1, as in LIGGGHTS before any `lattice` command).
+fn units(args: &mut Args) -> Result<()> {
+    args.choice("units", &["box", "lattice"]).map(|_| ())
 }
 
 /// Range rules of per-particle properties set by `set ... property/atom` (and by the
@@ -639,7 +645,7 @@ fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Resu
                 args.choice("loop style", &["all", "local", "geom"])?;
             }
             "units" => {
-                args.choice("units", &["box", "lattice"])?; // lattice: spacing 1 (no lattice command), as LIGGGHTS
+                units(args)?;
             }
             kw => {
                 return Err(args.error_last(format!(

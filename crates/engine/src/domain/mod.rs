@@ -153,15 +153,8 @@ impl Domain {
         let mut keep = vec![true; n];
         let mut lost = 0;
         for i in 0..n {
-            for d in 0..3 {
-                let x = p.x[i][d];
-                let out_lo = x < b.lo[d] && self.faces[d][0] == Face::Fixed;
-                let out_hi = x > b.hi[d] && self.faces[d][1] == Face::Fixed;
-                if out_lo || out_hi {
-                    keep[i] = false;
-                }
-            }
-            if !keep[i] {
+            if self.fixed_face_crossed(&b, &p.x[i]).is_some() {
+                keep[i] = false;
                 lost += 1;
             }
         }
@@ -169,6 +162,20 @@ impl Domain {
             p.retain_local(&keep);
         }
         LostParticles { count: lost }
+    }
+
+    /// The first fixed face of the box `b` that the point `x` lies beyond, as (axis, side: 0
+    /// low, 1 high); None when it lies inside or beyond only periodic or shrink-wrapped faces.
+    pub fn fixed_face_crossed(&self, b: &BoxBounds, x: &[f64; 3]) -> Option<(usize, usize)> {
+        (0..3).find_map(|d| {
+            if x[d] < b.lo[d] && self.faces[d][0] == Face::Fixed {
+                Some((d, 0))
+            } else if x[d] > b.hi[d] && self.faces[d][1] == Face::Fixed {
+                Some((d, 1))
+            } else {
+                None
+            }
+        })
     }
 
     /// Create ghost images within `cutoff` of each periodic face (corners included).
