@@ -91,13 +91,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     }
     // a target no packing without overlaps can reach is an error
     let region = w.region(&c.region).expect("checked by parse_common");
-    let rmax = c.dist.r_max();
-    let space = if c.all_in {
-        region.volume().expect("bounded")
-    } else {
-        let b = region.bounding_box().expect("bounded");
-        (0..3).map(|k| b.hi[k] - b.lo[k] + 2.0 * rmax).product()
-    };
+    let space = insertion::space(&c, region);
     let wanted = match target {
         Target::VolumeFraction(_) => 0.0,
         Target::Particles(n) => n as f64 * c.dist.volume_expect(),

@@ -161,14 +161,7 @@ impl InsertRateRegion {
     /// One batch that cannot fit in the region at all is an error.
     fn check_capacity(&self, w: &World) -> Result<()> {
         let region = w.region(&self.c.region).expect("checked");
-        // with all_in no a sphere centred in the region may stick out of it by its radius
-        let space = if self.c.all_in {
-            region.volume().expect("bounded")
-        } else {
-            let b = region.bounding_box().expect("bounded");
-            let rmax = self.c.dist.r_max();
-            (0..3).map(|k| b.hi[k] - b.lo[k] + 2.0 * rmax).product()
-        };
+        let space = insertion::space(&self.c, region);
         let per = self.per_insertion(w).ceil();
         let per = self.ntotal.map_or(per, |n| per.min(n as f64));
         let wanted = per * self.c.dist.volume_expect();

@@ -754,6 +754,19 @@ fn outside_box(region: &crate::domain::Region, dom: &crate::domain::Domain) -> O
     })
 }
 
+/// The volume the particles of an insertion can fill in its (bounded) region: the region's
+/// own with `all_in yes`, else its bounding box grown by the largest radius on every side
+/// (a sphere centred in the region may stick out of it).
+pub fn space(c: &Common, region: &crate::domain::Region) -> f64 {
+    if c.all_in {
+        region.volume().expect("bounded")
+    } else {
+        let b = region.bounding_box().expect("bounded");
+        let rmax = c.dist.r_max();
+        (0..3).map(|k| b.hi[k] - b.lo[k] + 2.0 * rmax).product()
+    }
+}
+
 /// Radius of the largest ball inside a (side in) shape.
 pub fn inradius(shape: &crate::domain::region::Shape) -> f64 {
     use crate::domain::region::Shape;
