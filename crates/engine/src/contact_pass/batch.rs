@@ -124,6 +124,17 @@ pub struct Inputs {
     pub area_factor: [f64; LANES],
 }
 
+impl Inputs {
+    /// Give every lane radius `r` and mass `m` on both sides (see
+    /// `contact_pass::same_size`: the gather then leaves them as they are).
+    pub fn fill_sizes(&mut self, r: f64, m: f64) {
+        self.radi.fill(r);
+        self.radj.fill(r);
+        self.massi.fill(m);
+        self.massj.fill(m);
+    }
+}
+
 const _: () = assert!(std::mem::align_of::<Inputs>() >= 128);
 const _: () = assert!(std::mem::align_of::<Outputs>() >= 128);
 

@@ -107,75 +107,120 @@ pub(super) fn run(
                 }
             }
         }
-        Kernel::Batch(model) => {
-            let uniform = Uniform::of(ev.mat, ev.cond);
-            let params = BlockParams {
-                model,
-                heat: HeatMode::of(ev.cond),
-                dt: ev.dt,
-                update_history: ev.update_history,
-                frozen: ev.frozen != 0,
-                uniform,
-            };
-            block.factors.clear();
-            if let Some(c) = ev.cond {
-                for ti in 0..c.ntypes {
-                    for tj in 0..c.ntypes {
-                        let (ki, kj) = (c.conductivity[ti], c.conductivity[tj]);
-                        block.factors.push(conductivity_factor(ki, kj));
-                    }
-                }
+        Kernel::Batch(model) => match ev.cols.same_size {
+            Some(size) => {
+                block.inputs.fill_sizes(size.radius, size.mass);
+                let radsum = size.radius + size.radius;
+                let radsum_sq = radsum * radsum;
+                run_batch::<true, _>(
+                    ev,
+                    model,
+                    block,
+                    pairs,
+                    hist,
+                    hl,
+                    keep_history,
+                    radsum_sq,
+                    sink,
+                )
             }
-            let uniform = uniform.is_some();
-            let cols = ev.cols.cut();
-            let write = keep_history && model.has_history();
-            let gather = match (params.frozen, all_conduct(ev)) {
-                (false, false) => gather::<false, false>,
-                (false, true) => gather::<false, true>,
-                (true, false) => gather::<true, false>,
-                (true, true) => gather::<true, true>,
-            };
-            // the lane count lives in a register through the loop (kept in the block, it
-            // made every pair wait for the previous pair's store of it)
-            let mut n = 0;
-            let mut front = 0;
-            // test pair `k`, and evaluate the block when its lanes are full
-            macro_rules! take {
-                ($k:expr, $pr:expr) => {
-                    n = test(&cols, &mut block.inputs, &mut block.pos, n, $k, $pr);
-                    if n == LANES {
-                        block.n = n;
-                        gather(ev, &cols, block, pairs, hist, hl, uniform);
-                        scatter(params, block, pairs, hist, hl, write, sink);
-                        n = 0;
-                    }
-                };
+            None => {
+                run_batch::<false, _>(ev, model, block, pairs, hist, hl, keep_history, 0.0, sink)
             }
-            // the pairs that have a pair `DISTANCE` places after them, walked together with
-            // that one (no check per pair for the end of the list), then the last `DISTANCE`
-            let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
-            let (hinted, last) = pairs.split_at(ahead.len());
-            for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
-                let j = q[1] as usize;
-                // only a particle beyond the highest one met so far: the others
-                // were read a short while ago and are still in the cache (a hint
-                // for every pair cost more than it saved)
-                if j > front {
-                    front = j;
-                    prefetch_particle(&cols, j);
-                    sink.prefetch(j);
-                }
-                take!(k, pr);
+        },
+    }
+}
+
+/// The batched kernel's part of [`run`]. `SAME`: every particle has one radius and mass
+/// (see [`super::same_size`]): the lanes already hold them, and the contact test compares
+/// with `radsum_sq`, the square of their radius sum.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn run_batch<const SAME: bool, S: Sink>(
+    ev: &PairEval<'_>,
+    model: BatchModel,
+    block: &mut Block,
+    pairs: &[[u32; 2]],
+    hist: &mut [f64],
+    hl: usize,
+    keep_history: bool,
+    radsum_sq: f64,
+    sink: &mut S,
+) {
+    let uniform = Uniform::of(ev.mat, ev.cond);
+    let params = BlockParams {
+        model,
+        heat: HeatMode::of(ev.cond),
+        dt: ev.dt,
+        update_history: ev.update_history,
+        frozen: ev.frozen != 0,
+        uniform,
+    };
+    block.factors.clear();
+    if let Some(c) = ev.cond {
+        for ti in 0..c.ntypes {
+            for tj in 0..c.ntypes {
+                let (ki, kj) = (c.conductivity[ti], c.conductivity[tj]);
+                block.factors.push(conductivity_factor(ki, kj));
             }
-            for (k, &pr) in last.iter().enumerate() {
-                take!(hinted.len() + k, pr);
-            }
-            if n > 0 {
+        }
+    }
+    let uniform = uniform.is_some();
+    let cols = ev.cols.cut();
+    let write = keep_history && model.has_history();
+    let gather = match (params.frozen, all_conduct(ev)) {
+        (false, false) => gather::<false, false, SAME>,
+        (false, true) => gather::<false, true, SAME>,
+        (true, false) => gather::<true, false, SAME>,
+        (true, true) => gather::<true, true, SAME>,
+    };
+    // the lane count lives in a register through the loop (kept in the block, it
+    // made every pair wait for the previous pair's store of it)
+    let mut n = 0;
+    let mut front = 0;
+    // test pair `k`, and evaluate the block when its lanes are full
+    macro_rules! take {
+        ($k:expr, $pr:expr) => {
+            n = test::<SAME>(
+                &cols,
+                &mut block.inputs,
+                &mut block.pos,
+                n,
+                $k,
+                $pr,
+                radsum_sq,
+            );
+            if n == LANES {
                 block.n = n;
                 gather(ev, &cols, block, pairs, hist, hl, uniform);
                 scatter(params, block, pairs, hist, hl, write, sink);
+                n = 0;
             }
+        };
+    }
+    // the pairs that have a pair `DISTANCE` places after them, walked together with
+    // that one (no check per pair for the end of the list), then the last `DISTANCE`
+    let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
+    let (hinted, last) = pairs.split_at(ahead.len());
+    for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
+        let j = q[1] as usize;
+        // only a particle beyond the highest one met so far: the others
+        // were read a short while ago and are still in the cache (a hint
+        // for every pair cost more than it saved)
+        if j > front {
+            front = j;
+            prefetch_particle::<SAME>(&cols, j);
+            sink.prefetch(j);
         }
+        take!(k, pr);
+    }
+    for (k, &pr) in last.iter().enumerate() {
+        take!(hinted.len() + k, pr);
+    }
+    if n > 0 {
+        block.n = n;
+        gather(ev, &cols, block, pairs, hist, hl, uniform);
+        scatter(params, block, pairs, hist, hl, write, sink);
     }
 }
 
@@ -186,23 +231,29 @@ pub(super) fn run(
 /// of the listed pairs touch in the 10k benchmark bed), and a mispredicted branch per pair
 /// cost more than the test itself (this made the whole step 1.3 times faster).
 ///
-/// `n` lanes are filled; returns the new count.
+/// `n` lanes are filled; returns the new count. `SAME`: every particle has the radius sum
+/// whose square is `radsum_sq` (see [`run_batch`]), and the radii are not loaded.
 #[inline(always)]
-fn test(
+fn test<const SAME: bool>(
     cols: &Columns<'_>,
     a: &mut Inputs,
     pos: &mut [u32; LANES],
     n: usize,
     k: usize,
     pr: [u32; 2],
+    radsum_sq: f64,
 ) -> usize {
     let (i, j) = (pr[0] as usize, pr[1] as usize);
     assert!(i < cols.n && j < cols.n, "pair ({i}, {j}) out of range");
     let (xi, xj) = (cols.x[i], cols.x[j]);
     let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let (ri, rj) = (cols.radius[i], cols.radius[j]);
-    let radsum = ri + rj;
+    let radsum_sq = if SAME {
+        radsum_sq
+    } else {
+        let radsum = cols.radius[i] + cols.radius[j];
+        radsum * radsum
+    };
     let l = n & (LANES - 1);
     a.dx[l] = d[0];
     a.dy[l] = d[1];
@@ -213,7 +264,7 @@ fn test(
     // LIGGGHTS 3.8.0 keeps the history of a pair that separated until the next neighbor
     // rebuild (see neighbor::Neighbor::build): a pair that does not touch is left as it
     // is. `rsq >= radsum^2` is "apart" as in the scalar path (a NaN distance touches in both).
-    let apart = rsq >= radsum * radsum;
+    let apart = rsq >= radsum_sq;
     n + usize::from(!apart)
 }
 
@@ -228,13 +279,14 @@ fn all_conduct(ev: &PairEval<'_>) -> bool {
 /// coefficients, temperatures) from the particles of their pairs.
 ///
 /// `FROZEN`: a particle can be frozen (else the frozen inputs are left as they are: the
-/// kernel does not read them); `ALL_CONDUCT`: see [`all_conduct`].
+/// kernel does not read them); `ALL_CONDUCT`: see [`all_conduct`]; `SAME`: every particle
+/// has the radius and mass the lanes were filled with (see [`run_batch`]), not copied.
 ///
 /// One loop over the lanes reads each pair's two indices once, the heat inputs with the
 /// rest (a second loop for them read the pair and checked its indices again: 13
 /// instructions a touching pair, a tenth of the gather).
 #[inline(never)]
-fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
+fn gather<const FROZEN: bool, const ALL_CONDUCT: bool, const SAME: bool>(
     ev: &PairEval<'_>,
     cols: &Columns<'_>,
     b: &mut Block,
@@ -262,6 +314,7 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
     let heat = ev.cond.map(|c| (c, &cols.temp[..np]));
     // all the lanes (not only the `n` filled): the masked lane index needs no check
     let conducting = &mut b.conducting;
+    let same_mass = cols.same_size.map_or(0.0, |s| s.mass);
     for (l, &k) in pos.iter().enumerate() {
         let k = k as usize;
         let [i, j] = pairs[k];
@@ -269,11 +322,16 @@ fn gather<const FROZEN: bool, const ALL_CONDUCT: bool>(
         assert!(i < np && j < np, "pair ({i}, {j}) out of range");
         // `l < n <= LANES`: the mask changes nothing, but shows the lane arrays' checks away
         let l = l & (LANES - 1);
-        a.radi[l] = cols.radius[i];
-        a.radj[l] = cols.radius[j];
-        let (mi, mj) = (cols.rmass[i], cols.rmass[j]);
-        a.massi[l] = mi;
-        a.massj[l] = mj;
+        let (mi, mj) = if SAME {
+            (same_mass, same_mass)
+        } else {
+            a.radi[l] = cols.radius[i];
+            a.radj[l] = cols.radius[j];
+            let (mi, mj) = (cols.rmass[i], cols.rmass[j]);
+            a.massi[l] = mi;
+            a.massj[l] = mj;
+            (mi, mj)
+        };
         if FROZEN {
             let (fi, fj) = (cols.mask[i] & ev.frozen != 0, cols.mask[j] & ev.frozen != 0);
             a.frozen[l] = if fi || fj { 1.0 } else { 0.0 };
@@ -381,13 +439,16 @@ impl Lanes<'_> {
     }
 }
 
-/// Hint that the values of particle `j` that the test and the gather read will be read soon.
+/// Hint that the values of particle `j` that the test and the gather read will be read soon
+/// (`SAME`: not the radius and mass, see [`run_batch`]).
 #[inline(always)]
-fn prefetch_particle(cols: &Columns<'_>, j: usize) {
+fn prefetch_particle<const SAME: bool>(cols: &Columns<'_>, j: usize) {
     prefetch(cols.x, j);
-    prefetch(cols.radius, j);
     prefetch(cols.v, j);
     prefetch(cols.omega, j);
-    prefetch(cols.rmass, j);
+    if !SAME {
+        prefetch(cols.radius, j);
+        prefetch(cols.rmass, j);
+    }
     prefetch(cols.temp, j);
 }

@@ -36,6 +36,7 @@ mod batch;
 mod kernel;
 mod partition;
 pub(crate) mod prefetch;
+mod same_size;
 mod shared_history;
 mod wall_lanes;
 
@@ -47,6 +48,7 @@ use crate::particles::Particles;
 use crate::world::World;
 use accumulate::{Accumulator, HeatCols, HeatData};
 use kernel::{Block, Kernel};
+use same_size::SameSize;
 
 /// One pair's contribution (zero when not in contact).
 #[derive(Clone, Copy, Debug, Default)]
@@ -93,6 +95,8 @@ pub(super) struct Columns<'a> {
     pub kind: &'a [usize],
     /// Temperatures (empty without conduction).
     pub temp: &'a [f64],
+    /// The radius and mass of every particle, when all are the same (see [`same_size`]).
+    pub same_size: Option<SameSize>,
 }
 
 impl<'a> Columns<'a> {
@@ -107,6 +111,7 @@ impl<'a> Columns<'a> {
             mask: &p.mask,
             kind: &p.kind,
             temp: temp.unwrap_or_default(),
+            same_size: SameSize::of(&p.radius, &p.rmass),
         }
     }
 
@@ -129,6 +134,7 @@ impl<'a> Columns<'a> {
             } else {
                 &self.temp[..n]
             },
+            same_size: self.same_size,
         }
     }
 }

@@ -187,6 +187,40 @@ fn batched_and_threaded_passes_equal_the_scalar_pass_to_the_bit() {
 }
 
 #[test]
+fn equal_spheres_take_the_same_size_path_and_give_the_scalar_bits() {
+    let (dir, data) = packing_file("same-size", 26, 11);
+    // every sphere the size and mass of type 1 (two materials still, and frozen ones)
+    let equal = "set type 2 diameter 0.0100\nrun 0\n";
+    for (model, heat) in [
+        ("model hertz tangential history", ""),
+        ("model hertz tangential history", "area_correction yes"),
+        ("model hertz tangential no_history", ""),
+    ] {
+        let mut reference = setup(&data, model, heat, 1);
+        reference.run_script("in.equal", equal).unwrap();
+        let p = &reference.world.particles;
+        assert!(
+            super::SameSize::of(&p.radius, &p.rmass).is_some(),
+            "the packing's spheres are not all equal"
+        );
+        let want = passes(&mut reference, false, 6);
+        for threads in [1, 2, 3] {
+            let mut sim = setup(&data, model, heat, threads);
+            sim.run_script("in.equal", equal).unwrap();
+            let got = passes(&mut sim, true, 6);
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                assert_same_bits(
+                    g,
+                    w,
+                    format_args!("{model} {heat}: equal spheres, {threads} threads, pass {k}"),
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn uneven_thread_shares_give_the_same_bits() {
     // the balance moves the cuts between the threads' ranges: any cut gives the same bits
     let (dir, data) = packing_file("shares", 26, 11);
