@@ -387,7 +387,10 @@ impl HeatSlices<'_> {
 impl super::kernel::Sink for Accumulator<'_> {
     #[inline(always)]
     fn prefetch(&self, j: usize) {
-        if let Some(j) = j.checked_sub(self.lo) {
+        // only a particle of the range: a hint past its end would pull lines of the next
+        // range's sums, which its own thread is adding to, into this core's cache
+        if self.owns(j) {
+            let j = j - self.lo;
             prefetch(self.f, j);
             prefetch(self.torque, j);
             if let Some(h) = &self.heat {
