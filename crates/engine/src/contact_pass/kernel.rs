@@ -107,120 +107,130 @@ pub(super) fn run(
                 }
             }
         }
-        Kernel::Batch(model) => match ev.cols.same_size {
-            Some(size) => {
-                block.inputs.fill_sizes(size.radius, size.mass);
-                let radsum = size.radius + size.radius;
-                let radsum_sq = radsum * radsum;
-                run_batch::<true, _>(
-                    ev,
-                    model,
-                    block,
-                    pairs,
-                    hist,
-                    hl,
-                    keep_history,
-                    radsum_sq,
-                    sink,
-                )
+        Kernel::Batch(model) => {
+            let run = BatchRun {
+                ev,
+                model,
+                pairs,
+                hl,
+                keep_history,
+            };
+            match ev.cols.same_size {
+                Some(size) => {
+                    block.inputs.fill_sizes(size.radius, size.mass);
+                    let radsum = size.radius + size.radius;
+                    run.run::<true>(block, hist, radsum * radsum, sink)
+                }
+                None => run.run::<false>(block, hist, 0.0, sink),
             }
-            None => {
-                run_batch::<false, _>(ev, model, block, pairs, hist, hl, keep_history, 0.0, sink)
-            }
-        },
+        }
     }
 }
 
-/// The batched kernel's part of [`run`]. `SAME`: every particle has one radius and mass
-/// (see [`super::same_size`]): the lanes already hold them, and the contact test compares
-/// with `radsum_sq`, the square of their radius sum.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn run_batch<const SAME: bool, S: Sink>(
-    ev: &PairEval<'_>,
+/// What the batched kernel's part of [`run`] reads (see there).
+#[derive(Clone, Copy)]
+struct BatchRun<'e, 'p> {
+    ev: &'e PairEval<'e>,
     model: BatchModel,
-    block: &mut Block,
-    pairs: &[[u32; 2]],
-    hist: &mut [f64],
+    pairs: &'p [[u32; 2]],
     hl: usize,
     keep_history: bool,
-    radsum_sq: f64,
-    sink: &mut S,
-) {
-    let uniform = Uniform::of(ev.mat, ev.cond);
-    let params = BlockParams {
-        model,
-        heat: HeatMode::of(ev.cond),
-        dt: ev.dt,
-        update_history: ev.update_history,
-        frozen: ev.frozen != 0,
-        uniform,
-    };
-    block.factors.clear();
-    if let Some(c) = ev.cond {
-        for ti in 0..c.ntypes {
-            for tj in 0..c.ntypes {
-                let (ki, kj) = (c.conductivity[ti], c.conductivity[tj]);
-                block.factors.push(conductivity_factor(ki, kj));
-            }
-        }
-    }
-    let uniform = uniform.is_some();
-    let cols = ev.cols.cut();
-    let write = keep_history && model.has_history();
-    let gather = match (params.frozen, all_conduct(ev)) {
-        (false, false) => gather::<false, false, SAME>,
-        (false, true) => gather::<false, true, SAME>,
-        (true, false) => gather::<true, false, SAME>,
-        (true, true) => gather::<true, true, SAME>,
-    };
-    // the lane count lives in a register through the loop (kept in the block, it
-    // made every pair wait for the previous pair's store of it)
-    let mut n = 0;
-    let mut front = 0;
-    // test pair `k`, and evaluate the block when its lanes are full
-    macro_rules! take {
-        ($k:expr, $pr:expr) => {
-            n = test::<SAME>(
-                &cols,
-                &mut block.inputs,
-                &mut block.pos,
-                n,
-                $k,
-                $pr,
-                radsum_sq,
-            );
-            if n == LANES {
-                block.n = n;
-                gather(ev, &cols, block, pairs, hist, hl, uniform);
-                scatter(params, block, pairs, hist, hl, write, sink);
-                n = 0;
-            }
+}
+
+impl BatchRun<'_, '_> {
+    /// The batched kernel's part of [`run`]. `SAME`: every particle has one radius and
+    /// mass (see [`super::same_size`]): the lanes already hold them, and the contact test
+    /// compares with `radsum_sq`, the square of their radius sum.
+    #[inline(always)]
+    fn run<const SAME: bool>(
+        self,
+        block: &mut Block,
+        hist: &mut [f64],
+        radsum_sq: f64,
+        sink: &mut impl Sink,
+    ) {
+        let BatchRun {
+            ev,
+            model,
+            pairs,
+            hl,
+            keep_history,
+        } = self;
+        let uniform = Uniform::of(ev.mat, ev.cond);
+        let params = BlockParams {
+            model,
+            heat: HeatMode::of(ev.cond),
+            dt: ev.dt,
+            update_history: ev.update_history,
+            frozen: ev.frozen != 0,
+            uniform,
         };
-    }
-    // the pairs that have a pair `DISTANCE` places after them, walked together with
-    // that one (no check per pair for the end of the list), then the last `DISTANCE`
-    let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
-    let (hinted, last) = pairs.split_at(ahead.len());
-    for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
-        let j = q[1] as usize;
-        // only a particle beyond the highest one met so far: the others
-        // were read a short while ago and are still in the cache (a hint
-        // for every pair cost more than it saved)
-        if j > front {
-            front = j;
-            prefetch_particle::<SAME>(&cols, j);
-            sink.prefetch(j);
+        block.factors.clear();
+        if let Some(c) = ev.cond {
+            for ti in 0..c.ntypes {
+                for tj in 0..c.ntypes {
+                    let (ki, kj) = (c.conductivity[ti], c.conductivity[tj]);
+                    block.factors.push(conductivity_factor(ki, kj));
+                }
+            }
         }
-        take!(k, pr);
-    }
-    for (k, &pr) in last.iter().enumerate() {
-        take!(hinted.len() + k, pr);
-    }
-    if n > 0 {
-        block.n = n;
-        gather(ev, &cols, block, pairs, hist, hl, uniform);
-        scatter(params, block, pairs, hist, hl, write, sink);
+        let uniform = uniform.is_some();
+        let cols = ev.cols.cut();
+        let write = keep_history && model.has_history();
+        let gather = match (params.frozen, all_conduct(ev)) {
+            (false, false) => gather::<false, false, SAME>,
+            (false, true) => gather::<false, true, SAME>,
+            (true, false) => gather::<true, false, SAME>,
+            (true, true) => gather::<true, true, SAME>,
+        };
+        // the lane count lives in a register through the loop (kept in the block, it
+        // made every pair wait for the previous pair's store of it)
+        let mut n = 0;
+        let mut front = 0;
+        // test pair `k`, and evaluate the block when its lanes are full
+        macro_rules! take {
+            ($k:expr, $pr:expr) => {
+                n = test::<SAME>(
+                    &cols,
+                    &mut block.inputs,
+                    &mut block.pos,
+                    n,
+                    $k,
+                    $pr,
+                    radsum_sq,
+                );
+                if n == LANES {
+                    block.n = n;
+                    gather(ev, &cols, block, pairs, hist, hl, uniform);
+                    scatter(params, block, pairs, hist, hl, write, sink);
+                    n = 0;
+                }
+            };
+        }
+        // the pairs that have a pair `DISTANCE` places after them, walked together with
+        // that one (no check per pair for the end of the list), then the last `DISTANCE`
+        let ahead = pairs.get(prefetch::DISTANCE..).unwrap_or(&[]);
+        let (hinted, last) = pairs.split_at(ahead.len());
+        for (k, (&pr, q)) in hinted.iter().zip(ahead).enumerate() {
+            let j = q[1] as usize;
+            // only a particle beyond the highest one met so far: the others
+            // were read a short while ago and are still in the cache (a hint
+            // for every pair cost more than it saved)
+            if j > front {
+                front = j;
+                prefetch_particle::<SAME>(&cols, j);
+                sink.prefetch(j);
+            }
+            take!(k, pr);
+        }
+        for (k, &pr) in last.iter().enumerate() {
+            take!(hinted.len() + k, pr);
+        }
+        if n > 0 {
+            block.n = n;
+            gather(ev, &cols, block, pairs, hist, hl, uniform);
+            scatter(params, block, pairs, hist, hl, write, sink);
+        }
     }
 }
 
