@@ -208,8 +208,13 @@ fn main() -> ExitCode {
         } else {
             values.to_vec()
         };
-        sim.variables
-            .define(name, VarKind::Index { values, pos: 0 });
+        if let Err(msg) = sim
+            .variables
+            .define(name, VarKind::Index { values, pos: 0 })
+        {
+            eprintln!("ERROR: -var {name}: {msg}");
+            return ExitCode::from(1);
+        }
     }
     let result = match &cli.input {
         Some(path) => sim.run_file(path),

@@ -105,24 +105,11 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             )))
         }
     };
-    // as LAMMPS: index and loop definitions of an existing name are ignored (define
-    // does that); a string, equal or atom variable may be defined again in its own style
-    // only
-    let replacing = !matches!(kind, VarKind::Index { .. } | VarKind::Loop { .. });
-    if let Some(old) = sim.variables.get(name).filter(|_| replacing) {
-        if old.style() != kind.style() {
-            return Err(InputError::at(
-                args.line().words[2].span.clone(),
-                format!(
-                    "variable {name} is already {}-style: it cannot be defined again as {}-style (variable {name} delete first)",
-                    old.style(),
-                    kind.style()
-                ),
-            ));
-        }
-    }
-    sim.variables.define(name, kind);
-    Ok(())
+    // the rules for a name defined again are `Variables::define`'s
+    let span = args.line().words[2].span.clone();
+    sim.variables
+        .define(name, kind)
+        .map_err(|msg| InputError::at(span, msg))
 }
 
 /// `print "text" [screen yes|no] [file F] [append F]`: the text is substituted again.

@@ -83,13 +83,26 @@ impl Variables {
         self.vars.contains_key(name)
     }
 
-    /// Define; index and loop variables that exist already are kept as they are.
-    pub fn define(&mut self, name: &str, kind: VarKind) {
-        let keep = matches!(kind, VarKind::Index { .. } | VarKind::Loop { .. })
-            && self.vars.contains_key(name);
-        if !keep {
+    /// Define, as LAMMPS does: an index or loop definition of a name that exists is ignored
+    /// (the variable is kept as it is), and a string, equal or atom variable may be defined
+    /// again only in its own style; the error says so when `kind` would change the style.
+    pub fn define(&mut self, name: &str, kind: VarKind) -> Result<(), String> {
+        let Some(old) = self.vars.get(name) else {
             self.vars.insert(name.to_string(), kind);
+            return Ok(());
+        };
+        if matches!(kind, VarKind::Index { .. } | VarKind::Loop { .. }) {
+            return Ok(());
         }
+        if old.style() != kind.style() {
+            return Err(format!(
+                "variable {name} is already {}-style: it cannot be defined again as {}-style (variable {name} delete first)",
+                old.style(),
+                kind.style()
+            ));
+        }
+        self.vars.insert(name.to_string(), kind);
+        Ok(())
     }
 
     /// Remove a variable.
@@ -151,8 +164,8 @@ mod tests {
             text: t.into(),
             expr: formula(t),
         };
-        v.define("a", atom("2*mass"));
-        v.define("a", atom("3*mass"));
+        v.define("a", atom("2*mass")).unwrap();
+        v.define("a", atom("3*mass")).unwrap();
         match v.get("a") {
             Some(VarKind::Atom { text, .. }) => assert_eq!(text, "3*mass"),
             other => panic!("{other:?}"),
@@ -162,17 +175,19 @@ mod tests {
         // next cannot advance it (and does not delete it)
         assert_eq!(v.next("a"), Some(false));
         assert!(v.contains("a") && !v.skip_next_jump);
-        // an atom variable may replace an equal one and the other way round
-        v.define(
-            "a",
-            VarKind::Equal {
-                text: "1".into(),
-                expr: formula("1"),
-            },
-        );
-        assert_eq!(v.get("a").unwrap().style(), "equal");
+        // an atom variable is not replaced by an equal one (LIGGGHTS 3.8.0 refuses it too)
+        let equal = || VarKind::Equal {
+            text: "1".into(),
+            expr: formula("1"),
+        };
+        let err = v.define("a", equal()).unwrap_err();
+        assert!(err.contains("already atom-style"), "{err}");
+        assert_eq!(v.get("a").unwrap().style(), "atom");
         v.delete("a");
         assert!(!v.contains("a"));
+        // once deleted, the name takes any style
+        v.define("a", equal()).unwrap();
+        assert_eq!(v.get("a").unwrap().style(), "equal");
     }
 
     #[test]
@@ -184,14 +199,16 @@ mod tests {
                 values: vec!["x".into(), "y".into()],
                 pos: 0,
             },
-        );
+        )
+        .unwrap();
         v.define(
             "i",
             VarKind::Index {
                 values: vec!["z".into()],
                 pos: 0,
             },
-        );
+        )
+        .unwrap();
         assert_eq!(v.text("i").as_deref(), Some("x"));
         assert_eq!(v.get("i").unwrap().style(), "index");
         assert_eq!(v.next("i"), Some(true));
