@@ -95,7 +95,8 @@ pub(super) struct Columns<'a> {
     pub kind: &'a [usize],
     /// Temperatures (empty without conduction).
     pub temp: &'a [f64],
-    /// The radius and mass of every particle, when all are the same (see [`same_size`]).
+    /// The radius and mass of every particle, when all are the same (see [`same_size`]; looked
+    /// at only for the batched kernel, None otherwise).
     pub same_size: Option<SameSize>,
 }
 
@@ -111,7 +112,7 @@ impl<'a> Columns<'a> {
             mask: &p.mask,
             kind: &p.kind,
             temp: temp.unwrap_or_default(),
-            same_size: SameSize::of(&p.radius, &p.rmass),
+            same_size: None,
         }
     }
 
@@ -336,7 +337,7 @@ fn compute_with(
     let mut torque = std::mem::take(&mut p.torque);
     {
         let temp = cond.map(|c| p.values(c.temp));
-        let ev = PairEval::new(
+        let mut ev = PairEval::new(
             p,
             model,
             mat,
@@ -351,6 +352,10 @@ fn compute_with(
         } else {
             Kernel::choose(&ev, hl)
         };
+        // only the batched kernel has a path for equal spheres
+        if matches!(kernel, Kernel::Batch(_)) {
+            ev.cols.same_size = SameSize::of(&p.radius, &p.rmass);
+        }
         let out = Accumulator::new(&mut f, &mut torque, heat.as_mut());
         if threads > 1 {
             let part = &mut scratch.partition;
