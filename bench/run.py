@@ -297,13 +297,21 @@ def scaling(gr, args, cwd, label, top, rounds, ceiling):
         note += ("; %d one-thread copies pinned one per CPU, at once, in the same rounds: ceiling %.2fx (quartiles "
                  "%.2fx and %.2fx), efficiency %.2f (median of the rounds' ratio over ceiling)"
                  % (top, median(ceilings), c1, c3, median(effs)))
-    near = [x for x, t in zip(ratios, trips) if t is not None and t <= FAR_NS]
-    far = [x for x, t in zip(ratios, trips) if t is not None and t > FAR_NS]
-    if near or far:
-        note += "; by the cores' round trip (above %.0f ns: far):" % FAR_NS
-        for name, group in (("near", near), ("far", far)):
-            if group:
-                note += " %s %d round(s) %.2fx" % (name, len(group), median(group))
+    return note + by_mode(ratios, trips, "%.2fx")
+
+
+def by_mode(values, trips, fmt):
+    """The note's part with the median of `values` over the rounds with the cores near each
+    other and over those with them far apart (`trips`: each round's round trip in ns, None
+    when not measured), each with `fmt`; empty when no round was measured."""
+    near = [x for x, t in zip(values, trips) if t is not None and t <= FAR_NS]
+    far = [x for x, t in zip(values, trips) if t is not None and t > FAR_NS]
+    if not (near or far):
+        return ""
+    note = "; by the cores' round trip (above %.0f ns: far):" % FAR_NS
+    for name, group in (("near", near), ("far", far)):
+        if group:
+            note += (" %s %d round(s) " + fmt) % (name, len(group), median(group))
     return note
 
 
@@ -318,10 +326,16 @@ def bed_args(case, n, steps):
 def compare(gr, other, args, cwd, label, threads, rounds):
     """`rounds` paired rounds of the builds `gr` and `other` on `threads` threads, the order
     swapped every round: the note with the median of the rounds' ratios of `other`'s loop time
-    over `gr`'s (below 1: `other` is faster) and its quartiles."""
+    over `gr`'s (below 1: `other` is faster) and its quartiles. On more than one thread each
+    round first times the cores' round trip, and the note gives the near and far rounds'
+    medians apart (the two-thread step depends on it, see docs/performance.md, Noise)."""
     print("%s, %d thread(s), %s against %s:" % (label, threads, other, gr), file=sys.stderr)
-    ratios = []
+    ratios, trips = [], []
     for r in range(rounds):
+        trip = round_trip(gr) if threads > 1 else None
+        if trip is not None:
+            print("  cores: a line's round trip %.0f ns (%s)" % (trip, "far" if trip > FAR_NS else "near"),
+                  file=sys.stderr)
         order = [("this", gr), ("other", other)]
         if r % 2:
             order.reverse()
@@ -329,11 +343,13 @@ def compare(gr, other, args, cwd, label, threads, rounds):
                for name, exe in order}
         if got["this"]["ok"] and got["other"]["ok"] and got["this"]["loop"] > 0:
             ratios.append(got["other"]["loop"] / got["this"]["loop"])
+            trips.append(trip)
     if not ratios:
         return "%s, %d thread(s): not compared (the runs failed)" % (label, threads)
     q1, q3 = quartiles(ratios)
     return ("%s, %d thread(s): %s takes %.4f of %s's loop time (median of %d paired rounds; "
-            "quartiles %.4f and %.4f)" % (label, threads, other, median(ratios), gr, len(ratios), q1, q3))
+            "quartiles %.4f and %.4f)" % (label, threads, other, median(ratios), gr, len(ratios), q1, q3)
+            + by_mode(ratios, trips, "%.4f"))
 
 
 def machine_info(commit=""):
