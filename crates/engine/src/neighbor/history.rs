@@ -115,8 +115,17 @@ impl<'a> OldPairs<'a> {
         history: &mut [f64],
     ) {
         let hl = self.old.hist_len;
-        let new = pairs.iter().zip(ids).zip(history.chunks_exact_mut(hl));
-        for ((_, id), h) in new.filter(|((pr, _), _)| touches(p, **pr)) {
+        // the touching pairs' positions first, without a branch (about half the pairs
+        // touch, and a branch on it was mispredicted about as often), then their lookups
+        let mut touching = vec![0u32; pairs.len()];
+        let mut n = 0;
+        for (k, &pr) in pairs.iter().enumerate() {
+            touching[n] = k as u32;
+            n += usize::from(touches(p, pr));
+        }
+        for &k in &touching[..n] {
+            let (k, id) = (k as usize, ids[k as usize]);
+            let h = &mut history[k * hl..(k + 1) * hl];
             if let Some(old_h) = self.find(id[0], id[1]) {
                 // three values (Hertz's tangential history) copied as one chunk: a
                 // `copy_from_slice` of unknown length calls `memcpy`
