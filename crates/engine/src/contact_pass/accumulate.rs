@@ -231,11 +231,13 @@ fn add_force(f: &mut [f64; 3], t: &mut [f64; 3], force: [f64; 3], torque: [f64; 
 /// Add the forces and torques of the lanes (and with `FLUX` the heat flow of the conducting
 /// ones, into `flux`) to the particles `lo..lo + f.len()`, in lane order.
 ///
-/// The pairs of a particle follow one another in the list (it is sorted by the first
-/// particle), and no pair of that run has the particle as its second: so the first
-/// particle's sums are carried in registers through its run and stored when the next
-/// particle's run begins, the same additions in the same order (the same bits) without a
-/// load and a store per pair, and without each pair waiting for the previous one's store.
+/// Both particles' sums are added to in memory, lane by lane. The first particle's sums
+/// were carried in registers through its run of lanes (from 5984e07), stored when the
+/// next particle's run began: a run of a first particle is about two touching pairs long, so
+/// the branch on its end was a coin toss (callgrind's branch simulation: 1.1 million
+/// mispredictions in 100 steps of bed10k's rebuild case, a quarter of the run's), and
+/// without it the one-thread step took 0.96 of the time on bed10k and 0.90 on bed3x3 (16 and
+/// 12 paired rounds, 2026-12-18, AMD EPYC), the two-thread bed10k step 0.94.
 #[inline(always)]
 fn add_force_lanes<const FLUX: bool>(
     lo: usize,
@@ -248,9 +250,6 @@ fn add_force_lanes<const FLUX: bool>(
     let len = f.len();
     let (t, flux) = (&mut t[..len], &mut flux[..if FLUX { len } else { 0 }]);
     let o = lanes.outputs;
-    // the particle whose sums are in registers (`len`: none), and its sums
-    let mut held = len;
-    let (mut hf, mut ht, mut hq) = ([0.0; 3], [0.0; 3], 0.0);
     for (l, &k) in lanes.pos.iter().enumerate() {
         // `l` < LANES: the mask changes nothing, but shows the lane arrays' checks away
         let l = l & (LANES - 1);
@@ -263,26 +262,11 @@ fn add_force_lanes<const FLUX: bool>(
         };
         let ii = (i as usize).wrapping_sub(lo);
         if ii < len {
-            if ii != held {
-                if held < len {
-                    store_held(f, t, flux, held, hf, ht, hq, FLUX);
-                }
-                held = ii;
-                hf = f[ii];
-                ht = t[ii];
-                hq = if FLUX { flux[ii] } else { 0.0 };
-            }
             let torque = [o.tix[l], o.tiy[l], o.tiz[l]];
-            add_force(&mut hf, &mut ht, force, torque, false);
+            add_force(&mut f[ii], &mut t[ii], force, torque, false);
             if conducting {
-                hq += q;
+                flux[ii] += q;
             }
-        } else if held < len {
-            // a pair whose first particle lies outside the range may have the held one as
-            // its second: put the sums back first (then the held particle is always this
-            // pair's first, never its second)
-            store_held(f, t, flux, held, hf, ht, hq, FLUX);
-            held = len;
         }
         let jj = (j as usize).wrapping_sub(lo);
         if jj < len {
@@ -292,29 +276,6 @@ fn add_force_lanes<const FLUX: bool>(
                 flux[jj] -= q;
             }
         }
-    }
-    if held < len {
-        store_held(f, t, flux, held, hf, ht, hq, FLUX);
-    }
-}
-
-/// Put the sums carried in registers for particle `k` back into its columns.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn store_held(
-    f: &mut [[f64; 3]],
-    t: &mut [[f64; 3]],
-    flux: &mut [f64],
-    k: usize,
-    hf: [f64; 3],
-    ht: [f64; 3],
-    hq: f64,
-    with_flux: bool,
-) {
-    f[k] = hf;
-    t[k] = ht;
-    if with_flux {
-        flux[k] = hq;
     }
 }
 
