@@ -232,9 +232,9 @@ fn add_force(f: &mut [f64; 3], t: &mut [f64; 3], force: [f64; 3], torque: [f64; 
 /// ones, into `flux`) to the particles `lo..lo + f.len()`, in lane order.
 ///
 /// Both particles' sums are added to in memory, lane by lane. The first particle's sums
-/// were carried in registers through its run of lanes (from 5984e07 to 2026-12-18), stored when the
-/// next particle's run began: a run of a first particle is about two touching pairs long, so
-/// the branch on its end was a coin toss (callgrind's branch simulation: 1.1 million
+/// were carried in registers through its run of lanes (from 5984e07 to 2026-12-18), stored
+/// when the next particle's run began: a run of a first particle is about two touching pairs
+/// long, so the branch on its end was a coin toss (callgrind's branch simulation: 1.1 million
 /// mispredictions in 100 steps of bed10k's rebuild case, a quarter of the run's), and
 /// without it the one-thread step took 0.96 of the time on bed10k and 0.90 on bed3x3 (16 and
 /// 12 paired rounds, 2026-12-18, AMD EPYC), the two-thread bed10k step 0.94.
