@@ -15,7 +15,7 @@
 //! - [`contact`]: contact models; [`contact_pass`]: the one loop over contacts
 //! - [`fix`], [`compute`]: styles plugged into the step; [`run`]: the step
 //! - [`output`]: thermo, dumps, log
-//! - [`simd`]: loops compiled for the widest vector instructions the CPU has
+//! - [`simd`]: loops compiled for a vector instruction set chosen at run time (AVX2 by default)
 //! - [`parallel`]: the worker threads, one task per thread
 //!
 //! ```no_run

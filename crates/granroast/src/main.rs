@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! granroast -in in.script [-var NAME VALUE...] [-log FILE|none] [-echo none|screen|log|both]
-//!           [-screen none] [-threads N]
+//!           [-screen none] [-threads N] [-simd auto|sse2|avx2|avx512]
 //! granroast < in.script
 //! ```
 //!
@@ -12,6 +12,7 @@
 use clap::{ArgAction, CommandFactory, FromArgMatches, Parser};
 use granroast_engine::output::Log;
 use granroast_engine::script::variables::VarKind;
+use granroast_engine::simd::Isa;
 use granroast_engine::simulation::Echo;
 use granroast_engine::Simulation;
 use std::io::Read;
@@ -49,12 +50,15 @@ struct Cli {
     /// Number of threads (default: all cores). Results do not depend on it.
     #[arg(long = "threads", value_name = "N", allow_negative_numbers = true)]
     threads: Option<i64>,
+    /// Vector instructions of the inner loops: auto (AVX2 where the CPU has it), sse2, avx2 or avx512. Results do not depend on it.
+    #[arg(long = "simd", value_name = "SET", value_parser = ["auto", "sse2", "avx2", "avx512"])]
+    simd: Option<String>,
 }
 
 /// LIGGGHTS writes options with one dash; clap wants two for long names.
 fn normalise(args: impl Iterator<Item = String>) -> Vec<String> {
     const LONG: &[&str] = &[
-        "in", "var", "log", "echo", "screen", "threads", "help", "version",
+        "in", "var", "log", "echo", "screen", "threads", "simd", "help", "version",
     ];
     args.map(|a| match a.strip_prefix('-') {
         Some(rest) if !rest.starts_with('-') && LONG.contains(&rest) => format!("--{rest}"),
@@ -123,7 +127,7 @@ fn cli_error(e: clap::Error, args: &[String]) -> ExitCode {
         }
     };
     eprintln!(
-        "ERROR: {msg}\n  granroast takes -in FILE, -var NAME VALUE..., -log FILE|none, -echo none|screen|log|both, -screen none, -threads N, -h (granroast -h explains them)"
+        "ERROR: {msg}\n  granroast takes -in FILE, -var NAME VALUE..., -log FILE|none, -echo none|screen|log|both, -screen none, -threads N, -simd auto|sse2|avx2|avx512, -h (granroast -h explains them)"
     );
     ExitCode::from(1)
 }
@@ -168,6 +172,12 @@ fn main() -> ExitCode {
             return ExitCode::from(1);
         }
     };
+    if let Some(isa) = cli.simd.as_deref().and_then(Isa::from_name) {
+        if let Err(e) = granroast_engine::simd::choose(isa) {
+            eprintln!("ERROR: -simd {}: {e}", isa.name());
+            return ExitCode::from(1);
+        }
+    }
     let mut log = Log::screen_only();
     if cli.screen.as_deref() == Some("none") {
         log.screen = false;
@@ -191,9 +201,10 @@ fn main() -> ExitCode {
         _ => Echo::Log,
     };
     sim.log.line(&format!(
-        "granroast {} ({} thread(s))",
+        "granroast {} ({} thread(s), {})",
         env!("CARGO_PKG_VERSION"),
-        threads
+        threads,
+        granroast_engine::simd::chosen().name()
     ));
     for v in &vars {
         let Some((name, values)) = v.split_first() else {

@@ -675,6 +675,7 @@ fn command_line_errors() {
         (&["-threads", "0"], "-threads must be between 1 and"),
         (&["-threads", "100000"], "-threads must be between 1 and"),
         (&["-threads", "x"], "invalid value 'x'"),
+        (&["-simd", "avx"], "invalid value 'avx'"),
         (&["-echo", "loud"], "invalid value 'loud'"),
         (&["-screen", "screen.txt"], "-screen takes 'none'"),
         (
@@ -877,4 +878,36 @@ fn no_input_panics() {
             .collect()
     });
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// `-simd` with a set the CPU lacks is an error that names what it can run; a set it has
+/// is taken and named in the log's first line.
+#[test]
+fn simd_sets_the_cpu_lacks_are_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("in.empty"), "\n").expect("write in.empty");
+    #[allow(unused_mut)]
+    let mut sets = vec![("sse2", true), ("avx2", false), ("avx512", false)];
+    #[cfg(target_arch = "x86_64")]
+    {
+        sets[1].1 = std::arch::is_x86_feature_detected!("avx2");
+        sets[2].1 = std::arch::is_x86_feature_detected!("avx512f");
+    }
+    for (set, has) in sets {
+        let args = ["-log", "none", "-in", "in.empty", "-simd", set];
+        let out = run_with_limit(dir.path(), &args, Duration::from_secs(30));
+        let err = String::from_utf8_lossy(&out.stderr);
+        let text = String::from_utf8_lossy(&out.stdout);
+        if has {
+            assert_eq!(out.status.code(), Some(0), "{set}: {err}");
+            assert!(
+                text.contains(&format!("thread(s), {set})")),
+                "{set}: {text}"
+            );
+        } else {
+            assert_eq!(out.status.code(), Some(1), "{set}: {text}");
+            let msg = format!("ERROR: -simd {set}: this CPU cannot run {set} (it can run: ");
+            assert!(err.starts_with(&msg), "{set}: {err}");
+        }
+    }
 }

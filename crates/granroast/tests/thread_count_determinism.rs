@@ -4,7 +4,8 @@
 //! also runs on both threads) run with 1 and 2 threads give identical dumps
 //! (motion, forces, temperatures and heat flows: the contact pass, the walls
 //! and the per-particle loops that run on the threads) and identical thermo
-//! rows (the walls' force totals).
+//! rows (the walls' force totals). Nor on the vector instructions the inner loops
+//! are compiled for (`-simd`).
 
 mod common;
 use common::*;
@@ -25,6 +26,20 @@ fn same_for_one_and_two_threads_with(
     script: &str,
     more: &str,
 ) -> usize {
+    let runs: [(&str, &[&str]); 2] = [("t1", &["-threads", "1"]), ("t2", &["-threads", "2"])];
+    same_for_every_run(dir, datafile, script, more, &runs)
+}
+
+/// Run `script` on `datafile` for 40 steps once for each of `runs` (a tag and its
+/// command-line options), check that the thermo rows and the dumps are all the same, and
+/// return the number of pairs in the neighbor list.
+fn same_for_every_run(
+    dir: &Path,
+    datafile: &str,
+    script: &str,
+    more: &str,
+    runs: &[(&str, &[&str])],
+) -> usize {
     // the script plus a dump of everything at the end
     let script = script.replace(
         "run ${nsteps}",
@@ -34,14 +49,10 @@ fn same_for_one_and_two_threads_with(
     std::fs::write(dir.join("in.det"), script).unwrap();
     let mut thermo = Vec::new();
     let mut pairs = 0;
-    for (tag, threads) in [("t1", "1"), ("t2", "2")] {
-        let out = run_bed(
-            dir,
-            "in.det",
-            datafile,
-            "40",
-            &["-var", "tag", tag, "-threads", threads],
-        );
+    for (tag, options) in runs {
+        let mut args = vec!["-var", "tag", tag];
+        args.extend_from_slice(options);
+        let out = run_bed(dir, "in.det", datafile, "40", &args);
         // the thermo rows (the wall force totals among them), without the timings
         let rows: Vec<String> = out
             .lines()
@@ -60,14 +71,20 @@ fn same_for_one_and_two_threads_with(
             .expect("the pair count after the run");
     }
     assert_eq!(thermo[0].len(), 5, "thermo rows: {:?}", thermo[0]);
-    assert_eq!(
-        thermo[0], thermo[1],
-        "thermo (wall forces) with 1 and 2 threads differ"
-    );
-    let a = std::fs::read(dir.join("dump.t1")).unwrap();
-    let b = std::fs::read(dir.join("dump.t2")).unwrap();
+    let (first, _) = runs[0];
+    let a = std::fs::read(dir.join(format!("dump.{first}"))).unwrap();
     assert!(a.len() > 10_000, "{} bytes of dump", a.len());
-    assert!(a == b, "dumps with 1 and 2 threads differ ({datafile})");
+    for (k, (tag, options)) in runs.iter().enumerate().skip(1) {
+        assert_eq!(
+            thermo[0], thermo[k],
+            "thermo (wall forces) of {first} and {tag} ({options:?}) differ"
+        );
+        let b = std::fs::read(dir.join(format!("dump.{tag}"))).unwrap();
+        assert!(
+            a == b,
+            "dumps of {first} and {tag} ({options:?}) differ ({datafile})"
+        );
+    }
     pairs
 }
 
@@ -114,5 +131,34 @@ fn a_periodic_bed_gives_identical_dumps_on_one_and_two_threads() {
         .map(|l| format!("{l}\n"))
         .collect();
     let pairs = same_for_one_and_two_threads_with(dir.path(), "data.small", &script, "");
+    assert!((2_000..16_384).contains(&pairs), "{pairs} pairs");
+}
+
+#[test]
+fn every_instruction_set_gives_the_same_dumps() {
+    // the small bed with each vector instruction set this CPU has (sse2 always; avx2 and
+    // avx512 where it has them), on one thread and on two
+    let dir = copy_case("bench");
+    write_small_bed(dir.path());
+    let script = std::fs::read_to_string(dir.path().join("in.bench_bed")).unwrap();
+    let mut sets = vec!["sse2"];
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            sets.push("avx2");
+        }
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            sets.push("avx512");
+        }
+    }
+    let tags: Vec<(String, [&str; 4])> = sets
+        .iter()
+        .flat_map(|&set| ["1", "2"].map(|t| (format!("{set}_{t}"), ["-simd", set, "-threads", t])))
+        .collect();
+    let runs: Vec<(&str, &[&str])> = tags
+        .iter()
+        .map(|(tag, options)| (tag.as_str(), &options[..]))
+        .collect();
+    let pairs = same_for_every_run(dir.path(), "data.small", &script, "f_wx0[1]", &runs);
     assert!((2_000..16_384).contains(&pairs), "{pairs} pairs");
 }

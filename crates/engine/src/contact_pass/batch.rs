@@ -18,7 +18,7 @@
 //! of that pair (`tests` below check it over random contacts, including
 //! sliding, frozen and non-conducting pairs).
 //!
-//! The lane loops run through [`crate::simd::widest`]: compiled for AVX-512
+//! The lane loops run through [`crate::simd::vectorised`]: compiled for AVX-512
 //! or AVX2 when the CPU has them.
 
 use crate::contact::tangential::coulomb_limit;
@@ -351,7 +351,7 @@ pub fn set_coefficients(a: &mut Inputs, l: usize, mat: &MaterialTable, ti: usize
 /// Evaluate the first `n` lanes of `a` into `o` (in whole vectors: lanes past `n`
 /// compute garbage, unused), sliding lanes included.
 pub fn evaluate(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
-    crate::simd::widest(
+    crate::simd::vectorised(
         #[inline(always)]
         || evaluate_lanes(p, a, o),
     );
@@ -363,7 +363,7 @@ pub fn evaluate(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
 /// [`evaluate`] for wall lanes (see [`Inputs::overlap`]): forces and torques on the
 /// particle, no heat.
 pub fn evaluate_walls(p: BlockParams, a: &Inputs, o: &mut Outputs, n: usize) {
-    crate::simd::widest(
+    crate::simd::vectorised(
         #[inline(always)]
         || forces_of::<true>(p, a, o),
     );
@@ -708,12 +708,12 @@ impl Outputs {
     /// [`Outputs::finish_sliding`] for every sliding lane of the first `n`, in lane order.
     ///
     /// Few lanes slide (one in 25 in the 10k benchmark bed): the lanes' flags are turned
-    /// into one bit per lane in vector registers (`simd::widest`), and only the set bits
+    /// into one bit per lane in vector registers (`simd::vectorised`), and only the set bits
     /// are visited (a test and a branch for each lane were 2 % of the step's instructions).
     pub fn finish_sliding_lanes(&mut self, n: usize, update_history: bool) {
         const _: () = assert!(LANES <= 64);
         let sliding = &self.sliding;
-        let mut mask = crate::simd::widest(
+        let mut mask = crate::simd::vectorised(
             #[inline(always)]
             || {
                 sliding

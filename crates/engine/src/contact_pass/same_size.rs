@@ -37,7 +37,7 @@ impl SameSize {
 /// Whether every value of `col` has the bits of `v`.
 fn all_equal(col: &[f64], v: f64) -> bool {
     let bits = v.to_bits();
-    crate::simd::widest(
+    crate::simd::vectorised(
         #[inline(always)]
         || {
             col.chunks(BLOCK).all(|c| {

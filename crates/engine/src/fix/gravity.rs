@@ -60,7 +60,7 @@ impl Fix for Gravity {
         let tasks = range_tasks(&mut p.f, &bounds);
         let (mask, rmass) = (&p.mask, &p.rmass);
         w.workers.run_ranges(tasks, |(f, r)| {
-            crate::simd::widest(
+            crate::simd::vectorised(
                 #[inline(always)]
                 || {
                     for ((f, &mask), &m) in f.iter_mut().zip(&mask[r.clone()]).zip(&rmass[r]) {

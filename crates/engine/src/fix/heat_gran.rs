@@ -398,7 +398,7 @@ pub fn integrate_temperature(w: &mut World, group: u32, capacity: &[f64], cols: 
             kind: &kind[r.clone()],
             rmass: &rmass[r],
         };
-        crate::simd::widest(
+        crate::simd::vectorised(
             #[inline(always)]
             || update_temperatures(temp, c, capacity, group, dt),
         );

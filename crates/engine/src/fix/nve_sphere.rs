@@ -71,7 +71,7 @@ impl NveSphere {
                         .zip(&radius[r.clone()])
                         .zip(&mask[r]),
                 );
-            crate::simd::widest(
+            crate::simd::vectorised(
                 #[inline(always)]
                 || {
                     for ((((x, v), omega), (f, t)), ((&m, &r), &mask)) in rows {

@@ -157,7 +157,7 @@ impl Neighbor {
 /// a plain search.
 fn moved_beyond(x: &[[f64; 3]], x0: &[[f64; 3]], trigger: f64) -> bool {
     const CHUNK: usize = 256;
-    crate::simd::widest(
+    crate::simd::vectorised(
         #[inline(always)]
         || {
             x.chunks(CHUNK).zip(x0.chunks(CHUNK)).any(|(x, x0)| {
