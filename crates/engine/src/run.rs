@@ -186,8 +186,7 @@ fn sum_dirflux(sim: &mut Simulation, last: bool) {
 fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
     let t = Instant::now();
     let step = sim.world.step;
-    let every = sim.thermo.every;
-    if first || last || (every > 0 && step % every == 0) {
+    if first || last || thermo_due(sim, step) {
         // a state that is no longer made of numbers stops the run (see finite_check)
         if let Some(msg) = crate::finite_check::first_non_finite(&sim.world) {
             return Err(InputError::new(format!("step {step}: {msg}")));
@@ -221,8 +220,18 @@ fn hook(
     which: Hooks,
     f: fn(&mut dyn crate::fix::Fix, &mut crate::world::World),
 ) {
-    for fix in sim.fixes.iter_mut() {
-        if !fix.hooks().has(which) {
+    hook_but(sim, which, None, f);
+}
+
+/// [`hook`], passing over the fix at index `skip`.
+fn hook_but(
+    sim: &mut Simulation,
+    which: Hooks,
+    skip: Option<usize>,
+    f: fn(&mut dyn crate::fix::Fix, &mut crate::world::World),
+) {
+    for (k, fix) in sim.fixes.iter_mut().enumerate() {
+        if !fix.hooks().has(which) || skip == Some(k) {
             continue;
         }
         let t = Instant::now();
@@ -265,6 +274,51 @@ pub(crate) fn post_force(sim: &mut Simulation) {
             k += 1;
         }
     }
+}
+
+/// The nve/sphere fix (its index) whose final half kick may be put off to the start of
+/// the next step, to be done there in one sweep with the initial one
+/// ([`NveSphere::both_kicks`](crate::fix::nve_sphere::NveSphere::both_kicks)), if the
+/// run's fixes allow it: that fix is the only one with an initial_integrate hook, and
+/// every fix with a final_integrate or end_of_step hook besides it leaves the motion
+/// alone ([`Fix::leaves_motion_alone`](crate::fix::Fix::leaves_motion_alone)). Steps with
+/// output due still do the final kick in its place (see [`output_due`]).
+fn plan_kicks(sim: &mut Simulation) -> Option<usize> {
+    if !sim.put_off_kicks {
+        return None;
+    }
+    let starts: Vec<usize> = (0..sim.fixes.len())
+        .filter(|&k| sim.fixes[k].hooks().has(Hooks::INITIAL_INTEGRATE))
+        .collect();
+    let [nve] = starts[..] else {
+        return None;
+    };
+    let fix = &mut sim.fixes[nve];
+    if fix.as_nve_sphere().is_none() || !fix.hooks().has(Hooks::FINAL_INTEGRATE) {
+        return None;
+    }
+    let late = |h: Hooks| h.has(Hooks::FINAL_INTEGRATE) || h.has(Hooks::END_OF_STEP);
+    sim.fixes
+        .iter()
+        .enumerate()
+        .filter(|&(k, f)| k != nve && late(f.hooks()))
+        .all(|(_, f)| f.leaves_motion_alone())
+        .then_some(nve)
+}
+
+/// Whether the end of this step (the last of the run when `last`) writes anything: a
+/// thermo row, a dump or a restart file ([`output`] writes exactly these).
+fn output_due(sim: &Simulation, last: bool) -> bool {
+    let step = sim.world.step;
+    last || thermo_due(sim, step)
+        || sim.dumps.iter().any(|d| d.due(step))
+        || sim.restart.as_ref().is_some_and(|r| step % r.every == 0)
+}
+
+/// Whether this step has a thermo row (besides the first and the last of a run).
+fn thermo_due(sim: &Simulation, step: i64) -> bool {
+    let every = sim.thermo.every;
+    every > 0 && step % every == 0
 }
 
 /// Fixes that add or delete particles, before the neighbor decision.
@@ -320,11 +374,24 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     sim.world.timers.reset();
     let start = Instant::now();
     let natoms0 = sim.world.particles.nlocal;
+    let kicks = plan_kicks(sim);
+    // the fix `kicks` still owes the last step's final half kick
+    let mut owed = false;
     for n in 0..opts.steps {
         let w = &mut sim.world;
         w.step += 1;
         w.time += w.dt;
-        hook(sim, Hooks::INITIAL_INTEGRATE, |f, w| f.initial_integrate(w));
+        match kicks {
+            Some(k) if owed => {
+                let t = Instant::now();
+                let fix = &mut sim.fixes[k];
+                if let Some(nve) = fix.as_nve_sphere() {
+                    nve.both_kicks(&mut sim.world);
+                }
+                sim.world.timers.add(fix.part(), t);
+            }
+            _ => hook(sim, Hooks::INITIAL_INTEGRATE, |f, w| f.initial_integrate(w)),
+        }
         pre_exchange(sim).map_err(|e| e.or_at(span))?;
         let step = sim.world.step;
         let p = &sim.world.particles;
@@ -339,7 +406,12 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         sum_dirflux(sim, n + 1 == opts.steps);
         forces(sim, true);
         post_force(sim);
-        hook(sim, Hooks::FINAL_INTEGRATE, |f, w| f.final_integrate(w));
+        let last = n + 1 == opts.steps;
+        owed = kicks.is_some() && !output_due(sim, last);
+        let skip = kicks.filter(|_| owed);
+        hook_but(sim, Hooks::FINAL_INTEGRATE, skip, |f, w| {
+            f.final_integrate(w)
+        });
         hook(sim, Hooks::END_OF_STEP, |f, w| f.end_of_step(w));
         for msg in std::mem::take(&mut sim.world.warnings) {
             sim.log.warn(&msg);

@@ -76,6 +76,10 @@ pub struct Simulation {
     /// Set once a command line (after substitution) names `directionalHeatFlux`: only
     /// then can something read it during a run, so only then does every step sum it.
     pub names_dirflux: bool,
+    /// Whether a run may put nve/sphere's final half kick off to the start of the next
+    /// step and do both kicks in one sweep (the same bits; see `fix::nve_sphere`). On
+    /// unless a test turns it off to compare.
+    pub put_off_kicks: bool,
     /// Atom-style evaluations in progress (nested through variables and computes):
     /// a guard against formulas that refer to themselves.
     atom_depth: AtomicUsize,
@@ -99,6 +103,7 @@ impl Simulation {
             scratch: Default::default(),
             restart: None,
             names_dirflux: false,
+            put_off_kicks: true,
             atom_depth: AtomicUsize::new(0),
         }
     }

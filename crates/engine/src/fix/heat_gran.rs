@@ -482,6 +482,11 @@ impl Fix for HeatGran {
         Ok(())
     }
     fn setup(&mut self, _w: &mut World) {}
+    fn leaves_motion_alone(&self) -> bool {
+        // the temperature update reads heat flows, temperatures and masses; the
+        // stability check conductances and masses
+        true
+    }
     fn final_integrate(&mut self, w: &mut World) {
         integrate_temperature(w, self.header.group, &self.capacity, &self.cols);
     }

@@ -108,6 +108,18 @@ pub trait Fix: Send {
     fn as_wall_gran(&mut self) -> Option<&mut wall_gran::WallGran> {
         None
     }
+    /// The nve/sphere integrator this fix is, if it is one (the step may put its second
+    /// half kick off to the start of the next step, see `run::plan_kicks`).
+    fn as_nve_sphere(&mut self) -> Option<&mut nve_sphere::NveSphere> {
+        None
+    }
+    /// Whether its `final_integrate` and `end_of_step` hooks leave the motion alone: they
+    /// read no position, velocity or angular velocity, and change none of those, nor a
+    /// force, torque, mass or radius. Only then may nve/sphere's second half kick be put
+    /// off past them (see `run::plan_kicks`). The default is no.
+    fn leaves_motion_alone(&self) -> bool {
+        false
+    }
     /// Once at the start of a run, after the first force computation.
     fn setup(&mut self, w: &mut World) {
         if self.hooks().has(Hooks::POST_FORCE) {

@@ -1,0 +1,92 @@
+//! nve/sphere's final half kick put off to the start of the next step and done there
+//! in one sweep with the initial one (see `fix::nve_sphere`) gives the same bits as the
+//! two kicks done in their places: the thermo rows (kinetic energy and the wall forces,
+//! on the steps with output, where the kick is done in its place) and the whole state
+//! after the run, on one thread and on two, with output every few steps and a
+//! neighbor rebuild every few steps.
+
+use granroast_engine::output::Log;
+use granroast_engine::Simulation;
+
+fn data(path: &str) -> String {
+    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The benchmark bed (Hertz with tangential history, gravity, five walls, the floor
+/// hot, heat conduction, nve/sphere), the list rebuilt every 9 steps, thermo every 7.
+fn bench_bed() -> String {
+    format!(
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
+         communicate single vel yes\nunits si\nread_data {}\n\
+         neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no\n\
+         fix m1 all property/global youngsModulus peratomtype 5e6\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.45\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\n\
+         fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+         pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 5e-6\n\
+         fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n\
+         fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0 temperature 600\n\
+         fix wx0 all wall/gran model hertz tangential history primitive type 1 xplane 0.0\n\
+         fix wx1 all wall/gran model hertz tangential history primitive type 1 xplane 0.0924\n\
+         fix wy0 all wall/gran model hertz tangential history primitive type 1 yplane 0.0\n\
+         fix wy1 all wall/gran model hertz tangential history primitive type 1 yplane 0.0924\n\
+         fix ftco all property/global thermalConductivity peratomtype 20\n\
+         fix ftca all property/global thermalCapacity peratomtype 900\n\
+         fix ht all heat/gran/conduction initial_temperature 290\n\
+         fix integr all nve/sphere\n\
+         thermo_style custom step ke f_ht f_floor[1] f_floor[3] f_wx0[1]\n\
+         thermo_modify format float %.17g\nthermo 7\n",
+        data("tests/data/bench/data.bed10k")
+    )
+}
+
+/// Everything that moves, as bits: positions, velocities, angular velocities, forces,
+/// torques and temperatures, in particle order.
+fn state(sim: &Simulation) -> Vec<u64> {
+    let p = &sim.world.particles;
+    let n = p.nlocal;
+    let mut bits = Vec::new();
+    for col in [&p.x, &p.v, &p.omega, &p.f, &p.torque] {
+        bits.extend(col[..n].iter().flatten().map(|x| x.to_bits()));
+    }
+    let temp = p.find("Temp").expect("the temperature column");
+    bits.extend(p.values(temp)[..n].iter().map(|x| x.to_bits()));
+    bits
+}
+
+/// The thermo rows and the state after `script` and two runs (40 and 23 steps), with the
+/// kick put off or not.
+fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>) {
+    let mut sim = Simulation::new(threads, Log::capture());
+    sim.put_off_kicks = put_off;
+    sim.run_script("in.test", script).expect("the script runs");
+    sim.run_script("in.test", "run 40\nrun 23\n")
+        .expect("the runs");
+    let text = sim.log.captured.clone().unwrap_or_default();
+    let rows: Vec<String> = text
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<i64>().is_ok())
+        })
+        .map(String::from)
+        .collect();
+    (rows, state(&sim))
+}
+
+#[test]
+fn the_put_off_kick_gives_the_bits_of_the_kicks_in_their_places() {
+    let script = bench_bed();
+    for threads in [1, 2] {
+        let (rows, bits) = run(&script, threads, true);
+        let (rows0, bits0) = run(&script, threads, false);
+        // steps 0, 7, ..., 35, 40 and 40, 42, ..., 63
+        assert_eq!(rows.len(), 7 + 5, "thermo rows: {rows:?}");
+        assert_eq!(rows, rows0, "thermo rows on {threads} thread(s)");
+        assert!(
+            bits == bits0,
+            "the state after the runs on {threads} thread(s)"
+        );
+    }
+}
