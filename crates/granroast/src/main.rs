@@ -16,6 +16,8 @@ use granroast_engine::simd::Isa;
 use granroast_engine::simulation::Echo;
 use granroast_engine::Simulation;
 use std::io::Read;
+
+mod huge_pages;
 use std::process::ExitCode;
 
 /// Command-line options.
@@ -136,6 +138,7 @@ fn cli_error(e: clap::Error, args: &[String]) -> ExitCode {
 const MAX_THREADS: usize = 256;
 
 fn main() -> ExitCode {
+    huge_pages::restart_with_huge_pages();
     let started = std::time::Instant::now();
     let args: Vec<String> = std::env::args().collect();
     if let Some(o) = args

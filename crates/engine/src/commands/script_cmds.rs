@@ -83,6 +83,11 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             args.finish()?;
             VarKind::Str(s)
         }
+        "getenv" => {
+            let s = args.str("environment variable name")?.to_string();
+            args.finish()?;
+            VarKind::GetEnv(s)
+        }
         "equal" | "atom" => {
             let mut words = Vec::new();
             while !args.is_done() {

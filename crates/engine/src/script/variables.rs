@@ -35,6 +35,9 @@ pub enum VarKind {
     },
     /// `string text`.
     Str(String),
+    /// `getenv NAME`: the value of the environment variable NAME when it is used (empty
+    /// when it is not set).
+    GetEnv(String),
     /// `equal formula`: evaluated each time it is used.
     Equal {
         /// The formula as written.
@@ -52,12 +55,14 @@ pub enum VarKind {
 }
 
 impl VarKind {
-    /// The style name as written in scripts (`index`, `loop`, `string`, `equal`, `atom`).
+    /// The style name as written in scripts (`index`, `loop`, `string`, `getenv`, `equal`,
+    /// `atom`).
     pub fn style(&self) -> &'static str {
         match self {
             VarKind::Index { .. } => "index",
             VarKind::Loop { .. } => "loop",
             VarKind::Str(_) => "string",
+            VarKind::GetEnv(_) => "getenv",
             VarKind::Equal { .. } => "equal",
             VarKind::Atom { .. } => "atom",
         }
@@ -85,7 +90,8 @@ impl Variables {
 
     /// Define, as LAMMPS does: an index or loop definition of a name that exists is ignored
     /// (the variable is kept as it is), and a string, equal or atom variable may be defined
-    /// again only in its own style; the error says so when `kind` would change the style.
+    /// again only in its own style (a getenv one too); the error says so when `kind` would
+    /// change the style.
     pub fn define(&mut self, name: &str, kind: VarKind) -> Result<(), String> {
         let Some(old) = self.vars.get(name) else {
             self.vars.insert(name.to_string(), kind);
@@ -130,7 +136,7 @@ impl Variables {
         Some(true)
     }
 
-    /// The text of an index, loop or string variable (equal- and atom-style ones
+    /// The text of an index, loop, string or getenv variable (equal- and atom-style ones
     /// need evaluation by the caller).
     pub fn text(&self, name: &str) -> Option<String> {
         match self.vars.get(name)? {
@@ -144,6 +150,7 @@ impl Variables {
                 current.to_string()
             }),
             VarKind::Str(s) => Some(s.clone()),
+            VarKind::GetEnv(n) => Some(std::env::var(n).unwrap_or_default()),
             VarKind::Equal { .. } | VarKind::Atom { .. } => None,
         }
     }
