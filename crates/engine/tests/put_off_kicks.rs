@@ -2,8 +2,9 @@
 //! in one sweep with the initial one (see `fix::nve_sphere`) gives the same bits as the
 //! two kicks done in their places: the thermo rows (kinetic energy and the wall forces,
 //! on the steps with output, where the kick is done in its place) and the whole state
-//! after the run, on one thread and on two, with output every few steps and a
-//! neighbor rebuild every few steps.
+//! after the run, on one thread and on two, with output every few steps, and with the
+//! neighbor list rebuilt every few steps or when the displacement check (done by the
+//! sweep on the way) finds a particle moved too far.
 
 use granroast_engine::output::Log;
 use granroast_engine::Simulation;
@@ -13,12 +14,11 @@ fn data(path: &str) -> String {
 }
 
 /// The benchmark bed (Hertz with tangential history, gravity, five walls, the floor
-/// hot, heat conduction, nve/sphere), the list rebuilt every 9 steps, thermo every 7.
-fn bench_bed() -> String {
+/// hot, heat conduction, nve/sphere) with the neighbor settings `neighbor`, thermo every 7.
+fn bench_bed(neighbor: &str) -> String {
     format!(
         "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
-         communicate single vel yes\nunits si\nread_data {}\n\
-         neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no\n\
+         communicate single vel yes\nunits si\nread_data {}\n{neighbor}\n\
          fix m1 all property/global youngsModulus peratomtype 5e6\n\
          fix m2 all property/global poissonsRatio peratomtype 0.45\n\
          fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\n\
@@ -56,7 +56,7 @@ fn state(sim: &Simulation) -> Vec<u64> {
 
 /// The thermo rows and the state after `script` and two runs (40 and 23 steps), with the
 /// kick put off or not.
-fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>) {
+fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>, Vec<String>) {
     let mut sim = Simulation::new(threads, Log::capture());
     sim.put_off_kicks = put_off;
     sim.run_script("in.test", script).expect("the script runs");
@@ -72,21 +72,61 @@ fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>) {
         })
         .map(String::from)
         .collect();
-    (rows, state(&sim))
+    let builds: Vec<String> = text
+        .lines()
+        .filter(|l| l.starts_with("Neighbor list builds") || l.starts_with("Dangerous builds"))
+        .map(String::from)
+        .collect();
+    (rows, state(&sim), builds)
+}
+
+/// The runs with the kick put off and not, on one and two threads, give the same thermo
+/// rows, state and neighbor builds; returns the builds of the first run.
+fn same_bits(neighbor: &str) -> Vec<String> {
+    let script = bench_bed(neighbor);
+    let mut first = Vec::new();
+    for threads in [1, 2] {
+        let (rows, bits, builds) = run(&script, threads, true);
+        let (rows0, bits0, builds0) = run(&script, threads, false);
+        // steps 0, 7, ..., 35, 40 and 40, 42, ..., 63
+        assert_eq!(rows.len(), 7 + 5, "thermo rows: {rows:?}");
+        assert_eq!(
+            rows, rows0,
+            "thermo rows on {threads} thread(s), {neighbor}"
+        );
+        assert!(
+            bits == bits0,
+            "the state after the runs on {threads} thread(s), {neighbor}"
+        );
+        assert_eq!(builds, builds0, "builds on {threads} thread(s), {neighbor}");
+        first = builds;
+    }
+    first
+}
+
+/// The count `N` of the lines `Neighbor list builds = N` of the runs.
+fn build_counts(builds: &[String]) -> Vec<u64> {
+    builds
+        .iter()
+        .filter_map(|l| l.strip_prefix("Neighbor list builds = "))
+        .map(|n| n.trim().parse().expect("a count"))
+        .collect()
 }
 
 #[test]
 fn the_put_off_kick_gives_the_bits_of_the_kicks_in_their_places() {
-    let script = bench_bed();
-    for threads in [1, 2] {
-        let (rows, bits) = run(&script, threads, true);
-        let (rows0, bits0) = run(&script, threads, false);
-        // steps 0, 7, ..., 35, 40 and 40, 42, ..., 63
-        assert_eq!(rows.len(), 7 + 5, "thermo rows: {rows:?}");
-        assert_eq!(rows, rows0, "thermo rows on {threads} thread(s)");
-        assert!(
-            bits == bits0,
-            "the state after the runs on {threads} thread(s)"
-        );
-    }
+    // rebuilt every 9 steps, no check
+    let builds = same_bits("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no");
+    assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
+}
+
+#[test]
+fn the_displacement_check_on_the_way_rebuilds_when_the_check_would() {
+    // a skin so thin that the bed's small motion crosses half of it every few steps
+    let builds = same_bits("neighbor 0.000002 bin\nneigh_modify delay 0");
+    let counts = build_counts(&builds);
+    assert!(
+        counts.len() == 2 && counts.iter().all(|&n| n > 2 && n < 20),
+        "{builds:?}"
+    );
 }

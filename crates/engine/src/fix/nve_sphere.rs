@@ -17,7 +17,12 @@
 //! [leave the motion alone](super::Fix::leaves_motion_alone)), the run loop puts the
 //! final one off and [`NveSphere::both_kicks`] does the two in one sweep over the
 //! particles: each particle's operations are the same, in the same order, so the bits
-//! are too, and the sweep loads the particles' columns once instead of twice.
+//! are too, and the sweep loads the particles' columns once instead of twice. That
+//! sweep also does the step's neighbor displacement check on the way, chunk by chunk
+//! while the new positions are in the cache ([`Neighbor::check_due`](crate::neighbor::Neighbor::check_due)):
+//! the check is the same, and [`Neighbor::decide`](crate::neighbor::Neighbor::decide)
+//! takes its answer instead of reading the positions again (about 1.5 % of a one-thread
+//! step of the 10k bed, perf samples).
 //!
 //! Each sweep takes the particles in chunks and first computes the chunk's `dtf / m`
 //! and `dtf / I * m` factors in one loop that divides in vector registers. Measured on
@@ -27,10 +32,11 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
-use crate::parallel::{range_bounds, range_tasks, split_at_bounds};
+use crate::parallel::{range_bounds, range_tasks, split_at_bounds, PerThread};
 use crate::particles::SPHERE_INERTIA;
 use crate::script::Args;
 use crate::world::World;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The integrator.
 pub struct NveSphere {
@@ -83,17 +89,29 @@ impl NveSphere {
             dtfrotate: 0.5 * w.dt / SPHERE_INERTIA,
             group: self.header.group,
         };
+        // the sweep at the start of a step the run loop planned (this fix the only one that
+        // moves particles) does the step's displacement check on the way
+        let step = w.step;
+        let check = if PUT_OFF {
+            w.neighbor.check_due(step, w.particles.nlocal)
+        } else {
+            None
+        };
         let p = &mut w.particles;
         let bounds = range_bounds(&w.ranges, p.nlocal);
+        let moved: PerThread<AtomicBool> =
+            (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
         let v = split_at_bounds(&mut p.v, 1, &bounds);
         let omega = split_at_bounds(&mut p.omega, 1, &bounds);
         let tasks = range_tasks(&mut p.x, &bounds)
             .into_iter()
             .zip(v)
             .zip(omega)
-            .map(|(((x, r), v), omega)| (x, v, omega, r));
+            .zip(&moved)
+            .map(|((((x, r), v), omega), moved)| (x, v, omega, r, moved));
         let (f, torque, rmass, radius, mask) = (&p.f, &p.torque, &p.rmass, &p.radius, &p.mask);
-        w.workers.run_ranges(tasks, |(x, v, omega, r)| {
+        w.workers.run_ranges(tasks, |(x, v, omega, r, moved)| {
+            let start = r.start;
             let chunks = x
                 .chunks_mut(CHUNK)
                 .zip(v.chunks_mut(CHUNK))
@@ -113,7 +131,9 @@ impl NveSphere {
                 #[inline(always)]
                 || {
                     let mut factors = [[0.0; 2]; CHUNK];
-                    for ((((x, v), omega), (f, t)), ((m, r), mask)) in chunks {
+                    let mut far = false;
+                    for (c, ((((x, v), omega), (f, t)), ((m, r), mask))) in chunks.enumerate() {
+                        let first = start + c * CHUNK;
                         s.factors(m, r, &mut factors);
                         let rows = x
                             .iter_mut()
@@ -129,10 +149,18 @@ impl NveSphere {
                                 s.particle::<DRIFT>(x, v, omega, f, t, factors);
                             }
                         }
+                        if let Some(check) = &check {
+                            far |= check.moved(first, x);
+                        }
                     }
+                    moved.store(far, Ordering::Relaxed);
                 },
             );
         });
+        if check.is_some() {
+            let far = moved.iter().any(|m| m.load(Ordering::Relaxed));
+            w.neighbor.checked_at(step, far);
+        }
     }
 }
 

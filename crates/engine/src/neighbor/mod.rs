@@ -75,7 +75,32 @@ pub struct Neighbor {
     pub dangerous: u64,
     /// Whether a build is needed regardless of motion (particles added or removed, first run).
     pub force_rebuild: bool,
+    /// The displacement check of a step, already done by the sweep that moved the
+    /// particles (see [`Neighbor::check_due`]): the step and whether a particle moved
+    /// too far.
+    checked: Option<(i64, bool)>,
     bins: bins::Bins,
+}
+
+/// What a sweep that moves the particles needs to do the displacement check of
+/// [`Neighbor::decide`] on the way (see [`Neighbor::check_due`]).
+#[derive(Clone, Copy, Debug)]
+pub struct DueCheck<'a> {
+    /// The positions of the owned particles at the last build.
+    pub x_at_build: &'a [[f64; 3]],
+    /// The squared distance beyond which a particle has moved too far.
+    pub trigger: f64,
+}
+
+impl DueCheck<'_> {
+    /// Whether one of the particles `first..first + x.len()`, now at `x`, is farther from
+    /// where it was at the build than the trigger allows (see [`moved_beyond`]; a loop
+    /// without an early exit, to be called for a chunk whose positions are in the cache).
+    #[inline(always)]
+    pub fn moved(&self, first: usize, x: &[[f64; 3]]) -> bool {
+        let x0 = &self.x_at_build[first..first + x.len()];
+        any_moved(x, x0, self.trigger)
+    }
 }
 
 impl Neighbor {
@@ -91,6 +116,7 @@ impl Neighbor {
         workers: &crate::parallel::Workers,
         ranges: &[usize],
     ) -> bool {
+        let checked = self.checked.take();
         if self.force_rebuild || self.x_at_build.len() != p.nlocal {
             return true;
         }
@@ -104,7 +130,21 @@ impl Neighbor {
         if !s.check {
             return true;
         }
-        let trigger = 0.25 * s.skin * s.skin;
+        let moved = match checked {
+            Some((at, moved)) if at == step => moved,
+            _ => self.moved(p, workers, ranges),
+        };
+        // a build on the first step it was allowed may have come too late (LAMMPS "dangerous")
+        if moved && since == s.delay.max(s.every) {
+            self.dangerous += 1;
+        }
+        moved
+    }
+
+    /// Whether a particle moved farther than half the skin since the last build, each
+    /// thread over its range of `ranges`.
+    fn moved(&self, p: &Particles, workers: &crate::parallel::Workers, ranges: &[usize]) -> bool {
+        let trigger = self.trigger();
         let n = p.nlocal;
         let bounds = crate::parallel::range_bounds(ranges, n);
         let found: crate::parallel::PerThread<AtomicBool> =
@@ -116,12 +156,41 @@ impl Neighbor {
             let moved = moved_beyond(&x[range.clone()], &x0[range], trigger);
             found.store(moved, Ordering::Relaxed);
         });
-        let moved = found.iter().any(|f| f.load(Ordering::Relaxed));
-        // a build on the first step it was allowed may have come too late (LAMMPS "dangerous")
-        if moved && since == s.delay.max(s.every) {
-            self.dangerous += 1;
-        }
-        moved
+        found.iter().any(|f| f.load(Ordering::Relaxed))
+    }
+
+    /// The squared displacement beyond which the list is rebuilt (half the skin).
+    fn trigger(&self) -> f64 {
+        0.25 * self.settings.skin * self.settings.skin
+    }
+
+    /// The displacement check [`Neighbor::decide`] will do at `step` when nothing moves
+    /// or adds particles before it (`nlocal` owned ones), if it will: a sweep that moves
+    /// the particles at the start of the step may do it on the way and hand the answer
+    /// over with [`Neighbor::checked_at`], so that the positions are not read again.
+    pub fn check_due(&self, step: i64, nlocal: usize) -> Option<DueCheck<'_>> {
+        let s = &self.settings;
+        let since = step - self.last_build;
+        let due = !self.force_rebuild
+            && self.x_at_build.len() == nlocal
+            && since >= s.delay
+            && since % s.every == 0
+            && s.check;
+        due.then(|| DueCheck {
+            x_at_build: &self.x_at_build,
+            trigger: self.trigger(),
+        })
+    }
+
+    /// The answer of the check of [`Neighbor::check_due`] at `step`: whether a particle
+    /// moved too far. [`Neighbor::decide`] at `step` takes it instead of checking.
+    pub fn checked_at(&mut self, step: i64, moved: bool) {
+        self.checked = Some((step, moved));
+    }
+
+    /// Forget a check handed over (particles were moved or added after it).
+    pub fn forget_check(&mut self) {
+        self.checked = None;
     }
 
     /// The largest distance between centres that can be in the list.
@@ -160,14 +229,21 @@ fn moved_beyond(x: &[[f64; 3]], x0: &[[f64; 3]], trigger: f64) -> bool {
     crate::simd::vectorised(
         #[inline(always)]
         || {
-            x.chunks(CHUNK).zip(x0.chunks(CHUNK)).any(|(x, x0)| {
-                x.iter().zip(x0).fold(false, |moved, (x, x0)| {
-                    let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
-                    moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
-                })
-            })
+            x.chunks(CHUNK)
+                .zip(x0.chunks(CHUNK))
+                .any(|(x, x0)| any_moved(x, x0, trigger))
         },
     )
+}
+
+/// Whether `|x[k] - x0[k]|^2 > trigger` for some `k`, with no early exit (the loop
+/// vectorises).
+#[inline(always)]
+fn any_moved(x: &[[f64; 3]], x0: &[[f64; 3]], trigger: f64) -> bool {
+    x.iter().zip(x0).fold(false, |moved, (x, x0)| {
+        let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+        moved | (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger)
+    })
 }
 
 #[cfg(test)]
