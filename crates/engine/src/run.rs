@@ -325,8 +325,10 @@ fn thermo_due(sim: &Simulation, step: i64) -> bool {
 fn pre_exchange(sim: &mut Simulation) -> Result<()> {
     for k in 0..sim.fixes.len() {
         if sim.fixes[k].hooks().has(Hooks::PRE_EXCHANGE) {
-            // particles may be added or changed: the displacement check is done again
+            // particles may be added or changed: the displacement check is done again,
+            // and the pass clears every force
             sim.world.neighbor.forget_check();
+            sim.world.forces_zeroed_at = None;
             let t = Instant::now();
             sim.variable_for_fix(k)?;
             let fix = &mut sim.fixes[k];

@@ -64,6 +64,11 @@ pub struct World {
     /// contact pass last cut them; per-particle loops use the same ranges, so that each
     /// thread finds its particles in its own cache.
     pub ranges: Vec<usize>,
+    /// The step at whose start nve/sphere's put-off sweep set the owned particles'
+    /// forces and torques to zero after its kicks (the last reader of the old ones), so
+    /// that the contact pass of that step need not clear them; forgotten when a fix may
+    /// add particles before the pass.
+    pub forces_zeroed_at: Option<i64>,
     /// Time spent per part of the step.
     pub timers: Timers,
     /// `thermo_modify lost`: what to do when particles leave through a fixed face.
@@ -121,6 +126,7 @@ impl World {
             frozen_bits: 0,
             workers,
             ranges: Vec::new(),
+            forces_zeroed_at: None,
             timers: Timers::default(),
             lost_policy: LostPolicy::Warn,
             lost_total: 0,

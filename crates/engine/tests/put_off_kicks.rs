@@ -83,7 +83,12 @@ fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>, V
 /// The runs with the kick put off and not, on one and two threads, give the same thermo
 /// rows, state and neighbor builds; returns the builds of the first run.
 fn same_bits(neighbor: &str) -> Vec<String> {
-    let script = bench_bed(neighbor);
+    same_bits_of(&bench_bed(neighbor), neighbor)
+}
+
+/// [`same_bits`] for the script `script` (`what`: its settings, for the messages).
+fn same_bits_of(script: &str, what: &str) -> Vec<String> {
+    let (script, neighbor) = (script.to_string(), what);
     let mut first = Vec::new();
     for threads in [1, 2] {
         let (rows, bits, builds) = run(&script, threads, true);
@@ -129,4 +134,20 @@ fn the_displacement_check_on_the_way_rebuilds_when_the_check_would() {
         counts.len() == 2 && counts.iter().all(|&n| n > 2 && n < 20),
         "{builds:?}"
     );
+}
+
+#[test]
+fn a_periodic_bed_with_ghosts_gives_the_same_bits() {
+    // periodic in x and y, the side walls removed: ghost particles, whose forces the
+    // pass still clears while the sweep has set the owned particles' to zero
+    let script: String = bench_bed("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no")
+        .replace("boundary f f f", "boundary p p f")
+        .replace(" f_wx0[1]", "")
+        .lines()
+        .filter(|l| !l.starts_with("fix wx") && !l.starts_with("fix wy"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert!(script.contains("boundary p p f") && !script.contains("fix wx0"));
+    let builds = same_bits_of(&script, "periodic");
+    assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
 }

@@ -94,6 +94,9 @@ struct HeatSlices<'a> {
 pub(super) struct Accumulator<'a> {
     lo: usize,
     hi: usize,
+    /// The particles below this index have zero forces and torques already (see
+    /// [`Accumulator::forces_zero_below`]).
+    zero_below: usize,
     f: &'a mut [[f64; 3]],
     torque: &'a mut [[f64; 3]],
     heat: Option<HeatSlices<'a>>,
@@ -110,6 +113,7 @@ impl<'a> Accumulator<'a> {
         Accumulator {
             lo: 0,
             hi,
+            zero_below: 0,
             f,
             torque,
             heat: heat.map(|h| HeatSlices {
@@ -123,10 +127,18 @@ impl<'a> Accumulator<'a> {
         }
     }
 
+    /// The particles `0..n` have zero forces and torques already (the integrator's sweep
+    /// set them after its kicks): [`Accumulator::clear`] leaves them as they are.
+    pub fn forces_zero_below(mut self, n: usize) -> Self {
+        self.zero_below = n;
+        self
+    }
+
     /// One accumulator per range `bounds[t]..bounds[t + 1]` (`bounds` runs from 0 to all particles).
     pub fn split(self, bounds: &[usize]) -> PerThread<Accumulator<'a>> {
         debug_assert_eq!((bounds[0], *bounds.last().unwrap_or(&0)), (0, self.hi));
         let n = bounds.len() - 1;
+        let zero_below = self.zero_below;
         let f = split(self.f, 1, bounds);
         let torque = split(self.torque, 1, bounds);
         let mut heat: PerThread<Option<HeatSlices<'a>>> = match self.heat {
@@ -160,6 +172,7 @@ impl<'a> Accumulator<'a> {
             .map(|(((f, torque), h), w)| Accumulator {
                 lo: w[0],
                 hi: w[1],
+                zero_below,
                 f,
                 torque,
                 heat: h.take(),
@@ -167,10 +180,12 @@ impl<'a> Accumulator<'a> {
             .collect()
     }
 
-    /// Set every value of the range to zero.
+    /// Set every value of the range to zero (the forces and torques from
+    /// [`Accumulator::forces_zero_below`] on).
     pub fn clear(&mut self) {
-        self.f.fill([0.0; 3]);
-        self.torque.fill([0.0; 3]);
+        let from = self.zero_below.clamp(self.lo, self.hi) - self.lo;
+        self.f[from..].fill([0.0; 3]);
+        self.torque[from..].fill([0.0; 3]);
         if let Some(h) = self.heat.as_mut() {
             for col in [&mut h.flux, &mut h.dir, &mut h.g, &mut h.count, &mut h.area] {
                 col.fill(0.0);

@@ -302,6 +302,12 @@ fn compute_with(
     // every column the pass adds to is cleared by it (each thread its own range); the
     // directional flux and the conductance sum only on the steps something reads them
     let builds = w.neighbor.builds;
+    // forces and torques the integrator's sweep set to zero at the start of this step
+    let zero_below = if w.forces_zeroed_at.take() == Some(w.step) {
+        w.particles.nlocal
+    } else {
+        0
+    };
     let heat_cols = w.conduction.as_ref().map(|c| HeatCols {
         flux: c.flux,
         dirflux: c.sum_dirflux.then_some(c.dirflux),
@@ -315,7 +321,9 @@ fn compute_with(
     let Some((model, mat)) = model else {
         let p = &mut w.particles;
         let mut heat = HeatData::take(p, heat_cols);
-        Accumulator::new(&mut p.f, &mut p.torque, heat.as_mut()).clear();
+        Accumulator::new(&mut p.f, &mut p.torque, heat.as_mut())
+            .forces_zero_below(zero_below)
+            .clear();
         if let (Some(h), Some(cols)) = (heat, heat_cols) {
             h.put(p, cols);
         }
@@ -356,7 +364,8 @@ fn compute_with(
         if matches!(kernel, Kernel::Batch(_)) {
             ev.cols.same_size = SameSize::of(&p.radius, &p.rmass);
         }
-        let out = Accumulator::new(&mut f, &mut torque, heat.as_mut());
+        let out =
+            Accumulator::new(&mut f, &mut torque, heat.as_mut()).forces_zero_below(zero_below);
         if threads > 1 {
             let part = &mut scratch.partition;
             part.update(w.neighbor.builds, &list.pairs, p.len(), threads, &w.workers);

@@ -22,7 +22,9 @@
 //! while the new positions are in the cache ([`Neighbor::check_due`](crate::neighbor::Neighbor::check_due)):
 //! the check is the same, and [`Neighbor::decide`](crate::neighbor::Neighbor::decide)
 //! takes its answer instead of reading the positions again (about 1.5 % of a one-thread
-//! step of the 10k bed, perf samples).
+//! step of the 10k bed, perf samples). And as the kicks are the last to read the
+//! step's forces and torques, the sweep sets them to zero for the contact pass, which
+//! then does not clear them in a pass of its own (`World::forces_zeroed_at`).
 //!
 //! Each sweep takes the particles in chunks and first computes the chunk's `dtf / m`
 //! and `dtf / I * m` factors in one loop that divides in vector registers. Measured on
@@ -103,63 +105,71 @@ impl NveSphere {
             (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
         let v = split_at_bounds(&mut p.v, 1, &bounds);
         let omega = split_at_bounds(&mut p.omega, 1, &bounds);
+        let f = split_at_bounds(&mut p.f, 1, &bounds);
+        let torque = split_at_bounds(&mut p.torque, 1, &bounds);
         let tasks = range_tasks(&mut p.x, &bounds)
             .into_iter()
             .zip(v)
             .zip(omega)
+            .zip(f.into_iter().zip(torque))
             .zip(&moved)
-            .map(|((((x, r), v), omega), moved)| (x, v, omega, r, moved));
-        let (f, torque, rmass, radius, mask) = (&p.f, &p.torque, &p.rmass, &p.radius, &p.mask);
-        w.workers.run_ranges(tasks, |(x, v, omega, r, moved)| {
-            let start = r.start;
-            let chunks = x
-                .chunks_mut(CHUNK)
-                .zip(v.chunks_mut(CHUNK))
-                .zip(omega.chunks_mut(CHUNK))
-                .zip(
-                    f[r.clone()]
-                        .chunks(CHUNK)
-                        .zip(torque[r.clone()].chunks(CHUNK)),
-                )
-                .zip(
-                    rmass[r.clone()]
-                        .chunks(CHUNK)
-                        .zip(radius[r.clone()].chunks(CHUNK))
-                        .zip(mask[r].chunks(CHUNK)),
-                );
-            crate::simd::vectorised(
-                #[inline(always)]
-                || {
-                    let mut factors = [[0.0; 2]; CHUNK];
-                    let mut far = false;
-                    for (c, ((((x, v), omega), (f, t)), ((m, r), mask))) in chunks.enumerate() {
-                        let first = start + c * CHUNK;
-                        s.factors(m, r, &mut factors);
-                        let rows = x
-                            .iter_mut()
-                            .zip(v.iter_mut())
-                            .zip(omega.iter_mut())
-                            .zip(f.iter().zip(t))
-                            .zip(factors.iter().zip(mask));
-                        for ((((x, v), omega), (f, t)), (&factors, &mask)) in rows {
-                            if mask & s.group != 0 {
-                                if PUT_OFF {
-                                    s.particle::<false>(x, v, omega, f, t, factors);
+            .map(|(((((x, r), v), omega), (f, t)), moved)| (x, v, omega, f, t, r, moved));
+        let (rmass, radius, mask) = (&p.rmass, &p.radius, &p.mask);
+        w.workers
+            .run_ranges(tasks, |(x, v, omega, f, torque, r, moved)| {
+                let start = r.start;
+                let chunks = x
+                    .chunks_mut(CHUNK)
+                    .zip(v.chunks_mut(CHUNK))
+                    .zip(omega.chunks_mut(CHUNK))
+                    .zip(f.chunks_mut(CHUNK).zip(torque.chunks_mut(CHUNK)))
+                    .zip(
+                        rmass[r.clone()]
+                            .chunks(CHUNK)
+                            .zip(radius[r.clone()].chunks(CHUNK))
+                            .zip(mask[r].chunks(CHUNK)),
+                    );
+                crate::simd::vectorised(
+                    #[inline(always)]
+                    || {
+                        let mut factors = [[0.0; 2]; CHUNK];
+                        let mut far = false;
+                        for (c, ((((x, v), omega), (f, t)), ((m, r), mask))) in chunks.enumerate() {
+                            let first = start + c * CHUNK;
+                            s.factors(m, r, &mut factors);
+                            let rows = x
+                                .iter_mut()
+                                .zip(v.iter_mut())
+                                .zip(omega.iter_mut())
+                                .zip(f.iter_mut().zip(t.iter_mut()))
+                                .zip(factors.iter().zip(mask));
+                            for ((((x, v), omega), (f, t)), (&factors, &mask)) in rows {
+                                if mask & s.group != 0 {
+                                    if PUT_OFF {
+                                        s.particle::<false>(x, v, omega, f, t, factors);
+                                    }
+                                    s.particle::<DRIFT>(x, v, omega, f, t, factors);
                                 }
-                                s.particle::<DRIFT>(x, v, omega, f, t, factors);
+                                if PUT_OFF {
+                                    // the last use of this step's forces: zero for the pass
+                                    *f = [0.0; 3];
+                                    *t = [0.0; 3];
+                                }
+                            }
+                            if let Some(check) = &check {
+                                far |= check.moved(first, x);
                             }
                         }
-                        if let Some(check) = &check {
-                            far |= check.moved(first, x);
-                        }
-                    }
-                    moved.store(far, Ordering::Relaxed);
-                },
-            );
-        });
+                        moved.store(far, Ordering::Relaxed);
+                    },
+                );
+            });
         if check.is_some() {
             let far = moved.iter().any(|m| m.load(Ordering::Relaxed));
             w.neighbor.checked_at(step, far);
+        }
+        if PUT_OFF {
+            w.forces_zeroed_at = Some(step);
         }
     }
 }
