@@ -6,37 +6,16 @@
 //! neighbor list rebuilt every few steps or when the displacement check (done by the
 //! sweep on the way) finds a particle moved too far.
 
+mod common;
 use granroast_engine::output::Log;
 use granroast_engine::Simulation;
 
-fn data(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The benchmark bed (Hertz with tangential history, gravity, five walls, the floor
-/// hot, heat conduction, nve/sphere) with the neighbor settings `neighbor`, thermo every 7.
+/// The benchmark bed with the neighbor settings `neighbor`, thermo every 7.
 fn bench_bed(neighbor: &str) -> String {
-    format!(
-        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
-         communicate single vel yes\nunits si\nread_data {}\n{neighbor}\n\
-         fix m1 all property/global youngsModulus peratomtype 5e6\n\
-         fix m2 all property/global poissonsRatio peratomtype 0.45\n\
-         fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\n\
-         fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
-         pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 5e-6\n\
-         fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n\
-         fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0 temperature 600\n\
-         fix wx0 all wall/gran model hertz tangential history primitive type 1 xplane 0.0\n\
-         fix wx1 all wall/gran model hertz tangential history primitive type 1 xplane 0.0924\n\
-         fix wy0 all wall/gran model hertz tangential history primitive type 1 yplane 0.0\n\
-         fix wy1 all wall/gran model hertz tangential history primitive type 1 yplane 0.0924\n\
-         fix ftco all property/global thermalConductivity peratomtype 20\n\
-         fix ftca all property/global thermalCapacity peratomtype 900\n\
-         fix ht all heat/gran/conduction initial_temperature 290\n\
-         fix integr all nve/sphere\n\
-         thermo_style custom step ke f_ht f_floor[1] f_floor[3] f_wx0[1]\n\
-         thermo_modify format float %.17g\nthermo 7\n",
-        data("tests/data/bench/data.bed10k")
+    common::bench_bed(
+        neighbor,
+        "thermo_style custom step ke f_ht f_floor[1] f_floor[3] f_wx0[1]\n\
+         thermo_modify format float %.17g\nthermo 7",
     )
 }
 

@@ -9,6 +9,8 @@
 //! queue): the starts are counted and allowed, as
 //! are a few more for the cross pairs' lists (see `steps_allocate_nothing`).
 
+mod common;
+use common::data;
 use granroast_engine::output::Log;
 use granroast_engine::parallel::worker_starts;
 use granroast_engine::Simulation;
@@ -41,33 +43,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn data(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The benchmark bed: Hertz with tangential history, gravity, five primitive walls (the
-/// floor hot), heat conduction, nve/sphere. It has settled: no rebuild in these runs.
+/// The benchmark bed. It has settled: no rebuild in these runs.
 fn bench_bed() -> String {
-    format!(
-        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
-         communicate single vel yes\nunits si\nread_data {}\n\
-         neighbor 0.0008 bin\nneigh_modify delay 0\n\
-         fix m1 all property/global youngsModulus peratomtype 5e6\n\
-         fix m2 all property/global poissonsRatio peratomtype 0.45\n\
-         fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\n\
-         fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
-         pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 5e-6\n\
-         fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n\
-         fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0 temperature 600\n\
-         fix wx0 all wall/gran model hertz tangential history primitive type 1 xplane 0.0\n\
-         fix wx1 all wall/gran model hertz tangential history primitive type 1 xplane 0.0924\n\
-         fix wy0 all wall/gran model hertz tangential history primitive type 1 yplane 0.0\n\
-         fix wy1 all wall/gran model hertz tangential history primitive type 1 yplane 0.0924\n\
-         fix ftco all property/global thermalConductivity peratomtype 20\n\
-         fix ftca all property/global thermalCapacity peratomtype 900\n\
-         fix ht all heat/gran/conduction initial_temperature 290\n\
-         fix integr all nve/sphere\nthermo 0\nthermo_style custom step\n",
-        data("tests/data/bench/data.bed10k")
+    common::bench_bed(
+        "neighbor 0.0008 bin\nneigh_modify delay 0",
+        "thermo 0\nthermo_style custom step",
     )
 }
 
