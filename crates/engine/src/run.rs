@@ -312,7 +312,7 @@ fn output_due(sim: &Simulation, last: bool) -> bool {
     let step = sim.world.step;
     last || thermo_due(sim, step)
         || sim.dumps.iter().any(|d| d.due(step))
-        || sim.restart.as_ref().is_some_and(|r| step % r.every == 0)
+        || sim.restart.as_ref().is_some_and(|r| r.due(step))
 }
 
 /// Whether this step has a thermo row (besides the first and the last of a run).

@@ -36,6 +36,13 @@ pub struct PeriodicRestart {
     pub next: usize,
 }
 
+impl PeriodicRestart {
+    /// Whether a file is written at the end of `step`.
+    pub fn due(&self, step: i64) -> bool {
+        step % self.every == 0
+    }
+}
+
 /// `restart 0` | `restart N FILE` | `restart N FILE1 FILE2` (the two files alternate).
 pub fn restart(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let n = args.usize("restart interval N (0 = off)")?;
@@ -70,7 +77,7 @@ pub fn periodic_restart(sim: &mut Simulation) -> Result<()> {
     let Some(r) = sim.restart.clone() else {
         return Ok(());
     };
-    if sim.world.step % r.every != 0 {
+    if !r.due(sim.world.step) {
         return Ok(());
     }
     let mut file = r.files[r.next % r.files.len()].clone();
