@@ -21,6 +21,7 @@
 
 use crate::contact::MaterialTable;
 use crate::error::{InputError, Result, Span};
+use crate::fix::range_forces::RangeForces;
 use crate::fix::Hooks;
 use crate::simulation::Simulation;
 use crate::timing::Part;
@@ -147,8 +148,10 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
     Ok(())
 }
 
-/// Clear forces, compute contacts, add ghost forces back.
-fn forces(sim: &mut Simulation, update_history: bool) {
+/// Clear forces, compute contacts, add ghost forces back. With `post_force`, the step's
+/// `post_force` fixes too, in the pass's tasks when they can run there (see
+/// [`crate::fix::range_forces`]), else one by one after it ([`post_force`]).
+fn forces(sim: &mut Simulation, update_history: bool, post_force: bool) {
     let t = Instant::now();
     let w = &mut sim.world;
     // the contact pass clears the forces, torques and the heat columns it adds to; the
@@ -156,7 +159,32 @@ fn forces(sim: &mut Simulation, update_history: bool) {
     if let Some(col) = w.conduction.as_ref().and_then(|c| c.wall_data) {
         w.particles.values_mut(col).fill(0.0);
     }
-    crate::contact_pass::compute(w, &mut sim.scratch, update_history);
+    let plan = if post_force && sim.fuse_post_force {
+        RangeForces::plan(&mut sim.fixes, w)
+    } else {
+        None
+    };
+    let fused = plan.map(|mut plan| {
+        let walls =
+            crate::contact_pass::compute_then(w, &mut sim.scratch, update_history, &mut plan);
+        plan.put_back(w);
+        walls
+    });
+    if fused.is_none() {
+        crate::contact_pass::compute(&mut sim.world, &mut sim.scratch, update_history);
+    }
+    finish_forces(&mut sim.world, t);
+    match fused {
+        // the calling thread's share of the fixes counts as the walls' time
+        Some(walls) => sim.world.timers.shift(Part::Pair, Part::Walls, walls),
+        None if post_force => self::post_force(sim),
+        None => {}
+    }
+}
+
+/// What follows the contact pass in [`forces`]: the ghosts' contributions added to their
+/// owners, the mean contact area (`store_contact_data`); the pass's time (since `t`).
+fn finish_forces(w: &mut crate::world::World, t: Instant) {
     w.particles.reverse();
     // store_contact_data: contactAreaConduction is the mean area of the particle's contacts
     if let Some((count, area)) = w.conduction.as_ref().and_then(|c| c.contact_data) {
@@ -367,7 +395,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     sim.world.neighbor.force_rebuild = true;
     rebuild(sim).map_err(|e| e.or_at(span))?;
     sum_dirflux(sim, true);
-    forces(sim, false);
+    forces(sim, false, false);
     for fix in sim.fixes.iter_mut() {
         fix.setup(&mut sim.world);
     }
@@ -408,8 +436,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
             sim.world.timers.add(Part::Neighbor, t);
         }
         sum_dirflux(sim, n + 1 == opts.steps);
-        forces(sim, true);
-        post_force(sim);
+        forces(sim, true, true);
         let last = n + 1 == opts.steps;
         owed = kicks.is_some() && !output_due(sim, last);
         let skip = kicks.filter(|_| owed);

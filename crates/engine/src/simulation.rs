@@ -80,6 +80,10 @@ pub struct Simulation {
     /// step and do both kicks in one sweep (the same bits; see `fix::nve_sphere`). On
     /// unless a test turns it off to compare.
     pub put_off_kicks: bool,
+    /// Whether a step may run its `post_force` fixes in the contact pass's tasks when they
+    /// are gravity and primitive walls (the same bits; see `fix::range_forces`). On unless
+    /// a test turns it off to compare.
+    pub fuse_post_force: bool,
     /// Atom-style evaluations in progress (nested through variables and computes):
     /// a guard against formulas that refer to themselves.
     atom_depth: AtomicUsize,
@@ -104,6 +108,7 @@ impl Simulation {
             restart: None,
             names_dirflux: false,
             put_off_kicks: true,
+            fuse_post_force: true,
             atom_depth: AtomicUsize::new(0),
         }
     }

@@ -34,6 +34,13 @@ impl Timers {
         self.spent[part as usize] += start.elapsed();
     }
 
+    /// Count `d` of the time added to `from` under `to` instead.
+    pub fn shift(&mut self, from: Part, to: Part, d: Duration) {
+        let d = d.min(self.spent[from as usize]);
+        self.spent[from as usize] -= d;
+        self.spent[to as usize] += d;
+    }
+
     /// Seconds spent in `part`.
     pub fn seconds(&self, part: Part) -> f64 {
         self.spent[part as usize].as_secs_f64()

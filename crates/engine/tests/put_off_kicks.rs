@@ -7,8 +7,6 @@
 //! sweep on the way) finds a particle moved too far.
 
 mod common;
-use granroast_engine::output::Log;
-use granroast_engine::Simulation;
 
 /// The benchmark bed with the neighbor settings `neighbor`, thermo every 7.
 fn bench_bed(neighbor: &str) -> String {
@@ -19,44 +17,10 @@ fn bench_bed(neighbor: &str) -> String {
     )
 }
 
-/// Everything that moves, as bits: positions, velocities, angular velocities, forces,
-/// torques and temperatures, in particle order.
-fn state(sim: &Simulation) -> Vec<u64> {
-    let p = &sim.world.particles;
-    let n = p.nlocal;
-    let mut bits = Vec::new();
-    for col in [&p.x, &p.v, &p.omega, &p.f, &p.torque] {
-        bits.extend(col[..n].iter().flatten().map(|x| x.to_bits()));
-    }
-    let temp = p.find("Temp").expect("the temperature column");
-    bits.extend(p.values(temp)[..n].iter().map(|x| x.to_bits()));
-    bits
-}
-
-/// The thermo rows and the state after `script` and two runs (40 and 23 steps), with the
-/// kick put off or not.
+/// The thermo rows, state and builds after `script` and two runs, with the kick put off
+/// or not.
 fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>, Vec<String>) {
-    let mut sim = Simulation::new(threads, Log::capture());
-    sim.put_off_kicks = put_off;
-    sim.run_script("in.test", script).expect("the script runs");
-    sim.run_script("in.test", "run 40\nrun 23\n")
-        .expect("the runs");
-    let text = sim.log.captured.clone().unwrap_or_default();
-    let rows: Vec<String> = text
-        .lines()
-        .filter(|l| {
-            l.split_whitespace()
-                .next()
-                .is_some_and(|w| w.parse::<i64>().is_ok())
-        })
-        .map(String::from)
-        .collect();
-    let builds: Vec<String> = text
-        .lines()
-        .filter(|l| l.starts_with("Neighbor list builds") || l.starts_with("Dangerous builds"))
-        .map(String::from)
-        .collect();
-    (rows, state(&sim), builds)
+    common::run_twice(script, threads, |sim| sim.put_off_kicks = put_off)
 }
 
 /// The runs with the kick put off and not, on one and two threads, give the same thermo

@@ -193,6 +193,26 @@ impl<'a> Accumulator<'a> {
         }
     }
 
+    /// The range's first particle, its forces and torques, and its heat flow and
+    /// conductance sum (empty when the pass does not sum them): for the work that follows
+    /// the pass in a thread's task (`fix::range_forces`).
+    #[allow(clippy::type_complexity)]
+    pub fn columns(
+        &mut self,
+    ) -> (
+        usize,
+        &mut [[f64; 3]],
+        &mut [[f64; 3]],
+        &mut [f64],
+        &mut [f64],
+    ) {
+        let (flux, g): (&mut [f64], &mut [f64]) = match self.heat.as_mut() {
+            Some(h) => (&mut *h.flux, &mut *h.g),
+            None => (&mut [], &mut []),
+        };
+        (self.lo, &mut *self.f, &mut *self.torque, flux, g)
+    }
+
     /// Whether particle `a` is in this accumulator's range.
     #[inline(always)]
     pub fn owns(&self, a: usize) -> bool {

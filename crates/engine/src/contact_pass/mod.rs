@@ -43,12 +43,15 @@ mod wall_lanes;
 pub use wall_lanes::{WallBatch, WallLane, WallLanes};
 
 use crate::contact::{ContactForces, ContactModel, MaterialTable, PairContact};
+use crate::fix::range_forces::{RangeForces, RangeTask};
 use crate::heat::Conduction;
+use crate::parallel::PerThread;
 use crate::particles::Particles;
 use crate::world::World;
 use accumulate::{Accumulator, HeatCols, HeatData};
 use kernel::{Block, Kernel};
 use same_size::SameSize;
+use std::time::{Duration, Instant};
 
 /// One pair's contribution (zero when not in contact).
 #[derive(Clone, Copy, Debug, Default)]
@@ -289,16 +292,28 @@ fn pass_threads(pairs: usize, workers: usize) -> usize {
 ///
 /// `update_history` is false for the setup force computation before the first step (as LIGGGHTS).
 pub fn compute(w: &mut World, scratch: &mut ContactScratch, update_history: bool) {
-    compute_with(w, scratch, update_history, false);
+    compute_with(w, scratch, update_history, false, None);
 }
 
-/// [`compute`]; `scalar_only` keeps the batched kernel out (the tests' reference).
+/// [`compute`], each thread going on in its task to the `post_force` fixes of `after` for
+/// its range (see `fix::range_forces`). Returns the time the calling thread spent on them.
+pub(crate) fn compute_then(
+    w: &mut World,
+    scratch: &mut ContactScratch,
+    update_history: bool,
+    after: &mut RangeForces<'_>,
+) -> Duration {
+    compute_with(w, scratch, update_history, false, Some(after))
+}
+
+/// [`compute_then`]; `scalar_only` keeps the batched kernel out (the tests' reference).
 fn compute_with(
     w: &mut World,
     scratch: &mut ContactScratch,
     update_history: bool,
     scalar_only: bool,
-) {
+    after: Option<&mut RangeForces<'_>>,
+) -> Duration {
     // every column the pass adds to is cleared by it (each thread its own range); the
     // directional flux and the conductance sum only on the steps something reads them
     let builds = w.neighbor.builds;
@@ -319,6 +334,10 @@ fn compute_with(
         .as_ref()
         .and_then(|p| Some((&p.model, p.material.as_ref()?)));
     let Some((model, mat)) = model else {
+        debug_assert!(
+            after.is_none(),
+            "the fixes after the pass are planned with a pair style"
+        );
         let p = &mut w.particles;
         let mut heat = HeatData::take(p, heat_cols);
         Accumulator::new(&mut p.f, &mut p.torque, heat.as_mut())
@@ -327,7 +346,7 @@ fn compute_with(
         if let (Some(h), Some(cols)) = (heat, heat_cols) {
             h.put(p, cols);
         }
-        return;
+        return Duration::ZERO;
     };
     let cond = w
         .conduction
@@ -340,6 +359,7 @@ fn compute_with(
         scratch.blocks.resize_with(threads, Block::default);
     }
     let p = &mut w.particles;
+    let mut spent = Duration::ZERO;
     let mut heat = HeatData::take(p, heat_cols);
     let mut f = std::mem::take(&mut p.f);
     let mut torque = std::mem::take(&mut p.torque);
@@ -366,10 +386,16 @@ fn compute_with(
         }
         let out =
             Accumulator::new(&mut f, &mut torque, heat.as_mut()).forces_zero_below(zero_below);
+        let conduction = w.conduction.as_ref();
+        // the fixes' tasks that follow the pass, one per range (none without `after`)
+        let mut then: PerThread<RangeTask<'_>> = PerThread::new();
         if threads > 1 {
             let part = &mut scratch.partition;
             part.update(w.neighbor.builds, &list.pairs, p.len(), threads, &w.workers);
-            partition::run(
+            if let Some(a) = after {
+                a.tasks(p, w.dt, conduction, &part.bounds, &mut then);
+            }
+            spent = partition::run(
                 &ev,
                 kernel,
                 part,
@@ -379,6 +405,7 @@ fn compute_with(
                 &mut list.history,
                 hl,
                 &w.workers,
+                &mut then,
             );
             w.ranges.clone_from(&part.bounds);
         } else {
@@ -395,6 +422,15 @@ fn compute_with(
                 true,
                 &mut out,
             );
+            if let Some(a) = after {
+                let start = Instant::now();
+                a.tasks(p, w.dt, conduction, &[0, p.len()], &mut then);
+                if let Some(task) = then.first_mut() {
+                    let (lo, f, torque, flux, g) = out.columns();
+                    task.run(lo, f, torque, flux, g);
+                }
+                spent = start.elapsed();
+            }
         }
     }
     p.f = f;
@@ -402,6 +438,7 @@ fn compute_with(
     if let (Some(h), Some(cols)) = (heat, heat_cols) {
         h.put(p, cols);
     }
+    spent
 }
 
 #[cfg(test)]

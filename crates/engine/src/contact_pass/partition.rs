@@ -47,9 +47,10 @@ use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
 use super::shared_history::SharedHistory;
 use super::PairEval;
+use crate::fix::range_forces::RangeTask;
 use crate::parallel::{PerThread, SpinBarrier, Workers};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Passes between two looks at the threads' times.
 const REBALANCE: u32 = 8;
@@ -235,7 +236,10 @@ impl Partition {
 }
 
 /// Run the contact pass on `blocks.len()` threads (this one and the workers), adding
-/// into `out` (which is split by the partition's ranges).
+/// into `out` (which is split by the partition's ranges); each thread then runs its
+/// range's task of `after` (the `post_force` fixes, `fix::range_forces`; none when
+/// empty). Returns
+/// the time the calling thread spent on its `after` task.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run(
     ev: &PairEval<'_>,
@@ -247,8 +251,10 @@ pub(super) fn run(
     history: &mut [f64],
     hl: usize,
     workers: &Workers,
-) {
+    after: &mut [RangeTask<'_>],
+) -> Duration {
     let accs = out.split(&part.bounds);
+    let mut then = after.iter_mut();
     let shared = SharedHistory::new(history, pairs.len(), hl);
     // every thread copies the history of the cross pairs it evaluates for their second
     // particles first; the cross pairs' own threads write it only once all have
@@ -264,7 +270,11 @@ pub(super) fn run(
             block,
             before,
             after,
+            then: then.next(),
         });
+    // the calling thread's time on its `then` task (it runs task 0)
+    let spent = AtomicU64::new(0);
+    let spent_ref = &spent;
     let (busy, shared, copied) = (&part.busy, &shared, &copied);
     let (segments, first_cross) = (&part.segments, &part.first_cross);
     #[cfg(test)]
@@ -277,6 +287,7 @@ pub(super) fn run(
             block,
             before,
             after,
+            then,
         } = task;
         {
             let _breaks = copied.guard();
@@ -308,8 +319,18 @@ pub(super) fn run(
             kernel::run(ev, kernel, block, &pairs[r], hist, hl, true, &mut acc);
         }
         after.add(ev, kernel, block, hl, &mut acc);
+        // every contribution to the range's particles is in: the fixes that follow
+        if let Some(then) = then {
+            let begun = Instant::now();
+            let (lo, f, torque, flux, g) = acc.columns();
+            then.run(lo, f, torque, flux, g);
+            if t == 0 {
+                spent_ref.store(begun.elapsed().as_nanos() as u64, Ordering::Relaxed);
+            }
+        }
         busy[t].fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
     });
+    Duration::from_nanos(spent.into_inner())
 }
 
 /// Cross pairs one thread evaluates for the second particles in its range: the pairs
@@ -374,10 +395,12 @@ impl CrossPairs {
 }
 
 /// What one thread does in [`run`].
-struct Task<'a, 'b> {
+struct Task<'a, 'b, 'c> {
     t: usize,
     acc: Accumulator<'a>,
     block: &'b mut Block,
     before: &'b mut CrossPairs,
     after: &'b mut CrossPairs,
+    /// The fixes' work on the range once the pass's is done.
+    then: Option<&'b mut RangeTask<'c>>,
 }

@@ -131,7 +131,7 @@ fn passes_with(
             w.particles.f.iter_mut().for_each(|f| *f = [0.0; 3]);
             w.particles.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
             // the first pass as in set-up (no history update), then as in steps
-            compute_with(w, scratch, k > 0, !batched);
+            compute_with(w, scratch, k > 0, !batched, None);
             state(sim)
         })
         .collect()

@@ -60,21 +60,12 @@ impl Fix for Gravity {
         let tasks = range_tasks(&mut p.f, &bounds);
         let (mask, rmass) = (&p.mask, &p.rmass);
         w.workers.run_ranges(tasks, |(f, r)| {
-            crate::simd::vectorised(
-                #[inline(always)]
-                || {
-                    for ((f, &mask), &m) in f.iter_mut().zip(&mask[r.clone()]).zip(&rmass[r]) {
-                        if mask & g != 0 {
-                            for d in 0..3 {
-                                f[d] += m * acc[d];
-                            }
-                        }
-                    }
-                },
-            );
+            add_weight(g, acc, f, &mask[r.clone()], &rmass[r]);
         });
     }
-    /// Potential energy of the group in the field, `-sum m (a . x)` (as LIGGGHTS reports it).
+    fn as_gravity(&self) -> Option<&Gravity> {
+        Some(self)
+    }
     fn scalar(&self, w: &World) -> Option<f64> {
         let p = &w.particles;
         let g = self.header.group;
@@ -87,4 +78,35 @@ impl Fix for Gravity {
         }
         Some(e)
     }
+}
+
+impl Gravity {
+    /// The group bit and the acceleration (for the contact pass's tasks, see
+    /// `fix::range_forces`).
+    pub(crate) fn group_and_acceleration(&self) -> (u32, [f64; 3]) {
+        (self.header.group, self.acc)
+    }
+}
+
+/// `f += m a` for the particles of group `group` among those of `f` (their masks and
+/// masses alongside).
+pub(crate) fn add_weight(
+    group: u32,
+    acc: [f64; 3],
+    f: &mut [[f64; 3]],
+    mask: &[u32],
+    rmass: &[f64],
+) {
+    crate::simd::vectorised(
+        #[inline(always)]
+        || {
+            for ((f, &mask), &m) in f.iter_mut().zip(mask).zip(rmass) {
+                if mask & group != 0 {
+                    for d in 0..3 {
+                        f[d] += m * acc[d];
+                    }
+                }
+            }
+        },
+    );
 }

@@ -30,6 +30,7 @@ pub mod nve_sphere;
 pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
 pub mod property_global;
+pub(crate) mod range_forces;
 pub mod wall_gran;
 
 use crate::error::Result;
@@ -106,6 +107,11 @@ pub trait Fix: Send {
     /// The primitive wall this fix is, if it is one (the step computes walls that follow
     /// each other in one call, see `wall_gran::apply_walls`).
     fn as_wall_gran(&mut self) -> Option<&mut wall_gran::WallGran> {
+        None
+    }
+    /// The gravity this fix is, if it is one (the step may add it in the contact pass's
+    /// tasks, see `fix::range_forces`).
+    fn as_gravity(&self) -> Option<&gravity::Gravity> {
         None
     }
     /// The nve/sphere integrator this fix is, if it is one (the step may put its second

@@ -1,6 +1,9 @@
 //! Shared helpers of the engine's integration tests.
 #![allow(dead_code)]
 
+use granroast_engine::output::Log;
+use granroast_engine::Simulation;
+
 /// A path of the repository (relative to its root).
 pub fn data(path: &str) -> String {
     format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
@@ -30,4 +33,49 @@ pub fn bench_bed(neighbor: &str, output: &str) -> String {
          fix integr all nve/sphere\n{output}\n",
         data("tests/data/bench/data.bed10k")
     )
+}
+
+/// Everything that moves, as bits: positions, velocities, angular velocities, forces,
+/// torques and temperatures, in particle order.
+pub fn state(sim: &Simulation) -> Vec<u64> {
+    let p = &sim.world.particles;
+    let n = p.nlocal;
+    let mut bits = Vec::new();
+    for col in [&p.x, &p.v, &p.omega, &p.f, &p.torque] {
+        bits.extend(col[..n].iter().flatten().map(|x| x.to_bits()));
+    }
+    let temp = p.find("Temp").expect("the temperature column");
+    bits.extend(p.values(temp)[..n].iter().map(|x| x.to_bits()));
+    bits
+}
+
+/// The thermo rows, the state ([`state`]) and the lines `Neighbor list builds` and
+/// `Dangerous builds` after `script` and two runs (40 and 23 steps) on `threads` threads,
+/// the simulation set up by `configure` first.
+pub fn run_twice(
+    script: &str,
+    threads: usize,
+    configure: impl FnOnce(&mut Simulation),
+) -> (Vec<String>, Vec<u64>, Vec<String>) {
+    let mut sim = Simulation::new(threads, Log::capture());
+    configure(&mut sim);
+    sim.run_script("in.test", script).expect("the script runs");
+    sim.run_script("in.test", "run 40\nrun 23\n")
+        .expect("the runs");
+    let text = sim.log.captured.clone().unwrap_or_default();
+    let rows: Vec<String> = text
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<i64>().is_ok())
+        })
+        .map(String::from)
+        .collect();
+    let builds: Vec<String> = text
+        .lines()
+        .filter(|l| l.starts_with("Neighbor list builds") || l.starts_with("Dangerous builds"))
+        .map(String::from)
+        .collect();
+    (rows, state(&sim), builds)
 }

@@ -93,119 +93,273 @@ struct Own {
     force: Vec<[f64; 3]>,
 }
 
-/// Compute the contacts of `walls` (in this order for every particle) and add their
-/// forces, torques and heat to the particles.
-pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
-    let mut walls: PerWall<&mut WallGran> = walls
-        .iter_mut()
-        .filter(|x| x.material.is_some())
-        .map(|x| &mut **x)
-        .collect();
-    if walls.is_empty() {
-        return;
-    }
-    let skin = w.neighbor.settings.skin;
-    let builds = w.neighbor.builds;
-    for x in walls.iter_mut() {
-        x.update_near(&w.particles, skin, builds);
-    }
-    let cond = w.conduction.as_ref().filter(|c| c.enabled);
-    let heat = cond.filter(|_| walls.iter().any(|x| x.temperature.is_some()));
-    let sum_conductance = heat.is_some_and(|c| c.stability.due(builds));
-    // the shared columns written by the walls with a temperature
-    let shared = [
-        heat.map(|c| c.flux),
-        heat.filter(|_| sum_conductance).map(|c| c.conductance),
-        heat.and_then(|c| c.wall_data),
-    ];
-    let p = &mut w.particles;
-    let take = |p: &mut Particles, c: Option<crate::particles::PropId>| {
-        c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data))
-    };
-    let [mut flux, mut g, mut wall_data] = shared.map(|c| take(p, c));
-    let mut own: PerWall<Own> = walls
-        .iter_mut()
-        .map(|x| {
-            // zeroed by the threads, each its range's (only the length is set here)
-            let mut force = std::mem::take(&mut x.near_force);
-            force.resize(x.near.len(), [0.0; 3]);
-            Own {
-                hist: take(p, x.history),
-                force,
-            }
-        })
-        .collect();
-    let mut f = std::mem::take(&mut p.f);
-    let mut torque = std::mem::take(&mut p.torque);
-    let mut lanes = std::mem::take(&mut walls[0].lanes);
-    {
-        let p = &w.particles;
-        let n = p.nlocal;
-        let total: usize = walls.iter().map(|x| x.near.len()).sum();
-        let pass_threads = w.ranges.len().saturating_sub(1).max(1);
-        let threads = (total / MIN_NEAR_PER_THREAD).clamp(1, pass_threads);
-        let walls: PerWall<&WallGran> = walls.iter().map(|x| &**x).collect();
-        let near: PerWall<&[u32]> = walls.iter().map(|x| x.near.as_slice()).collect();
-        // the pass cut owned particles and ghosts together: its ranges of the owned ones,
-        // as the per-particle loops take them
-        let pass = crate::parallel::range_bounds(&w.ranges, n);
-        let bounds = wall_bounds(&near, &pass, threads, n);
-        let steps: PerWall<WallStep<'_>> = walls
-            .iter()
+/// One call of a run of walls: what it takes out of the walls and the particle store
+/// for its duration ([`WallCall::take`]), cut into one task per particle range
+/// ([`WallCall::ranges`]), and put back at its end ([`WallCall::put_back`]). The forces,
+/// torques, heat flow and conductance sum it adds to are the caller's: the particle
+/// store's in [`apply`], the contact pass's ranges when the walls run in the pass's
+/// tasks (`fix::range_forces`).
+pub(crate) struct WallCall<'w> {
+    walls: PerWall<&'w mut WallGran>,
+    own: PerWall<Own>,
+    lanes: Vec<WallLanes>,
+    /// Whether a wall of the call conducts heat (it has a temperature and a heat fix is
+    /// enabled), and whether the conductance sum is due at this step.
+    heat: bool,
+    sum_conductance: bool,
+    /// The walls' heat transfer coefficient column (empty unless `heat` and stored).
+    wall_data: Vec<f64>,
+    update_history: bool,
+}
+
+impl<'w> WallCall<'w> {
+    /// Take what a call of `walls` needs (the walls without a material, before a run's
+    /// init, are left out); None when no wall is left.
+    pub fn take(
+        walls: impl IntoIterator<Item = &'w mut WallGran>,
+        w: &mut World,
+        update_history: bool,
+    ) -> Option<Self> {
+        let mut walls: PerWall<&'w mut WallGran> =
+            walls.into_iter().filter(|x| x.material.is_some()).collect();
+        if walls.is_empty() {
+            return None;
+        }
+        let skin = w.neighbor.settings.skin;
+        let builds = w.neighbor.builds;
+        for x in walls.iter_mut() {
+            x.update_near(&w.particles, skin, builds);
+        }
+        let cond = w.conduction.as_ref().filter(|c| c.enabled);
+        let heat = cond.filter(|_| walls.iter().any(|x| x.temperature.is_some()));
+        let sum_conductance = heat.is_some_and(|c| c.stability.due(builds));
+        let p = &mut w.particles;
+        let wall_data = take(p, heat.and_then(|c| c.wall_data));
+        let own = walls
+            .iter_mut()
             .map(|x| {
-                let mat = x
-                    .material
-                    .as_ref()
-                    .expect("walls without material left out");
-                let hl = x.model.history_len();
-                WallStep {
-                    p,
-                    mat,
-                    hl,
-                    dt: w.dt,
-                    update_history,
-                    heat: x
-                        .temperature
-                        .zip(cond)
-                        .map(|(tw, c)| (tw, c, p.values(c.temp))),
-                    batch: WallBatch::new(&x.model, hl, mat, w.dt, update_history)
-                        .filter(|_| batched_walls()),
+                // zeroed by the threads, each its range's (only the length is set here)
+                let mut force = std::mem::take(&mut x.near_force);
+                force.resize(x.near.len(), [0.0; 3]);
+                Own {
+                    hist: take(p, x.history),
+                    force,
                 }
             })
             .collect();
-        if lanes.len() < threads {
-            lanes.resize_with(threads, WallLanes::default);
+        let lanes = std::mem::take(&mut walls[0].lanes);
+        Some(WallCall {
+            walls,
+            own,
+            lanes,
+            heat: heat.is_some(),
+            sum_conductance,
+            wall_data,
+            update_history,
+        })
+    }
+
+    /// The heat flow and conductance sum columns the call adds to, when it does.
+    fn heat_columns(&self, w: &World) -> [Option<crate::particles::PropId>; 2] {
+        let c = w.conduction.as_ref().filter(|_| self.heat);
+        [
+            c.map(|c| c.flux),
+            c.filter(|_| self.sum_conductance).map(|c| c.conductance),
+        ]
+    }
+
+    /// The walls' near particles.
+    fn near(&self) -> PerWall<&[u32]> {
+        self.walls.iter().map(|x| x.near.as_slice()).collect()
+    }
+
+    /// One task per particle range of `bounds` (from 0 to the owned particles), for the
+    /// particles `p` (whose forces and torques the caller holds), time step `dt` and the
+    /// run's conduction model: `push(t, task)` for each range `t` in turn.
+    pub fn ranges<'s>(
+        &'s mut self,
+        p: &'s Particles,
+        dt: f64,
+        conduction: Option<&'s Conduction>,
+        bounds: &[usize],
+        mut push: impl FnMut(usize, WallRange<'s>),
+    ) {
+        let threads = bounds.len() - 1;
+        if self.lanes.len() < threads {
+            self.lanes.resize_with(threads, WallLanes::default);
         }
-        let ranges = range_columns(
-            &bounds,
-            [&mut f[..n], &mut torque[..n]],
-            [&mut flux, &mut g, &mut wall_data],
-        );
-        // each wall's share of each range
-        let mut shares: PerThread<PerWall<WallShare<'_>>> =
-            (0..threads).map(|_| PerWall::new()).collect();
-        for ((x, o), step) in walls.iter().zip(own.iter_mut()).zip(&steps) {
-            for (t, share) in wall_shares(x, &bounds, step.hl, o).into_iter().enumerate() {
-                shares[t].push(share);
+        // each wall's shares of the ranges, taken range by range below
+        let mut shares: PerWall<_> = self
+            .walls
+            .iter()
+            .zip(self.own.iter_mut())
+            .map(|(x, o)| {
+                let x: &'s WallGran = x;
+                let hl = x.model.history_len();
+                (x, wall_shares(x, bounds, hl, o).into_iter())
+            })
+            .collect();
+        let width = usize::from(!self.wall_data.is_empty());
+        let data = split(self.wall_data.as_mut_slice(), width, bounds);
+        for (t, (lanes, wall_data)) in self.lanes.iter_mut().zip(data).enumerate() {
+            let walls = shares
+                .iter_mut()
+                .filter_map(|(x, s)| Some((*x, s.next()?)))
+                .collect();
+            let range = WallRange {
+                walls,
+                lanes,
+                wall_data,
+                p,
+                dt,
+                conduction: conduction.filter(|c| c.enabled),
+                update_history: self.update_history,
+                heat: self.heat,
+                sum_conductance: self.sum_conductance,
+            };
+            push(t, range);
+        }
+    }
+
+    /// Give the walls and the particle store back what [`WallCall::take`] took.
+    pub fn put_back(self, w: &mut World) {
+        let p = &mut w.particles;
+        let mut walls = self.walls;
+        if self.heat {
+            if let Some(c) = w.conduction.as_ref().and_then(|c| c.wall_data) {
+                p.extra[c.0].data = self.wall_data;
             }
         }
-        let tasks = ranges.into_iter().zip(shares).zip(lanes.iter_mut());
-        let (walls, steps) = (&walls, &steps);
-        let job = |((mut cols, shares), lanes): (
-            (RangeColumns<'_>, PerWall<WallShare<'_>>),
-            &mut WallLanes,
-        )| {
-            for (k, (near, hist, force)) in shares.into_iter().enumerate() {
-                // a near particle out of contact gets no force from the wall
-                force.fill([0.0; 3]);
-                let task = WallTask {
-                    near,
-                    hist,
-                    force,
-                    cols: &mut cols,
-                };
-                walls[k].contacts(&steps[k], task, lanes);
+        walls[0].lanes = self.lanes;
+        for (x, o) in walls.iter_mut().zip(self.own) {
+            if let Some(c) = x.history {
+                p.extra[c.0].data = o.hist;
             }
+            // the wall's total force is summed from these when it is read (`WallGran::vector`)
+            x.near_force = o.force;
+        }
+    }
+}
+
+/// A column taken out of the particle store (empty for None).
+fn take(p: &mut Particles, c: Option<crate::particles::PropId>) -> Vec<f64> {
+    c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data))
+}
+
+/// The walls' contacts with the particles of one range: each wall's share of it, in
+/// definition order.
+pub(crate) struct WallRange<'s> {
+    walls: PerWall<(&'s WallGran, WallShare<'s>)>,
+    lanes: &'s mut WallLanes,
+    wall_data: &'s mut [f64],
+    p: &'s Particles,
+    dt: f64,
+    /// The conduction model, when enabled.
+    conduction: Option<&'s Conduction>,
+    update_history: bool,
+    heat: bool,
+    sum_conductance: bool,
+}
+
+impl WallRange<'_> {
+    /// Compute the contacts and add them to the range's forces `f`, torques `torque`
+    /// (particles `lo..lo + f.len()`), heat flow `flux` and conductance sum `g` (the two
+    /// are left alone when the walls conduct no heat, or the sum is not due).
+    pub fn run(
+        &mut self,
+        lo: usize,
+        f: &mut [[f64; 3]],
+        torque: &mut [[f64; 3]],
+        flux: &mut [f64],
+        g: &mut [f64],
+    ) {
+        let mut cols = RangeColumns {
+            lo,
+            f,
+            torque,
+            flux: if self.heat { flux } else { &mut [] },
+            g: if self.heat && self.sum_conductance {
+                g
+            } else {
+                &mut []
+            },
+            wall_data: &mut *self.wall_data,
+        };
+        let (p, dt, update_history) = (self.p, self.dt, self.update_history);
+        for (wall, (near, hist, force)) in self.walls.drain(..) {
+            let mat = wall
+                .material
+                .as_ref()
+                .expect("walls without material left out");
+            let hl = wall.model.history_len();
+            let step = WallStep {
+                p,
+                mat,
+                hl,
+                dt,
+                update_history,
+                heat: wall
+                    .temperature
+                    .zip(self.conduction)
+                    .map(|(tw, c)| (tw, c, p.values(c.temp))),
+                batch: WallBatch::new(&wall.model, hl, mat, dt, update_history)
+                    .filter(|_| batched_walls()),
+            };
+            // a near particle out of contact gets no force from the wall
+            force.fill([0.0; 3]);
+            let task = WallTask {
+                near,
+                hist,
+                force,
+                cols: &mut cols,
+            };
+            wall.contacts(&step, task, self.lanes);
+        }
+    }
+}
+
+/// Compute the contacts of `walls` (in this order for every particle) and add their
+/// forces, torques and heat to the particles.
+pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
+    let Some(mut call) = WallCall::take(walls.iter_mut().map(|x| &mut **x), w, update_history)
+    else {
+        return;
+    };
+    let shared = call.heat_columns(w);
+    let p = &mut w.particles;
+    let [mut flux, mut g] = shared.map(|c| take(p, c));
+    let mut f = std::mem::take(&mut p.f);
+    let mut torque = std::mem::take(&mut p.torque);
+    {
+        let p = &w.particles;
+        let n = p.nlocal;
+        let pass_threads = w.ranges.len().saturating_sub(1).max(1);
+        // the pass cut owned particles and ghosts together: its ranges of the owned ones,
+        // as the per-particle loops take them
+        let pass = crate::parallel::range_bounds(&w.ranges, n);
+        let bounds = {
+            let near = call.near();
+            let total: usize = near.iter().map(|x| x.len()).sum();
+            let threads = (total / MIN_NEAR_PER_THREAD).clamp(1, pass_threads);
+            wall_bounds(&near, &pass, threads, n)
+        };
+        let mut ranges: PerThread<WallRange<'_>> = PerThread::new();
+        call.ranges(p, w.dt, w.conduction.as_ref(), &bounds, |_, r| {
+            ranges.push(r)
+        });
+        let (flux_width, g_width) = (usize::from(!flux.is_empty()), usize::from(!g.is_empty()));
+        let columns = split(&mut f[..n], 1, &bounds)
+            .into_iter()
+            .zip(split(&mut torque[..n], 1, &bounds))
+            .zip(
+                split(flux.as_mut_slice(), flux_width, &bounds)
+                    .into_iter()
+                    .zip(split(g.as_mut_slice(), g_width, &bounds)),
+            )
+            .zip(bounds.windows(2).map(|r| r[0]));
+        let tasks = ranges.into_iter().zip(columns);
+        let job = |(mut range, (((f, torque), (flux, g)), lo)): (WallRange<'_>, _)| {
+            range.run(lo, f, torque, flux, g)
         };
         // on the pass's ranges, the walls' time counts in the pass's balance
         if bounds == pass {
@@ -217,19 +371,12 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
     let p = &mut w.particles;
     p.f = f;
     p.torque = torque;
-    for (c, v) in shared.into_iter().zip([flux, g, wall_data]) {
+    for (c, v) in shared.into_iter().zip([flux, g]) {
         if let Some(c) = c {
             p.extra[c.0].data = v;
         }
     }
-    walls[0].lanes = lanes;
-    for (x, o) in walls.iter_mut().zip(own) {
-        if let Some(c) = x.history {
-            p.extra[c.0].data = o.hist;
-        }
-        // the wall's total force is summed from these when it is read (`WallGran::vector`)
-        x.near_force = o.force;
-    }
+    call.put_back(w);
 }
 
 /// The particle ranges (bounds from 0 to `n`, the owned particles) the walls are computed
@@ -280,32 +427,6 @@ fn wall_bounds(near: &[&[u32]], pass: &[usize], threads: usize, n: usize) -> Bou
     }
     bounds.push(n);
     bounds
-}
-
-/// Cut the shared columns at the particle ranges `bounds`.
-fn range_columns<'a>(
-    bounds: &[usize],
-    [f, torque]: [&'a mut [[f64; 3]]; 2],
-    [flux, g, wall_data]: [&'a mut Vec<f64>; 3],
-) -> PerThread<RangeColumns<'a>> {
-    let cut = |v: &'a mut Vec<f64>| {
-        let width = usize::from(!v.is_empty());
-        split(v.as_mut_slice(), width, bounds).into_iter()
-    };
-    let (mut flux, mut g, mut wall_data) = (cut(flux), cut(g), cut(wall_data));
-    let mut torque = split(torque, 1, bounds).into_iter();
-    split(f, 1, bounds)
-        .into_iter()
-        .zip(bounds.windows(2))
-        .map(|(f, r)| RangeColumns {
-            lo: r[0],
-            f,
-            torque: torque.next().unwrap_or_default(),
-            flux: flux.next().unwrap_or_default(),
-            g: g.next().unwrap_or_default(),
-            wall_data: wall_data.next().unwrap_or_default(),
-        })
-        .collect()
 }
 
 /// Cut one wall's near particles, history and near forces at the particle ranges

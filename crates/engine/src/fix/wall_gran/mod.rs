@@ -27,7 +27,7 @@ use crate::script::Args;
 use crate::timing::Part;
 use crate::world::World;
 pub use group::apply as apply_walls;
-pub(crate) use group::PerWall;
+pub(crate) use group::{PerWall, WallCall, WallRange};
 use group::{WallStep, WallTask};
 
 /// A primitive granular wall.
