@@ -354,9 +354,10 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
     for k in 0..sim.fixes.len() {
         if sim.fixes[k].hooks().has(Hooks::PRE_EXCHANGE) {
             // particles may be added or changed: the displacement check is done again,
-            // and the pass clears every force
+            // the pass clears every force and compares the radii and masses itself
             sim.world.neighbor.forget_check();
             sim.world.forces_zeroed_at = None;
+            sim.world.equal_spheres_at = None;
             let t = Instant::now();
             sim.variable_for_fix(k)?;
             let fix = &mut sim.fixes[k];

@@ -69,6 +69,12 @@ pub struct World {
     /// that the contact pass of that step need not clear them; forgotten when a fix may
     /// add particles before the pass.
     pub forces_zeroed_at: Option<i64>,
+    /// The step at whose start that sweep also looked whether every owned particle has
+    /// the radius and mass of the first (it reads both columns for its kicks), and the
+    /// answer: `Some([radius, mass])` when all do. The contact pass of that step takes it
+    /// instead of comparing the columns itself (`contact_pass::same_size`); forgotten, as
+    /// `forces_zeroed_at`, when a fix may add or change particles before the pass.
+    pub equal_spheres_at: Option<(i64, Option<[f64; 2]>)>,
     /// Time spent per part of the step.
     pub timers: Timers,
     /// `thermo_modify lost`: what to do when particles leave through a fixed face.
@@ -127,6 +133,7 @@ impl World {
             workers,
             ranges: Vec::new(),
             forces_zeroed_at: None,
+            equal_spheres_at: None,
             timers: Timers::default(),
             lost_policy: LostPolicy::Warn,
             lost_total: 0,

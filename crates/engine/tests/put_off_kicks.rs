@@ -94,3 +94,22 @@ fn a_periodic_bed_with_ghosts_gives_the_same_bits() {
     let builds = same_bits_of(&script, "periodic");
     assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
 }
+
+#[test]
+fn a_sphere_of_another_size_or_mass_keeps_the_pass_off_the_equal_spheres_path() {
+    // the sweep tells the pass whether every radius and mass is the first particle's: one
+    // particle slightly larger (its mass follows), or only heavier, must be seen (with
+    // the answer wrong, the pass would take every sphere for the first and the bits would
+    // differ from those of the kicks in their places, where the pass looks itself)
+    for set in [
+        "set atom 5000 diameter 0.00401",
+        "set atom 9000 mass 8.4e-5",
+    ] {
+        let script = format!(
+            "{}{set}\n",
+            bench_bed("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no")
+        );
+        let builds = same_bits_of(&script, set);
+        assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
+    }
+}

@@ -318,6 +318,7 @@ fn compute_with(
     // directional flux and the conductance sum only on the steps something reads them
     let builds = w.neighbor.builds;
     // forces and torques the integrator's sweep set to zero at the start of this step
+    let equal_spheres = w.equal_spheres_at.take();
     let zero_below = if w.forces_zeroed_at.take() == Some(w.step) {
         w.particles.nlocal
     } else {
@@ -380,9 +381,15 @@ fn compute_with(
         } else {
             Kernel::choose(&ev, hl)
         };
-        // only the batched kernel has a path for equal spheres
+        // only the batched kernel has a path for equal spheres; the integrator's sweep may
+        // have looked already (the ghosts are copies of owned particles)
         if matches!(kernel, Kernel::Batch(_)) {
-            ev.cols.same_size = SameSize::of(&p.radius, &p.rmass);
+            ev.cols.same_size = match equal_spheres {
+                Some((at, known)) if at == w.step => {
+                    known.map(|[radius, mass]| SameSize { radius, mass })
+                }
+                _ => SameSize::of(&p.radius, &p.rmass),
+            };
         }
         let out =
             Accumulator::new(&mut f, &mut torque, heat.as_mut()).forces_zero_below(zero_below);

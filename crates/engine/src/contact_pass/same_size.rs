@@ -12,7 +12,9 @@
 //!
 //! The particles are looked at on every pass (a radius or mass can change between passes:
 //! `fix adapt`, `set`, insertion, restart), an equality test of two columns, stopped at the
-//! first block that differs.
+//! first block that differs; on the steps nve/sphere's put-off sweep ran, that sweep has
+//! compared them on the way, range by range on the threads (`World::equal_spheres_at`),
+//! and the pass takes its answer.
 
 /// The radius and mass every particle (owned and ghost) has.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -24,7 +24,11 @@
 //! takes its answer instead of reading the positions again (about 1.5 % of a one-thread
 //! step of the 10k bed, perf samples). And as the kicks are the last to read the
 //! step's forces and torques, the sweep sets them to zero for the contact pass, which
-//! then does not clear them in a pass of its own (`World::forces_zeroed_at`).
+//! then does not clear them in a pass of its own (`World::forces_zeroed_at`); it reads
+//! every radius and mass too, and tells the pass whether all are the same
+//! (`World::equal_spheres_at`, the pass's equal-spheres path), which the pass then does
+//! not look at in a loop of its own on the calling thread (0.9 % of a one-thread step of
+//! the 96k bed, perf samples).
 //!
 //! Each sweep takes the particles in chunks and first computes the chunk's `dtf / m`
 //! and `dtf / I * m` factors in one loop that divides in vector registers. Measured on
@@ -103,6 +107,12 @@ impl NveSphere {
         let bounds = range_bounds(&w.ranges, p.nlocal);
         let moved: PerThread<AtomicBool> =
             (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
+        // with the kicks put off, whether a particle's radius or mass differs from the
+        // first particle's (for the contact pass, `World::equal_spheres_at`)
+        let first = p.radius.first().copied().zip(p.rmass.first().copied());
+        let [r0, m0] = first.map_or([0, 0], |(r, m)| [r.to_bits(), m.to_bits()]);
+        let unequal: PerThread<AtomicBool> =
+            (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
         let v = split_at_bounds(&mut p.v, 1, &bounds);
         let omega = split_at_bounds(&mut p.omega, 1, &bounds);
         let f = split_at_bounds(&mut p.f, 1, &bounds);
@@ -112,11 +122,11 @@ impl NveSphere {
             .zip(v)
             .zip(omega)
             .zip(f.into_iter().zip(torque))
-            .zip(&moved)
-            .map(|(((((x, r), v), omega), (f, t)), moved)| (x, v, omega, f, t, r, moved));
+            .zip(moved.iter().zip(&unequal))
+            .map(|(((((x, r), v), omega), (f, t)), flags)| (x, v, omega, f, t, r, flags));
         let (rmass, radius, mask) = (&p.rmass, &p.radius, &p.mask);
         w.workers
-            .run_ranges(tasks, |(x, v, omega, f, torque, r, moved)| {
+            .run_ranges(tasks, |(x, v, omega, f, torque, r, (moved, unequal))| {
                 let start = r.start;
                 let chunks = x
                     .chunks_mut(CHUNK)
@@ -134,9 +144,13 @@ impl NveSphere {
                     || {
                         let mut factors = [[0.0; 2]; CHUNK];
                         let mut far = false;
+                        let mut differ = 0;
                         for (c, ((((x, v), omega), (f, t)), ((m, r), mask))) in chunks.enumerate() {
                             let first = start + c * CHUNK;
                             s.factors(m, r, &mut factors);
+                            if PUT_OFF {
+                                differ |= bits_differ(m, m0) | bits_differ(r, r0);
+                            }
                             let rows = x
                                 .iter_mut()
                                 .zip(v.iter_mut())
@@ -161,6 +175,7 @@ impl NveSphere {
                             }
                         }
                         moved.store(far, Ordering::Relaxed);
+                        unequal.store(differ != 0, Ordering::Relaxed);
                     },
                 );
             });
@@ -170,8 +185,18 @@ impl NveSphere {
         }
         if PUT_OFF {
             w.forces_zeroed_at = Some(step);
+            let equal = !unequal.iter().any(|u| u.load(Ordering::Relaxed));
+            let known = first.filter(|_| equal).map(|(r, m)| [r, m]);
+            w.equal_spheres_at = Some((step, known));
         }
     }
+}
+
+/// The bits in which the values `col` differ from the bits `v`, all or-ed together (zero
+/// when every value has them; no early exit, so the compares vectorise).
+#[inline(always)]
+fn bits_differ(col: &[f64], v: u64) -> u64 {
+    col.iter().fold(0, |diff, &x| diff | (x.to_bits() ^ v))
 }
 
 /// Particles a sweep takes at a time: their factors `dtf / m` and `dtfrotate / (r r m)`
