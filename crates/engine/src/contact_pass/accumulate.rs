@@ -89,6 +89,18 @@ struct HeatSlices<'a> {
     on: HeatOn,
 }
 
+/// What the pass has summed for one range of particles, once it is done there: the forces
+/// and torques of the particles `lo..lo + f.len()`, and their heat flow and conductance sum
+/// (empty when the pass does not sum them). The fixes that follow the pass in its tasks add
+/// to them (`fix::range_forces`).
+pub(crate) struct RangeSums<'a> {
+    pub lo: usize,
+    pub f: &'a mut [[f64; 3]],
+    pub torque: &'a mut [[f64; 3]],
+    pub flux: &'a mut [f64],
+    pub g: &'a mut [f64],
+}
+
 /// Adds pair results to the particles `lo..hi`, in the order it is given them;
 /// the sides of a pair outside the range are left out.
 pub(super) struct Accumulator<'a> {
@@ -193,24 +205,20 @@ impl<'a> Accumulator<'a> {
         }
     }
 
-    /// The range's first particle, its forces and torques, and its heat flow and
-    /// conductance sum (empty when the pass does not sum them): for the work that follows
-    /// the pass in a thread's task (`fix::range_forces`).
-    #[allow(clippy::type_complexity)]
-    pub fn columns(
-        &mut self,
-    ) -> (
-        usize,
-        &mut [[f64; 3]],
-        &mut [[f64; 3]],
-        &mut [f64],
-        &mut [f64],
-    ) {
+    /// The range's sums, for the work that follows the pass in a thread's task
+    /// (`fix::range_forces`).
+    pub fn sums(&mut self) -> RangeSums<'_> {
         let (flux, g): (&mut [f64], &mut [f64]) = match self.heat.as_mut() {
             Some(h) => (&mut *h.flux, &mut *h.g),
             None => (&mut [], &mut []),
         };
-        (self.lo, &mut *self.f, &mut *self.torque, flux, g)
+        RangeSums {
+            lo: self.lo,
+            f: &mut *self.f,
+            torque: &mut *self.torque,
+            flux,
+            g,
+        }
     }
 
     /// Whether particle `a` is in this accumulator's range.

@@ -40,6 +40,7 @@ mod same_size;
 mod shared_history;
 mod wall_lanes;
 
+pub(crate) use accumulate::RangeSums;
 pub use wall_lanes::{WallBatch, WallLane, WallLanes};
 
 use crate::contact::{ContactForces, ContactModel, MaterialTable, PairContact};
@@ -433,8 +434,7 @@ fn compute_with(
                 let start = Instant::now();
                 a.tasks(p, w.dt, conduction, &[0, p.len()], &mut then);
                 if let Some(task) = then.first_mut() {
-                    let (lo, f, torque, flux, g) = out.columns();
-                    task.run(lo, f, torque, flux, g);
+                    task.run(&mut out.sums());
                 }
                 spent = start.elapsed();
             }

@@ -322,8 +322,7 @@ pub(super) fn run(
         // every contribution to the range's particles is in: the fixes that follow
         if let Some(then) = then {
             let begun = Instant::now();
-            let (lo, f, torque, flux, g) = acc.columns();
-            then.run(lo, f, torque, flux, g);
+            then.run(&mut acc.sums());
             if t == 0 {
                 spent_ref.store(begun.elapsed().as_nanos() as u64, Ordering::Relaxed);
             }

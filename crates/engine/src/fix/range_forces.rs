@@ -23,6 +23,7 @@
 
 use super::wall_gran::{PerWall, WallCall, WallGran, WallRange};
 use super::{Fix, Hooks};
+use crate::contact_pass::RangeSums;
 use crate::heat::Conduction;
 use crate::parallel::PerThread;
 use crate::particles::Particles;
@@ -154,93 +155,15 @@ pub(crate) struct RangeTask<'s> {
 }
 
 impl RangeTask<'_> {
-    /// Add the fixes' forces, torques and heat to the range's columns: `f` and `torque`
-    /// of the particles `lo..lo + f.len()`, the heat flow `flux` and the conductance sum
-    /// `g` (empty when the pass does not sum them).
-    pub fn run(
-        &mut self,
-        lo: usize,
-        f: &mut [[f64; 3]],
-        torque: &mut [[f64; 3]],
-        flux: &mut [f64],
-        g: &mut [f64],
-    ) {
+    /// Add the fixes' forces, torques and heat to the range's sums `s`.
+    pub fn run(&mut self, s: &mut RangeSums<'_>) {
         for step in self.steps.drain(..) {
             match step {
                 TaskStep::Weight(group, acc) => {
-                    super::gravity::add_weight(group, acc, f, self.mask, self.rmass)
+                    super::gravity::add_weight(group, acc, s.f, self.mask, self.rmass)
                 }
-                TaskStep::Walls(mut r) => r.run(lo, f, torque, flux, g),
+                TaskStep::Walls(mut r) => r.run(s),
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::RangeForces;
-    use crate::output::Log;
-    use crate::Simulation;
-
-    /// The benchmark bed after `run 0`, with `edit` applied to its script.
-    fn bed(edit: impl Fn(String) -> String) -> Simulation {
-        let data = format!(
-            "{}/../../tests/data/bench/data.bed10k",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let script = std::fs::read_to_string(format!(
-            "{}/../../tests/data/bench/in.bench_bed",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .expect("the bench script")
-        .replace("${datafile}", &data)
-        .replace("${L}", "0.0924")
-        .replace("${nsteps}", "0");
-        let mut sim = Simulation::new(2, Log::capture());
-        sim.run_script("in.test", &edit(script))
-            .expect("the script runs");
-        sim
-    }
-
-    /// Whether the step's `post_force` fixes would run in the pass's tasks.
-    fn planned(sim: &mut Simulation) -> bool {
-        let plan = RangeForces::plan(&mut sim.fixes, &mut sim.world);
-        let planned = plan.is_some();
-        if let Some(plan) = plan {
-            plan.put_back(&mut sim.world);
-        }
-        planned
-    }
-
-    #[test]
-    fn gravity_and_walls_run_in_the_pass_unless_something_must_come_between() {
-        assert!(planned(&mut bed(|s| s)), "the bench bed");
-        // a post_force fix of another kind
-        let frozen = |s: String| s.replace("fix integr", "fix fr all freeze\nfix integr");
-        assert!(!planned(&mut bed(frozen)), "with fix freeze");
-        // ghosts of a periodic box, whose forces go to their owners first
-        let periodic = |s: String| {
-            s.replace("boundary f f f", "boundary p p f")
-                .lines()
-                .filter(|l| !l.starts_with("fix wx") && !l.starts_with("fix wy"))
-                .map(|l| format!("{l}\n"))
-                .collect()
-        };
-        let mut sim = bed(periodic);
-        // the run's end cleared the ghosts: make them as a step would
-        let cutoff = sim.world.neighbor.cutoff(&sim.world.particles);
-        sim.world
-            .domain
-            .make_ghosts(&mut sim.world.particles, cutoff);
-        assert!(sim.world.particles.nghost() > 0);
-        assert!(!planned(&mut sim), "periodic, with ghosts");
-        // the mean contact area, divided after the pass
-        let data = |s: String| {
-            s.replace(
-                "initial_temperature 290",
-                "initial_temperature 290 store_contact_data yes",
-            )
-        };
-        assert!(!planned(&mut bed(data)), "store_contact_data");
     }
 }

@@ -26,7 +26,7 @@
 
 use super::{batched_walls, WallGran};
 use crate::contact::MaterialTable;
-use crate::contact_pass::{WallBatch, WallLanes};
+use crate::contact_pass::{RangeSums, WallBatch, WallLanes};
 use crate::heat::Conduction;
 use crate::parallel::{split_at_bounds as split, Bounds, PerThread};
 use crate::particles::Particles;
@@ -59,15 +59,11 @@ pub(super) struct WallStep<'a> {
     pub batch: Option<WallBatch>,
 }
 
-/// The columns the walls write for the particles `lo..lo + f.len()` (one thread's
-/// range); the heat columns are empty when no wall of the call sums them.
+/// The columns the walls write for one thread's range: the range's sums (their heat
+/// flow and conductance sum empty when no wall of the call adds to them) and the walls'
+/// heat transfer coefficient (empty unless stored).
 pub(super) struct RangeColumns<'a> {
-    pub lo: usize,
-    pub f: &'a mut [[f64; 3]],
-    pub torque: &'a mut [[f64; 3]],
-    /// Heat flow, conductance sum and wall coefficient.
-    pub flux: &'a mut [f64],
-    pub g: &'a mut [f64],
+    pub sums: RangeSums<'a>,
     pub wall_data: &'a mut [f64],
 }
 
@@ -262,26 +258,21 @@ pub(crate) struct WallRange<'s> {
 }
 
 impl WallRange<'_> {
-    /// Compute the contacts and add them to the range's forces `f`, torques `torque`
-    /// (particles `lo..lo + f.len()`), heat flow `flux` and conductance sum `g` (the two
-    /// are left alone when the walls conduct no heat, or the sum is not due).
-    pub fn run(
-        &mut self,
-        lo: usize,
-        f: &mut [[f64; 3]],
-        torque: &mut [[f64; 3]],
-        flux: &mut [f64],
-        g: &mut [f64],
-    ) {
+    /// Compute the contacts and add them to the range's sums `s` (its heat flow and
+    /// conductance sum are left alone when the walls conduct no heat, or the sum is not
+    /// due).
+    pub fn run(&mut self, s: &mut RangeSums<'_>) {
         let mut cols = RangeColumns {
-            lo,
-            f,
-            torque,
-            flux: if self.heat { flux } else { &mut [] },
-            g: if self.heat && self.sum_conductance {
-                g
-            } else {
-                &mut []
+            sums: RangeSums {
+                lo: s.lo,
+                f: &mut *s.f,
+                torque: &mut *s.torque,
+                flux: if self.heat { &mut *s.flux } else { &mut [] },
+                g: if self.heat && self.sum_conductance {
+                    &mut *s.g
+                } else {
+                    &mut []
+                },
             },
             wall_data: &mut *self.wall_data,
         };
@@ -359,7 +350,13 @@ pub fn apply(walls: &mut [&mut WallGran], w: &mut World, update_history: bool) {
             .zip(bounds.windows(2).map(|r| r[0]));
         let tasks = ranges.into_iter().zip(columns);
         let job = |(mut range, (((f, torque), (flux, g)), lo)): (WallRange<'_>, _)| {
-            range.run(lo, f, torque, flux, g)
+            range.run(&mut RangeSums {
+                lo,
+                f,
+                torque,
+                flux,
+                g,
+            })
         };
         // on the pass's ranges, the walls' time counts in the pass's balance
         if bounds == pass {

@@ -293,7 +293,7 @@ impl WallGran {
                 self.prefetch(s, &t, a as usize);
             }
             let i = i as usize;
-            let k = i - t.cols.lo;
+            let k = i - t.cols.sums.lo;
             let x = p.x[i];
             let r = p.radius[i];
             let hist = if t.hist.is_empty() {
@@ -355,10 +355,10 @@ impl WallGran {
         if let Some((_, _, temp)) = s.heat {
             prefetch(temp, i);
         }
-        if let Some(k) = i.checked_sub(t.cols.lo) {
-            prefetch(t.cols.f, k);
-            prefetch(t.cols.torque, k);
-            prefetch(t.cols.flux, k);
+        if let Some(k) = i.checked_sub(t.cols.sums.lo) {
+            prefetch(t.cols.sums.f, k);
+            prefetch(t.cols.sums.torque, k);
+            prefetch(t.cols.sums.flux, k);
             prefetch(t.hist, k * s.hl);
         }
     }
@@ -373,7 +373,7 @@ impl WallGran {
     ) {
         lanes.evaluate(b, |lane| {
             let n = lane.tag as usize;
-            let k = t.near[n] as usize - t.cols.lo;
+            let k = t.near[n] as usize - t.cols.sums.lo;
             if s.hl == 3 {
                 t.hist[3 * k..3 * k + 3].copy_from_slice(&lane.shear);
             }
@@ -394,17 +394,17 @@ impl WallGran {
     ) {
         let p = s.p;
         let i = t.near[n] as usize;
-        let k = i - t.cols.lo;
+        let k = i - t.cols.sums.lo;
         if let Some((tw, cond, temp)) = s.heat {
             let r = p.radius[i];
             let hc =
                 cond.wall_conductance(r, overlap, p.kind[i] - 1, self.wall_type - 1, self.area);
             let c = &mut *t.cols;
-            c.flux[k] += hc * (tw - temp[i]);
+            c.sums.flux[k] += hc * (tw - temp[i]);
             // the wall's conductance counts in the explicit-Euler stability limit too
             // (summed on the steps the check runs, as in the contact pass)
-            if !c.g.is_empty() {
-                c.g[k] += hc;
+            if !c.sums.g.is_empty() {
+                c.sums.g[k] += hc;
             }
             if !c.wall_data.is_empty() {
                 c.wall_data[k] += hc;
@@ -412,7 +412,7 @@ impl WallGran {
         }
         // the particle's two rows taken once (indexed inside the loop, the columns were
         // looked up and checked again for every component)
-        let (f, tq) = (&mut t.cols.f[k], &mut t.cols.torque[k]);
+        let (f, tq) = (&mut t.cols.sums.f[k], &mut t.cols.sums.torque[k]);
         for d in 0..3 {
             f[d] += force[d];
             tq[d] += torque[d];
