@@ -26,6 +26,10 @@
 #![warn(missing_docs)]
 // Vector components are written `for d in 0..3 { a[d] += b[d] }` throughout, as in the equations.
 #![allow(clippy::needless_range_loop)]
+// The module docs are the developers' (their equations, sources and measurements), read with
+// `cargo doc --document-private-items`, which CI builds with warnings as errors: they may
+// link to private items.
+#![allow(rustdoc::private_intra_doc_links)]
 
 pub mod commands;
 pub mod compute;

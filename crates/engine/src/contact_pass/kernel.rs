@@ -242,7 +242,7 @@ impl BatchRun<'_, '_> {
 /// cost more than the test itself (this made the whole step 1.3 times faster).
 ///
 /// `n` lanes are filled; returns the new count. `SAME`: every particle has the radius sum
-/// whose square is `radsum_sq` (see [`run_batch`]), and the radii are not loaded.
+/// whose square is `radsum_sq` (see [`BatchRun::run`]), and the radii are not loaded.
 #[inline(always)]
 fn test<const SAME: bool>(
     cols: &Columns<'_>,
@@ -290,7 +290,7 @@ fn all_conduct(ev: &PairEval<'_>) -> bool {
 ///
 /// `FROZEN`: a particle can be frozen (else the frozen inputs are left as they are: the
 /// kernel does not read them); `ALL_CONDUCT`: see [`all_conduct`]; `SAME`: every particle
-/// has the radius and mass the lanes were filled with (see [`run_batch`]), not copied.
+/// has the radius and mass the lanes were filled with (see [`BatchRun::run`]), not copied.
 ///
 /// One loop over the lanes reads each pair's two indices once, the heat inputs with the
 /// rest (a second loop for them read the pair and checked its indices again: 13
@@ -450,7 +450,7 @@ impl Lanes<'_> {
 }
 
 /// Hint that the values of particle `j` that the test and the gather read will be read soon
-/// (`SAME`: not the radius and mass, see [`run_batch`]).
+/// (`SAME`: not the radius and mass, see [`BatchRun::run`]).
 #[inline(always)]
 fn prefetch_particle<const SAME: bool>(cols: &Columns<'_>, j: usize) {
     prefetch(cols.x, j);

@@ -23,10 +23,10 @@
 //! reaction is irreversible (RD never decreases) and stops at RD = 1.
 //!
 //! Global scalar `f_ID`: thermal energy `sum m cp T` of the group. Global
-//! vector: [1] thermal energy, [2] roasted mass `sum m RD`, [3] roasted mass
-//! fraction, [4] net reaction heat released so far (J, exothermic positive),
-//! [5] (granroast) heat that entered the group through walls, heat sources and
-//! particles outside the group (J), so that [1] = initial + [4] + [5].
+//! vector: `[1]` thermal energy, `[2]` roasted mass `sum m RD`, `[3]` roasted mass
+//! fraction, `[4]` net reaction heat released so far (J, exothermic positive),
+//! `[5]` (granroast) heat that entered the group through walls, heat sources and
+//! particles outside the group (J), so that `[1]` = initial + `[4]` + `[5]`.
 
 use super::heat_gran::{
     check_per_type, check_stability, conduction_setup, heat_materials, parse_heat_keyword,

@@ -1027,7 +1027,7 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
     Ok(batch)
 }
 
-/// The global vector of the insertion fixes: [1] particles inserted so far, [2] their mass.
+/// The global vector of the insertion fixes: `[1]` particles inserted so far, `[2]` their mass.
 pub fn totals_vector(total: usize, total_mass: f64, index: usize) -> Option<f64> {
     match index {
         1 => Some(total as f64),
