@@ -356,8 +356,7 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
             // particles may be added or changed: the displacement check is done again,
             // the pass clears every force and compares the radii and masses itself
             sim.world.neighbor.forget_check();
-            sim.world.forces_zeroed_at = None;
-            sim.world.equal_spheres_at = None;
+            sim.world.swept = None;
             let t = Instant::now();
             sim.variable_for_fix(k)?;
             let fix = &mut sim.fixes[k];

@@ -19,6 +19,20 @@ pub enum Units {
     Cgs,
 }
 
+/// What nve/sphere's put-off sweep at the start of step `step` did for that step's
+/// contact pass: it set the owned particles' forces and torques to zero after its kicks
+/// (the last reader of the old ones), so the pass need not clear them; and it looked
+/// whether every owned particle has the radius and mass of the first (it reads both
+/// columns for its kicks): `equal_spheres` is `Some([radius, mass])` when all do, which
+/// the pass takes instead of comparing the columns itself (`contact_pass::same_size`).
+#[derive(Clone, Copy, Debug)]
+pub struct Swept {
+    /// The step the sweep began.
+    pub step: i64,
+    /// The radius and mass of every particle, when all are the same.
+    pub equal_spheres: Option<[f64; 2]>,
+}
+
 /// `pair_style gran`: the contact model between particles and its material table.
 #[derive(Clone, Debug)]
 pub struct PairStyle {
@@ -64,17 +78,10 @@ pub struct World {
     /// contact pass last cut them; per-particle loops use the same ranges, so that each
     /// thread finds its particles in its own cache.
     pub ranges: Vec<usize>,
-    /// The step at whose start nve/sphere's put-off sweep set the owned particles'
-    /// forces and torques to zero after its kicks (the last reader of the old ones), so
-    /// that the contact pass of that step need not clear them; forgotten when a fix may
-    /// add particles before the pass.
-    pub forces_zeroed_at: Option<i64>,
-    /// The step at whose start that sweep also looked whether every owned particle has
-    /// the radius and mass of the first (it reads both columns for its kicks), and the
-    /// answer: `Some([radius, mass])` when all do. The contact pass of that step takes it
-    /// instead of comparing the columns itself (`contact_pass::same_size`); forgotten, as
-    /// `forces_zeroed_at`, when a fix may add or change particles before the pass.
-    pub equal_spheres_at: Option<(i64, Option<[f64; 2]>)>,
+    /// What nve/sphere's put-off sweep left for the contact pass of its step (see
+    /// [`Swept`]); taken by that pass, forgotten when a fix may add or change particles
+    /// before it.
+    pub swept: Option<Swept>,
     /// Time spent per part of the step.
     pub timers: Timers,
     /// `thermo_modify lost`: what to do when particles leave through a fixed face.
@@ -132,8 +139,7 @@ impl World {
             frozen_bits: 0,
             workers,
             ranges: Vec::new(),
-            forces_zeroed_at: None,
-            equal_spheres_at: None,
+            swept: None,
             timers: Timers::default(),
             lost_policy: LostPolicy::Warn,
             lost_total: 0,

@@ -318,9 +318,10 @@ fn compute_with(
     // every column the pass adds to is cleared by it (each thread its own range); the
     // directional flux and the conductance sum only on the steps something reads them
     let builds = w.neighbor.builds;
-    // forces and torques the integrator's sweep set to zero at the start of this step
-    let equal_spheres = w.equal_spheres_at.take();
-    let zero_below = if w.forces_zeroed_at.take() == Some(w.step) {
+    // what the integrator's sweep did at the start of this step: the owned particles'
+    // forces and torques set to zero, the radii and masses compared
+    let swept = w.swept.take().filter(|s| s.step == w.step);
+    let zero_below = if swept.is_some() {
         w.particles.nlocal
     } else {
         0
@@ -385,11 +386,11 @@ fn compute_with(
         // only the batched kernel has a path for equal spheres; the integrator's sweep may
         // have looked already (the ghosts are copies of owned particles)
         if matches!(kernel, Kernel::Batch(_)) {
-            ev.cols.same_size = match equal_spheres {
-                Some((at, known)) if at == w.step => {
-                    known.map(|[radius, mass]| SameSize { radius, mass })
-                }
-                _ => SameSize::of(&p.radius, &p.rmass),
+            ev.cols.same_size = match swept {
+                Some(s) => s
+                    .equal_spheres
+                    .map(|[radius, mass]| SameSize { radius, mass }),
+                None => SameSize::of(&p.radius, &p.rmass),
             };
         }
         let out =

@@ -13,7 +13,7 @@
 //! The particles are looked at on every pass (a radius or mass can change between passes:
 //! `fix adapt`, `set`, insertion, restart), an equality test of two columns, stopped at the
 //! first block that differs; on the steps nve/sphere's put-off sweep ran, that sweep has
-//! compared them on the way, range by range on the threads (`World::equal_spheres_at`),
+//! compared them on the way, range by range on the threads (`World::swept`),
 //! and the pass takes its answer.
 
 /// The radius and mass every particle (owned and ghost) has.

@@ -24,9 +24,9 @@
 //! takes its answer instead of reading the positions again (about 1.5 % of a one-thread
 //! step of the 10k bed, perf samples). And as the kicks are the last to read the
 //! step's forces and torques, the sweep sets them to zero for the contact pass, which
-//! then does not clear them in a pass of its own (`World::forces_zeroed_at`); it reads
-//! every radius and mass too, and tells the pass whether all are the same
-//! (`World::equal_spheres_at`, the pass's equal-spheres path), which the pass then does
+//! then does not clear them in a pass of its own; it reads
+//! every radius and mass too, and tells the pass whether all are the same (the pass's
+//! equal-spheres path; both in `World::swept`), which the pass then does
 //! not look at in a loop of its own on the calling thread (0.9 % of a one-thread step of
 //! the 96k bed, perf samples).
 //!
@@ -41,7 +41,7 @@ use crate::error::Result;
 use crate::parallel::{range_bounds, range_tasks, split_at_bounds, PerThread};
 use crate::particles::SPHERE_INERTIA;
 use crate::script::Args;
-use crate::world::World;
+use crate::world::{Swept, World};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The integrator.
@@ -108,7 +108,7 @@ impl NveSphere {
         let moved: PerThread<AtomicBool> =
             (1..bounds.len()).map(|_| AtomicBool::new(false)).collect();
         // with the kicks put off, whether a particle's radius or mass differs from the
-        // first particle's (for the contact pass, `World::equal_spheres_at`)
+        // first particle's (for the contact pass, `World::swept`)
         let first = p.radius.first().copied().zip(p.rmass.first().copied());
         let [r0, m0] = first.map_or([0, 0], |(r, m)| [r.to_bits(), m.to_bits()]);
         let unequal: PerThread<AtomicBool> =
@@ -184,10 +184,11 @@ impl NveSphere {
             w.neighbor.checked_at(step, far);
         }
         if PUT_OFF {
-            w.forces_zeroed_at = Some(step);
             let equal = !unequal.iter().any(|u| u.load(Ordering::Relaxed));
-            let known = first.filter(|_| equal).map(|(r, m)| [r, m]);
-            w.equal_spheres_at = Some((step, known));
+            w.swept = Some(Swept {
+                step,
+                equal_spheres: first.filter(|_| equal).map(|(r, m)| [r, m]),
+            });
         }
     }
 }
