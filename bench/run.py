@@ -7,6 +7,7 @@
     python3 bench/run.py --large                 # adds bed10x10 (1.06 million spheres; slow)
     python3 bench/run.py --tutorial              # adds LIGGGHTS' heatTransfer_1 tutorial
     python3 bench/run.py --rebuild               # adds bed10k with the list rebuilt every 10 steps
+    python3 bench/run.py --roasting              # adds bed10k with heat/gran/roasting (granroast alone)
     python3 bench/run.py --out docs/bench.md     # append the table and the machine
     python3 bench/run.py --repeat 5              # best of 5, and the median of the 5 rounds' ratios
     python3 bench/run.py --scaling-rounds 12     # and thread scaling from 12 extra rounds of granroast alone
@@ -23,6 +24,10 @@ Cases (see bench/in.bench_bed):
                so this case is what measures the rebuild (sort, ghosts, bins, search,
                history carried)
     heat1      Tutorials_public/heatTransfer_1/in.heatGran, its dump line removed
+    roast10k   in.bench_bed on data.bed10k with `fix heat/gran/roasting` (endothermic,
+               roasting above the initial 290 K) in place of the conduction fix: the cost
+               of granroast's own command; LIGGGHTS 3.8.0 has no such fix, so it is
+               run by granroast alone (compare with bed10k)
 
 The figure is the `Loop time` line: particle-steps/s = particles x steps /
 loop time. LIGGGHTS runs serially (1 MPI process); granroast with each count
@@ -67,24 +72,36 @@ CASES = {
     "bed10x10": (10, 20),
     "rebuild10k": (1, 1000),
     "heat1": (None, None),
+    "roast10k": (1, 1000),
 }
-# cases that run in.bench_bed with its neigh_modify line replaced
-NEIGH_MODIFY = {"rebuild10k": "neigh_modify delay 0 every 10 check no"}
+# cases that run in.bench_bed with lines replaced: the line starting with the key by the value
+EDITS = {
+    "rebuild10k": {"neigh_modify": "neigh_modify delay 0 every 10 check no"},
+    "roast10k": {"fix ht all heat/gran/conduction": "\n".join([
+        "fix rh all property/global roastHeat peratomtype -2.0e5",
+        "fix rt all property/global roastTemp peratomtype 290",
+        "fix ht all heat/gran/roasting initial_temperature 290"])},
+}
+# cases LIGGGHTS 3.8.0 cannot run (granroast's own commands)
+GRANROAST_ONLY = {"roast10k"}
 DEFAULT_CASES = ["bed10k", "bed3x3"]
 
 LOOP_RE = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 
 
 def case_script(case):
-    """in.bench_bed, or for a case of NEIGH_MODIFY a copy in bench/.cache with its
-    neigh_modify line replaced."""
-    if case not in NEIGH_MODIFY:
+    """in.bench_bed, or for a case of EDITS a copy in bench/.cache with its lines
+    replaced."""
+    if case not in EDITS:
         return SCRIPT
     with open(SCRIPT) as f:
         lines = f.read().split("\n")
-    out = [NEIGH_MODIFY[case] if l.startswith("neigh_modify") else l for l in lines]
-    if out == lines:
-        sys.exit("%s has no neigh_modify line to replace" % SCRIPT)
+    out = lines
+    for start, repl in EDITS[case].items():
+        edited = [repl if l.startswith(start) else l for l in out]
+        if edited == out:
+            sys.exit("%s has no line starting with '%s' to replace" % (SCRIPT, start))
+        out = edited
     os.makedirs(CACHE, exist_ok=True)
     path = os.path.join(CACHE, "in.bench_bed.%s" % case)
     with open(path, "w") as f:
@@ -404,6 +421,7 @@ def main():
     ap.add_argument("--large", action="store_true", help="also run bed10x10 (1.06 million spheres; slow)")
     ap.add_argument("--tutorial", action="store_true", help="also run LIGGGHTS' heatTransfer_1 tutorial (heat1)")
     ap.add_argument("--rebuild", action="store_true", help="also run rebuild10k (bed10k, the list rebuilt every 10 steps)")
+    ap.add_argument("--roasting", action="store_true", help="also run roast10k (bed10k with heat/gran/roasting; granroast alone)")
     ap.add_argument("--tutorial-dir", default=TUTORIAL, help="where heatTransfer_1/in.heatGran is")
     ap.add_argument("--repeat", type=int, default=1, help="run each program this many times per case and keep the fastest")
     ap.add_argument("--granroast", default=os.path.join(ROOT, "target", "release", "granroast"),
@@ -431,6 +449,8 @@ def main():
         cases.append("bed10x10")
     if a.rebuild and "rebuild10k" not in cases:
         cases.append("rebuild10k")
+    if a.roasting and "roast10k" not in cases:
+        cases.append("roast10k")
     if a.tutorial and "heat1" not in cases:
         cases.append("heat1")
     for c in cases:
@@ -443,7 +463,7 @@ def main():
                 k, v = kv.split("=")
                 steps[k] = int(v)
         else:
-            for k in ("bed10k", "bed3x3", "bed10x10", "rebuild10k"):
+            for k in ("bed10k", "bed3x3", "bed10x10", "rebuild10k", "roast10k"):
                 steps[k] = int(a.steps)
     threads = [int(t) for t in a.threads.split(",") if t]
     gr = os.path.abspath(a.granroast)
@@ -483,7 +503,7 @@ def main():
         for _ in range(max(1, a.repeat)):
             for t in threads:
                 g_runs[t].append(one("granroast", [gr] + args + ["-threads", str(t)], cwd, "%d thr" % t))
-            if lg:
+            if lg and case not in GRANROAST_ONLY:
                 l_runs.append(one("LIGGGHTS", [lg] + args, cwd, "1 proc"))
         lb = best(l_runs) if l_runs else None
         for t in threads:

@@ -13,6 +13,7 @@
 //! polls ([`handoff`]: well under a microsecond, against 4.4 us for a rayon
 //! scope); with more threads through a rayon scope.
 
+pub mod block_sums;
 mod handoff;
 
 use smallvec::SmallVec;

@@ -334,6 +334,12 @@ fn plan_kicks(sim: &mut Simulation) -> Option<usize> {
         .then_some(nve)
 }
 
+/// Whether a run started now would put nve/sphere's final half kick off to the start of
+/// the next step ([`plan_kicks`]; tests use it to know that they compare the two paths).
+pub fn puts_off_kicks(sim: &mut Simulation) -> bool {
+    plan_kicks(sim).is_some()
+}
+
 /// Whether the end of this step (the last of the run when `last`) writes anything: a
 /// thermo row, a dump or a restart file ([`output`] writes exactly these).
 fn output_due(sim: &Simulation, last: bool) -> bool {

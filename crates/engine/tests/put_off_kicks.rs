@@ -113,3 +113,60 @@ fn a_sphere_of_another_size_or_mass_keeps_the_pass_off_the_equal_spheres_path() 
         assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
     }
 }
+
+/// The benchmark bed with `fix heat/gran/roasting` (endothermic, roasting above the initial 290 K, the
+/// floor at 900 K) in place of the conduction fix, the fix's vector in the thermo rows;
+/// `extra`: more keywords of the fix.
+fn roasting_bed(extra: &str) -> String {
+    bench_bed("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no")
+        .replace(
+            "fix ht all heat/gran/conduction initial_temperature 290",
+            &format!(
+                "fix rh all property/global roastHeat peratomtype -2.0e5\n\
+                 fix rt all property/global roastTemp peratomtype 290\n\
+                 fix ht all heat/gran/roasting initial_temperature 290{extra}"
+            ),
+        )
+        .replace("temperature 600", "temperature 900")
+        .replace(
+            "thermo_style custom step ke f_ht",
+            "thermo_style custom step ke f_ht f_ht[2] f_ht[4] f_ht[5]",
+        )
+}
+
+/// Whether a run of `script` would put the kick off.
+fn puts_off(script: &str) -> bool {
+    let mut sim = granroast_engine::Simulation::new(1, granroast_engine::output::Log::capture());
+    sim.run_script("in.test", script).expect("the script runs");
+    granroast_engine::run::puts_off_kicks(&mut sim)
+}
+
+#[test]
+fn a_roasting_bed_puts_the_kick_off_with_the_same_bits_on_any_thread_count() {
+    let script = roasting_bed("");
+    assert!(script.contains("heat/gran/roasting") && script.contains("f_ht[5]"));
+    assert!(
+        puts_off(&script),
+        "heat/gran/roasting leaves the motion alone"
+    );
+    let builds = same_bits_of(&script, "roasting");
+    assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
+    // the reaction ran (roasted mass and reaction heat), and the fix's sums by blocks
+    // give the same bits on one, two and three threads
+    let (rows, bits, _) = run(&script, 1, true);
+    let last: Vec<f64> = rows[rows.len() - 1]
+        .split_whitespace()
+        .map(|w| w.parse().expect("a number"))
+        .collect();
+    assert!(last[3] > 0.0 && last[4] < 0.0, "{last:?}");
+    for threads in [2, 3] {
+        let (rows_t, bits_t, _) = run(&script, threads, true);
+        assert_eq!(rows, rows_t, "thermo rows on {threads} threads");
+        assert!(bits == bits_t, "the state on {threads} threads");
+    }
+}
+
+#[test]
+fn a_roasting_fix_that_deletes_particles_keeps_the_kicks_in_their_places() {
+    assert!(!puts_off(&roasting_bed(" delete_below 0.0001")));
+}

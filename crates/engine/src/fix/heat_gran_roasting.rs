@@ -32,6 +32,7 @@ use super::heat_gran::{
     check_per_type, check_stability, conduction_setup, heat_materials, parse_heat_keyword,
     register_columns, thermal_energy, HeatColumns, HeatOptions,
 };
+use super::roast_sweep::{roast_particles, RoastParams};
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
 use crate::heat::AreaMode;
@@ -57,6 +58,8 @@ pub struct HeatGranRoasting {
     released: f64,
     /// Heat that entered the group so far (J).
     heat_in: f64,
+    /// The step's sums by blocks of particles (see `roast_sweep`).
+    block_sums: Vec<[f64; 2]>,
 }
 
 /// Parse the fix line.
@@ -145,6 +148,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         roast_temp: Vec::new(),
         released: 0.0,
         heat_in: 0.0,
+        block_sums: Vec::new(),
     }))
 }
 
@@ -260,42 +264,22 @@ impl Fix for HeatGranRoasting {
         Ok(())
     }
     fn setup(&mut self, _w: &mut World) {}
+    fn leaves_motion_alone(&self) -> bool {
+        // the roasting update reads a particle's mass and radius and changes neither;
+        // deleting particles (delete_below) changes every column
+        self.delete_below.is_none()
+    }
     fn final_integrate(&mut self, w: &mut World) {
-        let dt = w.dt;
-        let g = self.header.group;
-        let p = &mut w.particles;
-        let (flux, source, temp, roast) = (
-            self.cols.flux.0,
-            self.cols.source.0,
-            self.cols.temp.0,
-            self.roast.0,
-        );
-        let mut released = 0.0;
-        let mut heat_in = 0.0;
-        for i in 0..p.nlocal {
-            if p.mask[i] & g == 0 {
-                continue;
-            }
-            let ty = p.kind[i] - 1;
-            let q = p.extra[flux].data[i] + p.extra[source].data[i];
-            p.extra[flux].data[i] = q;
-            let s = roast_step(
-                p.extra[temp].data[i],
-                p.extra[roast].data[i],
-                q,
-                p.rmass[i],
-                self.capacity[ty],
-                2.0 * p.radius[i],
-                dt,
-                self.roast_heat[ty],
-                self.roast_temp[ty],
-                self.time_scale,
-            );
-            p.extra[temp].data[i] = s.temperature;
-            p.extra[roast].data[i] = s.roast_degree;
-            released += s.mdot * self.roast_heat[ty] * dt;
-            heat_in += q * dt;
-        }
+        let params = RoastParams {
+            group: self.header.group,
+            dt: w.dt,
+            capacity: &self.capacity,
+            roast_heat: &self.roast_heat,
+            roast_temp: &self.roast_temp,
+            time_scale: self.time_scale,
+        };
+        let [released, heat_in] =
+            roast_particles(w, params, &self.cols, self.roast, &mut self.block_sums);
         self.released += released;
         // conduction between two group members cancels in the sum; what is left came from outside
         self.heat_in += heat_in;

@@ -31,6 +31,7 @@ pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
 pub mod property_global;
 pub(crate) mod range_forces;
+mod roast_sweep;
 pub mod wall_gran;
 
 use crate::error::Result;
