@@ -12,7 +12,7 @@
 //! block goes through [`endothermic_block`]: `roast_step`'s endothermic branch for every
 //! particle, chosen by selects instead of branches, the same operations in the same order,
 //! so the same bits; with one type it runs in vector registers (on roast10k, one thread:
-//! 6.7 % of the step's samples before, 3.4 % after).
+//! 4.6-6 % of the step's samples before, 3.5-4 % after).
 
 use super::heat_gran::HeatColumns;
 use super::heat_gran_roasting::roast_step;
