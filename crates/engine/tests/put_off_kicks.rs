@@ -114,9 +114,11 @@ fn a_sphere_of_another_size_or_mass_keeps_the_pass_off_the_equal_spheres_path() 
     }
 }
 
-/// The benchmark bed with `fix heat/gran/roasting` (endothermic, roasting above the initial 290 K, the
-/// floor at 900 K) in place of the conduction fix, the fix's vector in the thermo rows;
-/// `extra`: more keywords of the fix.
+/// The benchmark bed with `fix heat/gran/roasting` (endothermic, roasting above the initial
+/// 290 K, the floor at 900 K) in place of the conduction fix, on the group of the particles
+/// east of x = 0.02 m, with a heat source, another temperature and another density in parts
+/// of the bed (so that a range that read another range's particles would be seen), the
+/// fix's vector in the thermo rows; `extra`: more keywords of the fix.
 fn roasting_bed(extra: &str) -> String {
     bench_bed("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no")
         .replace(
@@ -124,7 +126,14 @@ fn roasting_bed(extra: &str) -> String {
             &format!(
                 "fix rh all property/global roastHeat peratomtype -2.0e5\n\
                  fix rt all property/global roastTemp peratomtype 290\n\
-                 fix ht all heat/gran/roasting initial_temperature 290{extra}"
+                 region east block 0.02 INF INF INF INF INF units box\n\
+                 region west block INF 0.05 INF INF INF INF units box\n\
+                 region low block INF INF INF INF INF 0.03 units box\n\
+                 group roasted region east\n\
+                 fix ht roasted heat/gran/roasting initial_temperature 290{extra}\n\
+                 set region west property/atom heatSource 0.02\n\
+                 set region low property/atom Temp 291\n\
+                 set region west density 2600"
             ),
         )
         .replace("temperature 600", "temperature 900")
@@ -141,29 +150,41 @@ fn puts_off(script: &str) -> bool {
     granroast_engine::run::puts_off_kicks(&mut sim)
 }
 
-#[test]
-fn a_roasting_bed_puts_the_kick_off_with_the_same_bits_on_any_thread_count() {
-    let script = roasting_bed("");
+/// The roasting bed `script` puts the kick off, with the same bits as the kicks in their
+/// places, and the same bits on one, two and three threads; its particles reacted, with
+/// the reaction heat of the sign `released` (the fix's sums by blocks).
+fn roasting_same_bits(script: &str, released: f64) {
     assert!(script.contains("heat/gran/roasting") && script.contains("f_ht[5]"));
     assert!(
-        puts_off(&script),
+        puts_off(script),
         "heat/gran/roasting leaves the motion alone"
     );
-    let builds = same_bits_of(&script, "roasting");
+    let builds = same_bits_of(script, "roasting");
     assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
-    // the reaction ran (roasted mass and reaction heat), and the fix's sums by blocks
-    // give the same bits on one, two and three threads
-    let (rows, bits, _) = run(&script, 1, true);
+    let (rows, bits, _) = run(script, 1, true);
     let last: Vec<f64> = rows[rows.len() - 1]
         .split_whitespace()
         .map(|w| w.parse().expect("a number"))
         .collect();
-    assert!(last[3] > 0.0 && last[4] < 0.0, "{last:?}");
+    // roasted mass, reaction heat
+    assert!(last[3] > 0.0 && last[4] * released > 0.0, "{last:?}");
     for threads in [2, 3] {
-        let (rows_t, bits_t, _) = run(&script, threads, true);
+        let (rows_t, bits_t, _) = run(script, threads, true);
         assert_eq!(rows, rows_t, "thermo rows on {threads} threads");
         assert!(bits == bits_t, "the state on {threads} threads");
     }
+}
+
+#[test]
+fn a_roasting_bed_puts_the_kick_off_with_the_same_bits_on_any_thread_count() {
+    // endothermic: the block update without branches
+    roasting_same_bits(&roasting_bed(""), -1.0);
+    // exothermic, with a time scale: roast_step particle by particle
+    let exothermic = roasting_bed(" time_scale 0.05").replace(
+        "roastHeat peratomtype -2.0e5",
+        "roastHeat peratomtype 1.2e5",
+    );
+    roasting_same_bits(&exothermic, 1.0);
 }
 
 #[test]

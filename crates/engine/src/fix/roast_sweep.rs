@@ -11,7 +11,7 @@
 //! When every type is endothermic (roastHeat < 0, always so without a time scale), a
 //! block goes through [`endothermic_block`]: `roast_step`'s endothermic branch for every
 //! particle, chosen by selects instead of branches, the same operations in the same order,
-//! so the same bits; with one type it runs in vector registers (on roast10k, one thread:
+//! so the same bits (NaN results aside); with one type it runs in vector registers (on roast10k, one thread:
 //! 4.6-6 % of the step's samples before, 3.5-4 % after).
 
 use super::heat_gran::HeatColumns;
@@ -94,7 +94,7 @@ pub(super) fn roast_particles(
     let source = p.values(cols.source);
     let (mask, kind, rmass, radius) = (&p.mask, &p.kind, &p.rmass, &p.radius);
     let endothermic = params.roast_heat.iter().all(|&lh| lh < 0.0);
-    w.workers.run_ranges(tasks, |(c, start)| {
+    let job = |(c, start): (Written<'_>, usize)| {
         let blocks = c
             .flux
             .chunks_mut(SUM_BLOCK)
@@ -112,31 +112,44 @@ pub(super) fn roast_particles(
                 rmass: &rmass[r.clone()],
                 radius: &radius[r],
             };
-            *slot = match (endothermic, params.capacity) {
-                (true, &[cp]) => {
-                    let one = [(cp, params.roast_heat[0], params.roast_temp[0])];
-                    crate::simd::vectorised(
-                        #[inline(always)]
-                        || endothermic_block(block, params, |_| one[0]),
-                    )
-                }
-                (true, _) => endothermic_block(block, params, |ty| {
-                    let ty = ty - 1;
-                    let per = |v: &[f64]| v[ty];
-                    (
-                        per(params.capacity),
-                        per(params.roast_heat),
-                        per(params.roast_temp),
-                    )
-                }),
-                (false, _) => any_block(block, params),
-            };
+            *slot = update_block(block, params, endothermic);
         }
-    });
+    };
+    // the time of each task is charged to the pass's range of that thread, which the
+    // rounded range stands for only when the ranges are many blocks long
+    if n >= 8 * SUM_BLOCK * w.workers.threads() {
+        w.workers.run_ranges(tasks, job);
+    } else {
+        w.workers.run(tasks, job);
+    }
     p.extra[cols.flux.0].data = flux;
     p.extra[cols.temp.0].data = temp;
     p.extra[roast.0].data = rd;
     add_in_order(sums)
+}
+
+/// The update of one block ([`endothermic_block`] when every type is `endothermic`, else
+/// [`any_block`]); returns the block's `[reaction heat, heat in]`.
+fn update_block(block: Block<'_>, params: RoastParams<'_>, endothermic: bool) -> [f64; 2] {
+    match (endothermic, params.capacity) {
+        (true, &[cp]) => {
+            let one = (cp, params.roast_heat[0], params.roast_temp[0]);
+            crate::simd::vectorised(
+                #[inline(always)]
+                || endothermic_block(block, params, |_| one),
+            )
+        }
+        (true, _) => endothermic_block(block, params, |ty| {
+            let ty = ty - 1;
+            let per = |v: &[f64]| v[ty];
+            (
+                per(params.capacity),
+                per(params.roast_heat),
+                per(params.roast_temp),
+            )
+        }),
+        (false, _) => any_block(block, params),
+    }
 }
 
 /// The update of one block with [`roast_step`] particle by particle (any roastHeat); returns
@@ -178,8 +191,9 @@ fn any_block(b: Block<'_>, params: RoastParams<'_>) -> [f64; 2] {
 
 /// [`any_block`] when every type is endothermic (roastHeat < 0): [`roast_step`]'s
 /// endothermic branch computed for every particle and chosen without a branch (the same
-/// operations in the same order, so the same bits), so that with one type the loop runs in
-/// vector registers. `per_type(kind)` gives `(thermalCapacity, roastHeat, roastTemp)`. A
+/// operations in the same order, so the same bits, NaN results aside: Rust does not fix a
+/// NaN's sign or payload, and the compiler may swap the operands of an addition), so that
+/// with one type the loop runs in vector registers. `per_type(kind)` gives `(thermalCapacity, roastHeat, roastTemp)`. A
 /// particle outside the group keeps its values and adds `-0.0` to the sums, which leaves
 /// any sum as it is (IEEE `x + -0.0 = x`), as skipping it does.
 #[inline(always)]
@@ -312,40 +326,48 @@ mod tests {
             .collect()
     }
 
+    /// The block update as the sweep chooses it (`update_block`, endothermic) against
+    /// `any_block` (`roast_step` particle by particle) on the same block.
+    fn same_as_roast_step(ntypes: usize, n: usize, seed: u64) -> Cols {
+        let capacity = [1800.0, 1300.0, 500.0];
+        let roast_heat = [-2.0e5, -1.5e5, -1.0];
+        let roast_temp = [400.0, 395.0, 401.0];
+        let params = RoastParams {
+            group: 2,
+            dt: 0.3,
+            capacity: &capacity[..ntypes],
+            roast_heat: &roast_heat[..ntypes],
+            roast_temp: &roast_temp[..ntypes],
+            time_scale: None,
+        };
+        let (mut a, mut b) = (cols(n, ntypes, seed), cols(n, ntypes, seed));
+        let sum_a = any_block(block(&mut a), params);
+        let sum_b = update_block(block(&mut b), params, true);
+        let what = format!("{ntypes} type(s), {n} particles, seed {seed}");
+        assert_eq!(bits(&a), bits(&b), "{what}");
+        assert_eq!(sum_a.map(f64::to_bits), sum_b.map(f64::to_bits), "{what}");
+        a
+    }
+
     #[test]
     fn the_endothermic_block_gives_the_bits_of_roast_step() {
         for ntypes in [1, 3] {
-            let capacity = [1800.0, 1300.0, 500.0];
-            let roast_heat = [-2.0e5, -1.5e5, -1.0];
-            let roast_temp = [400.0, 395.0, 401.0];
-            let params = RoastParams {
-                group: 2,
-                dt: 0.3,
-                capacity: &capacity[..ntypes],
-                roast_heat: &roast_heat[..ntypes],
-                roast_temp: &roast_temp[..ntypes],
-                time_scale: None,
-            };
+            // whole blocks and a short one: some particles roasted, some were capped at
+            // 1, some stayed put
             for (seed, n) in [(1, SUM_BLOCK), (2, 37)] {
-                let (mut a, mut b) = (cols(n, ntypes, seed), cols(n, ntypes, seed));
-                let before = bits(&a);
-                let sum_a = any_block(block(&mut a), params);
-                let per_type = |ty: usize| {
-                    let ty = ty - 1;
-                    (capacity[ty], roast_heat[ty], roast_temp[ty])
-                };
-                let sum_b =
-                    crate::simd::vectorised(|| endothermic_block(block(&mut b), params, per_type));
-                assert_ne!(bits(&a), before, "the block changed");
-                assert_eq!(bits(&a), bits(&b), "{ntypes} type(s), {n} particles");
-                assert_eq!(sum_a.map(f64::to_bits), sum_b.map(f64::to_bits));
-                // some particles roasted, some were capped at 1, some stayed put
+                let a = same_as_roast_step(ntypes, n, seed);
+                assert_ne!(bits(&a), bits(&cols(n, ntypes, seed)), "the block changed");
                 assert!(a.roast.contains(&1.0));
                 assert!(a
                     .roast
                     .iter()
                     .zip(&cols(n, ntypes, seed).roast)
                     .any(|(x, y)| x > y));
+            }
+            // blocks of one to three particles: each sum holds one to three terms, so a
+            // term's last bit is not lost in a larger sum
+            for seed in 10..400 {
+                same_as_roast_step(ntypes, 1 + seed as usize % 3, seed);
             }
         }
     }

@@ -36,7 +36,8 @@ pub fn bench_bed(neighbor: &str, output: &str) -> String {
 }
 
 /// Everything that moves, as bits: positions, velocities, angular velocities, forces,
-/// torques and temperatures, in particle order.
+/// torques and temperatures, in particle order, then the heat flows and roast degrees
+/// where the columns exist.
 pub fn state(sim: &Simulation) -> Vec<u64> {
     let p = &sim.world.particles;
     let n = p.nlocal;
@@ -46,6 +47,11 @@ pub fn state(sim: &Simulation) -> Vec<u64> {
     }
     let temp = p.find("Temp").expect("the temperature column");
     bits.extend(p.values(temp)[..n].iter().map(|x| x.to_bits()));
+    for name in ["heatFlux", "roastDegree"] {
+        if let Some(col) = p.find(name) {
+            bits.extend(p.values(col)[..n].iter().map(|x| x.to_bits()));
+        }
+    }
     bits
 }
 
@@ -63,12 +69,13 @@ pub fn run_twice(
     sim.run_script("in.test", "run 40\nrun 23\n")
         .expect("the runs");
     let text = sim.log.captured.clone().unwrap_or_default();
+    // thermo rows: a step number and numbers only (not "8338 atoms added to group ...")
     let rows: Vec<String> = text
         .lines()
         .filter(|l| {
-            l.split_whitespace()
-                .next()
-                .is_some_and(|w| w.parse::<i64>().is_ok())
+            let mut words = l.split_whitespace();
+            words.next().is_some_and(|w| w.parse::<i64>().is_ok())
+                && words.all(|w| w.parse::<f64>().is_ok())
         })
         .map(String::from)
         .collect();
