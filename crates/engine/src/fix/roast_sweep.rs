@@ -11,8 +11,8 @@
 //! When every type is endothermic (roastHeat < 0, always so without a time scale), a
 //! block goes through [`endothermic_block`]: `roast_step`'s endothermic branch for every
 //! particle, chosen by selects instead of branches, the same operations in the same order,
-//! so the same bits (NaN results aside); with one type it runs in vector registers (on roast10k, one thread:
-//! 4.6-6 % of the step's samples before, 3.5-4 % after).
+//! so the same bits (NaN results aside); with one type it runs in vector registers (on
+//! roast10k, one thread: 4.6-6 % of the step's samples before, 3.5-4 % after).
 
 use super::heat_gran::HeatColumns;
 use super::heat_gran_roasting::roast_step;
@@ -193,9 +193,10 @@ fn any_block(b: Block<'_>, params: RoastParams<'_>) -> [f64; 2] {
 /// endothermic branch computed for every particle and chosen without a branch (the same
 /// operations in the same order, so the same bits, NaN results aside: Rust does not fix a
 /// NaN's sign or payload, and the compiler may swap the operands of an addition), so that
-/// with one type the loop runs in vector registers. `per_type(kind)` gives `(thermalCapacity, roastHeat, roastTemp)`. A
-/// particle outside the group keeps its values and adds `-0.0` to the sums, which leaves
-/// any sum as it is (IEEE `x + -0.0 = x`), as skipping it does.
+/// with one type the loop runs in vector registers. `per_type(kind)` gives
+/// `(thermalCapacity, roastHeat, roastTemp)`. A particle outside the group keeps its values
+/// and adds `-0.0` to the sums, which leaves any sum as it is (IEEE `x + -0.0 = x`), as
+/// skipping it does.
 #[inline(always)]
 fn endothermic_block(
     b: Block<'_>,
