@@ -37,11 +37,12 @@
 //! in a VM one core often runs slower than the other, by up to a third, for
 //! tens to hundreds of milliseconds at a time: looking every 64 passes left
 //! the threads 60-110 us apart at the end of an 800 us pass on the 10 648
-//! particle bed, every 8 passes 30-50 us; a rebuilt partition costs about
-//! 40 us). The cuts change
-//! which thread adds which particle's contributions, never their order, so
-//! the results stay the same to the bit; the partition is rebuilt when the
-//! list is or when the cuts move.
+//! particle bed, every 8 passes 30-50 us). A new cut costs about 20 us on
+//! that bed and 60 us on the 95 832 particle one: only the pairs near the
+//! cuts are looked at for cross pairs ([`Reach`]; looking at every pair took
+//! 40 us and 0.6 ms). The cuts change which thread adds which particle's
+//! contributions, never their order, so the results stay the same to the
+//! bit; the partition is rebuilt when the list is or when the cuts move.
 
 use super::accumulate::Accumulator;
 use super::kernel::{self, Block, Kernel};
@@ -81,6 +82,16 @@ pub(super) struct Partition {
     busy: Vec<AtomicU64>,
     /// Passes since the last look.
     passes: u32,
+    /// Where the cross pairs of a list can lie, and the list it was made for (neighbor
+    /// builds, pairs, particles).
+    reach: Reach,
+    reach_stamp: Option<(u64, usize, usize)>,
+    /// The list positions looked through for cross pairs at the last cut (kept for its
+    /// allocation).
+    windows: Vec<std::ops::Range<usize>>,
+    /// Tests: every pair looked at, as before [`Reach`].
+    #[cfg(test)]
+    pub full_scan: bool,
     /// Tests: a thread that copies its cross pairs' history late, and by how much (the
     /// others then wait for it before they write theirs).
     #[cfg(test)]
@@ -136,11 +147,50 @@ impl Partition {
             c.clear();
         }
         self.first_cross.clear();
-        for t in 0..threads {
+        self.first_cross.extend_from_slice(&self.segments[1..]);
+        if self.reach_stamp != Some((builds, n, nparticles)) {
+            self.reach = Reach::of(pairs, nparticles);
+            self.reach_stamp = Some((builds, n, nparticles));
+        }
+        #[cfg(test)]
+        let full_scan = self.full_scan;
+        #[cfg(not(test))]
+        let full_scan = false;
+        let mut windows = std::mem::take(&mut self.windows);
+        if full_scan {
+            windows.clear();
+            windows.push(0..n);
+        } else {
+            self.reach.windows(pairs, &self.bounds, &mut windows);
+        }
+        let reach = std::mem::take(&mut self.reach);
+        let long = if full_scan { &[][..] } else { &reach.long[..] };
+        let mut long = long.iter().map(|&k| k as usize).peekable();
+        for w in &windows {
+            while let Some(k) = long.next_if(|&k| k < w.start) {
+                self.scan(pairs, k..k + 1);
+            }
+            self.scan(pairs, w.clone());
+            while long.next_if(|&k| k < w.end).is_some() {}
+        }
+        for k in long {
+            self.scan(pairs, k..k + 1);
+        }
+        self.reach = reach;
+        self.windows = windows;
+    }
+
+    /// Put the pairs at list positions `r` whose second particle lies outside their first
+    /// particle's range into the cross-pair lists of the second particle's range (called
+    /// in list order).
+    fn scan(&mut self, pairs: &[[u32; 2]], r: std::ops::Range<usize>) {
+        let mut k = r.start;
+        while k < r.end {
+            let t = self.segments.partition_point(|&s| s <= k) - 1;
+            let end = r.end.min(self.segments[t + 1]);
             let (lo, hi) = (self.bounds[t], self.bounds[t + 1]);
-            self.first_cross.push(self.segments[t + 1]);
-            for k in self.segments[t]..self.segments[t + 1] {
-                let j = pairs[k][1] as usize;
+            for (k, pair) in (k..end).zip(&pairs[k..end]) {
+                let j = pair[1] as usize;
                 if j >= lo && j < hi {
                     continue;
                 }
@@ -151,9 +201,10 @@ impl Partition {
                 } else {
                     &mut self.after[owner]
                 };
-                list.pairs.push(pairs[k]);
+                list.pairs.push(*pair);
                 list.pos.push(k);
             }
+            k = end;
         }
     }
 
@@ -332,6 +383,82 @@ pub(super) fn run(
     Duration::from_nanos(spent.into_inner())
 }
 
+/// Where a list's cross pairs can lie, whatever the cuts: most pairs join particles a
+/// short way apart in index (the spatial sort puts a particle's neighbours within about
+/// two slabs of it), so only the pairs whose first particle lies within that distance
+/// of a cut can cross it, and the few others (ghosts, which follow the owned particles,
+/// and particles far apart in index) are listed.
+///
+/// With it a new cut costs the pairs near the cuts, not the whole list: on the 95 832
+/// particle bed (405 827 pairs, `width` 2 351) about 20 000 pairs, 60 us instead of
+/// 0.6 ms (a twelfth of a two-thread pass); on the 10 648 particle bed (44 635 pairs,
+/// `width` 807) about 7 000, 20 us instead of 40.
+#[derive(Default)]
+struct Reach {
+    /// The largest index distance `|j - i|` of a pair not in `long`.
+    width: usize,
+    /// The list positions of the pairs whose particles lie more than an
+    /// [`Reach::LONG`]th of the particles apart in index, in list order.
+    long: Vec<u32>,
+    /// Look at every pair: more than a [`Reach::MAX_LONG`]th of the list is long (a list
+    /// in no spatial order), too many to list.
+    everything: bool,
+}
+
+impl Reach {
+    /// A pair is long when its particles lie more than this fraction (its inverse) of
+    /// the particles apart in index.
+    const LONG: usize = 8;
+    /// At most this fraction (its inverse) of the list is listed as long (4 bytes a
+    /// pair).
+    const MAX_LONG: usize = 16;
+
+    /// The reach of `pairs` (a list over `nparticles` particles, ghosts included).
+    fn of(pairs: &[[u32; 2]], nparticles: usize) -> Self {
+        let limit = nparticles / Self::LONG;
+        let mut reach = Reach::default();
+        for (k, p) in pairs.iter().enumerate() {
+            let d = (p[0] as usize).abs_diff(p[1] as usize);
+            if d <= limit {
+                reach.width = reach.width.max(d);
+            } else if reach.long.len() < pairs.len() / Self::MAX_LONG {
+                reach.long.push(k as u32);
+            } else {
+                return Reach {
+                    everything: true,
+                    ..Reach::default()
+                };
+            }
+        }
+        reach
+    }
+
+    /// The list positions to look through for the cross pairs of the particle ranges
+    /// cut at `bounds` (`T + 1` values from 0), besides the long pairs: for each cut
+    /// `b`, the pairs whose first particle lies within [`Reach::width`] of it (a shorter
+    /// pair whose particles lie on either side of `b` is one of them), merged where they
+    /// overlap, in list order.
+    fn windows(&self, pairs: &[[u32; 2]], bounds: &[usize], out: &mut Vec<std::ops::Range<usize>>) {
+        out.clear();
+        if self.everything {
+            out.push(0..pairs.len());
+            return;
+        }
+        let cuts = &bounds[1..bounds.len() - 1];
+        for &b in cuts {
+            let lo = b.saturating_sub(self.width);
+            let hi = b.saturating_add(self.width);
+            let start = pairs.partition_point(|p| (p[0] as usize) < lo);
+            let end = pairs.partition_point(|p| (p[0] as usize) <= hi);
+            match out.last_mut() {
+                Some(last) if start <= last.end => last.end = last.end.max(end),
+                _ if start < end => out.push(start..end),
+                _ => {}
+            }
+        }
+    }
+}
+
 /// Cross pairs one thread evaluates for the second particles in its range: the pairs
 /// in list order, their list positions, and a copy of their history.
 #[derive(Default)]
@@ -402,4 +529,96 @@ struct Task<'a, 'b, 'c> {
     after: &'b mut CrossPairs,
     /// The fixes' work on the range once the pass's is done.
     then: Option<&'b mut RangeTask<'c>>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A list sorted by first particle over `n` particles: each particle's pairs mostly
+    /// reach a few dozen indices either way, some reach far (as ghosts and particles far
+    /// apart in index do), some none.
+    fn random_list(n: usize, far: f64, seed: u64) -> Vec<[u32; 2]> {
+        let mut state = seed;
+        let mut rnd = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut pairs = Vec::new();
+        for i in 0..n {
+            let mut js: Vec<u32> = (0..(rnd() * 7.0) as usize)
+                .map(|_| {
+                    let j = if rnd() < far {
+                        rnd() * n as f64
+                    } else {
+                        i as f64 + 60.0 * (rnd() - 0.5)
+                    };
+                    (j.max(0.0) as usize).min(n - 1) as u32
+                })
+                .filter(|&j| j as usize != i)
+                .collect();
+            js.sort_unstable();
+            js.dedup();
+            pairs.extend(js.into_iter().map(|j| [i as u32, j]));
+        }
+        pairs
+    }
+
+    /// The cross-pair lists and first cross pairs of a partition.
+    type Made = (Vec<usize>, Vec<Vec<usize>>, Vec<Vec<usize>>, Vec<usize>);
+
+    fn made(pairs: &[[u32; 2]], n: usize, shares: &[f64], full_scan: bool) -> Made {
+        let mut part = Partition {
+            full_scan,
+            ..Partition::default()
+        };
+        part.set_shares(shares);
+        part.update(1, pairs, n, shares.len(), &Workers::new(1));
+        let pos = |c: &[CrossPairs]| c.iter().map(|c| c.pos.clone()).collect();
+        for c in part.before.iter().chain(&part.after) {
+            let want: Vec<[u32; 2]> = c.pos.iter().map(|&k| pairs[k]).collect();
+            assert_eq!(c.pairs, want, "a cross pair listed with another's position");
+        }
+        (
+            part.bounds.clone(),
+            pos(&part.before),
+            pos(&part.after),
+            part.first_cross.clone(),
+        )
+    }
+
+    #[test]
+    fn the_pairs_near_the_cuts_hold_every_cross_pair() {
+        // the cross pairs found by looking near the cuts (and at the long pairs) are those
+        // a look at every pair finds, in the same order, for any cuts and thread count
+        let n = 3000;
+        for (seed, far) in [(1, 0.0), (2, 0.002), (3, 0.03), (4, 0.5)] {
+            let pairs = random_list(n, far, seed);
+            for shares in [
+                vec![0.5, 0.5],
+                vec![0.07, 0.93],
+                vec![0.95, 0.05],
+                vec![0.3, 0.31, 0.39],
+                vec![0.2, 0.01, 0.01, 0.78],
+            ] {
+                let want = made(&pairs, n, &shares, true);
+                let got = made(&pairs, n, &shares, false);
+                assert_eq!(got, want, "far {far}, shares {shares:?}");
+                let crossing: usize = want.1.iter().chain(&want.2).map(Vec::len).sum();
+                assert!(
+                    crossing > 10,
+                    "far {far}, shares {shares:?}: no cross pairs"
+                );
+            }
+        }
+        // the long pairs are listed, or, when they are many, every pair is looked at
+        let reach = |far, seed| Reach::of(&random_list(n, far, seed), n);
+        let few = reach(0.002, 2);
+        assert!(!few.everything && !few.long.is_empty() && few.width <= n / Reach::LONG);
+        assert!(reach(0.5, 4).everything);
+        let near = reach(0.0, 1);
+        assert!(near.long.is_empty() && near.width <= 31);
+    }
 }
