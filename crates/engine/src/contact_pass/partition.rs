@@ -82,14 +82,16 @@ pub(super) struct Partition {
     busy: Vec<AtomicU64>,
     /// Passes since the last look.
     passes: u32,
-    /// Where the cross pairs of a list can lie, and the list it was made for (neighbor
-    /// builds, pairs, particles).
+    /// The list the cuts were last made for (neighbor builds, pairs, particles).
+    list_stamp: Option<(u64, usize, usize)>,
+    /// Where the cross pairs of a list can lie, measured when a cut of the list first
+    /// moves, and the list it was measured for.
     reach: Reach,
     reach_stamp: Option<(u64, usize, usize)>,
     /// The list positions looked through for cross pairs at the last cut (kept for its
     /// allocation).
     windows: Vec<std::ops::Range<usize>>,
-    /// Tests: every pair looked at, as before [`Reach`].
+    /// Tests: every pair looked at, also when a cut moves (as before [`Reach`]).
     #[cfg(test)]
     pub full_scan: bool,
     /// Tests: a thread that copies its cross pairs' history late, and by how much (the
@@ -148,15 +150,25 @@ impl Partition {
         }
         self.first_cross.clear();
         self.first_cross.extend_from_slice(&self.segments[1..]);
-        if self.reach_stamp != Some((builds, n, nparticles)) {
+        let mut windows = std::mem::take(&mut self.windows);
+        let list = (builds, n, nparticles);
+        if self.list_stamp != Some(list) {
+            // a new list: every pair is looked at (most lists of a flowing bed are never
+            // cut again, so their reach is not measured yet)
+            self.list_stamp = Some(list);
+            self.reach = Reach::default();
+            self.scan(pairs, 0..n);
+            self.windows = windows;
+            return;
+        }
+        if self.reach_stamp != Some(list) {
             self.reach = Reach::of(pairs, nparticles);
-            self.reach_stamp = Some((builds, n, nparticles));
+            self.reach_stamp = Some(list);
         }
         #[cfg(test)]
         let full_scan = self.full_scan;
         #[cfg(not(test))]
         let full_scan = false;
-        let mut windows = std::mem::take(&mut self.windows);
         if full_scan {
             windows.clear();
             windows.push(0..n);
@@ -392,8 +404,12 @@ pub(super) fn run(
 /// With it a new cut costs the pairs near the cuts, not the whole list: on the 95 832
 /// particle bed (405 827 pairs, `width` 2 351) about 20 000 pairs, 60 us instead of
 /// 0.6 ms (a twelfth of a two-thread pass); on the 10 648 particle bed (44 635 pairs,
-/// `width` 807) about 7 000, 20 us instead of 40.
-#[derive(Default)]
+/// `width` 807) about 7 000, 20 us instead of 40. A list's first cuts still look at every
+/// pair, and its reach is measured (one more look at every pair) only when a cut moves:
+/// a flowing bed's list is rebuilt every few dozen passes, mostly before its cuts move
+/// (the partition's time over 1 000 steps of rebuild10k 8.7-9.4 ms against 12.6-13.2 ms
+/// when every cut looked at every pair; 3.1 against 13.7 ms over 300 steps of bed3x3).
+#[derive(Default, Debug, PartialEq)]
 struct Reach {
     /// The largest index distance `|j - i|` of a pair not in `long`.
     width: usize,
@@ -415,13 +431,14 @@ impl Reach {
 
     /// The reach of `pairs` (a list over `nparticles` particles, ghosts included).
     fn of(pairs: &[[u32; 2]], nparticles: usize) -> Self {
-        let limit = nparticles / Self::LONG;
+        let limit = u32::try_from(nparticles / Self::LONG).unwrap_or(u32::MAX);
+        let most = pairs.len() / Self::MAX_LONG;
         let mut reach = Reach::default();
-        for (k, p) in pairs.iter().enumerate() {
-            let d = (p[0] as usize).abs_diff(p[1] as usize);
+        for (k, pair) in pairs.iter().enumerate() {
+            let d = pair[0].abs_diff(pair[1]);
             if d <= limit {
-                reach.width = reach.width.max(d);
-            } else if reach.long.len() < pairs.len() / Self::MAX_LONG {
+                reach.width = reach.width.max(d as usize);
+            } else if reach.long.len() < most {
                 reach.long.push(k as u32);
             } else {
                 return Reach {
@@ -574,8 +591,14 @@ mod tests {
             full_scan,
             ..Partition::default()
         };
+        // the list's first cut looks at every pair (and measures the reach); a cut moved
+        // later looks near the cuts
+        let workers = Workers::new(1);
+        let first: Vec<f64> = shares.iter().map(|_| 1.0 / shares.len() as f64).collect();
+        part.set_shares(&first);
+        part.update(1, pairs, n, shares.len(), &workers);
         part.set_shares(shares);
-        part.update(1, pairs, n, shares.len(), &Workers::new(1));
+        part.update(1, pairs, n, shares.len(), &workers);
         let pos = |c: &[CrossPairs]| c.iter().map(|c| c.pos.clone()).collect();
         for c in part.before.iter().chain(&part.after) {
             let want: Vec<[u32; 2]> = c.pos.iter().map(|&k| pairs[k]).collect();
