@@ -450,4 +450,4 @@ fn compute_with(
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -52,7 +52,11 @@ fn packing(n_side: usize, seed: u64) -> String {
 
 /// Write [`packing`]`(n_side, seed)` into a fresh temporary folder named after `tag`:
 /// the folder (for the caller to remove) and the data file.
-fn packing_file(tag: &str, n_side: usize, seed: u64) -> (std::path::PathBuf, std::path::PathBuf) {
+pub(crate) fn packing_file(
+    tag: &str,
+    n_side: usize,
+    seed: u64,
+) -> (std::path::PathBuf, std::path::PathBuf) {
     let dir = std::env::temp_dir().join(format!("granroast-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let data = dir.join("data.pack");
@@ -61,7 +65,7 @@ fn packing_file(tag: &str, n_side: usize, seed: u64) -> (std::path::PathBuf, std
 }
 
 /// Set up the packing with `model` and heat keywords `heat` on `threads` threads.
-fn setup(data: &std::path::Path, model: &str, heat: &str, threads: usize) -> Simulation {
+pub(crate) fn setup(data: &std::path::Path, model: &str, heat: &str, threads: usize) -> Simulation {
     let mut sim = Simulation::new(threads, Log::capture());
     let script = format!(
         "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
@@ -309,7 +313,7 @@ fn batched_walls_equal_the_scalar_walls_to_the_bit() {
 /// columns are shared by a call of several walls), a shearing one, one without history;
 /// the zplane's near particles all lie in the first thread's range (z is the sort's
 /// slowest axis).
-const FOUR_WALLS: [&str; 4] = [
+pub(crate) const FOUR_WALLS: [&str; 4] = [
     "fix wz all wall/gran model hertz tangential history primitive type 1 \
      zplane 0.006 temperature 400",
     "fix wx all wall/gran model hertz tangential history primitive type 2 \

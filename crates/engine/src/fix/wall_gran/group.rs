@@ -121,11 +121,8 @@ impl<'w> WallCall<'w> {
         if walls.is_empty() {
             return None;
         }
-        let skin = w.neighbor.settings.skin;
         let builds = w.neighbor.builds;
-        for x in walls.iter_mut() {
-            x.update_near(&w.particles, skin, builds);
-        }
+        super::near::update(&mut walls, w, builds);
         let cond = w.conduction.as_ref().filter(|c| c.enabled);
         let heat = cond.filter(|_| walls.iter().any(|x| x.temperature.is_some()));
         let sum_conductance = heat.is_some_and(|c| c.stability.due(builds));

@@ -15,6 +15,7 @@
 //! fix (see `fix heat/gran`).
 
 mod group;
+mod near;
 
 use super::{Fix, FixHeader, Hooks};
 use crate::contact::{ContactModel, PrimitiveWall, WallContact};
@@ -255,21 +256,6 @@ fn batched_walls() -> bool {
 const NEAR_PREFETCH: usize = 8;
 
 impl WallGran {
-    /// Make the list of near particles at a neighbor build (`builds`: the build count).
-    fn update_near(&mut self, p: &crate::particles::Particles, skin: f64, builds: u64) {
-        if self.near_build == Some(builds) {
-            return;
-        }
-        let g = self.header.group;
-        self.near.clear();
-        for i in 0..p.nlocal {
-            if p.mask[i] & g != 0 && self.wall.near(p.x[i], p.radius[i], skin) {
-                self.near.push(i as u32);
-            }
-        }
-        self.near_build = Some(builds);
-    }
-
     /// The number of particles near the wall (for tests).
     #[cfg(test)]
     pub(crate) fn near_count(&self) -> usize {
