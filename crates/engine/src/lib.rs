@@ -52,5 +52,8 @@ pub mod simulation;
 pub mod timing;
 pub mod world;
 
+#[cfg(test)]
+mod test_rng;
+
 pub use error::{InputError, Result};
 pub use simulation::Simulation;

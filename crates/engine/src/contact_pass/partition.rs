@@ -556,13 +556,8 @@ mod tests {
     /// reach a few dozen indices either way, some reach far (as ghosts and particles far
     /// apart in index do), some none.
     fn random_list(n: usize, far: f64, seed: u64) -> Vec<[u32; 2]> {
-        let mut state = seed;
-        let mut rnd = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut lcg = crate::test_rng::Lcg::new(seed);
+        let mut rnd = move || lcg.uniform();
         let mut pairs = Vec::new();
         for i in 0..n {
             let mut js: Vec<u32> = (0..(rnd() * 7.0) as usize)

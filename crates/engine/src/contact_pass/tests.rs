@@ -11,13 +11,8 @@ use crate::Simulation;
 /// A jittered lattice of overlapping spheres of two types with random
 /// velocities and spins (deterministic), as a LAMMPS data file.
 fn packing(n_side: usize, seed: u64) -> String {
-    let mut state = seed;
-    let mut rnd = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut lcg = crate::test_rng::Lcg::new(seed);
+    let mut rnd = move || lcg.uniform();
     let spacing = 0.0095;
     let l = spacing * (n_side as f64 + 1.0);
     let mut atoms = String::new();

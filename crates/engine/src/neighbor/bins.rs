@@ -169,13 +169,8 @@ mod tests {
     fn the_stencil_runs_hold_every_particle_within_one_width_once() {
         // a box of 5 x 4 x 3 unit cells (the third axis the fastest), particles spread at
         // random
-        let mut rng_state = 12345u64;
-        let mut uniform = move |hi: f64| {
-            rng_state = rng_state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            hi * ((rng_state >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut lcg = crate::test_rng::Lcg::new(12345);
+        let mut uniform = move |hi: f64| hi * lcg.uniform();
         let mut p = Particles::default();
         for k in 0..400 {
             let at = [uniform(5.0), uniform(4.0), uniform(3.0)];

@@ -204,13 +204,8 @@ mod tests {
     #[test]
     fn reorder_gives_what_permute_gives() {
         let n = 300;
-        let mut state = 99u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) as usize
-        };
+        let mut lcg = crate::test_rng::Lcg::new(99);
+        let mut next = move || (lcg.next_u64() >> 33) as usize;
         // the identity, a few swaps (as a rebuild sees), a rotation, a shuffle
         let mut orders: Vec<Vec<usize>> = vec![(0..n).collect()];
         let mut few: Vec<usize> = (0..n).collect();
