@@ -64,7 +64,10 @@ struct Search<'a> {
 /// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
 /// `old` carried over; about `expected` pairs are expected (the old list's count: the
 /// threads' lists are made that large at once, not grown by doubling). Returns the new
-/// list, `hist_len` history values per pair.
+/// list, `hist_len` history values per pair, written into the blocks of `spare` (a list
+/// no longer needed, its values overwritten: no block is allocated or freed, and no
+/// page first touched, when it is as long).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn find_pairs(
     p: &Particles,
     bins: &Bins,
@@ -72,6 +75,7 @@ pub(super) fn find_pairs(
     old: Option<&OldPairs<'_>>,
     hist_len: usize,
     expected: usize,
+    spare: PairList,
     workers: &Workers,
 ) -> PairList {
     let binned: Vec<([f64; 3], f64, i64)> = bins
@@ -126,7 +130,7 @@ pub(super) fn find_pairs(
     // particles (from every share, in share order) and sorts each particle's few
     let cuts: Bounds = (0..=threads).map(|t| t * owned / threads).collect();
     let bounds: Bounds = cuts.iter().map(|&i| start[i]).collect();
-    let mut pairs = vec![[0u32, 0]; total];
+    let mut pairs = reuse(spare.pairs, total);
     {
         let mut found: PerThread<&[[u32; 2]]> = PerThread::new();
         let mut next: PerThread<PerThread<&mut [usize]>> =
@@ -160,14 +164,15 @@ pub(super) fn find_pairs(
     drop(shares);
     // 3. the IDs and the history, made once at their size: each thread fills its part in
     // place
-    let mut ids = vec![[0, 0]; total];
-    let mut history = vec![0.0; total * hist_len];
+    let mut ids = reuse(spare.ids, total);
+    let mut history = reuse(spare.history, total * hist_len);
     let places = bounds
         .windows(2)
         .map(|b| &pairs[b[0]..b[1]])
         .zip(split_at_bounds(&mut ids, 1, &bounds))
         .zip(split_at_bounds(&mut history, hist_len, &bounds));
     workers.run(places, |((pairs, ids), history)| {
+        history.fill(0.0);
         for (id, pr) in ids.iter_mut().zip(pairs) {
             *id = [p.tag[pr[0] as usize], p.tag[pr[1] as usize]];
         }
@@ -181,6 +186,17 @@ pub(super) fn find_pairs(
         hist_len,
         ids,
     }
+}
+
+/// `v` made `len` long, its values left as they are (the caller overwrites every one):
+/// cut to `len`, or grown with default values.
+fn reuse<T: Copy + Default>(mut v: Vec<T>, len: usize) -> Vec<T> {
+    if v.len() >= len {
+        v.truncate(len);
+    } else {
+        v.resize(len, T::default());
+    }
+    v
 }
 
 impl Search<'_> {

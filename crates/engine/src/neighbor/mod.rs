@@ -80,6 +80,9 @@ pub struct Neighbor {
     /// too far.
     checked: Option<(i64, bool)>,
     bins: bins::Bins,
+    /// The list before the current one, kept for its blocks: the next build writes its
+    /// pairs, IDs and history there (see [`build::find_pairs`]).
+    spare: PairList,
 }
 
 /// What a sweep that moves the particles needs to do the displacement check of
@@ -203,15 +206,18 @@ impl Neighbor {
     pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize, workers: &Workers) {
         self.bins.setup(p, self.cutoff(p));
         let old = history::OldPairs::index(&self.list, hist_len);
-        self.list = build::find_pairs(
+        let new = build::find_pairs(
             p,
             &self.bins,
             self.settings.skin,
             old.as_ref(),
             hist_len,
             self.list.pairs.len(),
+            std::mem::take(&mut self.spare),
             workers,
         );
+        drop(old);
+        self.spare = std::mem::replace(&mut self.list, new);
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&p.x[..p.nlocal]);
         self.last_build = step;
