@@ -157,6 +157,7 @@ impl Partition {
             // cut again, so their reach is not measured yet)
             self.list_stamp = Some(list);
             self.reach = Reach::default();
+            self.reach_stamp = None;
             self.scan(pairs, 0..n);
             self.windows = windows;
             return;
@@ -552,22 +553,31 @@ struct Task<'a, 'b, 'c> {
 mod tests {
     use super::*;
 
-    /// A list sorted by first particle over `n` particles: each particle's pairs mostly
-    /// reach a few dozen indices either way, some reach far (as ghosts and particles far
-    /// apart in index do), some none.
-    fn random_list(n: usize, far: f64, seed: u64) -> Vec<[u32; 2]> {
+    /// A list sorted by first particle over `nlocal` owned particles and `nparticles` in
+    /// all (the others ghosts): each particle's pairs mostly reach a few dozen indices
+    /// either way, a share `far` anywhere, a share `ghost` a ghost, some none.
+    fn random_list(
+        nlocal: usize,
+        nparticles: usize,
+        far: f64,
+        ghost: f64,
+        seed: u64,
+    ) -> Vec<[u32; 2]> {
         let mut lcg = crate::test_rng::Lcg::new(seed);
         let mut rnd = move || lcg.uniform();
         let mut pairs = Vec::new();
-        for i in 0..n {
-            let mut js: Vec<u32> = (0..(rnd() * 7.0) as usize)
+        for i in 0..nlocal {
+            let mut js: Vec<u32> = (0..(rnd() * 8.0) as usize)
                 .map(|_| {
-                    let j = if rnd() < far {
-                        rnd() * n as f64
+                    let u = rnd();
+                    let j = if u < ghost && nparticles > nlocal {
+                        nlocal as f64 + rnd() * (nparticles - nlocal) as f64
+                    } else if u < ghost + far {
+                        rnd() * nparticles as f64
                     } else {
                         i as f64 + 60.0 * (rnd() - 0.5)
                     };
-                    (j.max(0.0) as usize).min(n - 1) as u32
+                    (j.max(0.0) as usize).min(nparticles - 1) as u32
                 })
                 .filter(|&j| j as usize != i)
                 .collect();
@@ -581,19 +591,24 @@ mod tests {
     /// The cross-pair lists and first cross pairs of a partition.
     type Made = (Vec<usize>, Vec<Vec<usize>>, Vec<Vec<usize>>, Vec<usize>);
 
-    fn made(pairs: &[[u32; 2]], n: usize, shares: &[f64], full_scan: bool) -> Made {
+    /// The partition's lists after each cut of `seq` in turn (the first cut of a list looks
+    /// at every pair, a cut moved later near the cuts unless `full_scan`).
+    fn made(pairs: &[[u32; 2]], n: usize, seq: &[Vec<f64>], full_scan: bool) -> Vec<Made> {
         let mut part = Partition {
             full_scan,
             ..Partition::default()
         };
-        // the list's first cut looks at every pair (and measures the reach); a cut moved
-        // later looks near the cuts
         let workers = Workers::new(1);
-        let first: Vec<f64> = shares.iter().map(|_| 1.0 / shares.len() as f64).collect();
-        part.set_shares(&first);
-        part.update(1, pairs, n, shares.len(), &workers);
-        part.set_shares(shares);
-        part.update(1, pairs, n, shares.len(), &workers);
+        seq.iter()
+            .map(|shares| {
+                part.set_shares(shares);
+                part.update(1, pairs, n, shares.len(), &workers);
+                lists(&part, pairs)
+            })
+            .collect()
+    }
+
+    fn lists(part: &Partition, pairs: &[[u32; 2]]) -> Made {
         let pos = |c: &[CrossPairs]| c.iter().map(|c| c.pos.clone()).collect();
         for c in part.before.iter().chain(&part.after) {
             let want: Vec<[u32; 2]> = c.pos.iter().map(|&k| pairs[k]).collect();
@@ -610,33 +625,117 @@ mod tests {
     #[test]
     fn the_pairs_near_the_cuts_hold_every_cross_pair() {
         // the cross pairs found by looking near the cuts (and at the long pairs) are those
-        // a look at every pair finds, in the same order, for any cuts and thread count
-        let n = 3000;
-        for (seed, far) in [(1, 0.0), (2, 0.002), (3, 0.03), (4, 0.5)] {
-            let pairs = random_list(n, far, seed);
-            for shares in [
-                vec![0.5, 0.5],
-                vec![0.07, 0.93],
-                vec![0.95, 0.05],
-                vec![0.3, 0.31, 0.39],
-                vec![0.2, 0.01, 0.01, 0.78],
+        // a look at every pair finds, in the same order, for any cuts and thread count:
+        // lists with ghosts, far pairs or only long ones, tiny ones, cuts at the ends and
+        // empty ranges, each list cut several times
+        let shares: Vec<Vec<f64>> = vec![
+            vec![0.07, 0.93],
+            vec![0.95, 0.05],
+            vec![0.0, 1.0],
+            vec![1.0, 0.0],
+            vec![0.3, 0.31, 0.39],
+            vec![0.0, 0.0, 1.0],
+            vec![0.99, 0.005, 0.005],
+            vec![0.2, 0.01, 0.01, 0.78],
+            vec![0.5, 0.0, 0.0, 0.5],
+            vec![0.2; 5],
+        ];
+        let mut crossing = 0;
+        for (nlocal, n) in [
+            (3000, 3000),
+            (2000, 2600),
+            (2000, 6000),
+            (40, 40),
+            (5, 9),
+            (1, 3),
+        ] {
+            for (seed, far, ghost) in [
+                (1, 0.0, 0.0),
+                (2, 0.002, 0.02),
+                (3, 0.03, 0.0),
+                (4, 0.0, 0.3),
+                (5, 0.5, 0.0),
+                (6, 0.0, 1.0),
             ] {
-                let want = made(&pairs, n, &shares, true);
-                let got = made(&pairs, n, &shares, false);
-                assert_eq!(got, want, "far {far}, shares {shares:?}");
-                let crossing: usize = want.1.iter().chain(&want.2).map(Vec::len).sum();
-                assert!(
-                    crossing > 10,
-                    "far {far}, shares {shares:?}: no cross pairs"
+                let pairs = random_list(nlocal, n, far, ghost, seed);
+                for threads in 2..=5 {
+                    let even = vec![1.0 / threads as f64; threads];
+                    let mut seq = vec![even.clone()];
+                    seq.extend(shares.iter().filter(|s| s.len() == threads).cloned());
+                    seq.push(even);
+                    let want = made(&pairs, n, &seq, true);
+                    let got = made(&pairs, n, &seq, false);
+                    assert_eq!(
+                        got, want,
+                        "{nlocal} / {n} particles, seed {seed}, {threads} threads"
+                    );
+                    crossing += want
+                        .iter()
+                        .flat_map(|m| m.1.iter().chain(&m.2))
+                        .map(Vec::len)
+                        .sum::<usize>();
+                }
+            }
+        }
+        assert!(crossing > 10_000, "{crossing} cross pairs");
+        // the long pairs are listed, or, when they are many, every pair is looked at
+        let n = 3000;
+        let reach = |far, seed| Reach::of(&random_list(n, n, far, 0.0, seed), n);
+        let few = reach(0.002, 2);
+        assert!(!few.everything && !few.long.is_empty() && few.width <= n / Reach::LONG);
+        assert!(reach(0.5, 5).everything);
+        let near = reach(0.0, 1);
+        assert!(near.long.is_empty() && near.width <= 31);
+    }
+
+    #[test]
+    fn a_cut_at_either_end_of_a_pair_finds_it_in_the_windows() {
+        // every short pair lies in the window of any cut between its particles, the
+        // cuts just past its lower particle and at its upper one included
+        for (nlocal, n, seed) in [(3000, 3000, 7), (2000, 2600, 8)] {
+            let pairs = random_list(nlocal, n, 0.002, 0.02, seed);
+            let reach = Reach::of(&pairs, n);
+            let mut windows = Vec::new();
+            for (k, p) in pairs.iter().enumerate() {
+                let (lo, hi) = (p[0].min(p[1]) as usize, p[0].max(p[1]) as usize);
+                if hi - lo > reach.width {
+                    continue;
+                }
+                for b in [lo + 1, hi] {
+                    reach.windows(&pairs, &[0, b, n], &mut windows);
+                    assert!(
+                        windows.iter().any(|w| w.contains(&k)),
+                        "pair {k} {p:?}, cut at {b}, width {}: windows {windows:?}",
+                        reach.width
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_list_cut_again_after_another_list_measures_its_reach_again() {
+        // list A's cut moves (its reach measured), list B comes and goes, A is cut again
+        let workers = Workers::new(1);
+        let a = random_list(2000, 2000, 0.003, 0.0, 2);
+        let b = random_list(2000, 2001, 0.003, 0.0, 3);
+        let mut part = Partition::default();
+        let mut full = Partition {
+            full_scan: true,
+            ..Partition::default()
+        };
+        for (pairs, n, cuts) in [(&a, 2000, 2), (&b, 2001, 1), (&a, 2000, 2)] {
+            for s in [[0.5, 0.5], [0.3, 0.7]].into_iter().take(cuts) {
+                part.set_shares(&s);
+                part.update(1, pairs, n, 2, &workers);
+                full.set_shares(&s);
+                full.update(1, pairs, n, 2, &workers);
+                assert_eq!(
+                    lists(&part, pairs),
+                    lists(&full, pairs),
+                    "{n} particles, shares {s:?}"
                 );
             }
         }
-        // the long pairs are listed, or, when they are many, every pair is looked at
-        let reach = |far, seed| Reach::of(&random_list(n, far, seed), n);
-        let few = reach(0.002, 2);
-        assert!(!few.everything && !few.long.is_empty() && few.width <= n / Reach::LONG);
-        assert!(reach(0.5, 4).everything);
-        let near = reach(0.0, 1);
-        assert!(near.long.is_empty() && near.width <= 31);
     }
 }

@@ -212,3 +212,69 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
         }
     }
 }
+
+#[test]
+fn builds_one_after_another_reuse_the_blocks_without_their_old_values() {
+    // each build writes into the blocks of the list before the old one: a list that
+    // shrinks, grows, loses its history and gets it back keeps no value of an older list
+    // (the pairs and IDs are those of a direct search, the history carried or zero)
+    let workers = Workers::new(2);
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut nb = neighbor();
+    let steps = [
+        (400, 3),
+        (150, 3),
+        (500, 3),
+        (300, 0),
+        (500, 3),
+        (450, 3),
+        (80, 3),
+    ];
+    for (step, &(n, hist_len)) in steps.iter().enumerate() {
+        // the old list's history, non-zero everywhere, as a run leaves it
+        let old_len = nb.list.hist_len;
+        let mut by_ids = HashMap::new();
+        for k in 0..nb.list.pairs.len() {
+            let h: Vec<f64> = (0..old_len).map(|_| rng.random_range(1.0..2.0)).collect();
+            nb.list.history[old_len * k..old_len * (k + 1)].copy_from_slice(&h);
+            by_ids.insert(nb.list.ids[k], h);
+        }
+        let p = spheres(&mut rng, n, IDS);
+        nb.build(step as i64, &p, hist_len, &workers);
+        let want = direct_search(&p);
+        assert_eq!(nb.list.pairs, want, "build {step}");
+        let ids: Vec<[i64; 2]> = want
+            .iter()
+            .map(|pr| [p.tag[pr[0] as usize], p.tag[pr[1] as usize]])
+            .collect();
+        assert_eq!(nb.list.ids, ids, "build {step}");
+        assert_eq!(nb.list.history.len(), hist_len * want.len());
+        let (mut carried, mut zero) = (0, 0);
+        for (k, pr) in want.iter().enumerate() {
+            let (a, b) = (pr[0] as usize, pr[1] as usize);
+            let radsum = p.radius[a] + p.radius[b];
+            let touching = dist2(&p, a, b) < radsum * radsum;
+            let old = by_ids
+                .get(&ids[k])
+                .filter(|_| touching && old_len == hist_len);
+            let got = &nb.list.history[hist_len * k..hist_len * (k + 1)];
+            match old {
+                Some(h) => {
+                    carried += 1;
+                    assert_eq!(got, &h[..], "build {step}, pair {k}");
+                }
+                None => {
+                    zero += 1;
+                    assert!(
+                        got.iter().all(|&v| v == 0.0),
+                        "build {step}, pair {k}: {got:?}"
+                    );
+                }
+            }
+        }
+        assert!(zero > 50, "build {step}: {zero} pairs without history");
+        if step > 0 && hist_len == 3 && old_len == 3 {
+            assert!(carried > 0, "build {step}: no history carried");
+        }
+    }
+}
