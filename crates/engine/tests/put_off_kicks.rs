@@ -17,22 +17,25 @@ fn bench_bed(neighbor: &str) -> String {
     )
 }
 
-/// The thermo rows, state and builds after `script` and two runs, with the kick put off
-/// or not.
-fn run(script: &str, threads: usize, put_off: bool) -> (Vec<String>, Vec<u64>, Vec<String>) {
+/// The thermo rows, state and builds after a script and its two runs.
+type Run = (Vec<String>, Vec<u64>, Vec<String>);
+
+/// The [`Run`] of `script`, with the kick put off or not.
+fn run(script: &str, threads: usize, put_off: bool) -> Run {
     common::run_twice(script, threads, |sim| sim.put_off_kicks = put_off)
 }
 
 /// The runs with the kick put off and not, on one and two threads, give the same thermo
 /// rows, state and neighbor builds; returns the builds of the first run.
 fn same_bits(neighbor: &str) -> Vec<String> {
-    same_bits_of(&bench_bed(neighbor), neighbor)
+    same_bits_of(&bench_bed(neighbor), neighbor).remove(0).2
 }
 
-/// [`same_bits`] for the script `script` (`what`: its settings, for the messages).
-fn same_bits_of(script: &str, what: &str) -> Vec<String> {
+/// [`same_bits`] for the script `script` (`what`: its settings, for the messages);
+/// returns the runs with the kick put off on one and on two threads.
+fn same_bits_of(script: &str, what: &str) -> Vec<Run> {
     let (script, neighbor) = (script.to_string(), what);
-    let mut first = Vec::new();
+    let mut put_off = Vec::new();
     for threads in [1, 2] {
         let (rows, bits, builds) = run(&script, threads, true);
         let (rows0, bits0, builds0) = run(&script, threads, false);
@@ -47,9 +50,9 @@ fn same_bits_of(script: &str, what: &str) -> Vec<String> {
             "the state after the runs on {threads} thread(s), {neighbor}"
         );
         assert_eq!(builds, builds0, "builds on {threads} thread(s), {neighbor}");
-        first = builds;
+        put_off.push((rows, bits, builds));
     }
-    first
+    put_off
 }
 
 /// The count `N` of the lines `Neighbor list builds = N` of the runs.
@@ -91,7 +94,7 @@ fn a_periodic_bed_with_ghosts_gives_the_same_bits() {
         .map(|l| format!("{l}\n"))
         .collect();
     assert!(script.contains("boundary p p f") && !script.contains("fix wx0"));
-    let builds = same_bits_of(&script, "periodic");
+    let builds = same_bits_of(&script, "periodic").remove(0).2;
     assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
 }
 
@@ -109,7 +112,7 @@ fn a_sphere_of_another_size_or_mass_keeps_the_pass_off_the_equal_spheres_path() 
             "{}{set}\n",
             bench_bed("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no")
         );
-        let builds = same_bits_of(&script, set);
+        let builds = same_bits_of(&script, set).remove(0).2;
         assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
     }
 }
@@ -159,17 +162,18 @@ fn roasting_same_bits(script: &str, released: f64) {
         puts_off(script),
         "heat/gran/roasting leaves the motion alone"
     );
-    let builds = same_bits_of(script, "roasting");
-    assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
-    let (rows, bits, _) = run(script, 1, true);
+    // the put-off runs on one and two threads, and one on three
+    let mut runs = same_bits_of(script, "roasting");
+    runs.push(run(script, 3, true));
+    let (rows, bits, builds) = &runs[0];
+    assert_eq!(build_counts(builds), [5, 3], "{builds:?}");
     let last: Vec<f64> = rows[rows.len() - 1]
         .split_whitespace()
         .map(|w| w.parse().expect("a number"))
         .collect();
     // roasted mass, reaction heat
     assert!(last[3] > 0.0 && last[4] * released > 0.0, "{last:?}");
-    for threads in [2, 3] {
-        let (rows_t, bits_t, _) = run(script, threads, true);
+    for (threads, (rows_t, bits_t, _)) in [2, 3].into_iter().zip(&runs[1..]) {
         assert_eq!(rows, rows_t, "thermo rows on {threads} threads");
         assert!(bits == bits_t, "the state on {threads} threads");
     }

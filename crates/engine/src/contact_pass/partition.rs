@@ -150,7 +150,6 @@ impl Partition {
         }
         self.first_cross.clear();
         self.first_cross.extend_from_slice(&self.segments[1..]);
-        let mut windows = std::mem::take(&mut self.windows);
         let list = (builds, n, nparticles);
         if self.list_stamp != Some(list) {
             // a new list: every pair is looked at (most lists of a flowing bed are never
@@ -159,7 +158,6 @@ impl Partition {
             self.reach = Reach::default();
             self.reach_stamp = None;
             self.scan(pairs, 0..n);
-            self.windows = windows;
             return;
         }
         if self.reach_stamp != Some(list) {
@@ -167,18 +165,16 @@ impl Partition {
             self.reach_stamp = Some(list);
         }
         #[cfg(test)]
-        let full_scan = self.full_scan;
-        #[cfg(not(test))]
-        let full_scan = false;
-        if full_scan {
-            windows.clear();
-            windows.push(0..n);
-        } else {
-            self.reach.windows(pairs, &self.bounds, &mut windows);
+        if self.full_scan {
+            self.reach = Reach {
+                everything: true,
+                ..Reach::default()
+            };
         }
+        let mut windows = std::mem::take(&mut self.windows);
+        self.reach.windows(pairs, &self.bounds, &mut windows);
         let reach = std::mem::take(&mut self.reach);
-        let long = if full_scan { &[][..] } else { &reach.long[..] };
-        let mut long = long.iter().map(|&k| k as usize).peekable();
+        let mut long = reach.long.iter().map(|&k| k as usize).peekable();
         for w in &windows {
             while let Some(k) = long.next_if(|&k| k < w.start) {
                 self.scan(pairs, k..k + 1);

@@ -130,7 +130,9 @@ pub(super) fn find_pairs(
     // particles (from every share, in share order) and sorts each particle's few
     let cuts: Bounds = (0..=threads).map(|t| t * owned / threads).collect();
     let bounds: Bounds = cuts.iter().map(|&i| start[i]).collect();
-    let mut pairs = reuse(spare.pairs, total);
+    // the spare's values are all overwritten
+    let mut pairs = spare.pairs;
+    pairs.resize(total, [0, 0]);
     {
         let mut found: PerThread<&[[u32; 2]]> = PerThread::new();
         let mut next: PerThread<PerThread<&mut [usize]>> =
@@ -162,10 +164,11 @@ pub(super) fn find_pairs(
         });
     }
     drop(shares);
-    // 3. the IDs and the history, made once at their size: each thread fills its part in
-    // place
-    let mut ids = reuse(spare.ids, total);
-    let mut history = reuse(spare.history, total * hist_len);
+    // 3. the IDs and the history, in the spare's blocks cut or grown to their size: each
+    // thread fills its part in place (its history zeroed first)
+    let (mut ids, mut history) = (spare.ids, spare.history);
+    ids.resize(total, [0, 0]);
+    history.resize(total * hist_len, 0.0);
     let places = bounds
         .windows(2)
         .map(|b| &pairs[b[0]..b[1]])
@@ -186,17 +189,6 @@ pub(super) fn find_pairs(
         hist_len,
         ids,
     }
-}
-
-/// `v` made `len` long, its values left as they are (the caller overwrites every one):
-/// cut to `len`, or grown with default values.
-fn reuse<T: Copy + Default>(mut v: Vec<T>, len: usize) -> Vec<T> {
-    if v.len() >= len {
-        v.truncate(len);
-    } else {
-        v.resize(len, T::default());
-    }
-    v
 }
 
 impl Search<'_> {

@@ -55,11 +55,13 @@ pub(super) fn update(walls: &mut [&mut WallGran], w: &World, builds: u64) {
     let skin = w.neighbor.settings.skin;
     let p = &w.particles;
     let n = p.nlocal;
-    let bounds = range_bounds(&w.ranges, n);
-    let ranges = bounds.len() - 1;
-    let threads = ranges >= 2 && n >= ranges * MIN_PARTICLES_PER_THREAD;
-    // per range (one without the threads), per wall: the range's near particles; the
-    // walls' own lists serve the first range
+    let mut bounds = range_bounds(&w.ranges, n);
+    if n < (bounds.len() - 1) * MIN_PARTICLES_PER_THREAD {
+        // one range, on the calling thread
+        bounds = smallvec::smallvec![0, n];
+    }
+    // per range, per wall: the range's near particles; the walls' own lists serve the
+    // first range
     let mut lists: PerWall<Vec<u32>> = stale
         .iter_mut()
         .map(|x| {
@@ -68,23 +70,20 @@ pub(super) fn update(walls: &mut [&mut WallGran], w: &World, builds: u64) {
             near
         })
         .collect();
-    let mut later: PerThread<PerWall<Vec<u32>>> = (1..if threads { ranges } else { 1 })
+    let mut later: PerThread<PerWall<Vec<u32>>> = (2..bounds.len())
         .map(|_| stale.iter().map(|_| Vec::new()).collect())
         .collect();
     {
         let walls: PerWall<&WallGran> = stale.iter().map(|x| &**x).collect();
         let walls = &walls[..];
-        if threads {
-            let parts: PerThread<&mut PerWall<Vec<u32>>> = std::iter::once(&mut lists)
-                .chain(later.iter_mut())
-                .collect();
-            w.workers
-                .run_ranges(parts.into_iter().zip(bounds.windows(2)), |(out, r)| {
-                    near_in(walls, p, skin, r[0]..r[1], out);
-                });
-        } else {
-            near_in(walls, p, skin, 0..n, &mut lists);
-        }
+        let parts: PerThread<&mut PerWall<Vec<u32>>> = std::iter::once(&mut lists)
+            .chain(later.iter_mut())
+            .collect();
+        // (one range runs on this thread)
+        w.workers
+            .run_ranges(parts.into_iter().zip(bounds.windows(2)), |(out, r)| {
+                near_in(walls, p, skin, r[0]..r[1], out);
+            });
     }
     for (k, (x, mut near)) in stale.into_iter().zip(lists).enumerate() {
         for part in &later {
