@@ -148,6 +148,34 @@ impl Workers {
     }
 }
 
+impl Workers {
+    /// Run `first` on this thread and `second` on a worker at the same time (both here,
+    /// one after the other, with one thread); return when both are done. For two different
+    /// pieces of work with nothing in common (the task of [`Workers::run`] for each).
+    pub fn join<A, B>(&self, first: A, second: B)
+    where
+        A: FnOnce() + Send,
+        B: FnOnce() + Send,
+    {
+        if self.threads < 2 {
+            first();
+            second();
+            return;
+        }
+        let tasks: [Either<A, B>; 2] = [Either::First(first), Either::Second(second)];
+        self.run(tasks, |task| match task {
+            Either::First(f) => f(),
+            Either::Second(f) => f(),
+        });
+    }
+}
+
+/// One of [`Workers::join`]'s two tasks.
+enum Either<A, B> {
+    First(A),
+    Second(B),
+}
+
 /// How many times, so far in this process, a two-thread run's worker was started: on
 /// the first call, and again after it went idle (no call for [`KEEP_WARM`]). Each start
 /// hands rayon a job (an allocation, and now and then one more for its queue); otherwise
@@ -508,6 +536,35 @@ mod tests {
                 });
             }
             assert_eq!(hits.load(Ordering::Relaxed), 20 * 1111);
+        });
+    }
+
+    #[test]
+    fn join_runs_both_pieces_at_once_on_two_threads_and_in_turn_on_one() {
+        within(60, || {
+            for threads in 1..=3 {
+                let w = Workers::new(threads);
+                let (mut a, mut b) = (0, 0);
+                // on two threads or more the pieces meet at a barrier: run one after the
+                // other, they would wait for good
+                let barrier = SpinBarrier::new(2);
+                let meet = threads > 1;
+                w.join(
+                    || {
+                        if meet {
+                            barrier.wait();
+                        }
+                        a = 1;
+                    },
+                    || {
+                        if meet {
+                            barrier.wait();
+                        }
+                        b = 2;
+                    },
+                );
+                assert_eq!((a, b), (1, 2), "{threads} threads");
+            }
         });
     }
 

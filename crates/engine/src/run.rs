@@ -138,12 +138,16 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
     }
     let w = &mut sim.world;
     let cutoff = w.neighbor.cutoff(&w.particles);
-    if w.spatial_sort {
-        crate::neighbor::sort::spatial_sort(&mut w.particles, cutoff);
-    }
-    w.domain.make_ghosts(&mut w.particles, cutoff);
+    let (sort, domain) = (w.spatial_sort, &w.domain);
+    let order = |p: &mut crate::particles::Particles| {
+        if sort {
+            crate::neighbor::sort::spatial_sort(p, cutoff);
+        }
+        domain.make_ghosts(p, cutoff);
+    };
     let step = w.step;
-    w.neighbor.build(step, &w.particles, hl, &w.workers);
+    w.neighbor
+        .build_after(step, &mut w.particles, hl, &w.workers, order);
     w.timers.add(Part::Neighbor, t);
     Ok(())
 }

@@ -13,12 +13,16 @@
 //! of the two finds it. The distance test does not depend on which one: the
 //! squared difference and the radius sum are the same either way round.
 //!
-//! Three calls on the workers make the list:
+//! Four calls on the workers make the list:
+//! 0. the copy of the particles' positions, radii and IDs in the bins' member
+//!    order, each thread its part of the positions;
 //! 1. the search: each thread takes an equal part of the member positions,
-//!    and counts the pairs it found per first particle;
-//! 2. the order: the counts, summed per particle in thread order, give every
-//!    pair its place. Each thread places the pairs of an equal range of owned
-//!    particles, from every thread's finds, and sorts each particle's few by
+//!    and counts the pairs it found per first particle, and per range of
+//!    owned particles of the next call (the list's bounds between the ranges);
+//! 2. the order: each thread takes an equal range of owned particles; its
+//!    counts, summed per particle in thread order from the range's first place
+//!    in the list, give every pair its place; it places the pairs of its
+//!    range, from every thread's finds, and sorts each particle's few by
 //!    second particle;
 //! 3. the pairs' IDs and their carried history ([`super::history`]), each
 //!    thread its part of the columns, in place.
@@ -44,11 +48,13 @@ use std::ops::Range;
 const MIN_PARTICLES_PER_THREAD: usize = if cfg!(test) { 64 } else { 2048 };
 
 /// One thread's part of the search: the pairs its particles found (in the order found),
-/// and how many of them start with each owned particle.
+/// how many of them start with each owned particle, and with each range of the order.
 #[derive(Default)]
 struct Share {
     found: Vec<[u32; 2]>,
     count: Vec<usize>,
+    /// How many of them start in each range of the order.
+    per_cut: PerThread<usize>,
 }
 
 /// What every thread reads.
@@ -78,89 +84,73 @@ pub(super) fn find_pairs(
     spare: PairList,
     workers: &Workers,
 ) -> PairList {
-    let binned: Vec<([f64; 3], f64, i64)> = bins
-        .members()
-        .iter()
-        .map(|&j| {
-            let j = j as usize;
-            (p.x[j], p.radius[j], p.tag[j])
-        })
-        .collect();
+    let owned = p.nlocal;
+    let all = bins.members().len();
+    let threads = (owned / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
+    // the search's parts: equal parts of the bins' member positions
+    let parts: Bounds = (0..=threads).map(|t| t * all / threads).collect();
+    // the order's: equal ranges of owned particles
+    let cuts: Bounds = (0..=threads).map(|t| t * owned / threads).collect();
+    let binned = binned_copy(p, bins.members(), &parts, workers);
     let s = Search {
-        owned: p.nlocal,
+        owned,
         bins,
         binned: &binned,
         skin,
     };
-    let owned = p.nlocal;
-    let all = binned.len();
-    let threads = (owned / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
-    // 1. the search, each thread over an equal part of the bins' member positions
+    // 1. the search, each thread over its part of the member positions; it counts its
+    // finds per owned particle, and per range of the order
     let mut shares: PerThread<Share> = (0..threads).map(|_| Share::default()).collect();
-    let members: PerThread<Range<usize>> = (0..threads)
-        .map(|t| t * all / threads..(t + 1) * all / threads)
-        .collect();
-    workers.run(shares.iter_mut().zip(members), |(share, range)| {
+    workers.run(shares.iter_mut().zip(parts.windows(2)), |(share, part)| {
+        let range = part[0]..part[1];
         // an eighth more than the range's part of the old count, and a particle's
         // candidates
-        let part = (expected as u128 * range.len() as u128 / all.max(1) as u128) as usize;
+        let guess = (expected as u128 * range.len() as u128 / all.max(1) as u128) as usize;
         share
             .found
-            .reserve(part.saturating_add(part / 8).saturating_add(64));
+            .reserve(guess.saturating_add(guess / 8).saturating_add(64));
         s.search(range, share);
+        share.per_cut = cuts
+            .windows(2)
+            .map(|c| share.count[c[0]..c[1]].iter().sum())
+            .collect();
     });
     // the cell-ordered copy goes before the list is made: the peak memory of a build is
     // then the particles, the old list and the new one
     drop(binned);
-    // 2. the order: where each owned particle's pairs begin, and each share's first place
-    // for them (the shares in thread order)
-    let mut start = vec![0usize; owned + 1];
-    let mut sum = 0;
-    for (i, at) in start[..owned].iter_mut().enumerate() {
-        *at = sum;
-        for share in shares.iter_mut() {
-            let c = share.count[i];
-            share.count[i] = sum;
-            sum += c;
-        }
+    // 2. the order: where each range's pairs begin in the list (those of the earlier
+    // ranges, from every share, before them)
+    let mut bounds: Bounds = smallvec::smallvec![0];
+    let mut total = 0;
+    for t in 0..threads {
+        total += shares.iter().map(|share| share.per_cut[t]).sum::<usize>();
+        bounds.push(total);
     }
-    start[owned] = sum;
-    let total = sum;
-    // then the pairs in list order: each thread places those of an equal range of owned
-    // particles (from every share, in share order) and sorts each particle's few
-    let cuts: Bounds = (0..=threads).map(|t| t * owned / threads).collect();
-    let bounds: Bounds = cuts.iter().map(|&i| start[i]).collect();
+    // then each thread places the pairs of its range (from every share, in share order)
+    // and sorts each particle's few
     // the spare's values are all overwritten
     let mut pairs = spare.pairs;
     pairs.resize(total, [0, 0]);
     {
         let mut found: PerThread<&[[u32; 2]]> = PerThread::new();
-        let mut next: PerThread<PerThread<&mut [usize]>> =
+        let mut counts: PerThread<PerThread<&mut [usize]>> =
             (0..threads).map(|_| PerThread::new()).collect();
-        for Share { found: f, count } in shares.iter_mut() {
+        for Share {
+            found: f, count, ..
+        } in shares.iter_mut()
+        {
             found.push(f);
             for (t, part) in split_at_bounds(count, 1, &cuts).into_iter().enumerate() {
-                next[t].push(part);
+                counts[t].push(part);
             }
         }
         let places = split_at_bounds(&mut pairs, 1, &bounds)
             .into_iter()
-            .zip(next)
+            .zip(counts)
             .zip(cuts.windows(2));
-        let (found, start) = (&found, &start);
-        workers.run(places, |((out, mut next), cut)| {
-            let range = cut[0]..cut[1];
-            let (lo, base) = (range.start, start[range.start]);
-            for (f, next) in found.iter().zip(next.iter_mut()) {
-                for pr in f.iter().filter(|pr| range.contains(&(pr[0] as usize))) {
-                    let at = &mut next[pr[0] as usize - lo];
-                    out[*at - base] = *pr;
-                    *at += 1;
-                }
-            }
-            for i in range {
-                sort_group(&mut out[start[i] - base..start[i + 1] - base]);
-            }
+        let found = &found;
+        workers.run(places, |((out, counts), cut)| {
+            place(found, counts, cut[0]..cut[1], out);
         });
     }
     drop(shares);
@@ -188,6 +178,66 @@ pub(super) fn find_pairs(
         history,
         hist_len,
         ids,
+    }
+}
+
+/// Position, radius and ID of the particles at the bins' member positions, each thread
+/// copying its part of them (`parts`: bounds of member positions, from 0 to all).
+fn binned_copy(
+    p: &Particles,
+    members: &[u32],
+    parts: &[usize],
+    workers: &Workers,
+) -> Vec<([f64; 3], f64, i64)> {
+    let all = members.len();
+    let mut binned = Vec::with_capacity(all);
+    let tasks = split_at_bounds(&mut binned.spare_capacity_mut()[..all], 1, parts)
+        .into_iter()
+        .zip(parts.windows(2));
+    workers.run(tasks, |(out, part)| {
+        for (slot, &j) in out.iter_mut().zip(&members[part[0]..part[1]]) {
+            let j = j as usize;
+            slot.write((p.x[j], p.radius[j], p.tag[j]));
+        }
+    });
+    // SAFETY: the parts cut `0..all` (the last bound is `all`), and every task wrote each
+    // value of its part (a task that panicked took the call with it: no length is set)
+    unsafe { binned.set_len(all) };
+    binned
+}
+
+/// Place the pairs of the owned particles `range` into `out` (their part of the list),
+/// from every share's finds in share order (`counts`: each share's counts for `range`,
+/// overwritten), and sort each particle's few by second particle.
+fn place(
+    found: &[&[[u32; 2]]],
+    mut counts: PerThread<&mut [usize]>,
+    range: Range<usize>,
+    out: &mut [[u32; 2]],
+) {
+    // where each particle's pairs begin in `out`, and each share's first place for them
+    let mut start = Vec::with_capacity(range.len() + 1);
+    let mut at = 0;
+    for k in 0..range.len() {
+        start.push(at);
+        for count in counts.iter_mut() {
+            let c = count[k];
+            count[k] = at;
+            at += c;
+        }
+    }
+    start.push(at);
+    debug_assert_eq!(at, out.len(), "the range's pairs fill its part");
+    let lo = range.start;
+    for (f, next) in found.iter().zip(counts.iter_mut()) {
+        for pr in f.iter().filter(|pr| range.contains(&(pr[0] as usize))) {
+            let slot = &mut next[pr[0] as usize - lo];
+            out[*slot] = *pr;
+            *slot += 1;
+        }
+    }
+    for w in start.windows(2) {
+        sort_group(&mut out[w[0]..w[1]]);
     }
 }
 

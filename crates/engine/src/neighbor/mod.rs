@@ -204,20 +204,67 @@ impl Neighbor {
     /// Rebuild the list (ghosts must already exist), carrying contact history by atom IDs
     /// ([`build`]: the search, on `workers`; [`history`]: the carry).
     pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize, workers: &Workers) {
+        let list = std::mem::take(&mut self.list);
+        let old = history::OldPairs::index(&list, hist_len);
         self.bins.setup(p, self.cutoff(p));
-        let old = history::OldPairs::index(&self.list, hist_len);
-        let new = build::find_pairs(
+        let new = self.find_pairs(p, old.as_ref(), list.pairs.len(), hist_len, workers);
+        drop(old);
+        self.replace_list(step, p, list, new);
+    }
+
+    /// [`Neighbor::build`] after `order` (the spatial sort and the ghosts, which the list
+    /// needs first): `order` and the bins run on this thread while a worker indexes the
+    /// old list's history by atom IDs (the index reads only the old list).
+    pub fn build_after(
+        &mut self,
+        step: i64,
+        p: &mut Particles,
+        hist_len: usize,
+        workers: &Workers,
+        order: impl FnOnce(&mut Particles) + Send,
+    ) {
+        let list = std::mem::take(&mut self.list);
+        let mut old = None;
+        // the sort and the ghosts copy radii, they add none
+        let cutoff = self.cutoff(p);
+        let bins = &mut self.bins;
+        workers.join(
+            || {
+                order(p);
+                bins.setup(p, cutoff);
+            },
+            || old = history::OldPairs::index(&list, hist_len),
+        );
+        let new = self.find_pairs(p, old.as_ref(), list.pairs.len(), hist_len, workers);
+        drop(old);
+        self.replace_list(step, p, list, new);
+    }
+
+    /// The pairs of a new list from the bins, written into the spare list's blocks.
+    fn find_pairs(
+        &mut self,
+        p: &Particles,
+        old: Option<&history::OldPairs<'_>>,
+        expected: usize,
+        hist_len: usize,
+        workers: &Workers,
+    ) -> PairList {
+        build::find_pairs(
             p,
             &self.bins,
             self.settings.skin,
-            old.as_ref(),
+            old,
             hist_len,
-            self.list.pairs.len(),
+            expected,
             std::mem::take(&mut self.spare),
             workers,
-        );
-        drop(old);
-        self.spare = std::mem::replace(&mut self.list, new);
+        )
+    }
+
+    /// `new` becomes the list made at `step`, the `old` list the spare.
+    fn replace_list(&mut self, step: i64, p: &Particles, old: PairList, new: PairList) {
+        self.list = new;
+        self.spare = old;
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&p.x[..p.nlocal]);
         self.last_build = step;

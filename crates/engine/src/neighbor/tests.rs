@@ -132,19 +132,25 @@ fn the_list_holds_every_pair_within_reach_once_lower_id_first_in_index_order() {
 fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
     // dense and sparse IDs; a list in another order than the build's (its first IDs not
     // in runs: the index falls back to a map of the pairs)
-    // (IDs, threads, list shuffled, box length along x, spheres)
+    // (IDs, threads, list shuffled, box length along x, spheres, the second build
+    // re-ordering through `build_after`: the old list indexed while the particles are
+    // re-ordered and their ghosts made)
     let cases = [
-        (IDS, 1, false, BOX[0], 500),
-        (IDS, 2, false, BOX[0], 500),
-        (SPARSE_IDS, 1, false, BOX[0], 500),
-        (SPARSE_IDS, 3, false, BOX[0], 500),
-        (SIGNED_IDS, 2, false, BOX[0], 500),
-        (IDS, 2, true, BOX[0], 500),
+        (IDS, 1, false, BOX[0], 500, false),
+        (IDS, 2, false, BOX[0], 500, false),
+        (SPARSE_IDS, 1, false, BOX[0], 500, false),
+        (SPARSE_IDS, 3, false, BOX[0], 500, false),
+        (SIGNED_IDS, 2, false, BOX[0], 500, false),
+        (IDS, 2, true, BOX[0], 500, false),
         // a box 1.6 long: pairs with a sphere and with its image, the same IDs twice
-        (IDS, 2, false, 1.6, 160),
-        (IDS, 1, false, 1.6, 160),
+        (IDS, 2, false, 1.6, 160, false),
+        (IDS, 1, false, 1.6, 160, false),
+        (IDS, 1, false, BOX[0], 500, true),
+        (IDS, 2, false, BOX[0], 500, true),
+        (SPARSE_IDS, 3, true, BOX[0], 500, true),
+        (IDS, 2, false, 1.6, 160, true),
     ];
-    for (ids, threads, shuffled, length, n) in cases {
+    for (ids, threads, shuffled, length, n, after) in cases {
         let workers = Workers::new(threads);
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut p = spheres_in(&mut rng, n, ids, length);
@@ -182,9 +188,16 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
         }
         let mut order: Vec<usize> = (0..p.nlocal).collect();
         order.shuffle(&mut rng);
-        p.permute(&order);
-        add_ghosts(&mut p, length);
-        nb.build(1, &p, 3, &workers);
+        let reorder = |p: &mut Particles| {
+            p.permute(&order);
+            add_ghosts(p, length);
+        };
+        if after {
+            nb.build_after(1, &mut p, 3, &workers, reorder);
+        } else {
+            reorder(&mut p);
+            nb.build(1, &p, 3, &workers);
+        }
         assert_eq!(nb.list.pairs, direct_search(&p));
         let (mut kept, mut dropped) = (0, 0);
         for (k, pr) in nb.list.pairs.iter().enumerate() {
