@@ -77,34 +77,39 @@ impl Bins {
         self.width = width;
         self.dims = dims;
         let ncell = dims[0] * dims[1] * dims[2];
+        // the columns are worked on outside `self` (the loops then keep their blocks'
+        // addresses in registers: a store into one could otherwise change another's)
+        let (mut start, mut members, mut cell_of) = (
+            std::mem::take(&mut self.start),
+            std::mem::take(&mut self.members),
+            std::mem::take(&mut self.cell_of),
+        );
         // counts, then exclusive prefix sums: start[c] is where cell c begins
-        self.start.clear();
-        self.start.resize(ncell + 1, 0);
-        self.cell_of.clear();
-        for x in &p.x {
-            let c = self.cell(x);
-            self.cell_of.push(c as u32);
-            self.start[c] += 1;
+        start.clear();
+        start.resize(ncell + 1, 0);
+        cell_of.clear();
+        cell_of.extend(p.x.iter().map(|x| self.cell(x) as u32));
+        for &c in &cell_of {
+            start[c as usize] += 1;
         }
         let mut sum = 0u32;
-        for s in self.start.iter_mut() {
+        for s in start.iter_mut() {
             let count = *s;
             *s = sum;
             sum += count;
         }
         // filled in index order, start[c] moves to the end of cell c (where c + 1 begins);
         // then every start is moved up one cell (no second array for the fill)
-        self.members.clear();
-        self.members.resize(n, 0);
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            let c = c as usize;
-            self.members[self.start[c] as usize] = i as u32;
-            self.start[c] += 1;
+        members.clear();
+        members.resize(n, 0);
+        for (i, &c) in cell_of.iter().enumerate() {
+            let at = &mut start[c as usize];
+            members[*at as usize] = i as u32;
+            *at += 1;
         }
-        for c in (1..=ncell).rev() {
-            self.start[c] = self.start[c - 1];
-        }
-        self.start[0] = 0;
+        start.copy_within(..ncell, 1);
+        start[0] = 0;
+        (self.start, self.members, self.cell_of) = (start, members, cell_of);
     }
 
     /// The cell coordinate along `d`: `floor((x - lo) / width)` clamped to the grid. The
