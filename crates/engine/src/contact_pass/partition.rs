@@ -40,7 +40,8 @@
 //! particle bed, every 8 passes 30-50 us). A new cut costs about 20 us on
 //! that bed and 60 us on the 95 832 particle one: only the pairs near the
 //! cuts are looked at for cross pairs ([`Reach`]; looking at every pair took
-//! 40 us and 0.6 ms). The cuts change which thread adds which particle's
+//! 40 us and 0.6 ms); the first cut of a new list looks at every pair, each
+//! thread through its own segment. The cuts change which thread adds which particle's
 //! contributions, never their order, so the results stay the same to the
 //! bit; the partition is rebuilt when the list is or when the cuts move.
 
@@ -57,6 +58,9 @@ use std::time::{Duration, Instant};
 const REBALANCE: u32 = 8;
 /// The smallest move of a cut (as a share of the list) worth rebuilding the partition.
 const MIN_SHIFT: f64 = 0.01;
+/// Pairs from which a new list's cross pairs are looked for on the threads (a call costs
+/// a few microseconds, a pair about 2 ns). The unit tests' lists are shorter.
+const PARALLEL_SCAN_PAIRS: usize = if cfg!(test) { 64 } else { 8192 };
 
 /// The thread partition of one pair list.
 #[derive(Default)]
@@ -157,7 +161,7 @@ impl Partition {
             self.list_stamp = Some(list);
             self.reach = Reach::default();
             self.reach_stamp = None;
-            self.scan(pairs, 0..n);
+            self.scan_all(pairs, workers);
             return;
         }
         if self.reach_stamp != Some(list) {
@@ -193,27 +197,61 @@ impl Partition {
     /// particle's range into the cross-pair lists of the second particle's range (called
     /// in list order).
     fn scan(&mut self, pairs: &[[u32; 2]], r: std::ops::Range<usize>) {
+        let (bounds, before, after) = (&self.bounds, &mut self.before, &mut self.after);
         let mut k = r.start;
         while k < r.end {
             let t = self.segments.partition_point(|&s| s <= k) - 1;
             let end = r.end.min(self.segments[t + 1]);
-            let (lo, hi) = (self.bounds[t], self.bounds[t + 1]);
-            for (k, pair) in (k..end).zip(&pairs[k..end]) {
-                let j = pair[1] as usize;
-                if j >= lo && j < hi {
-                    continue;
-                }
-                self.first_cross[t] = self.first_cross[t].min(k);
-                let owner = self.bounds.partition_point(|&b| b <= j) - 1;
+            let first = cross_pairs_in(pairs, k..end, t, bounds, |owner, pair, k| {
+                let list = if owner > t {
+                    &mut before[owner]
+                } else {
+                    &mut after[owner]
+                };
+                list.pairs.push(pair);
+                list.pos.push(k);
+            });
+            if let Some(first) = first {
+                self.first_cross[t] = self.first_cross[t].min(first);
+            }
+            k = end;
+        }
+    }
+
+    /// [`Partition::scan`] of the whole list, each thread looking through its own segment
+    /// (the pairs it evaluates in the pass) into lists of its own, then joined in segment
+    /// order: the same lists.
+    fn scan_all(&mut self, pairs: &[[u32; 2]], workers: &Workers) {
+        let threads = self.segments.len() - 1;
+        if threads < 2 || workers.threads() < threads || pairs.len() < PARALLEL_SCAN_PAIRS {
+            return self.scan(pairs, 0..pairs.len());
+        }
+        // each segment's first cross pair and cross pairs by the range of their second
+        // particle
+        let mut found: PerThread<(Option<usize>, PerThread<CrossPairs>)> =
+            (0..threads).map(|_| (None, PerThread::new())).collect();
+        let (bounds, segments) = (&self.bounds, &self.segments);
+        workers.run(found.iter_mut().enumerate(), |(t, (first, lists))| {
+            lists.extend((0..threads).map(|_| CrossPairs::default()));
+            let r = segments[t]..segments[t + 1];
+            *first = cross_pairs_in(pairs, r, t, bounds, |owner, pair, k| {
+                lists[owner].pairs.push(pair);
+                lists[owner].pos.push(k);
+            });
+        });
+        for (t, (first, lists)) in found.into_iter().enumerate() {
+            if let Some(first) = first {
+                self.first_cross[t] = self.first_cross[t].min(first);
+            }
+            for (owner, c) in lists.into_iter().enumerate() {
                 let list = if owner > t {
                     &mut self.before[owner]
                 } else {
                     &mut self.after[owner]
                 };
-                list.pairs.push(*pair);
-                list.pos.push(k);
+                list.pairs.extend_from_slice(&c.pairs);
+                list.pos.extend_from_slice(&c.pos);
             }
-            k = end;
         }
     }
 
@@ -293,6 +331,29 @@ impl Partition {
         self.shares.extend_from_slice(&new);
         true
     }
+}
+
+/// The cross pairs among the pairs at list positions `r` of segment `t` (their first
+/// particles in range `t` of `bounds`), in list order: `found(range of the second
+/// particle, pair, position)` for each. Returns the first one's position, if any.
+fn cross_pairs_in(
+    pairs: &[[u32; 2]],
+    r: std::ops::Range<usize>,
+    t: usize,
+    bounds: &[usize],
+    mut found: impl FnMut(usize, [u32; 2], usize),
+) -> Option<usize> {
+    let (lo, hi) = (bounds[t], bounds[t + 1]);
+    let mut first = None;
+    for (k, pair) in r.clone().zip(&pairs[r]) {
+        let j = pair[1] as usize;
+        if j >= lo && j < hi {
+            continue;
+        }
+        first = first.or(Some(k));
+        found(bounds.partition_point(|&b| b <= j) - 1, *pair, k);
+    }
+    first
 }
 
 /// Run the contact pass on `blocks.len()` threads (this one and the workers), adding
@@ -589,16 +650,21 @@ mod tests {
 
     /// The partition's lists after each cut of `seq` in turn (the first cut of a list looks
     /// at every pair, a cut moved later near the cuts unless `full_scan`).
-    fn made(pairs: &[[u32; 2]], n: usize, seq: &[Vec<f64>], full_scan: bool) -> Vec<Made> {
+    fn made(
+        pairs: &[[u32; 2]],
+        n: usize,
+        seq: &[Vec<f64>],
+        full_scan: bool,
+        workers: &Workers,
+    ) -> Vec<Made> {
         let mut part = Partition {
             full_scan,
             ..Partition::default()
         };
-        let workers = Workers::new(1);
         seq.iter()
             .map(|shares| {
                 part.set_shares(shares);
-                part.update(1, pairs, n, shares.len(), &workers);
+                part.update(1, pairs, n, shares.len(), workers);
                 lists(&part, pairs)
             })
             .collect()
@@ -659,8 +725,10 @@ mod tests {
                     let mut seq = vec![even.clone()];
                     seq.extend(shares.iter().filter(|s| s.len() == threads).cloned());
                     seq.push(even);
-                    let want = made(&pairs, n, &seq, true);
-                    let got = made(&pairs, n, &seq, false);
+                    // the reference looks at every pair on one thread; the first cut of
+                    // the list looks on all threads, each through its own segment
+                    let want = made(&pairs, n, &seq, true, &Workers::new(1));
+                    let got = made(&pairs, n, &seq, false, &Workers::new(threads));
                     assert_eq!(
                         got, want,
                         "{nlocal} / {n} particles, seed {seed}, {threads} threads"

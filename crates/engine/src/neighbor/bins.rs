@@ -127,6 +127,7 @@ impl Bins {
         (((v - self.lo[d]) * self.inv[d]) as usize).min(self.dims[d] - 1)
     }
 
+    #[inline]
     fn cell(&self, x: &[f64; 3]) -> usize {
         let [fast, mid, slow] = self.axes;
         let (a, b, c) = (self.coord(x, fast), self.coord(x, mid), self.coord(x, slow));
