@@ -352,6 +352,10 @@ pub fn conduction_setup(
 }
 
 /// Warn if explicit Euler is unstable for some particle of the group: dt > m cp / sum(hc).
+///
+/// Each thread looks through its range of the pass's ranges for the particle of the
+/// smallest limit (the first of equal ones); the ranges' are then taken in order, so the
+/// particle named is the one a look through all particles finds.
 pub fn stability_check(
     w: &World,
     group: u32,
@@ -360,23 +364,28 @@ pub fn stability_check(
 ) -> Option<String> {
     let p = &w.particles;
     let g = p.values(cols.conductance);
-    let mut worst: Option<(usize, f64)> = None;
-    for i in 0..p.nlocal {
-        if p.mask[i] & group == 0 || g[i] <= 0.0 {
-            continue;
-        }
-        let limit = p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i];
-        if worst.is_none_or(|(_, l)| limit < l) {
-            worst = Some((i, limit));
-        }
-    }
-    let (i, limit) = worst?;
+    let bounds = crate::parallel::range_bounds(&w.ranges, p.nlocal);
+    let mut worst: crate::parallel::PerThread<Option<(usize, f64)>> =
+        bounds.windows(2).map(|_| None).collect();
+    let tasks = worst.iter_mut().zip(bounds.windows(2));
+    w.workers.run_ranges(tasks, |(worst, r)| {
+        let limits = (r[0]..r[1])
+            .filter(|&i| p.mask[i] & group != 0 && g[i] > 0.0)
+            .map(|i| (i, p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i]));
+        *worst = first_smallest(limits);
+    });
+    let (i, limit) = first_smallest(worst.into_iter().flatten())?;
     (w.dt > limit).then(|| {
         format!(
             "heat conduction is unstable: particle {} has m cp / sum(hc) = {:.4e} s < timestep {:.4e} s; use a timestep below {:.4e} s",
             p.tag[i], limit, w.dt, limit
         )
     })
+}
+
+/// The first of the `(particle, limit)` values with the smallest limit.
+fn first_smallest(limits: impl Iterator<Item = (usize, f64)>) -> Option<(usize, f64)> {
+    limits.reduce(|a, b| if b.1 < a.1 { b } else { a })
 }
 
 /// The temperature update `T += dt (Q + S) / (m cp)` for particles of `group`.
@@ -507,5 +516,35 @@ impl Fix for HeatGran {
     fn remove(&mut self, w: &mut World) {
         w.conduction = None;
         w.heat_owner = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_smallest;
+
+    #[test]
+    fn the_ranges_smallest_limits_taken_in_order_name_the_first_smallest_of_all() {
+        // limits with many ties, cut into ranges anywhere: the smallest of each range's
+        // smallest is the first smallest of all (the particle a look through all names)
+        let mut lcg = crate::test_rng::Lcg::new(3);
+        for _ in 0..200 {
+            let n = 1 + (lcg.uniform() * 40.0) as usize;
+            let limits: Vec<(usize, f64)> =
+                (0..n).map(|i| (i, (lcg.uniform() * 4.0).floor())).collect();
+            let all = first_smallest(limits.iter().copied());
+            let min = limits.iter().map(|l| l.1).fold(f64::INFINITY, f64::min);
+            let first = limits.iter().position(|l| l.1 == min);
+            assert_eq!(all, first.map(|i| (i, min)), "the first of the smallest");
+            let mut cuts: Vec<usize> = (0..3)
+                .map(|_| (lcg.uniform() * n as f64) as usize)
+                .collect();
+            cuts.sort_unstable();
+            let bounds: Vec<usize> = [0].into_iter().chain(cuts).chain([n]).collect();
+            let ranges = bounds
+                .windows(2)
+                .map(|b| first_smallest(limits[b[0]..b[1]].iter().copied()));
+            assert_eq!(first_smallest(ranges.flatten()), all, "cut at {bounds:?}");
+        }
     }
 }
