@@ -252,17 +252,21 @@ FAR_NS = 250.0
 
 
 def round_trip(gr):
-    """The cross-core round trip in ns from core_round_trip next to granroast (built once
-    with cargo when it is not there), or None."""
-    probe = os.path.join(os.path.dirname(gr), "core_round_trip")
-    if not os.path.exists(probe) and not getattr(round_trip, "tried", False):
+    """The cross-core round trip in ns from core_round_trip, next to granroast or in the
+    workspace's release build (built once with cargo when neither has it), or None."""
+    target = os.environ.get("CARGO_TARGET_DIR") or os.path.join(ROOT, "target")
+    places = [os.path.join(os.path.dirname(gr), "core_round_trip"),
+              os.path.join(target, "release", "core_round_trip")]
+    found = [p for p in places if os.path.exists(p)]
+    if not found and not getattr(round_trip, "tried", False):
         round_trip.tried = True
         subprocess.run(["cargo", "build", "--release", "-p", "granroast-bench", "--bin", "core_round_trip"],
                        cwd=ROOT, capture_output=True)
-    if not os.path.exists(probe):
+        found = [p for p in places if os.path.exists(p)]
+    if not found:
         return None
     try:
-        out = subprocess.run([probe], capture_output=True, text=True, timeout=30).stdout
+        out = subprocess.run([found[0]], capture_output=True, text=True, timeout=30).stdout
         return float(out.strip())
     except (OSError, ValueError, subprocess.TimeoutExpired):
         return None
