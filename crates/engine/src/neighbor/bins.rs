@@ -159,6 +159,36 @@ impl Bins {
         used
     }
 
+    /// The runs of [`Bins::stencil_runs`] of a particle at `x` (in the bins) cut to the
+    /// member positions from `from` on, where `from` is past the particle's own: the rows
+    /// before the particle's own in the cell order lie wholly before it and are left out
+    /// (five rows of the nine: its own, the next one along the middle axis, and the three
+    /// of the next slab). The same candidates as the nine runs so cut, in the same order.
+    #[inline]
+    pub fn later_runs(&self, x: &[f64; 3], from: usize, runs: &mut [Range<usize>; 9]) -> usize {
+        let [fast, mid, slow] = self.axes;
+        let (b, c) = (self.coord(x, mid), self.coord(x, slow));
+        let x0 = self.coord_of(x[fast] - self.width, fast);
+        let x1 = self.coord_of(x[fast] + self.width, fast);
+        let mut used = 0;
+        let mut row_run = |cz: usize, cy: usize, used: &mut usize| {
+            let row = (cz * self.dims[mid] + cy) * self.dims[fast];
+            let end = self.start[row + x1 + 1] as usize;
+            let start = (self.start[row + x0] as usize).max(from).min(end);
+            runs[*used] = start..end;
+            *used += 1;
+        };
+        for cy in b..=(b + 1).min(self.dims[mid] - 1) {
+            row_run(c, cy, &mut used);
+        }
+        if c + 1 < self.dims[slow] {
+            for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[mid] - 1) {
+                row_run(c + 1, cy, &mut used);
+            }
+        }
+        used
+    }
+
     /// The particle indices in cell order: the particles of cell `c` are
     /// `members[start[c]..start[c + 1]]`, in index order.
     pub fn members(&self) -> &[u32] {
@@ -171,15 +201,13 @@ mod tests {
     use super::*;
     use crate::particles::NewParticle;
 
-    #[test]
-    fn the_stencil_runs_hold_every_particle_within_one_width_once() {
-        // a box of 5 x 4 x 3 unit cells (the third axis the fastest), particles spread at
-        // random
-        let mut lcg = crate::test_rng::Lcg::new(12345);
+    /// 400 particles spread at random in a box of `size` unit cells.
+    fn spread(size: [f64; 3], seed: u64) -> Particles {
+        let mut lcg = crate::test_rng::Lcg::new(seed);
         let mut uniform = move |hi: f64| hi * lcg.uniform();
         let mut p = Particles::default();
         for k in 0..400 {
-            let at = [uniform(5.0), uniform(4.0), uniform(3.0)];
+            let at = [uniform(size[0]), uniform(size[1]), uniform(size[2])];
             let new = NewParticle {
                 tag: k + 1,
                 kind: 1,
@@ -191,6 +219,42 @@ mod tests {
             };
             p.push_local(new, 1);
         }
+        p
+    }
+
+    #[test]
+    fn the_later_runs_are_the_stencil_runs_cut_at_the_next_member() {
+        // the runs left out lie wholly before the particle: the same candidates in the same
+        // order, for every particle (at the grid's faces too: boxes one and two cells thick)
+        for (size, seed) in [
+            ([5.0, 4.0, 3.0], 1),
+            ([1.0, 6.0, 2.0], 2),
+            ([3.0, 1.0, 1.0], 3),
+        ] {
+            let p = spread(size, seed);
+            let mut bins = Bins::default();
+            bins.setup(&p, 1.0);
+            let members = bins.members().to_vec();
+            for (k, &i) in members.iter().enumerate() {
+                let x = &p.x[i as usize];
+                let mut runs: [Range<usize>; 9] = Default::default();
+                let used = bins.stencil_runs(x, &mut runs);
+                let want: Vec<usize> = runs[..used]
+                    .iter()
+                    .flat_map(|r| r.start.max(k + 1).min(r.end)..r.end)
+                    .collect();
+                let used = bins.later_runs(x, k + 1, &mut runs);
+                let got: Vec<usize> = runs[..used].iter().flat_map(|r| r.clone()).collect();
+                assert_eq!(got, want, "box {size:?}, member {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_stencil_runs_hold_every_particle_within_one_width_once() {
+        // a box of 5 x 4 x 3 unit cells (the third axis the fastest), particles spread at
+        // random
+        let p = spread([5.0, 4.0, 3.0], 12345);
         let mut bins = Bins::default();
         bins.setup(&p, 1.0);
         assert_eq!(
