@@ -149,8 +149,9 @@ impl Workers {
 }
 
 impl Workers {
-    /// Run `first` on this thread and `second` on a worker at the same time (both here,
-    /// one after the other, with one thread); return when both are done. For two different
+    /// Run `first` on this thread and `second` on a worker, normally at the same time (both
+    /// here, one after the other, with one thread, or when the worker has not taken
+    /// `second` by the time `first` is done); return when both are done. For two different
     /// pieces of work with nothing in common (the task of [`Workers::run`] for each).
     pub fn join<A, B>(&self, first: A, second: B)
     where

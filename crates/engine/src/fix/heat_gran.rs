@@ -369,9 +369,12 @@ pub fn stability_check(
         bounds.windows(2).map(|_| None).collect();
     let tasks = worst.iter_mut().zip(bounds.windows(2));
     w.workers.run_ranges(tasks, |(worst, r)| {
+        // (a limit that is not a number, as from an infinite mass, never wins: it is left
+        // out, so that where the ranges are cut does not matter)
         let limits = (r[0]..r[1])
             .filter(|&i| p.mask[i] & group != 0 && g[i] > 0.0)
-            .map(|i| (i, p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i]));
+            .map(|i| (i, p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i]))
+            .filter(|l| !l.1.is_nan());
         *worst = first_smallest(limits);
     });
     let (i, limit) = first_smallest(worst.into_iter().flatten())?;
@@ -383,9 +386,13 @@ pub fn stability_check(
     })
 }
 
-/// The first of the `(particle, limit)` values with the smallest limit.
+/// The first of the `(particle, limit)` values with the smallest limit. A limit that is
+/// not a number (an infinite mass over an infinite conductance) is left out: kept, it
+/// would win or lose by where the ranges are cut.
 fn first_smallest(limits: impl Iterator<Item = (usize, f64)>) -> Option<(usize, f64)> {
-    limits.reduce(|a, b| if b.1 < a.1 { b } else { a })
+    limits
+        .filter(|l| !l.1.is_nan())
+        .reduce(|a, b| if b.1 < a.1 { b } else { a })
 }
 
 /// The temperature update `T += dt (Q + S) / (m cp)` for particles of `group`.
@@ -530,8 +537,11 @@ mod tests {
         let mut lcg = crate::test_rng::Lcg::new(3);
         for _ in 0..200 {
             let n = 1 + (lcg.uniform() * 40.0) as usize;
-            let limits: Vec<(usize, f64)> =
-                (0..n).map(|i| (i, (lcg.uniform() * 4.0).floor())).collect();
+            // a few limits that are not numbers among them
+            let limits: Vec<(usize, f64)> = (0..n)
+                .map(|i| (i, (lcg.uniform() * 4.4).floor()))
+                .map(|(i, l)| (i, if l >= 4.0 { f64::NAN } else { l }))
+                .collect();
             let all = first_smallest(limits.iter().copied());
             let min = limits.iter().map(|l| l.1).fold(f64::INFINITY, f64::min);
             let first = limits.iter().position(|l| l.1 == min);

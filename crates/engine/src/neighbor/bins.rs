@@ -7,7 +7,10 @@
 //! cells ([`Bins::stencil_runs`]): along the fastest axis, the cells that
 //! reach from one width below it to one width above, five half cells (2.5
 //! widths, fewer at the grid's faces) instead of the three cubic cells (3
-//! widths): a sixth fewer candidates to test.
+//! widths): a sixth fewer candidates to test. The search, which takes each
+//! pair from the particle that comes first in the cell order, needs only the
+//! five of them from the particle's own row on ([`Bins::later_runs`]); the
+//! nine are the stencil's definition and the tests' reference.
 
 use crate::particles::Particles;
 use std::ops::Range;

@@ -194,6 +194,11 @@ fn binned_copy(
     workers: &Workers,
 ) -> Vec<([f64; 3], f64, i64)> {
     let all = members.len();
+    // the parts must cover every member position, or values would be left unwritten
+    assert!(
+        parts.first() == Some(&0) && parts.last() == Some(&all),
+        "the parts {parts:?} do not cut 0..{all}"
+    );
     let mut binned = Vec::with_capacity(all);
     let tasks = split_at_bounds(&mut binned.spare_capacity_mut()[..all], 1, parts)
         .into_iter()
@@ -204,8 +209,9 @@ fn binned_copy(
             slot.write((p.x[j], p.radius[j], p.tag[j]));
         }
     });
-    // SAFETY: the parts cut `0..all` (the last bound is `all`), and every task wrote each
-    // value of its part (a task that panicked took the call with it: no length is set)
+    // SAFETY: the parts cut `0..all` (from 0 to `all`, checked above; a part out of order
+    // panics in the split), and every task wrote each value of its part (a task that
+    // panicked took the call with it: no length is set)
     unsafe { binned.set_len(all) };
     binned
 }
