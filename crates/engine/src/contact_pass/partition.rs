@@ -203,13 +203,7 @@ impl Partition {
             let t = self.segments.partition_point(|&s| s <= k) - 1;
             let end = r.end.min(self.segments[t + 1]);
             let first = cross_pairs_in(pairs, k..end, t, bounds, |owner, pair, k| {
-                let list = if owner > t {
-                    &mut before[owner]
-                } else {
-                    &mut after[owner]
-                };
-                list.pairs.push(pair);
-                list.pos.push(k);
+                receiving(before, after, t, owner).push(pair, k);
             });
             if let Some(first) = first {
                 self.first_cross[t] = self.first_cross[t].min(first);
@@ -235,8 +229,7 @@ impl Partition {
             lists.extend((0..threads).map(|_| CrossPairs::default()));
             let r = segments[t]..segments[t + 1];
             *first = cross_pairs_in(pairs, r, t, bounds, |owner, pair, k| {
-                lists[owner].pairs.push(pair);
-                lists[owner].pos.push(k);
+                lists[owner].push(pair, k);
             });
         });
         for (t, (first, lists)) in found.into_iter().enumerate() {
@@ -244,11 +237,7 @@ impl Partition {
                 self.first_cross[t] = self.first_cross[t].min(first);
             }
             for (owner, c) in lists.into_iter().enumerate() {
-                let list = if owner > t {
-                    &mut self.before[owner]
-                } else {
-                    &mut self.after[owner]
-                };
+                let list = receiving(&mut self.before, &mut self.after, t, owner);
                 list.pairs.extend_from_slice(&c.pairs);
                 list.pos.extend_from_slice(&c.pos);
             }
@@ -354,6 +343,21 @@ fn cross_pairs_in(
         found(bounds.partition_point(|&b| b <= j) - 1, *pair, k);
     }
     first
+}
+
+/// The list of range `owner` that takes the cross pairs of segment `t`: its `before`
+/// list for an earlier segment, its `after` list for a later one.
+fn receiving<'a>(
+    before: &'a mut [CrossPairs],
+    after: &'a mut [CrossPairs],
+    t: usize,
+    owner: usize,
+) -> &'a mut CrossPairs {
+    if owner > t {
+        &mut before[owner]
+    } else {
+        &mut after[owner]
+    }
 }
 
 /// Run the contact pass on `blocks.len()` threads (this one and the workers), adding
@@ -547,6 +551,12 @@ impl CrossPairs {
     fn clear(&mut self) {
         self.pairs.clear();
         self.pos.clear();
+    }
+
+    /// Add `pair`, at list position `k`.
+    fn push(&mut self, pair: [u32; 2], k: usize) {
+        self.pairs.push(pair);
+        self.pos.push(k);
     }
 
     /// Evaluate the pairs on the copy of their history and add them to `acc`.

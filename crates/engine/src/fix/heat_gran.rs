@@ -369,12 +369,9 @@ pub fn stability_check(
         bounds.windows(2).map(|_| None).collect();
     let tasks = worst.iter_mut().zip(bounds.windows(2));
     w.workers.run_ranges(tasks, |(worst, r)| {
-        // (a limit that is not a number, as from an infinite mass, never wins: it is left
-        // out, so that where the ranges are cut does not matter)
         let limits = (r[0]..r[1])
             .filter(|&i| p.mask[i] & group != 0 && g[i] > 0.0)
-            .map(|i| (i, p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i]))
-            .filter(|l| !l.1.is_nan());
+            .map(|i| (i, p.rmass[i] * temp_capacity[p.kind[i] - 1] / g[i]));
         *worst = first_smallest(limits);
     });
     let (i, limit) = first_smallest(worst.into_iter().flatten())?;

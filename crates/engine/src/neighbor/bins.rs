@@ -35,6 +35,17 @@ pub struct Bins {
     cell_of: Vec<u32>,
 }
 
+/// A stencil's place in the grid (see [`Bins::stencil_runs`]).
+struct Around {
+    /// The cell along the middle axis.
+    row: usize,
+    /// The cell along the slowest axis.
+    slab: usize,
+    /// The first and last cells along the rows.
+    first: usize,
+    last: usize,
+}
+
 /// Cells are at least this wide relative to the cutoff; the grid is limited to this many cells.
 const MAX_CELLS: usize = 1 << 24;
 
@@ -145,17 +156,12 @@ impl Bins {
     /// caller's array: returned by value, the array was copied by `memcpy`).
     #[inline]
     pub fn stencil_runs(&self, x: &[f64; 3], runs: &mut [Range<usize>; 9]) -> usize {
-        let [fast, mid, slow] = self.axes;
-        let (b, c) = (self.coord(x, mid), self.coord(x, slow));
-        // the cells within one width along the row (monotonic in the value, so every
-        // particle that close lies in them)
-        let x0 = self.coord_of(x[fast] - self.width, fast);
-        let x1 = self.coord_of(x[fast] + self.width, fast);
+        let around = self.around(x);
+        let (b, c) = (around.row, around.slab);
         let mut used = 0;
-        for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[slow] - 1) {
-            for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[mid] - 1) {
-                let row = (cz * self.dims[mid] + cy) * self.dims[fast];
-                runs[used] = self.start[row + x0] as usize..self.start[row + x1 + 1] as usize;
+        for cz in c.saturating_sub(1)..=(c + 1).min(self.dims[self.axes[2]] - 1) {
+            for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[self.axes[1]] - 1) {
+                runs[used] = self.run(&around, cz, cy);
                 used += 1;
             }
         }
@@ -169,27 +175,47 @@ impl Bins {
     /// of the next slab). The same candidates as the nine runs so cut, in the same order.
     #[inline]
     pub fn later_runs(&self, x: &[f64; 3], from: usize, runs: &mut [Range<usize>; 9]) -> usize {
-        let [fast, mid, slow] = self.axes;
-        let (b, c) = (self.coord(x, mid), self.coord(x, slow));
-        let x0 = self.coord_of(x[fast] - self.width, fast);
-        let x1 = self.coord_of(x[fast] + self.width, fast);
+        let around = self.around(x);
+        let (b, c) = (around.row, around.slab);
+        let (mid, slow) = (self.axes[1], self.axes[2]);
         let mut used = 0;
-        let mut row_run = |cz: usize, cy: usize, used: &mut usize| {
-            let row = (cz * self.dims[mid] + cy) * self.dims[fast];
-            let end = self.start[row + x1 + 1] as usize;
-            let start = (self.start[row + x0] as usize).max(from).min(end);
-            runs[*used] = start..end;
-            *used += 1;
+        let mut later = |cz: usize, cy: usize| {
+            let run = self.run(&around, cz, cy);
+            runs[used] = run.start.max(from).min(run.end)..run.end;
+            used += 1;
         };
         for cy in b..=(b + 1).min(self.dims[mid] - 1) {
-            row_run(c, cy, &mut used);
+            later(c, cy);
         }
         if c + 1 < self.dims[slow] {
             for cy in b.saturating_sub(1)..=(b + 1).min(self.dims[mid] - 1) {
-                row_run(c + 1, cy, &mut used);
+                later(c + 1, cy);
             }
         }
         used
+    }
+
+    /// Where the stencil of the point `x` lies: its cell along the middle and slowest axes,
+    /// and the cells within one width of it along the rows (monotonic in the value, so
+    /// every particle that close lies in them).
+    #[inline]
+    fn around(&self, x: &[f64; 3]) -> Around {
+        let [fast, mid, slow] = self.axes;
+        Around {
+            row: self.coord(x, mid),
+            slab: self.coord(x, slow),
+            first: self.coord_of(x[fast] - self.width, fast),
+            last: self.coord_of(x[fast] + self.width, fast),
+        }
+    }
+
+    /// The member positions of the row `(cz, cy)` (slowest, middle axis) of the stencil
+    /// `around` (the cells of a row have consecutive indices: one run).
+    #[inline]
+    fn run(&self, around: &Around, cz: usize, cy: usize) -> Range<usize> {
+        let [fast, mid, _] = self.axes;
+        let row = (cz * self.dims[mid] + cy) * self.dims[fast];
+        self.start[row + around.first] as usize..self.start[row + around.last + 1] as usize
     }
 
     /// The particle indices in cell order: the particles of cell `c` are
