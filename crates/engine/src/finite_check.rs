@@ -13,12 +13,31 @@
 //! `fix check/timestep/gran`), or material values that overflow (a
 //! conductivity of `1e308`). The check costs one pass over the particles per
 //! thermo row, nothing in the other steps.
+//!
+//! A temperature below absolute zero stops the run the same way: the
+//! explicit temperature update overshoots when the time step is above its
+//! stability limit (the run warns of that at the build that finds it), and
+//! the temperatures then swing further each step, below zero long before
+//! they overflow (two touching spheres at ten times the limit: -3e27 K after
+//! a few steps, `inf` only after hundreds). Temperatures are in kelvin here,
+//! as `set property/atom Temp` and the heat fixes' `initial_temperature`
+//! require values of at least 0.
+//!
+//! A finite state can still give a thermo value that is not (a kinetic energy
+//! of velocities near `1e160`): the row itself refuses to print it
+//! ([`crate::output::thermo::non_finite_column`]).
 
 use crate::particles::Particles;
 use crate::world::World;
 
+/// The first non-finite value of the state, or else the first temperature below absolute
+/// zero, as the end of an error message; None when there is neither.
+pub fn first_bad_value(w: &World) -> Option<String> {
+    first_non_finite(w).or_else(|| first_below_absolute_zero(w))
+}
+
 /// The first non-finite value of the state, as the end of an error message, or None.
-pub fn first_non_finite(w: &World) -> Option<String> {
+fn first_non_finite(w: &World) -> Option<String> {
     let p = &w.particles;
     let temp = w.conduction.as_ref().map(|c| p.values(c.temp));
     (0..p.nlocal).find_map(|i| {
@@ -39,6 +58,22 @@ pub fn first_non_finite(w: &World) -> Option<String> {
             })?;
         Some(describe(p, i, &bad))
     })
+}
+
+/// The first particle whose temperature is below 0 K, as the end of an error message.
+fn first_below_absolute_zero(w: &World) -> Option<String> {
+    let c = w.conduction.as_ref()?;
+    let p = &w.particles;
+    let temp = p.values(c.temp);
+    let i = (0..p.nlocal).find(|&i| temp.get(i).is_some_and(|&t| t < 0.0))?;
+    Some(format!(
+        "particle {} has a temperature of {} K, below absolute zero: the heat conduction \
+         became unstable (with a time step above the limit of the explicit temperature \
+         update, given in the run's warning, the temperatures swing further \
+         each step); use a smaller time step",
+        p.tag[i],
+        crate::simulation::fmt_g6(temp[i])
+    ))
 }
 
 fn describe(p: &Particles, i: usize, bad: &str) -> String {

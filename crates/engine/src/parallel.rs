@@ -12,8 +12,12 @@
 //! to the next, and the second task goes through a slot that the warm worker
 //! polls ([`handoff`]: well under a microsecond, against 4.4 us for a rayon
 //! scope); with more threads through a rayon scope.
+//!
+//! Spinning needs free cores: while other programs use them, a run goes on
+//! with one thread ([`governor`]).
 
 pub mod block_sums;
+pub mod governor;
 mod handoff;
 
 use smallvec::SmallVec;
@@ -35,7 +39,14 @@ pub type Bounds = SmallVec<[usize; STACK_THREADS + 1]>;
 /// The threads of a run: the calling thread and `threads - 1` pool workers.
 #[derive(Clone)]
 pub struct Workers {
+    /// The threads it was made with.
     threads: usize,
+    /// The threads the calls use now: all, or one while the cores are shared (see
+    /// [`governor`]; changed only between steps).
+    active: Arc<AtomicUsize>,
+    /// Each pool thread's CPU clock, once it started (see [`governor`]).
+    #[cfg(unix)]
+    clocks: Arc<Vec<std::sync::OnceLock<libc::clockid_t>>>,
     /// The helper threads (none with one thread).
     pool: Option<Arc<rayon::ThreadPool>>,
     /// The slot of the second task, with two threads.
@@ -61,16 +72,27 @@ impl Workers {
     /// `threads` threads (at least one).
     pub fn new(threads: usize) -> Self {
         let threads = threads.max(1);
+        #[cfg(unix)]
+        let clocks: Arc<Vec<std::sync::OnceLock<libc::clockid_t>>> =
+            Arc::new((1..threads).map(|_| std::sync::OnceLock::new()).collect());
         let pool = (threads > 1).then(|| {
-            Arc::new(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads - 1)
-                    .build()
-                    .expect("thread pool"),
-            )
+            let builder = rayon::ThreadPoolBuilder::new().num_threads(threads - 1);
+            #[cfg(unix)]
+            let builder = {
+                let clocks = Arc::clone(&clocks);
+                builder.start_handler(move |i| {
+                    if let (Some(slot), Some(clock)) = (clocks.get(i), governor::own_clock()) {
+                        let _ = slot.set(clock);
+                    }
+                })
+            };
+            Arc::new(builder.build().expect("thread pool"))
         });
         Workers {
             threads,
+            active: Arc::new(AtomicUsize::new(threads)),
+            #[cfg(unix)]
+            clocks,
             pool,
             handoff: Arc::new(handoff::Handoff::new()),
             range_busy: Arc::new((0..threads).map(|_| RangeBusy::default()).collect()),
@@ -113,9 +135,44 @@ impl Workers {
             .collect()
     }
 
-    /// Number of threads, the calling one included.
+    /// Number of threads the calls use now, the calling one included: all of
+    /// [`Workers::configured_threads`], or one while other programs use the cores
+    /// ([`governor`]).
     pub fn threads(&self) -> usize {
+        self.active.load(Ordering::Relaxed)
+    }
+
+    /// Number of threads the workers were made with, the calling one included.
+    pub fn configured_threads(&self) -> usize {
         self.threads
+    }
+
+    /// Use `n` threads (at least one, at most all) from the next call on. Only between
+    /// steps: the calls of one step must agree on the threads (the contact pass's tasks
+    /// wait for each other).
+    pub(crate) fn set_active(&self, n: usize) {
+        self.active
+            .store(n.clamp(1, self.threads), Ordering::Relaxed);
+    }
+
+    /// How many times so far a pool thread stopped polling and went idle.
+    fn idle_exits(&self) -> u64 {
+        self.handoff.idle_exits()
+    }
+
+    /// The CPU time each pool thread got so far (none for a thread whose clock is unknown).
+    fn pool_cpu_times(&self) -> PerThread<Option<Duration>> {
+        #[cfg(unix)]
+        {
+            self.clocks
+                .iter()
+                .map(|c| c.get().and_then(|&c| governor::cpu_time(c)))
+                .collect()
+        }
+        #[cfg(not(unix))]
+        {
+            PerThread::new()
+        }
     }
 
     /// Run `job` on every task, at most [`Workers::threads`] of them: the first on this
@@ -131,18 +188,21 @@ impl Workers {
     {
         let mut tasks = tasks.into_iter();
         debug_assert!(tasks.len() <= self.threads);
+        let active = self.threads();
         match &self.pool {
-            Some(pool) if tasks.len() == 2 && self.threads == 2 => {
+            Some(pool) if active == 2 && tasks.len() == 2 && self.threads == 2 => {
                 let (Some(first), Some(second)) = (tasks.next(), tasks.next()) else {
                     unreachable!("the guard checked for two tasks");
                 };
                 // another call using the slot at the same time (a task calling `run`):
                 // that one goes through a scope
                 if let Err((first, second)) = self.handoff.run_two(pool, first, second, &job) {
-                    in_parallel(pool, [first, second].into_iter(), job);
+                    in_parallel(pool, [first, second].into_iter(), job, &self.handoff);
                 }
             }
-            Some(pool) if tasks.len() > 1 => in_parallel(pool, tasks, job),
+            Some(pool) if active > 1 && tasks.len() > 1 => {
+                in_parallel(pool, tasks, job, &self.handoff)
+            }
             _ => tasks.for_each(job),
         }
     }
@@ -158,7 +218,7 @@ impl Workers {
         A: FnOnce() + Send,
         B: FnOnce() + Send,
     {
-        if self.threads < 2 {
+        if self.threads() < 2 {
             first();
             second();
             return;
@@ -336,6 +396,7 @@ fn in_parallel<T: Send>(
     pool: &rayon::ThreadPool,
     mut tasks: impl Iterator<Item = T>,
     job: impl Fn(T) + Sync,
+    handoff: &Arc<handoff::Handoff>,
 ) {
     let call = CALLS.fetch_add(1, Ordering::SeqCst) + 1;
     // called from one of the pool's own threads (a task calling `run`), the scope's own wait
@@ -366,6 +427,7 @@ fn in_parallel<T: Send>(
         return;
     }
     for _ in 0..pool.current_num_threads() {
+        let handoff = Arc::clone(handoff);
         pool.spawn(move || {
             let start = Instant::now();
             let mut spins = 0u32;
@@ -373,6 +435,7 @@ fn in_parallel<T: Send>(
                 std::hint::spin_loop();
                 spins += 1;
                 if spins.is_multiple_of(1024) && start.elapsed() > KEEP_WARM {
+                    handoff.went_idle();
                     break;
                 }
             }

@@ -17,12 +17,14 @@
 //! 5. fixes `final_integrate` (second half kick, temperatures)
 //! 6. fixes `end_of_step`
 //! 7. thermo and dumps when due (a thermo row first checks that the state is finite:
-//!    [`crate::finite_check`])
+//!    [`crate::finite_check`]); a write that failed in the step (a dump, the screen,
+//!    the log file: see [`crate::output::log`]) stops the run with an error at this step
 
 use crate::contact::MaterialTable;
 use crate::error::{InputError, Result, Span};
 use crate::fix::range_forces::RangeForces;
 use crate::fix::Hooks;
+use crate::parallel::governor::Governor;
 use crate::simulation::Simulation;
 use crate::timing::Part;
 use crate::world::LostPolicy;
@@ -215,33 +217,55 @@ fn sum_dirflux(sim: &mut Simulation, last: bool) {
     }
 }
 
+/// The output of the step: the thermo row, dumps and restart files when due. An output
+/// that fails, and a write to the screen or the log that failed during the step (see
+/// [`Log::check`](crate::output::Log::check)), stop the run with an error naming the step.
 fn output(sim: &mut Simulation, last: bool, first: bool) -> Result<()> {
     let t = Instant::now();
     let step = sim.world.step;
-    if first || last || thermo_due(sim, step) {
-        // a state that is no longer made of numbers stops the run (see finite_check)
-        if let Some(msg) = crate::finite_check::first_non_finite(&sim.world) {
-            return Err(InputError::new(format!("step {step}: {msg}")));
-        }
-        let row = sim.thermo.row(sim).map_err(InputError::new)?;
-        sim.log.line(&row);
-    }
-    let mut dumps = std::mem::take(&mut sim.dumps);
     let mut result = Ok(());
-    for d in dumps.iter_mut() {
-        if d.due(step) {
-            if let Err(e) = d.write(sim) {
-                result = Err(InputError::new(e));
-                break;
-            }
-        }
+    if first || last || thermo_due(sim, step) {
+        result = thermo_row(sim, step);
     }
-    sim.dumps = dumps;
+    if result.is_ok() {
+        result = write_dumps(sim, step);
+    }
     if result.is_ok() && !first {
         result = crate::commands::periodic_restart(sim);
     }
+    if result.is_ok() {
+        result = sim.log.check().map_err(|e| at_step(step, e));
+    }
     sim.world.timers.add(Part::Output, t);
     result
+}
+
+/// Print the thermo row of `step`, once the state is known to be made of numbers (see
+/// [`crate::finite_check`]).
+fn thermo_row(sim: &mut Simulation, step: i64) -> Result<()> {
+    if let Some(msg) = crate::finite_check::first_bad_value(&sim.world) {
+        return Err(at_step(step, msg));
+    }
+    let row = sim.thermo.row(sim).map_err(|e| at_step(step, e))?;
+    sim.log.line(&row);
+    Ok(())
+}
+
+/// Write the dumps due at `step`.
+fn write_dumps(sim: &mut Simulation, step: i64) -> Result<()> {
+    let mut dumps = std::mem::take(&mut sim.dumps);
+    let result = dumps
+        .iter_mut()
+        .filter(|d| d.due(step))
+        .try_for_each(|d| d.write(sim))
+        .map_err(|e| at_step(step, e));
+    sim.dumps = dumps;
+    result
+}
+
+/// An error of the output at `step`.
+fn at_step(step: i64, msg: impl std::fmt::Display) -> InputError {
+    InputError::new(format!("step {step}: {msg}"))
 }
 
 /// Run the fixes' hook `f` (named `which`) in definition order, timing each under its
@@ -388,6 +412,9 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
 pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     let result = run_steps(sim, opts, span);
     sim.thermo.run_steps = None;
+    // the commands between runs (and the next run's set-up) have all threads again
+    let workers = &sim.world.workers;
+    workers.set_active(workers.configured_threads());
     result
 }
 
@@ -419,7 +446,9 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     let kicks = plan_kicks(sim);
     // the fix `kicks` still owes the last step's final half kick
     let mut owed = false;
+    let mut governor = Governor::new(sim.thread_policy, &sim.world.workers);
     for n in 0..opts.steps {
+        governor.before_step(&sim.world.workers);
         let w = &mut sim.world;
         w.step += 1;
         w.time += w.dt;
@@ -467,13 +496,14 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     if opts.post {
         print_stats(sim, loop_time, opts.steps, natoms0, builds_before);
     }
+    if let Some(warning) = governor.report(&sim.world.workers) {
+        sim.log.warn(&warning);
+    }
     sim.world.particles.clear_ghosts();
     sim.world.neighbor.force_rebuild = true;
-    for d in &mut sim.dumps {
-        d.flush();
-    }
-    sim.log.flush();
-    Ok(())
+    // what the log file still buffers (the statistics) is written, its errors reported
+    let step = sim.world.step;
+    sim.log.flush().map_err(|e| at_step(step, e).or_at(span))
 }
 
 fn print_stats(
@@ -497,7 +527,7 @@ fn print_stats(
     lines.push(format!(
         "Performance: {} particle-steps/s with {} thread(s)",
         crate::simulation::fmt_g6(rate),
-        w.workers.threads()
+        w.workers.configured_threads()
     ));
     lines.push(String::new());
     let parts = [

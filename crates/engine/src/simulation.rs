@@ -84,6 +84,9 @@ pub struct Simulation {
     /// are gravity and primitive walls (the same bits; see `fix::range_forces`). On unless
     /// a test turns it off to compare.
     pub fuse_post_force: bool,
+    /// How a run chooses the threads of each step: all of them, one while other programs
+    /// use the cores (the same bits either way; see `parallel::governor`).
+    pub thread_policy: crate::parallel::governor::ThreadPolicy,
     /// Atom-style evaluations in progress (nested through variables and computes):
     /// a guard against formulas that refer to themselves.
     atom_depth: AtomicUsize,
@@ -109,6 +112,7 @@ impl Simulation {
             names_dirflux: false,
             put_off_kicks: true,
             fuse_post_force: true,
+            thread_policy: Default::default(),
             atom_depth: AtomicUsize::new(0),
         }
     }
@@ -124,26 +128,31 @@ impl Simulation {
 
     /// Run a script given as text.
     pub fn run_script(&mut self, name: &str, text: &str) -> Result<()> {
+        let lines = lexer::script_lines(name, text)?;
         let depth = self.sources.len();
         self.sources.push(Source {
             name: name.to_string(),
-            lines: lexer::logical_lines(name, text),
+            lines,
             pos: 0,
         });
         let result = self.run_sources(depth);
         self.sources.truncate(depth);
-        for d in &mut self.dumps {
-            d.flush();
-        }
-        self.log.flush();
-        result
+        let flushed = self.log.flush().map_err(InputError::new);
+        result.and(flushed)
     }
 
     /// Run a script file.
     pub fn run_file(&mut self, path: &str) -> Result<()> {
-        let text = std::fs::read_to_string(path)
+        let bytes = std::fs::read(path)
             .map_err(|e| InputError::new(format!("cannot open input script {path}: {e}")))?;
-        self.run_script(path, &text)
+        self.run_script_bytes(path, bytes)
+    }
+
+    /// Run a script read as bytes (a file, standard input), which must be UTF-8 text
+    /// (see [`lexer::script_text`]).
+    pub fn run_script_bytes(&mut self, name: &str, bytes: Vec<u8>) -> Result<()> {
+        let text = lexer::script_text(name, bytes)?;
+        self.run_script(name, &text)
     }
 
     fn run_sources(&mut self, depth: usize) -> Result<()> {
@@ -173,18 +182,22 @@ impl Simulation {
             self.names_dirflux = true;
         }
         match self.echo {
-            Echo::Screen if self.log.screen => println!("{}", raw.text),
-            Echo::Screen => {}
+            Echo::Screen => self.log.screen_line(&raw.text),
             Echo::Log => self.log.log_only(&raw.text),
             Echo::Both => self.log.line(&raw.text),
             Echo::None => {}
         }
-        commands::execute(self, &line)
+        commands::execute(self, &line)?;
+        // a write to the screen or the log that failed (the echo, the command's own
+        // text) stops the script at this command (see output::log)
+        self.log
+            .check()
+            .map_err(|e| InputError::at(line.words[0].span.clone(), e))
     }
 
     /// Execute one line of text (for tests and the `-var`-free API).
     pub fn command(&mut self, text: &str) -> Result<()> {
-        let raw = lexer::logical_lines("<command>", text);
+        let raw = lexer::script_lines("<command>", text)?;
         for r in raw {
             self.execute_raw(&r)?;
         }
@@ -579,9 +592,23 @@ impl ExprContext for AtomContext<'_> {
                     if func == "grmask" { 2 } else { 1 },
                     args.len()
                 )),
-                _ => crate::output::thermo::group_function(sim, func, args).map(Resolved::Global),
+                _ => group_value(sim, func, args).map(Resolved::Global),
             }
         })
+    }
+}
+
+/// The value of group function `func` of a formula (see
+/// [`crate::output::thermo::group_function`]). `bound()` of a group without particles is an
+/// error: there are no bounds to give (LIGGGHTS gives 1e20 and -1e20 there).
+fn group_value(sim: &Simulation, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
+    let v = crate::output::thermo::group_function(sim, func, args)?;
+    match (func, args) {
+        ("bound", [group, _]) if v.is_infinite() => Err(format!(
+            "bound({}) in variable formula: group {group} has no particles, so it has no bounds",
+            args.join(",")
+        )),
+        _ => Ok(v),
     }
 }
 
@@ -678,7 +705,7 @@ impl ExprContext for EvalContext<'_> {
         self.sim.keyword_value(name, self.depth)
     }
     fn group_function(&mut self, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
-        crate::output::thermo::group_function(self.sim, func, args)
+        group_value(self.sim, func, args)
     }
 }
 

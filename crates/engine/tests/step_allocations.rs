@@ -79,12 +79,10 @@ fn roasting_bed() -> String {
 /// Allocations (less the worker's starts) made by `run steps` after `script` and a run of
 /// 20 steps.
 fn allocations_of_a_run(script: &str, threads: usize, steps: u32) -> u64 {
-    let log = Log {
-        screen: false,
-        file: None,
-        captured: None,
-    };
+    let log = Log::silent();
     let mut sim = Simulation::new(threads, log);
+    // a switch to one thread on a busy machine would cut the ranges anew (and allocate)
+    sim.thread_policy = granroast_engine::parallel::governor::ThreadPolicy::All;
     sim.run_script("in.test", script).expect("the script runs");
     sim.run_script("in.test", "run 20\n")
         .expect("the first run");

@@ -7,18 +7,23 @@
 //! ```
 //!
 //! Options are spelt as in LIGGGHTS (one dash); the two-dash forms work too.
-//! Exit status: 0 on success, 1 on an input error (message on stderr and in the log).
+//! Exit status: 0 on success; 1 on an input error or a failed write (to the screen,
+//! the log file, a dump), with the message on stderr and in the log; 141 when the
+//! reader of standard output went away (`granroast -in in.x | head`): the script
+//! stops quietly there, as a program killed by `SIGPIPE` (see `output::log`).
+//! Messages on stderr never panic: if stderr is closed too, only the status tells.
 
 use clap::{ArgAction, CommandFactory, FromArgMatches, Parser};
 use granroast_engine::output::Log;
 use granroast_engine::script::variables::VarKind;
 use granroast_engine::simd::Isa;
 use granroast_engine::simulation::Echo;
-use granroast_engine::Simulation;
-use std::io::Read;
+use granroast_engine::{InputError, Simulation};
+use std::io::{Read, Write};
+use std::process::ExitCode;
+use std::time::Instant;
 
 mod huge_pages;
-use std::process::ExitCode;
 
 /// Command-line options.
 #[derive(Parser, Debug)]
@@ -101,8 +106,16 @@ const LIGGGHTS_ONLY: &[&str] = &[
 fn cli_error(e: clap::Error, args: &[String]) -> ExitCode {
     use clap::error::{ContextKind, ContextValue, ErrorKind};
     if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
+        return match e.print() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(w) if w.kind() == std::io::ErrorKind::BrokenPipe => {
+                ExitCode::from(EXIT_SCREEN_CLOSED)
+            }
+            Err(w) => {
+                report(&format!("ERROR: cannot write to standard output: {w}"));
+                ExitCode::from(1)
+            }
+        };
     }
     let msg = match (e.kind(), e.get(ContextKind::InvalidArg)) {
         (ErrorKind::UnknownArgument, Some(ContextValue::String(bad))) => {
@@ -128,9 +141,9 @@ fn cli_error(e: clap::Error, args: &[String]) -> ExitCode {
             lines.join(" ").trim_start_matches("error: ").to_string()
         }
     };
-    eprintln!(
+    report(&format!(
         "ERROR: {msg}\n  granroast takes -in FILE, -var NAME VALUE..., -log FILE|none, -echo none|screen|log|both, -screen none, -threads N, -simd auto|sse2|avx2|avx512, -h (granroast -h explains them)"
-    );
+    ));
     ExitCode::from(1)
 }
 
@@ -139,14 +152,16 @@ const MAX_THREADS: usize = 256;
 
 fn main() -> ExitCode {
     huge_pages::restart_with_huge_pages();
-    let started = std::time::Instant::now();
+    let started = Instant::now();
     let args: Vec<String> = std::env::args().collect();
     if let Some(o) = args
         .iter()
         .skip(1)
         .find(|a| LIGGGHTS_ONLY.contains(&a.as_str()))
     {
-        eprintln!("ERROR: the LIGGGHTS command-line option {o} is not supported by granroast");
+        report(&format!(
+            "ERROR: the LIGGGHTS command-line option {o} is not supported by granroast"
+        ));
         return ExitCode::from(1);
     }
     let matches = match Cli::command().try_get_matches_from(normalise(args.iter().cloned())) {
@@ -169,15 +184,15 @@ fn main() -> ExitCode {
     let threads = match usize::try_from(asked) {
         Ok(n) if (1..=max_threads).contains(&n) => n,
         _ => {
-            eprintln!(
+            report(&format!(
                 "ERROR: -threads must be between 1 and {max_threads} (this machine has {cores} core(s)), found {asked}"
-            );
+            ));
             return ExitCode::from(1);
         }
     };
     if let Some(isa) = cli.simd.as_deref().and_then(Isa::from_name) {
         if let Err(e) = granroast_engine::simd::choose(isa) {
-            eprintln!("ERROR: -simd {}: {e}", isa.name());
+            report(&format!("ERROR: -simd {}: {e}", isa.name()));
             return ExitCode::from(1);
         }
     }
@@ -185,14 +200,14 @@ fn main() -> ExitCode {
     if cli.screen.as_deref() == Some("none") {
         log.screen = false;
     } else if let Some(s) = cli.screen.as_deref() {
-        eprintln!(
+        report(&format!(
             "ERROR: -screen takes 'none' (screen output to a file is not supported), found '{s}'"
-        );
+        ));
         return ExitCode::from(1);
     }
     if cli.log != "none" {
         if let Err(e) = log.open_file(&cli.log, false) {
-            eprintln!("ERROR: cannot open log file {}: {e}", cli.log);
+            report(&format!("ERROR: cannot open log file {}: {e}", cli.log));
             return ExitCode::from(1);
         }
     }
@@ -214,7 +229,9 @@ fn main() -> ExitCode {
             continue;
         };
         if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            eprintln!("ERROR: -var {name}: bad variable name: use letters, digits and _");
+            report(&format!(
+                "ERROR: -var {name}: bad variable name: use letters, digits and _"
+            ));
             return ExitCode::from(1);
         }
         let values = if values.is_empty() {
@@ -226,40 +243,99 @@ fn main() -> ExitCode {
             .variables
             .define(name, VarKind::Index { values, pos: 0 })
         {
-            eprintln!("ERROR: -var {name}: {msg}");
+            report(&format!("ERROR: -var {name}: {msg}"));
             return ExitCode::from(1);
         }
     }
-    let result = match &cli.input {
+    let result = sim
+        .log
+        .check()
+        .map_err(InputError::new)
+        .and_then(|()| run_input(&mut sim, cli.input.as_deref()));
+    finish(&mut sim, result, started)
+}
+
+/// Run the script `path`, or standard input without one.
+fn run_input(sim: &mut Simulation, path: Option<&str>) -> Result<(), InputError> {
+    match path {
         Some(path) => sim.run_file(path),
         None => {
-            let mut text = String::new();
-            match std::io::stdin().read_to_string(&mut text) {
-                Ok(_) => sim.run_script("<stdin>", &text),
-                Err(e) => Err(granroast_engine::InputError::new(format!(
-                    "cannot read standard input: {e}"
-                ))),
+            let mut bytes = Vec::new();
+            match std::io::stdin().read_to_end(&mut bytes) {
+                Ok(_) => sim.run_script_bytes("<stdin>", bytes),
+                Err(e) => Err(InputError::new(format!("cannot read standard input: {e}"))),
             }
         }
-    };
+    }
+}
+
+/// Exit status when the reader of standard output went away: what a shell shows for a
+/// program killed by `SIGPIPE` (128 + 13), as for `yes | head -1`.
+const EXIT_SCREEN_CLOSED: u8 = 141;
+
+/// The end of the program: the wall time after a script that ran to its end, else the
+/// error or the stop (see the module doc for the exit status).
+fn finish(sim: &mut Simulation, result: Result<(), InputError>, started: Instant) -> ExitCode {
+    let result = result.and_then(|()| {
+        sim.log.line(&wall_time(started));
+        sim.log.flush().map_err(InputError::new)
+    });
     match result {
-        Ok(()) => {
-            let t = started.elapsed().as_secs();
-            sim.log.line(&format!(
-                "Total wall time: {}:{:02}:{:02}",
-                t / 3600,
-                t / 60 % 60,
-                t % 60
-            ));
-            sim.log.flush();
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            let text = e.to_string();
-            eprintln!("{text}");
-            sim.log.log_only(&text);
-            sim.log.flush();
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if sim.log.stopped_by_closed_screen(&e) => stop_for_closed_screen(sim, &e),
+        Err(e) => fail(sim, &e),
+    }
+}
+
+/// `Total wall time: H:MM:SS` since `started`.
+fn wall_time(started: Instant) -> String {
+    let t = started.elapsed().as_secs();
+    format!(
+        "Total wall time: {}:{:02}:{:02}",
+        t / 3600,
+        t / 60 % 60,
+        t % 60
+    )
+}
+
+/// The reader of standard output went away (`granroast ... | head`): no error of the
+/// run, so nothing goes to stderr; the log file says where the script stopped.
+fn stop_for_closed_screen(sim: &mut Simulation, stop: &InputError) -> ExitCode {
+    let at = stop
+        .span
+        .as_ref()
+        .map(|s| format!(" at {}:{}", s.file, s.line))
+        .unwrap_or_default();
+    sim.log.log_only(&format!(
+        "Stopped{at}: {}; the rest of the script was not run",
+        stop.message
+    ));
+    match sim.log.flush() {
+        // the log file failed while taking the note
+        Err(msg) if !sim.log.screen_closed() => {
+            report(&format!("ERROR: {msg}"));
             ExitCode::from(1)
         }
+        _ => ExitCode::from(EXIT_SCREEN_CLOSED),
     }
+}
+
+/// Print the error on stderr and in the log; exit status 1.
+fn fail(sim: &mut Simulation, e: &InputError) -> ExitCode {
+    let text = e.to_string();
+    report(&text);
+    sim.log.log_only(&text);
+    if let Err(msg) = sim.log.flush() {
+        // the log file failed while taking the message (not the failure `e` reports)
+        if !sim.log.screen_closed() && !e.message.ends_with(&msg) {
+            report(&format!("ERROR: {msg}"));
+        }
+    }
+    ExitCode::from(1)
+}
+
+/// Write a message and a newline to stderr. Unlike `eprintln!` this does not panic when
+/// stderr is closed or full: there is nowhere left to say so, the exit status tells.
+fn report(text: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
 }

@@ -180,6 +180,8 @@ const CASES: &[Case] = &[
     case("set type out of range", "{P}\nset atom 1 type ⟦3⟧", "atom type 3 is out of range"),
     case("set keyword", "{P}\nset group all ⟦colour⟧ 1", "unknown set keyword 'colour'"),
     case("set negative diameter", "{P}\nset atom 1 diameter ⟦-1⟧", "diameter must be positive, found -1"),
+    case("set diameter, mass too large", "{P}\nset atom 1 diameter ⟦1e300⟧", "atom 1: diameter 1e+300 and density 2500 give a mass of inf"),
+    case("set density, mass too small", "{P}\nset group all density ⟦1e-320⟧", "atom 1: diameter 0.01 and density 9.99989e-321 give a mass of 0"),
     case("velocity style", "{P}\nvelocity all ⟦spin⟧ 1", "unknown velocity style 'spin'"),
     case("velocity ramp not yet", "{P}\nvelocity all ⟦ramp⟧ vx 0 1 x 0 1", "velocity ramp is not supported yet"),
     case("velocity zero mode", "{P}\nvelocity all zero ⟦spin⟧", "unknown velocity zero mode 'spin'"),
@@ -289,6 +291,18 @@ const CASES: &[Case] = &[
         "read_data data.x",
         &[("data.x", "bad data\n\n1 atoms\n1 atom types\n\nAtoms\n\n1 1 0.01 ⟦-2500⟧ 0 0 0\n")],
         "density must be positive",
+    ),
+    case_with(
+        "data file: mass too large",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n1 atoms\n1 atom types\n\nAtoms\n\n1 1 ⟦1e300 2500⟧ 0 0 0\n")],
+        "atom 1: diameter 1e+300 and density 2500 give a mass of inf",
+    ),
+    case_with(
+        "data file: mass too small",
+        "read_data data.x",
+        &[("data.x", "bad data\n\n1 atoms\n1 atom types\n\nAtoms\n\n1 1 ⟦1e-120 2500⟧ 0 0 0\n")],
+        "give a mass of 0",
     ),
     case_with(
         "data file: header line",
@@ -462,6 +476,18 @@ const CASES: &[Case] = &[
         "{P}\n{M}\n⟦run⟧ 10",
         &[("data.two", "bad data\n\n2 atoms\n2 atom types\n-0.05 0.05 xlo xhi\n-0.05 0.05 ylo yhi\n-0.05 0.05 zlo zhi\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n2 2 0.008 7800 0 0 0\n")],
         "step 0: particle 1 has a non-finite force (NaN, NaN, NaN): the simulation became unstable",
+    ),
+    case_with(
+        "heat conduction far above its time step limit",
+        "{P}\nfix m1 all property/global youngsModulus peratomtype 5e6 5e6\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.45 0.45\n\
+         fix m3 all property/global coefficientRestitution peratomtypepair 2 0.5 0.5 0.5 0.5\n\
+         fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5\n\
+         pair_style gran model hertz tangential history\npair_coeff * *\n{H}\n\
+         fix h all heat/gran initial_temperature 300\nset atom 1 property/atom Temp 400\n\
+         timestep 10\nthermo 10\n⟦run⟧ 50",
+        &[("data.two", "touching\n\n2 atoms\n2 atom types\n-0.05 0.05 xlo xhi\n-0.05 0.05 ylo yhi\n-0.05 0.05 zlo zhi\n\nAtoms\n\n1 1 0.01 2500 0 0 0\n2 2 0.01 2500 0.0099 0 0\n")],
+        "step 10: particle 2 has a temperature of",
     ),
 ];
 

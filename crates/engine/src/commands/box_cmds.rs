@@ -200,12 +200,14 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ),
         ));
     }
-    let text = std::fs::read_to_string(&fw.text).map_err(|e| {
+    let bytes = std::fs::read(&fw.text).map_err(|e| {
         InputError::at(
             fw.span.clone(),
             format!("cannot read data file {}: {e}", fw.text),
         )
     })?;
+    // a byte that is not UTF-8 is named where it is in the data file
+    let text = crate::script::lexer::script_text(&fw.text, bytes)?;
     if sim.world.domain.bounds.is_some() {
         return Err(InputError::at(
             args.line().words[0].span.clone(),
@@ -395,6 +397,14 @@ pub fn read_data(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     let density = num(&ws[3], "density")?;
                     if density <= 0.0 {
                         return Err(InputError::at(ws[3].1.clone(), "density must be positive"));
+                    }
+                    if let Some(msg) =
+                        crate::particles::sphere_mass_problem(0.5 * diameter, density)
+                    {
+                        return Err(InputError::at(
+                            words_span(&ws[2..4]),
+                            format!("atom {tag}: {msg}"),
+                        ));
                     }
                     let x = [num(&ws[4], "x")?, num(&ws[5], "y")?, num(&ws[6], "z")?];
                     if let Some(msg) = outside_fixed_face(&sim.world.domain, x) {

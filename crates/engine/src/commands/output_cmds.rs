@@ -460,8 +460,8 @@ pub fn undump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             format!("unknown dump ID '{}'", idw.text),
         ));
     };
-    let mut d = sim.dumps.remove(k);
-    d.flush();
+    // every snapshot is written as its step ends: nothing is left to write
+    sim.dumps.remove(k);
     Ok(())
 }
 

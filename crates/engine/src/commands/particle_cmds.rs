@@ -229,6 +229,23 @@ fn selection(sim: &Simulation, style: &str, idw: &Word) -> Result<Vec<usize>> {
     })
 }
 
+/// Fail at the value just read when the mass of a selected particle, from its new radius
+/// and density (`new(i)`), would not be a positive finite number.
+fn check_masses(
+    args: &Args,
+    p: &crate::particles::Particles,
+    sel: &[usize],
+    new: impl Fn(usize) -> (f64, f64),
+) -> Result<()> {
+    for &i in sel {
+        let (r, rho) = new(i);
+        if let Some(msg) = crate::particles::sphere_mass_problem(r, rho) {
+            return Err(args.error_last(format!("atom {}: {msg}", p.tag[i])));
+        }
+    }
+    Ok(())
+}
+
 /// `set atom|type|group|region ID keyword value ...`.
 pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     super::require_box(sim, args, "set")?;
@@ -247,6 +264,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         match kw.text.as_str() {
             "diameter" => {
                 let d = args.f64_where("diameter", "positive", |v| v > 0.0)?;
+                check_masses(args, p, &sel, |i| (0.5 * d, p.density[i]))?;
                 for &i in &sel {
                     p.radius[i] = 0.5 * d;
                     p.rmass[i] = sphere_mass(p.radius[i], p.density[i]);
@@ -254,6 +272,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
             "density" => {
                 let rho = args.f64_where("density", "positive", |v| v > 0.0)?;
+                check_masses(args, p, &sel, |i| (p.radius[i], rho))?;
                 for &i in &sel {
                     p.density[i] = rho;
                     p.rmass[i] = sphere_mass(p.radius[i], rho);

@@ -259,14 +259,23 @@ pub fn include(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ),
         ));
     }
-    let text = std::fs::read_to_string(&fw.text)
-        .map_err(|e| InputError::at(fw.span.clone(), format!("cannot open {}: {e}", fw.text)))?;
+    let lines = read_script(fw)?;
     sim.sources.push(Source {
         name: fw.text.clone(),
-        lines: lexer::logical_lines(&fw.text, &text),
+        lines,
         pos: 0,
     });
     Ok(())
+}
+
+/// The logical lines of the script file named by `fw` (for include and jump): a file that
+/// cannot be read is an error at the word, one that is not a script (not UTF-8, a `&` on
+/// its last line) an error in the file.
+fn read_script(fw: &Word) -> Result<Vec<lexer::RawLine>> {
+    let bytes = std::fs::read(&fw.text)
+        .map_err(|e| InputError::at(fw.span.clone(), format!("cannot open {}: {e}", fw.text)))?;
+    let text = lexer::script_text(&fw.text, bytes)?;
+    lexer::script_lines(&fw.text, &text)
 }
 
 /// `label NAME` (a jump target; does nothing when executed).
@@ -289,15 +298,13 @@ pub fn jump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         return Ok(());
     }
     if fw.text != "SELF" {
-        let text = std::fs::read_to_string(&fw.text).map_err(|e| {
-            InputError::at(fw.span.clone(), format!("cannot open {}: {e}", fw.text))
-        })?;
+        let lines = read_script(fw)?;
         let top = sim
             .sources
             .last_mut()
             .ok_or_else(|| InputError::new("jump outside a script"))?;
         top.name = fw.text.clone();
-        top.lines = lexer::logical_lines(&fw.text, &text);
+        top.lines = lines;
         top.pos = 0;
     }
     let top = sim
@@ -370,9 +377,11 @@ pub fn log(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let fw = args.word("log file name or none")?;
     let append = args.eat("append");
     args.finish()?;
-    sim.log.flush();
+    let command = &args.line().words[0].span;
+    sim.log
+        .close_file()
+        .map_err(|e| InputError::at(command.clone(), e))?;
     if fw.text == "none" {
-        sim.log.file = None;
         return Ok(());
     }
     sim.log.open_file(&fw.text, append).map_err(|e| {

@@ -62,6 +62,8 @@ pub(crate) fn packing_file(
 /// Set up the packing with `model` and heat keywords `heat` on `threads` threads.
 pub(crate) fn setup(data: &std::path::Path, model: &str, heat: &str, threads: usize) -> Simulation {
     let mut sim = Simulation::new(threads, Log::capture());
+    // the tests look at what the threads did: not one thread because the machine is busy
+    sim.thread_policy = crate::parallel::governor::ThreadPolicy::All;
     let script = format!(
         "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
          communicate single vel yes\nunits si\nread_data {data}\n\

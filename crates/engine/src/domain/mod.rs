@@ -100,20 +100,8 @@ impl Domain {
         let n = p.nlocal;
         for d in 0..3 {
             if self.periodic(d) {
-                let len = b.hi[d] - b.lo[d];
                 for i in 0..n {
-                    let x = &mut p.x[i][d];
-                    if *x < b.lo[d] {
-                        *x += len;
-                        if *x >= b.hi[d] {
-                            *x = b.lo[d];
-                        }
-                        p.image[i][d] -= 1;
-                    } else if *x >= b.hi[d] {
-                        *x -= len;
-                        *x = x.max(b.lo[d]);
-                        p.image[i][d] += 1;
-                    }
+                    wrap_periodic(&mut p.x[i][d], &mut p.image[i][d], b.lo[d], b.hi[d]);
                 }
             }
         }
@@ -213,10 +201,76 @@ impl Domain {
     }
 }
 
+/// How many single periods [`wrap_periodic`] adds or takes before it jumps by the
+/// whole number of periods at once.
+const SINGLE_WRAPS: u32 = 64;
+
+/// Bring coordinate `x` into `[lo, hi)` of a periodic axis, counting the periods in
+/// `image`. One period at a time, as LAMMPS' `pbc` and `remap` do (the same bits for the
+/// usual case, a particle that crossed a face since the last rebuild, with the same guard
+/// against round-off: a position that rounds onto `hi` goes to `lo`); a particle more
+/// than [`SINGLE_WRAPS`] periods out (read that way, or faster than a box a step) jumps
+/// by the whole number at once. A coordinate that is not a number is left as it is (the
+/// run's check of the state reports it).
+pub fn wrap_periodic(x: &mut f64, image: &mut i32, lo: f64, hi: f64) {
+    let len = hi - lo;
+    let mut wraps = 0;
+    while *x < lo && wraps < SINGLE_WRAPS {
+        *x += len;
+        if *x >= hi {
+            *x = lo;
+        }
+        *image = image.saturating_sub(1);
+        wraps += 1;
+    }
+    while *x >= hi && wraps < SINGLE_WRAPS {
+        *x -= len;
+        *x = x.max(lo);
+        *image = image.saturating_add(1);
+        wraps += 1;
+    }
+    if (*x < lo || *x >= hi) && x.is_finite() {
+        let periods = ((*x - lo) / len).floor();
+        *x = (*x - periods * len).clamp(lo, hi);
+        if *x >= hi {
+            *x = lo;
+        }
+        // `as` saturates: an image count beyond i32 is as far as it can say
+        *image = image.saturating_add(periods as i32);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::particles::NewParticle;
+
+    #[test]
+    fn a_periodic_coordinate_is_wrapped_by_as_many_periods_as_it_lies_out() {
+        let wrapped = |x: f64| {
+            let (mut x, mut image) = (x, 0);
+            wrap_periodic(&mut x, &mut image, -0.05, 0.05);
+            (x, image)
+        };
+        // one period: the bits of one addition, as LAMMPS' pbc
+        assert_eq!(wrapped(0.06), (0.06 - 0.1, 1));
+        assert_eq!(wrapped(-0.0625), (-0.0625 + 0.1, -1));
+        assert_eq!(wrapped(0.01), (0.01, 0));
+        // several periods, one at a time
+        let (x, image) = wrapped(0.5);
+        assert!((-0.05..0.05).contains(&x) && (x - 0.0).abs() < 1e-12, "{x}");
+        assert_eq!(image, 5);
+        let (x, image) = wrapped(-0.74);
+        assert!((x - 0.06 + 0.1).abs() < 1e-12, "{x}");
+        assert_eq!(image, -7);
+        // far out: at once
+        let (x, image) = wrapped(1.0e6 + 0.02);
+        assert!((-0.05..0.05).contains(&x), "{x}");
+        assert_eq!(image, 10_000_000);
+        // not a number, or infinite: left for the state check
+        assert!(wrapped(f64::NAN).0.is_nan());
+        assert_eq!(wrapped(f64::INFINITY).0, f64::INFINITY);
+    }
 
     #[test]
     fn periodic_wrap_and_ghosts() {

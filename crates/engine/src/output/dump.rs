@@ -23,6 +23,11 @@
 //! snapshots go to one file. Missing folders of the file name are created,
 //! as LIGGGHTS does.
 //!
+//! Each snapshot is built as one text and written to its file with one write
+//! as the step ends (as LAMMPS' default `dump_modify flush yes`: the file is
+//! complete after every snapshot), so a failed write (a full disk) is an
+//! error of the step that wrote it, naming the file and the system's reason.
+//!
 //! `custom/vtk` dumps are the same [`Dump`] with [`Style::Vtk`]; the VTK
 //! writer is [`super::dump_vtk`].
 
@@ -31,7 +36,7 @@ use super::dump_vtk;
 use super::values;
 use crate::simulation::Simulation;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 
 /// What a dump writes.
 #[derive(Clone, Debug)]
@@ -66,7 +71,8 @@ pub struct Dump {
     pub pad: usize,
     /// `dump_modify first yes`: write at the first output after the definition.
     pub first: bool,
-    out: Option<BufWriter<File>>,
+    /// The file of a dump without `*`, open from the first snapshot on.
+    out: Option<File>,
 }
 
 impl Dump {
@@ -161,25 +167,26 @@ impl Dump {
             std::fs::write(&name, text)
                 .map_err(|e| format!("cannot write dump file {name}: {e}"))?;
         } else {
-            if self.out.is_none() {
-                dump_vtk::ensure_dir(&self.file)?;
-                let f = File::create(&self.file)
-                    .map_err(|e| format!("cannot open dump file {}: {e}", self.file))?;
-                self.out = Some(BufWriter::new(f));
-            }
-            let out = self.out.as_mut().expect("opened above");
-            out.write_all(text.as_bytes())
-                .map_err(|e| format!("cannot write dump file {}: {e}", self.file))?;
+            self.append(&text)?;
         }
         self.last_step = Some(step);
         Ok(())
     }
 
-    /// Flush buffered output.
-    pub fn flush(&mut self) {
-        if let Some(o) = self.out.as_mut() {
-            let _ = o.flush();
-        }
+    /// Add a snapshot's text to the one file of a dump without `*` (created,
+    /// empty, at the first snapshot).
+    fn append(&mut self, text: &str) -> std::result::Result<(), String> {
+        let out = match self.out.as_mut() {
+            Some(out) => out,
+            None => {
+                dump_vtk::ensure_dir(&self.file)?;
+                let f = File::create(&self.file)
+                    .map_err(|e| format!("cannot open dump file {}: {e}", self.file))?;
+                self.out.insert(f)
+            }
+        };
+        out.write_all(text.as_bytes())
+            .map_err(|e| format!("cannot write dump file {}: {e}", self.file))
     }
 }
 

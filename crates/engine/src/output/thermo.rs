@@ -5,6 +5,12 @@
 //! one space; the header right-aligns the column names to the same widths.
 //! Column names: `Step`, `Atoms`, `KinEng`, `Time`, `Dt`, `Volume`, `CPU`, and
 //! the ID for `c_ID`, `f_ID`, `v_name` (with the index, e.g. `ID[2]`).
+//!
+//! A row holds numbers only: a value that is not finite (`inf`, `nan`) is an
+//! error naming its column ([`non_finite_column`]), where LIGGGHTS prints it
+//! and goes on. The run checks the particle state first
+//! ([`crate::finite_check`]), so such a value overflows from a finite state
+//! (a kinetic energy of velocities near `1e160`) or comes from a formula.
 
 use super::cformat::{Arg, Format};
 use super::values::parse_reference;
@@ -111,6 +117,9 @@ impl Thermo {
         let natoms = sim.world.particles.nlocal.max(1) as f64;
         for (c, k) in self.keywords.iter().enumerate() {
             let v = keyword_value(sim, k, 0)?;
+            if !v.is_finite() {
+                return Err(non_finite_column(k, v));
+            }
             let custom = self
                 .column_formats
                 .iter()
@@ -132,6 +141,17 @@ impl Thermo {
         }
         Ok(s)
     }
+}
+
+/// The error of a thermo column `keyword` whose value `v` is not finite.
+pub fn non_finite_column(keyword: &str, v: f64) -> String {
+    format!(
+        "thermo column {} is {v}, not a finite number (every particle's state is finite: \
+         the value itself overflows or is undefined). Usual causes: velocities or masses so \
+         large that the kinetic energy overflows, or a variable, compute or fix that divides \
+         by zero or overflows",
+        column_name(keyword)
+    )
 }
 
 /// Value of a thermo keyword or reference.

@@ -25,7 +25,7 @@
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -67,6 +67,10 @@ pub(super) struct Handoff {
     serving: AtomicBool,
     /// The server's task panicked.
     panicked: AtomicBool,
+    /// How many times a pool thread of these workers stopped polling and went idle (the
+    /// server here, and the keep-warm loops of calls on more threads; see
+    /// [`super::governor`]).
+    idle_exits: AtomicU64,
 }
 
 const _: () = assert!(std::mem::align_of::<Handoff>() >= 128);
@@ -103,6 +107,7 @@ impl Handoff {
             in_use: AtomicBool::new(false),
             serving: AtomicBool::new(false),
             panicked: AtomicBool::new(false),
+            idle_exits: AtomicU64::new(0),
         }
     }
 
@@ -175,6 +180,16 @@ impl Handoff {
         Ok(())
     }
 
+    /// Count a pool thread's going idle.
+    pub fn went_idle(&self) {
+        self.idle_exits.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// How many times a pool thread went idle so far.
+    pub fn idle_exits(&self) -> u64 {
+        self.idle_exits.load(Ordering::Relaxed)
+    }
+
     /// The server: take and run posted tasks until none came for [`super::KEEP_WARM`].
     fn serve(&self) {
         let mut idle = Instant::now();
@@ -216,6 +231,7 @@ impl Handoff {
                     idle = Instant::now();
                     continue;
                 }
+                self.went_idle();
                 return;
             }
         }

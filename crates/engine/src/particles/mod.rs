@@ -112,6 +112,23 @@ pub fn sphere_mass(r: f64, rho: f64) -> f64 {
     4.0 * std::f64::consts::PI / 3.0 * r * r * r * rho
 }
 
+/// What is wrong with the mass of a sphere of radius `r` and density `rho` (both
+/// positive): none when it is a positive finite number; else the message for the input
+/// that gave it (a diameter of 1e300 overflows, one of 1e-200 underflows to zero, and
+/// either would stop the run later with forces that are not numbers).
+pub fn sphere_mass_problem(r: f64, rho: f64) -> Option<String> {
+    let m = sphere_mass(r, rho);
+    (!(m > 0.0 && m.is_finite())).then(|| {
+        let g = crate::simulation::fmt_g6;
+        format!(
+            "diameter {} and density {} give a mass of {}: expected a diameter and density whose mass 4/3 pi r^3 rho is a positive finite number",
+            g(2.0 * r),
+            g(rho),
+            g(m)
+        )
+    })
+}
+
 impl Particles {
     /// Number of particles including ghosts.
     pub fn len(&self) -> usize {

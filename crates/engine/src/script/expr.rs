@@ -32,10 +32,21 @@
 //! power and a negative base to a non-integer power. `x^0` is 1 as in current LAMMPS (LIGGGHTS
 //! 3.x stops with "Power by 0"). Unary `+` is a syntax error, as in LAMMPS.
 //!
+//! Every value is a finite number, unlike LAMMPS (which goes on with inf and NaN): a number
+//! written too large (`1e400`), an operation or function whose result overflows (`1e308*10`,
+//! `10^400`, `exp(1000)`) and a name or group function whose value is not finite are errors.
+//!
+//! A formula is parsed into a postfix program (operands before their operation), so evaluating,
+//! copying and dropping it never recurse, however long the formula: `1+1+...+1` with a million
+//! terms is a loop. Parsing recurses once per level of parentheses, unary operator and function
+//! call, at most [`MAX_DEPTH`] deep; parentheses nested deeper, even inside the raw arguments
+//! of a group function (which the context may parse again), are a syntax error.
+//!
 //! Errors carry the char offset and length of the offending token: syntax errors come from
 //! [`Expr::parse`] (unknown character, bad number or `[index]`, missing operand or `)`, trailing
-//! text, wrong argument count: the whole call), the rest from [`Expr::eval`] (context errors at
-//! the name, domain errors at the operator or function name).
+//! text, wrong argument count: the whole call, nesting deeper than [`MAX_DEPTH`]), the rest from
+//! [`Expr::eval`] (context errors at the name, domain errors and overflow at the operator or
+//! function name).
 
 use std::fmt;
 
@@ -86,29 +97,43 @@ impl fmt::Display for ExprError {
 
 impl std::error::Error for ExprError {}
 
-/// A parsed formula (parse once, evaluate many times).
+/// A parsed formula (parse once, evaluate many times): a postfix program, run by [`Expr::eval`]
+/// with a stack of numbers.
 #[derive(Clone, Debug)]
 pub struct Expr {
-    root: Node,
+    ops: Vec<Op>,
+    /// Most numbers on the stack at once while the program runs.
+    stack_need: usize,
 }
 
 impl Expr {
     /// Parse a formula; syntax errors are reported here, value and domain errors by `eval`.
     pub fn parse(src: &str) -> Result<Expr, ExprError> {
         let chars: Vec<char> = src.chars().collect();
+        check_nesting(&chars)?;
         let mut p = Parser {
             s: &chars,
             pos: 0,
             end: chars.len(),
             depth: 0,
+            code: Program::default(),
         };
-        let root = p.formula()?;
-        Ok(Expr { root })
+        p.formula()?;
+        Ok(Expr {
+            ops: p.code.ops,
+            stack_need: p.code.most,
+        })
     }
 
     /// Evaluate against `ctx`; every name and group function is looked up again.
     pub fn eval(&self, ctx: &mut dyn ExprContext) -> Result<f64, ExprError> {
-        eval(&self.root, ctx)
+        // the stack lives on the machine stack for usual formulas: no allocation
+        const ON_STACK: usize = 32;
+        if self.stack_need <= ON_STACK {
+            run(&self.ops, &mut [0.0; ON_STACK], ctx)
+        } else {
+            run(&self.ops, &mut vec![0.0; self.stack_need], ctx)
+        }
     }
 }
 
@@ -120,8 +145,32 @@ pub fn evaluate(src: &str, ctx: &mut dyn ExprContext) -> Result<f64, ExprError> 
 /// (offset, len) in chars.
 type Span = (usize, usize);
 
-const MAX_DEPTH: usize = 100;
+/// Most levels of parentheses, unary operators and function calls inside one another.
+pub const MAX_DEPTH: usize = 100;
 const ONE_CHAR_OPS: &str = "+-*/%^<>";
+
+/// The error for a formula nested deeper than [`MAX_DEPTH`], at chars `at`.
+fn too_deep(at: Span) -> ExprError {
+    let msg = format!("Variable formula is nested too deeply (more than {MAX_DEPTH} levels of parentheses, unary operators and function calls)");
+    ExprError::new(at.0, at.1, msg)
+}
+
+/// Parentheses nested deeper than [`MAX_DEPTH`] anywhere in the text, also where the parser
+/// does not look (the raw arguments of group functions), are an error at the first `(` too many.
+fn check_nesting(chars: &[char]) -> Result<(), ExprError> {
+    let mut depth = 0usize;
+    for (i, &c) in chars.iter().enumerate() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        if depth > MAX_DEPTH {
+            return Err(too_deep((i, 1)));
+        }
+    }
+    Ok(())
+}
 
 /// Precedence level of a binary operator (1 lowest); all levels are left-associative.
 fn level(op: &str) -> u8 {
@@ -136,15 +185,30 @@ fn level(op: &str) -> u8 {
     }
 }
 
-/// Argument counts (min, max) of the math functions evaluated here; None: not one of them.
-fn math_arity(name: &str) -> Option<(usize, usize)> {
-    match name {
-        "sqrt" | "exp" | "ln" | "log" | "abs" | "sin" | "cos" | "tan" => Some((1, 1)),
-        "asin" | "acos" | "atan" | "floor" | "ceil" | "round" => Some((1, 1)),
-        "atan2" => Some((2, 2)),
-        "min" | "max" => Some((2, usize::MAX)),
-        _ => None,
-    }
+/// The math functions evaluated here, with their argument counts (min, max).
+const MATH_FUNCTIONS: &[(&str, usize, usize)] = &[
+    ("sqrt", 1, 1),
+    ("exp", 1, 1),
+    ("ln", 1, 1),
+    ("log", 1, 1),
+    ("abs", 1, 1),
+    ("sin", 1, 1),
+    ("cos", 1, 1),
+    ("tan", 1, 1),
+    ("asin", 1, 1),
+    ("acos", 1, 1),
+    ("atan", 1, 1),
+    ("floor", 1, 1),
+    ("ceil", 1, 1),
+    ("round", 1, 1),
+    ("atan2", 2, 2),
+    ("min", 2, usize::MAX),
+    ("max", 2, usize::MAX),
+];
+
+/// The math function `name` (its static name and argument counts); None: not one of them.
+fn math_function(name: &str) -> Option<(&'static str, usize, usize)> {
+    MATH_FUNCTIONS.iter().copied().find(|(n, _, _)| *n == name)
 }
 
 fn constant(name: &str) -> Option<f64> {
@@ -156,15 +220,51 @@ fn constant(name: &str) -> Option<f64> {
     }
 }
 
+/// One operation of a formula's postfix program.
 #[derive(Clone, Debug)]
-enum Node {
+enum Op {
+    /// Push a number.
     Num(f64),
+    /// Push the value of a name (thermo keyword, reference).
     Name(String, Span),
-    Neg(Box<Node>),
-    Not(Box<Node>),
-    Bin(&'static str, Span, Box<Node>, Box<Node>),
-    Math(String, Span, Vec<Node>),
+    /// Negate the top number.
+    Neg,
+    /// Replace the top number by 1 if it is 0, else by 0.
+    Not,
+    /// Replace the two top numbers `x y` by `x op y`.
+    Bin(&'static str, Span),
+    /// Replace the `n` top numbers by the math function of them.
+    Math(&'static str, Span, usize),
+    /// Push the value of a group or special function of raw arguments.
     Group(String, Span, Vec<String>),
+}
+
+impl Op {
+    /// How many numbers the operation adds to the stack (negative: takes away).
+    fn stack_change(&self) -> isize {
+        match self {
+            Op::Num(_) | Op::Name(..) | Op::Group(..) => 1,
+            Op::Neg | Op::Not => 0,
+            Op::Bin(..) => -1,
+            Op::Math(_, _, n) => 1 - *n as isize,
+        }
+    }
+}
+
+/// The program being written by the parser, and how deep its stack gets.
+#[derive(Default)]
+struct Program {
+    ops: Vec<Op>,
+    height: usize,
+    most: usize,
+}
+
+impl Program {
+    fn push(&mut self, op: Op) {
+        self.height = self.height.saturating_add_signed(op.stack_change());
+        self.most = self.most.max(self.height);
+        self.ops.push(op);
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -180,12 +280,14 @@ enum Tok {
     End,
 }
 
-/// Recursive-descent parser over `s[pos..end]` (sub-parsers share `s`, so offsets are global).
+/// Recursive-descent parser over `s[pos..end]` that writes the postfix program (a function's
+/// arguments are parsed by narrowing `end`, so offsets are always those of the whole formula).
 struct Parser<'a> {
     s: &'a [char],
     pos: usize,
     end: usize,
     depth: usize,
+    code: Program,
 }
 
 impl Parser<'_> {
@@ -212,50 +314,9 @@ impl Parser<'_> {
         if i >= self.end {
             return Ok((Tok::End, i, i));
         } else if c.is_ascii_digit() || c == '.' {
-            while self.at(i).is_ascii_digit() || self.at(i) == '.' {
-                i += 1;
-            }
-            if matches!(self.at(i), 'e' | 'E') {
-                i += 1;
-                if matches!(self.at(i), '+' | '-') {
-                    i += 1;
-                }
-                while self.at(i).is_ascii_digit() {
-                    i += 1;
-                }
-            }
-            let text = self.text(start, i);
-            return match text.parse::<f64>() {
-                Ok(v) => Ok((Tok::Num(v), start, i)),
-                Err(_) => Err(ExprError::new(
-                    start,
-                    i - start,
-                    format!("Invalid number '{text}' in variable formula"),
-                )),
-            };
+            return self.number(start);
         } else if c.is_ascii_alphabetic() {
-            while self.at(i).is_ascii_alphanumeric() || self.at(i) == '_' {
-                i += 1;
-            }
-            let mut bracketed = false;
-            while self.at(i) == '[' {
-                let open = i;
-                i += 1;
-                while self.at(i).is_ascii_digit() {
-                    i += 1;
-                }
-                if self.at(i) != ']' || i == open + 1 {
-                    let len = i - open + usize::from(i < self.end);
-                    return Err(ExprError::new(
-                        open,
-                        len,
-                        "Invalid index in brackets in variable formula",
-                    ));
-                }
-                i += 1;
-                bracketed = true;
-            }
-            return Ok((Tok::Ident(self.text(start, i), bracketed), start, i));
+            return self.identifier(start);
         }
         let next = self.at(i + 1);
         let op = match (c, next) {
@@ -287,75 +348,134 @@ impl Parser<'_> {
         Ok((tok, start, start + len))
     }
 
+    /// The number starting at `start`: digits and dots, then maybe an exponent.
+    fn number(&self, start: usize) -> Result<(Tok, usize, usize), ExprError> {
+        let mut i = start;
+        while self.at(i).is_ascii_digit() || self.at(i) == '.' {
+            i += 1;
+        }
+        if matches!(self.at(i), 'e' | 'E') {
+            i += 1;
+            if matches!(self.at(i), '+' | '-') {
+                i += 1;
+            }
+            while self.at(i).is_ascii_digit() {
+                i += 1;
+            }
+        }
+        let text = self.text(start, i);
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok((Tok::Num(v), start, i)),
+            Ok(_) => Err(ExprError::new(
+                start,
+                i - start,
+                format!("Number {text} is too large in variable formula ({LARGEST})"),
+            )),
+            Err(_) => Err(ExprError::new(
+                start,
+                i - start,
+                format!("Invalid number '{text}' in variable formula"),
+            )),
+        }
+    }
+
+    /// The identifier starting at `start`, with its `[index]` brackets.
+    fn identifier(&self, start: usize) -> Result<(Tok, usize, usize), ExprError> {
+        let mut i = start;
+        while self.at(i).is_ascii_alphanumeric() || self.at(i) == '_' {
+            i += 1;
+        }
+        let mut bracketed = false;
+        while self.at(i) == '[' {
+            let open = i;
+            i += 1;
+            while self.at(i).is_ascii_digit() {
+                i += 1;
+            }
+            if self.at(i) != ']' || i == open + 1 {
+                let len = i - open + usize::from(i < self.end);
+                return Err(ExprError::new(
+                    open,
+                    len,
+                    "Invalid index in brackets in variable formula",
+                ));
+            }
+            i += 1;
+            bracketed = true;
+        }
+        Ok((Tok::Ident(self.text(start, i), bracketed), start, i))
+    }
+
     /// A whole (sub)formula: an expression followed by the end of the text.
-    fn formula(&mut self) -> Result<Node, ExprError> {
-        let node = self.binary(1)?;
+    fn formula(&mut self) -> Result<(), ExprError> {
+        self.binary(1)?;
         let (tok, a, b) = self.lex()?;
         if tok == Tok::End {
-            return Ok(node);
+            return Ok(());
         }
         let msg = format!("Unexpected '{}' in variable formula", self.text(a, b));
         Err(ExprError::new(a, b - a, msg))
     }
 
-    fn binary(&mut self, lvl: u8) -> Result<Node, ExprError> {
+    /// Operands joined by the operators of level `lvl` or above; each operator is written
+    /// after its right operand, so a chain of any length is a flat run of operations.
+    fn binary(&mut self, lvl: u8) -> Result<(), ExprError> {
         if lvl > 7 {
             return self.unary();
         }
-        let mut lhs = self.binary(lvl + 1)?;
+        self.binary(lvl + 1)?;
         loop {
             match self.lex()? {
                 (Tok::Op(op), a, b) if level(op) == lvl => {
                     self.pos = b;
-                    let rhs = self.binary(lvl + 1)?;
-                    lhs = Node::Bin(op, (a, b - a), Box::new(lhs), Box::new(rhs));
+                    self.binary(lvl + 1)?;
+                    self.code.push(Op::Bin(op, (a, b - a)));
                 }
-                _ => return Ok(lhs),
+                _ => return Ok(()),
             }
         }
     }
 
-    fn unary(&mut self) -> Result<Node, ExprError> {
+    fn unary(&mut self) -> Result<(), ExprError> {
         let (tok, a, b) = self.lex()?;
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            return Err(ExprError::new(
-                a,
-                b - a,
-                "Variable formula is nested too deeply",
-            ));
+            return Err(too_deep((a, b - a)));
         }
-        let node = match tok {
+        match tok {
             Tok::Op("-") => {
                 self.pos = b;
-                Node::Neg(Box::new(self.unary()?))
+                self.unary()?;
+                self.code.push(Op::Neg);
             }
             Tok::Not => {
                 self.pos = b;
-                Node::Not(Box::new(self.unary()?))
+                self.unary()?;
+                self.code.push(Op::Not);
             }
             _ => self.primary()?,
-        };
+        }
         self.depth -= 1;
-        Ok(node)
+        Ok(())
     }
 
-    fn primary(&mut self) -> Result<Node, ExprError> {
+    fn primary(&mut self) -> Result<(), ExprError> {
         let (tok, a, b) = self.lex()?;
         match tok {
             Tok::Num(v) => {
                 self.pos = b;
-                Ok(Node::Num(v))
+                self.code.push(Op::Num(v));
+                Ok(())
             }
             Tok::LParen => {
                 self.pos = b;
-                let inner = self.binary(1)?;
+                self.binary(1)?;
                 let (tok, c, d) = self.lex()?;
                 if tok != Tok::RParen {
                     return Err(ExprError::new(c, d - c, "Missing ')' in variable formula"));
                 }
                 self.pos = d;
-                Ok(inner)
+                Ok(())
             }
             Tok::Ident(name, bracketed) => {
                 self.pos = b;
@@ -365,10 +485,11 @@ impl Parser<'_> {
                         return self.call(name, (a, b - a));
                     }
                 }
-                Ok(match constant(&name) {
-                    Some(v) => Node::Num(v),
-                    None => Node::Name(name, (a, b - a)),
-                })
+                self.code.push(match constant(&name) {
+                    Some(v) => Op::Num(v),
+                    None => Op::Name(name, (a, b - a)),
+                });
+                Ok(())
             }
             _ => Err(ExprError::new(
                 a,
@@ -378,8 +499,9 @@ impl Parser<'_> {
         }
     }
 
-    /// A call `name(...)`; `pos` is just after the `(`.
-    fn call(&mut self, name: String, span: Span) -> Result<Node, ExprError> {
+    /// The arguments of a call, `pos` just after its `(`: the (start, end) of each, split at
+    /// top-level commas, and the offset of the closing `)` (the call's `pos` is not moved).
+    fn call_arguments(&self) -> Result<(Vec<(usize, usize)>, usize), ExprError> {
         let (mut depth, mut start, mut i) = (0usize, self.pos, self.pos);
         let mut args: Vec<(usize, usize)> = Vec::new();
         loop {
@@ -403,18 +525,25 @@ impl Parser<'_> {
             i += 1;
         }
         args.push((start, i));
-        self.pos = i + 1;
         if args.len() == 1 && self.s[start..i].iter().all(|c| c.is_whitespace()) {
             args.clear();
         }
+        Ok((args, i))
+    }
+
+    /// A call `name(...)`; `pos` is just after the `(`.
+    fn call(&mut self, name: String, span: Span) -> Result<(), ExprError> {
+        let (args, close) = self.call_arguments()?;
         let n = args.len();
         // one-argument min/max is the LAMMPS special function over a vector: the context's job
-        let arity = math_arity(&name).filter(|_| !(n == 1 && (name == "min" || name == "max")));
-        let Some((lo, hi)) = arity else {
+        let math = math_function(&name).filter(|_| !(n == 1 && (name == "min" || name == "max")));
+        let Some((static_name, lo, hi)) = math else {
             let args = args
                 .iter()
                 .map(|&(a, b)| self.text(a, b).trim().to_string());
-            return Ok(Node::Group(name, span, args.collect()));
+            self.code.push(Op::Group(name, span, args.collect()));
+            self.pos = close + 1;
+            return Ok(());
         };
         if n < lo || n > hi {
             let want = match (lo, hi) {
@@ -423,19 +552,16 @@ impl Parser<'_> {
                 _ => format!("at least {lo} arguments"),
             };
             let msg = format!("{name}() takes {want} in variable formula, got {n}");
-            return Err(ExprError::new(span.0, i + 1 - span.0, msg));
+            return Err(ExprError::new(span.0, close + 1 - span.0, msg));
         }
-        let mut nodes = Vec::with_capacity(n);
+        let end = self.end;
         for &(a, b) in &args {
-            let mut sub = Parser {
-                s: self.s,
-                pos: a,
-                end: b,
-                depth: self.depth,
-            };
-            nodes.push(sub.formula()?);
+            (self.pos, self.end) = (a, b);
+            self.formula()?;
         }
-        Ok(Node::Math(name, span, nodes))
+        (self.pos, self.end) = (close + 1, end);
+        self.code.push(Op::Math(static_name, span, n));
+        Ok(())
     }
 }
 
@@ -447,43 +573,90 @@ fn truth(b: bool) -> f64 {
     }
 }
 
-fn eval(node: &Node, ctx: &mut dyn ExprContext) -> Result<f64, ExprError> {
-    Ok(match node {
-        Node::Num(v) => *v,
-        Node::Name(name, (o, l)) => ctx.value(name).map_err(|m| ExprError::new(*o, *l, m))?,
-        Node::Neg(a) => -eval(a, ctx)?,
-        Node::Not(a) => truth(eval(a, ctx)? == 0.0),
-        Node::Bin(op, (o, l), a, b) => {
-            let (x, y) = (eval(a, ctx)?, eval(b, ctx)?);
-            binary(op, x, y).map_err(|m| ExprError::new(*o, *l, m))?
-        }
-        Node::Math(f, (o, l), args) => {
-            let mut v = Vec::with_capacity(args.len());
-            for a in args {
-                v.push(eval(a, ctx)?);
+/// Run a postfix program with `stack` (long enough for it) as the stack of numbers.
+fn run(ops: &[Op], stack: &mut [f64], ctx: &mut dyn ExprContext) -> Result<f64, ExprError> {
+    let mut top = 0; // numbers on the stack
+    for op in ops {
+        let at = |(o, l): Span, m: String| ExprError::new(o, l, m);
+        let value = match op {
+            Op::Num(v) => *v,
+            Op::Name(name, span) => {
+                let v = ctx.value(name).map_err(|m| at(*span, m))?;
+                finite_value(v, || name.clone()).map_err(|m| at(*span, m))?
             }
-            math(f, &v).map_err(|m| ExprError::new(*o, *l, m))?
-        }
-        Node::Group(name, (o, l), args) => {
-            let args: Vec<&str> = args.iter().map(String::as_str).collect();
-            ctx.group_function(name, &args)
-                .map_err(|m| ExprError::new(*o, *l, m))?
-        }
-    })
+            Op::Group(name, span, args) => {
+                let args: Vec<&str> = args.iter().map(String::as_str).collect();
+                let v = ctx.group_function(name, &args).map_err(|m| at(*span, m))?;
+                let call = || format!("{name}({})", args.join(","));
+                finite_value(v, call).map_err(|m| at(*span, m))?
+            }
+            Op::Neg => -stack[top - 1],
+            Op::Not => truth(stack[top - 1] == 0.0),
+            Op::Bin(op, span) => {
+                let (x, y) = (stack[top - 2], stack[top - 1]);
+                binary(op, x, y).map_err(|m| at(*span, m))?
+            }
+            Op::Math(f, span, n) => math(f, &stack[top - n..top]).map_err(|m| at(*span, m))?,
+        };
+        top = top.saturating_add_signed(op.stack_change());
+        stack[top - 1] = value;
+    }
+    Ok(stack[0])
 }
 
-fn binary(op: &str, x: f64, y: f64) -> Result<f64, &'static str> {
-    Ok(match op {
+/// The largest number, as the overflow messages say it.
+const LARGEST: &str = "numbers are at most about 1.8e308 in size";
+
+/// A number as messages show it: plain when short, else with an exponent (`1e308`).
+fn show(v: f64) -> String {
+    if v == 0.0 || (1e-5..1e16).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// `v` if finite, else the error for the name or group function call `what` whose value it is.
+fn finite_value(v: f64, what: impl FnOnce() -> String) -> Result<f64, String> {
+    if v.is_finite() {
+        return Ok(v);
+    }
+    Err(format!(
+        "{} is {v}, not a finite number, in variable formula",
+        what()
+    ))
+}
+
+/// `v` if finite; else the overflow (or NaN) error naming the operation. `describe` gives the
+/// operation (`'*'`, `exp()`) and the operation as it was done (`1e308 * 10`, `exp(1000)`).
+fn finite_result(v: f64, describe: impl FnOnce() -> (String, String)) -> Result<f64, String> {
+    if v.is_finite() {
+        return Ok(v);
+    }
+    let (operation, done) = describe();
+    if v.is_nan() {
+        Err(format!(
+            "{operation} gives NaN (not a number) in variable formula: {done}"
+        ))
+    } else {
+        Err(format!(
+            "Overflow of {operation} in variable formula: {done} is too large ({LARGEST})"
+        ))
+    }
+}
+
+fn binary(op: &'static str, x: f64, y: f64) -> Result<f64, String> {
+    let v = match op {
         "+" => x + y,
         "-" => x - y,
         "*" => x * y,
-        "/" if y == 0.0 => return Err("Divide by 0 in variable formula"),
+        "/" if y == 0.0 => return Err("Divide by 0 in variable formula".into()),
         "/" => x / y,
-        "%" if y == 0.0 => return Err("Modulo 0 in variable formula"),
+        "%" if y == 0.0 => return Err("Modulo 0 in variable formula".into()),
         "%" => x % y,
         "^" if y == 0.0 => 1.0,
         "^" if (x == 0.0 && y < 0.0) || (x < 0.0 && y.fract() != 0.0) => {
-            return Err("Invalid power expression in variable formula");
+            return Err("Invalid power expression in variable formula".into());
         }
         "^" => x.powf(y),
         "==" => truth(x == y),
@@ -496,19 +669,24 @@ fn binary(op: &str, x: f64, y: f64) -> Result<f64, &'static str> {
         "||" => truth(x != 0.0 || y != 0.0),
         "|^" => truth((x != 0.0) != (y != 0.0)),
         _ => unreachable!("unknown operator {op}"),
+    };
+    finite_result(v, || {
+        (format!("'{op}'"), format!("{} {op} {}", show(x), show(y)))
     })
 }
 
-fn math(f: &str, v: &[f64]) -> Result<f64, &'static str> {
+fn math(f: &'static str, v: &[f64]) -> Result<f64, String> {
     let x = v[0];
-    Ok(match f {
-        "sqrt" if x < 0.0 => return Err("Sqrt of negative value in variable formula"),
-        "ln" | "log" if x <= 0.0 => return Err("Log of zero/negative value in variable formula"),
+    let result = match f {
+        "sqrt" if x < 0.0 => return Err("Sqrt of negative value in variable formula".into()),
+        "ln" | "log" if x <= 0.0 => {
+            return Err("Log of zero/negative value in variable formula".into())
+        }
         "asin" if !(-1.0..=1.0).contains(&x) => {
-            return Err("Arcsin of invalid value in variable formula");
+            return Err("Arcsin of invalid value in variable formula".into());
         }
         "acos" if !(-1.0..=1.0).contains(&x) => {
-            return Err("Arccos of invalid value in variable formula");
+            return Err("Arccos of invalid value in variable formula".into());
         }
         "sqrt" => x.sqrt(),
         "exp" => x.exp(),
@@ -528,7 +706,11 @@ fn math(f: &str, v: &[f64]) -> Result<f64, &'static str> {
         "round" => x.floor(),
         "min" => v.iter().copied().fold(x, f64::min),
         "max" => v.iter().copied().fold(x, f64::max),
-        _ => unreachable!("math_arity and math disagree on {f}"),
+        _ => unreachable!("MATH_FUNCTIONS and math disagree on {f}"),
+    };
+    finite_result(result, || {
+        let args: Vec<String> = v.iter().map(|&a| show(a)).collect();
+        (format!("{f}()"), format!("{f}({})", args.join(", ")))
     })
 }
 
@@ -551,6 +733,8 @@ mod tests {
                 "v_b" => Ok(3.0),
                 "c_thermo_press[2]" => Ok(7.0),
                 "f_ts[1][3]" => Ok(9.0),
+                "c_huge" => Ok(f64::INFINITY),
+                "c_undefined" => Ok(f64::NAN),
                 _ => Err(format!(
                     "Invalid thermo keyword '{name}' in variable formula"
                 )),
@@ -562,6 +746,7 @@ mod tests {
                 ("count", ["all"]) => Ok(500.0),
                 ("xcm", ["all", "x"]) => Ok(0.25),
                 ("max", ["c_v"]) => Ok(-1.0),
+                ("bound", ["none", "xmin"]) => Ok(f64::INFINITY),
                 ("ramp", [a, b]) => Ok(evaluate(a, self).map_err(|e| e.message)? + b.len() as f64),
                 _ => Err(format!("Invalid math/group/special function '{func}'")),
             }
@@ -690,6 +875,95 @@ mod tests {
         );
         assert!(run("2*v_zz").unwrap_err().message.contains("'v_zz'"));
         assert!(run("1/0").unwrap_err().message.contains("Divide by 0"));
+    }
+
+    /// Run `f` on a thread with a small stack: what it does must not recurse per term.
+    fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+        std::thread::Builder::new()
+            .stack_size(128 * 1024)
+            .spawn(f)
+            .expect("spawn")
+            .join()
+            .expect("no stack overflow")
+    }
+
+    #[test]
+    fn long_chains_of_operators_do_not_recurse() {
+        let n = 200_000;
+        let chains = [
+            (vec!["1"; n].join("+"), n as f64),
+            (vec!["1"; n].join("*"), 1.0),
+            (format!("2{}", "^1".repeat(n)), 2.0),
+            (vec!["1"; n].join(" && "), 1.0),
+            (format!("0{}", "-1+1".repeat(n)), 0.0),
+            (vec!["1+2*3"; n].join("<"), 1.0),
+        ];
+        for (src, want) in chains {
+            let got = on_small_stack(move || {
+                let expr = Expr::parse(&src).unwrap();
+                let copy = expr.clone();
+                drop(expr);
+                copy.eval(&mut Mock::default())
+            });
+            assert_eq!(got, Ok(want));
+        }
+        // so do a deep stack of pending operands and long argument lists
+        let right = format!("{}1{}", "1+(".repeat(90), ")".repeat(90));
+        assert_eq!(run(&right), Ok(91.0));
+        let args = vec!["3"; 10_000].join(",");
+        assert_eq!(
+            on_small_stack(move || run(&format!("max({args})"))),
+            Ok(3.0)
+        );
+    }
+
+    #[test]
+    fn deep_nesting_is_a_syntax_error() {
+        let deep_at = |src: String| {
+            let e = on_small_stack(move || run(&src)).unwrap_err();
+            assert!(e.message.contains("nested too deeply"), "{}", e.message);
+            e.offset
+        };
+        assert_eq!(deep_at("-".repeat(50_000) + "1"), MAX_DEPTH);
+        assert_eq!(deep_at("!".repeat(50_000) + "1"), MAX_DEPTH);
+        assert_eq!(
+            deep_at(format!("{}1{}", "(".repeat(50_000), ")".repeat(50_000))),
+            MAX_DEPTH
+        );
+        // nesting inside a group function's raw arguments counts too: the context may parse them
+        let ramps = format!("{}1,2{}", "ramp(".repeat(50_000), ")".repeat(50_000));
+        assert_eq!(deep_at(ramps), MAX_DEPTH * 5 + 4);
+        let sqrts = format!(
+            "{}4{}",
+            "sqrt(".repeat(MAX_DEPTH / 2),
+            ")".repeat(MAX_DEPTH / 2)
+        );
+        assert!(run(&sqrts).is_ok());
+    }
+
+    #[test]
+    fn overflow_and_non_finite_values_are_errors() {
+        check_errors(
+            "exp(1000) @ 0 3; 10^400 @ 2 1; 1e308*10 @ 5 1; 2^1024 @ 1 1; 1/1e-320 @ 1 1;
+             -1e308-1e308 @ 6 1; 1e400 @ 0 5; 1+2e999*0 @ 2 5; exp(800)*0 @ 0 3;
+             1+c_huge*0 @ 2 6; c_undefined @ 0 11; 2*bound(none,xmin) @ 2 5;
+             max(1, exp(710)) @ 7 3",
+        );
+        let message = |src: &str| run(src).unwrap_err().message;
+        assert_eq!(
+            message("1e308*10"),
+            "Overflow of '*' in variable formula: 1e308 * 10 is too large (numbers are at most about 1.8e308 in size)"
+        );
+        assert!(
+            message("exp(1000)").starts_with("Overflow of exp() in variable formula: exp(1000)")
+        );
+        assert!(message("10^400").contains("10 ^ 400 is too large"));
+        assert!(message("1e400").starts_with("Number 1e400 is too large in variable formula"));
+        assert!(message("c_huge").starts_with("c_huge is inf, not a finite number"));
+        assert!(message("c_undefined").starts_with("c_undefined is NaN, not a finite number"));
+        assert!(message("bound(none,xmin)").starts_with("bound(none,xmin) is inf"));
+        // large but finite is fine, and so is underflow to 0
+        check_values("1e308*1.5 => 1.5e308; exp(709) => 8.218407461554972e307; exp(-1000) => 0; 1e-320/1e10 => 0");
     }
 
     #[test]

@@ -105,11 +105,32 @@ impl RawLine {
     }
 }
 
-/// Split script text into logical lines, joining `&` continuations.
+/// Split script text into logical lines, joining `&` continuations. A last line that
+/// continues with `&` is kept without it (a script file goes through [`script_lines`], for
+/// which that is an error).
 pub fn logical_lines(file: &str, src: &str) -> Vec<RawLine> {
+    join_continuations(file, src).0
+}
+
+/// The logical lines of a script file: as [`logical_lines`], but a `&` on the last line, which
+/// has no line to continue on, is an error at the `&`.
+pub fn script_lines(file: &str, src: &str) -> Result<Vec<RawLine>> {
+    match join_continuations(file, src) {
+        (lines, None) => Ok(lines),
+        (_, Some(ampersand)) => Err(InputError::at(
+            ampersand,
+            "the line continues with '&' but the file ends here: remove the '&' or add the line it continues on",
+        )),
+    }
+}
+
+/// The logical lines of `src`, and the span of the `&` of its last line when that line
+/// continues (None when it does not).
+fn join_continuations(file: &str, src: &str) -> (Vec<RawLine>, Option<Span>) {
     let file: Arc<str> = file.into();
     let mut out = Vec::new();
     let mut pending: Option<(usize, String)> = None;
+    let mut last_ampersand = None;
     // a byte-order mark (editors on Windows write one) is not part of the first command
     let src = src.strip_prefix('\u{feff}').unwrap_or(src);
     for (i, phys) in src.lines().enumerate() {
@@ -119,6 +140,13 @@ pub fn logical_lines(file: &str, src: &str) -> Vec<RawLine> {
             Some(b) => (b, true),
             None => (phys, false),
         };
+        last_ampersand = cont.then(|| Span {
+            file: file.clone(),
+            line: i + 1,
+            col: trimmed.chars().count(),
+            len: 1,
+            text: phys.into(),
+        });
         match pending.as_mut() {
             Some((_, acc)) => {
                 acc.push(' ');
@@ -142,7 +170,62 @@ pub fn logical_lines(file: &str, src: &str) -> Vec<RawLine> {
             text: text.into(),
         });
     }
-    out
+    (out, last_ampersand)
+}
+
+/// The text of a script file read as `bytes`. Scripts are UTF-8 text: a byte that is not
+/// (a Latin-1 `é` in a comment) is an error at its line and column, the line shown with the
+/// byte as `\u{fffd}`.
+pub fn script_text(file: &str, bytes: Vec<u8>) -> Result<String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let bad = e.utf8_error();
+        not_utf8_error(file, e.as_bytes(), bad.valid_up_to(), bad.error_len())
+    })
+}
+
+/// The error for `bytes[at..]` not being UTF-8 (`len` bytes, None: cut off by the end).
+fn not_utf8_error(file: &str, bytes: &[u8], at: usize, len: Option<usize>) -> InputError {
+    const BOM: &[u8] = "\u{feff}".as_bytes();
+    let line_start = bytes[..at]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |k| k + 1);
+    let line_end = bytes[at..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(bytes.len(), |k| at + k);
+    let mut before = &bytes[line_start..at];
+    let mut line = &bytes[line_start..line_end];
+    if line_start == 0 {
+        before = before.strip_prefix(BOM).unwrap_or(before);
+        line = line.strip_prefix(BOM).unwrap_or(line);
+    }
+    let line = line.strip_suffix(b"\r").unwrap_or(line);
+    let text = String::from_utf8_lossy(line);
+    // `before` is valid UTF-8: it ends where the first bad byte starts
+    let col = String::from_utf8_lossy(before).chars().count() + 1;
+    let span = Span {
+        file: file.into(),
+        line: 1 + bytes[..line_start].iter().filter(|&&b| b == b'\n').count(),
+        col,
+        len: 1,
+        text: text.into(),
+    };
+    let seq = &bytes[at..at + len.unwrap_or(bytes.len() - at)];
+    let hex: Vec<String> = seq.iter().map(|b| format!("0x{b:02X}")).collect();
+    let here = match seq.len() {
+        1 => format!("the byte {} here is", hex[0]),
+        _ => format!("the bytes {} here are", hex.join(" ")),
+    };
+    let cut_off = match len {
+        None => " (or a character cut off by the end of the file)",
+        Some(_) => "",
+    };
+    let what = format!("{here} not UTF-8{cut_off}");
+    InputError::at(
+        span,
+        format!("{file} is not UTF-8 text: {what} (Latin-1 or another 8-bit encoding?): save the file as UTF-8"),
+    )
 }
 
 /// What a `$` refers to: a variable name or an immediate expression `$(...)`.
@@ -396,6 +479,64 @@ mod tests {
         let lines = logical_lines("t", "\u{feff}units si");
         let mut s = |_r: Substitution<'_>| -> Result<String> { Ok(String::new()) };
         assert_eq!(parse_line(&lines[0], &mut s).unwrap().words[0].span.col, 1);
+    }
+
+    #[test]
+    fn a_last_line_that_continues_is_an_error_at_its_ampersand() {
+        let e = script_lines("in.x", "print a\nprint \"end\" &  \r\n").unwrap_err();
+        let span = e.span.expect("located");
+        assert_eq!((span.line, span.col, span.len), (2, 13, 1));
+        assert_eq!(&*span.text, "print \"end\" &  ");
+        assert!(e
+            .message
+            .contains("continues with '&' but the file ends here"));
+        // also after other continuation lines, and on a first line after a byte-order mark
+        let span = script_lines("f", "a &\n b &\n  c&")
+            .unwrap_err()
+            .span
+            .unwrap();
+        assert_eq!((span.line, span.col, &*span.text), (3, 4, "  c&"));
+        let span = script_lines("f", "\u{feff}a &").unwrap_err().span.unwrap();
+        assert_eq!((span.line, span.col), (1, 3));
+        // a continuation onto a last line (even an empty one) is fine
+        assert_eq!(script_lines("f", "a &\nb").unwrap().len(), 1);
+        assert_eq!(&*script_lines("f", "a &\n\n").unwrap()[0].text, "a  ");
+    }
+
+    #[test]
+    fn bytes_that_are_not_utf8_are_an_error_at_their_column() {
+        let e = script_text(
+            "in.x",
+            b"units si\r\n# caf\xe9 au lait\r\nprint ok\n".to_vec(),
+        )
+        .unwrap_err();
+        let span = e.span.clone().expect("located");
+        assert_eq!((span.line, span.col, span.len), (2, 6, 1));
+        assert_eq!(&*span.text, "# caf\u{fffd} au lait");
+        assert!(
+            e.message
+                .starts_with("in.x is not UTF-8 text: the byte 0xE9 here is not UTF-8"),
+            "{}",
+            e.message
+        );
+        assert!(
+            e.to_string()
+                .ends_with("\n  # caf\u{fffd} au lait\n       ^"),
+            "{e}"
+        );
+        // columns count characters, a byte-order mark does not count; a cut-off character
+        let span = script_text("f", b"\xef\xbb\xbf\xc3\xa9t\xff".to_vec())
+            .unwrap_err()
+            .span
+            .unwrap();
+        assert_eq!(
+            (span.line, span.col, &*span.text),
+            (1, 3, "\u{e9}t\u{fffd}")
+        );
+        let e = script_text("f", b"ok\n\xe2\x82".to_vec()).unwrap_err();
+        assert!(e.message.contains("the bytes 0xE2 0x82 here are not UTF-8 (or a character cut off by the end of the file)"), "{}", e.message);
+        assert_eq!(e.span.unwrap().line, 2);
+        assert_eq!(script_text("f", "caf\u{e9}".into()).unwrap(), "caf\u{e9}");
     }
 
     #[test]
