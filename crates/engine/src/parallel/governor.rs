@@ -13,8 +13,9 @@
 //! time each of its threads got over the window (the thread's own clock,
 //! `CLOCK_THREAD_CPUTIME_ID`): the calling thread works or spins all the
 //! time, and so does a worker that polls for calls, so on a free core each
-//! gets all of it. When one got less than [`FREE_SHARE`] of the window, its
-//! core is shared: the run goes on with one thread (the workers stop spinning
+//! gets all of it. When one got less than [`FREE_SHARE`] of the window in
+//! [`SHARED_WINDOWS`] windows in a row, its core is shared: the run goes on
+//! with one thread (the workers stop spinning
 //! after [`super::KEEP_WARM`] and sleep, giving their cores back) and tries
 //! all threads again after [`FIRST_BACKOFF`], doubling up to [`LAST_BACKOFF`]
 //! while the cores stay busy. The workers' clocks are not judged over a window
@@ -33,6 +34,12 @@ pub const WINDOW: Duration = Duration::from_millis(100);
 
 /// A worker that got less than this share of a window's wall time shares its core.
 pub const FREE_SHARE: f64 = 0.8;
+
+/// A core is taken as shared after this many windows in a row below [`FREE_SHARE`]: the
+/// host of a virtual machine takes a core away now and then for a window (a thread of a
+/// two-thread bed10k run on an otherwise idle 2-vCPU guest got 59-67 % of one window in
+/// some runs, and all of the next), while another program keeps it for seconds.
+pub const SHARED_WINDOWS: u32 = 3;
 
 /// How long the run stays on one thread after it found a core shared the first time.
 pub const FIRST_BACKOFF: Duration = Duration::from_secs(1);
@@ -87,6 +94,9 @@ pub struct Governor {
     /// The least share of a core a thread got over a window that sent the run to one
     /// thread.
     least_share: f64,
+    /// Windows in a row, up to the last, in which a thread got less than [`FREE_SHARE`],
+    /// and the least share among them.
+    low: (u32, f64),
 }
 
 impl Governor {
@@ -100,6 +110,7 @@ impl Governor {
             steps: 0,
             steps_on_one: 0,
             least_share: 1.0,
+            low: (0, 1.0),
         }
     }
 
@@ -125,11 +136,12 @@ impl Governor {
     pub fn report(&self, workers: &Workers) -> Option<String> {
         (self.steps_on_one > 0).then(|| {
             format!(
-                "other programs were using the cores: {} of this run's {} steps ran on one thread instead of {} (a thread of the run got as little as {:.0} % of a core over {} ms; spinning threads wait for each other, so one thread was faster). The results are the same.",
+                "other programs were using the cores: {} of this run's {} steps ran on one thread instead of {} (a thread of the run got as little as {:.0} % of a core over {} windows of {} ms; spinning threads wait for each other, so one thread was faster). The results are the same.",
                 self.steps_on_one,
                 self.steps,
                 workers.configured_threads(),
                 100.0 * self.least_share,
+                SHARED_WINDOWS,
                 WINDOW.as_millis()
             )
         })
@@ -154,12 +166,27 @@ impl Governor {
                 let end = sample(workers, now);
                 let share = least_share(start, &end);
                 self.state = State::All(Some(end));
-                match share {
-                    Some(share) if share < FREE_SHARE => self.go_to_one(workers, now, share),
-                    Some(_) => self.backoff = FIRST_BACKOFF,
-                    None => {}
+                if let Some(least) = self.judge(share) {
+                    self.go_to_one(workers, now, least);
                 }
             }
+        }
+    }
+
+    /// Count a window in which the least share of a core a thread got was `share` (none:
+    /// not judged); the least share of the windows when the core is found shared.
+    fn judge(&mut self, share: Option<f64>) -> Option<f64> {
+        match share {
+            Some(share) if share < FREE_SHARE => {
+                self.low = (self.low.0 + 1, self.low.1.min(share));
+                (self.low.0 >= SHARED_WINDOWS).then(|| std::mem::replace(&mut self.low, (0, 1.0)).1)
+            }
+            Some(_) => {
+                self.low = (0, 1.0);
+                self.backoff = FIRST_BACKOFF;
+                None
+            }
+            None => None,
         }
     }
 
@@ -326,6 +353,47 @@ mod tests {
             );
         }
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_core_is_shared_after_three_short_windows_in_a_row() {
+        let w = Workers::new(2);
+        let mut g = Governor::new(ThreadPolicy::Adaptive, &w);
+        // a short window now and then is the host's
+        assert_eq!(g.judge(Some(0.5)), None);
+        assert_eq!(g.judge(Some(0.7)), None);
+        assert_eq!(g.judge(Some(0.95)), None);
+        assert_eq!(g.judge(Some(0.6)), None);
+        // a window not judged neither counts nor breaks the row
+        assert_eq!(g.judge(None), None);
+        assert_eq!(g.judge(Some(0.3)), None);
+        assert_eq!(g.judge(Some(0.79)), Some(0.3));
+        // and the count starts again
+        assert_eq!(g.judge(Some(0.5)), None);
+    }
+
+    #[test]
+    fn the_stay_on_one_thread_doubles_while_the_cores_stay_busy() {
+        let w = Workers::new(2);
+        let mut g = Governor::new(ThreadPolicy::Adaptive, &w);
+        let t = Instant::now();
+        let stays: Vec<Duration> = (0..5)
+            .map(|_| {
+                g.go_to_one(&w, t, 0.5);
+                assert_eq!(w.threads(), 1);
+                let State::One { until } = g.state else {
+                    panic!("on one thread")
+                };
+                until - t
+            })
+            .collect();
+        let s = Duration::from_secs;
+        assert_eq!(stays, [s(1), s(2), s(4), s(8), s(8)]);
+        // a free window: the next stay is the first again
+        g.judge(Some(0.99));
+        g.go_to_one(&w, t, 0.5);
+        assert!(matches!(g.state, State::One { until } if until - t == s(1)));
+        assert!(g.report(&w).is_some_and(|r| r.contains("50 %")));
     }
 
     #[test]
