@@ -86,6 +86,10 @@ EDITS = {
 GRANROAST_ONLY = {"roast10k"}
 DEFAULT_CASES = ["bed10k", "bed3x3"]
 
+# granroast's warning after a run some of whose steps went to one thread (cores busy)
+ONE_THREAD_RE = re.compile(r"(\d+) of this run's (\d+) steps ran on one thread")
+# runs of this invocation that went to one thread for some steps: (label, steps, of)
+ONE_THREAD_RUNS = []
 LOOP_RE = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 
 
@@ -191,8 +195,14 @@ def one(program, exe_args, cwd, label):
         return {"ok": False, "error": tail, "rc": rc}
     secs, steps, atoms = loop
     rate = atoms * steps / secs if secs > 0 else float("nan")
-    print("  %-9s %-8s %8.3f s loop, %8.3f s CPU, %s KiB peak, %.4g particle-steps/s"
-          % (program, label, secs, cpu or float("nan"), rss, rate), file=sys.stderr)
+    one_thread = list(ONE_THREAD_RE.finditer(out))
+    busy = ""
+    if one_thread:
+        n, of = sum(int(m.group(1)) for m in one_thread), sum(int(m.group(2)) for m in one_thread)
+        ONE_THREAD_RUNS.append(("%s %s" % (program, label), n, of))
+        busy = " (%d of %d steps on one thread: cores busy)" % (n, of)
+    print("  %-9s %-8s %8.3f s loop, %8.3f s CPU, %s KiB peak, %.4g particle-steps/s%s"
+          % (program, label, secs, cpu or float("nan"), rss, rate, busy), file=sys.stderr)
     return {"ok": True, "loop": secs, "steps": steps, "atoms": atoms, "rate": rate,
             "rss": rss, "cpu": cpu, "wall": wall, "thermo": last_thermo(out)}
 
@@ -585,6 +595,11 @@ def main():
                   info.get("Socket(s)", "?"),
                   (", %s guest" % info["Hypervisor vendor"]) if "Hypervisor vendor" in info else "",
                   info.get("load", "?"), info.get("date", "?"), info.get("commit", "?"), rep)
+    if ONE_THREAD_RUNS:
+        notes.append("runs in which granroast found a core shared and ran some steps on one thread: %s" % "; ".join(
+            "%s %d of %d steps" % r for r in ONE_THREAD_RUNS))
+    else:
+        notes.append("no granroast run found a core shared (every multi-thread run used all its threads)")
     text = "\n".join(out) + "\n\n" + machine + "\n" + "".join("\n- " + s for s in notes) + "\n"
     print(text)
     if a.out:

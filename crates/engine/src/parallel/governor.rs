@@ -32,8 +32,10 @@ use std::time::{Duration, Instant};
 /// How long a look at the threads' CPU time lasts.
 pub const WINDOW: Duration = Duration::from_millis(100);
 
-/// A worker that got less than this share of a window's wall time shares its core.
-pub const FREE_SHARE: f64 = 0.8;
+/// A thread that got less than this share of a window's wall time shares its core (beside
+/// one busy program on two cores the threads of a run got 12-49 %; on the idle guest single
+/// windows of 59-67 % came now and then, and three in a row below 80 % once in 120 runs).
+pub const FREE_SHARE: f64 = 0.7;
 
 /// A core is taken as shared after this many windows in a row below [`FREE_SHARE`]: the
 /// host of a virtual machine takes a core away now and then for a window (a thread of a
@@ -361,13 +363,13 @@ mod tests {
         let mut g = Governor::new(ThreadPolicy::Adaptive, &w);
         // a short window now and then is the host's
         assert_eq!(g.judge(Some(0.5)), None);
-        assert_eq!(g.judge(Some(0.7)), None);
+        assert_eq!(g.judge(Some(0.65)), None);
         assert_eq!(g.judge(Some(0.95)), None);
         assert_eq!(g.judge(Some(0.6)), None);
         // a window not judged neither counts nor breaks the row
         assert_eq!(g.judge(None), None);
         assert_eq!(g.judge(Some(0.3)), None);
-        assert_eq!(g.judge(Some(0.79)), Some(0.3));
+        assert_eq!(g.judge(Some(0.69)), Some(0.3));
         // and the count starts again
         assert_eq!(g.judge(Some(0.5)), None);
     }
