@@ -10,11 +10,11 @@
 //! echoed line and that the carets underline exactly the marked word.
 
 mod common;
-use common::DATA_TWO;
+use common::{Mark, DATA_TWO};
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// The usual start of a script: settings and two particles of two types
 /// (lines 1 to 9).
@@ -29,14 +29,7 @@ neighbor 0.002 bin
 neigh_modify delay 0";
 
 /// Materials, contact model, time step, integration (8 lines).
-const MAT: &str = "fix m1 all property/global youngsModulus peratomtype 5e6 2e7
-fix m2 all property/global poissonsRatio peratomtype 0.45 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8
-fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.3 0.3 0.4
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-6
-fix integr all nve/sphere";
+const MAT: &str = common::MATERIALS_TWO;
 
 /// Heat materials (2 lines).
 const HEAT: &str = "fix k all property/global thermalConductivity peratomtype 10 2
@@ -524,15 +517,6 @@ fn logical_lines(text: &str) -> Vec<(usize, String)> {
     out
 }
 
-/// Where the marked word is.
-struct Mark {
-    file: String,
-    line: usize,
-    col: usize,
-    word: String,
-    text: String,
-}
-
 /// Find `⟦word⟧` in the (logical) lines of `text`; returns the mark and the text without marks.
 fn find_mark(file: &str, text: &str, logical: bool) -> (Option<Mark>, String) {
     let clean = text.replace(['⟦', '⟧'], "");
@@ -566,7 +550,7 @@ fn find_mark(file: &str, text: &str, logical: bool) -> (Option<Mark>, String) {
 
 /// Run granroast with a time limit; panics (fails the test) if it hangs.
 fn run_with_limit(dir: &Path, args: &[&str], limit: Duration) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_granroast"))
+    let child = Command::new(env!("CARGO_BIN_EXE_granroast"))
         .current_dir(dir)
         .args(args)
         .stdin(Stdio::null())
@@ -574,21 +558,7 @@ fn run_with_limit(dir: &Path, args: &[&str], limit: Duration) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("start granroast");
-    let start = Instant::now();
-    loop {
-        if child.try_wait().expect("wait").is_some() {
-            return child.wait_with_output().expect("output");
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let out = child.wait_with_output().expect("output");
-            panic!(
-                "granroast {args:?} did not finish within {limit:?}\n{}",
-                String::from_utf8_lossy(&out.stdout)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(2));
-    }
+    common::wait_within(child, limit)
 }
 
 /// Check one case; returns a description of what is wrong, if anything.
@@ -609,54 +579,7 @@ fn check(c: &Case) -> Option<String> {
         &["-in", "in.x", "-log", "none", "-screen", "none"],
         Duration::from_secs(60),
     );
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let fail = |what: String| Some(format!("{}: {what}\n--- stderr:\n{err}", c.name));
-    if err.contains("panicked") || stdout.contains("panicked") {
-        return fail("panicked".into());
-    }
-    if out.status.code() != Some(1) {
-        return fail(format!("exit status {:?}, expected 1", out.status.code()));
-    }
-    let head = format!("ERROR: {}:{}:{}: ", mark.file, mark.line, mark.col);
-    if !err.starts_with(&head) {
-        return fail(format!("expected stderr to start with '{head}'"));
-    }
-    if !err.contains(c.msg) {
-        return fail(format!("expected the message to contain '{}'", c.msg));
-    }
-    let lines: Vec<&str> = err.trim_end_matches('\n').lines().collect();
-    let n = lines.len();
-    if n < 3 {
-        return fail("expected the line and a caret line".into());
-    }
-    let (echo, caret) = (lines[n - 2], lines[n - 1]);
-    if echo != format!("  {}", mark.text) {
-        return fail(format!("expected the line '  {}'", mark.text));
-    }
-    let pad = " ".repeat(mark.col + 1);
-    let carets = caret.strip_prefix(&pad).unwrap_or("");
-    if carets.is_empty() || carets.chars().any(|ch| ch != '^') {
-        return fail(format!("expected carets from column {}", mark.col));
-    }
-    let underlined: String = mark
-        .text
-        .chars()
-        .skip(mark.col - 1)
-        .take(carets.len())
-        .collect();
-    let want = if mark.word.is_empty() {
-        carets.len() == 1
-    } else {
-        underlined == mark.word
-    };
-    if !want {
-        return fail(format!(
-            "the carets underline '{underlined}', expected '{}'",
-            mark.word
-        ));
-    }
-    None
+    common::error_problem(&out, &mark, c.msg).map(|what| format!("{}: {what}", c.name))
 }
 
 #[test]
@@ -667,23 +590,7 @@ fn every_bad_input_names_its_word() {
         assert!(names.insert(c.name), "two cases named '{}'", c.name);
     }
     // several at a time: each case is a separate process
-    let failures: Vec<String> = std::thread::scope(|s| {
-        let chunks: Vec<_> = CASES
-            .chunks(CASES.len().div_ceil(8))
-            .map(|chunk| s.spawn(move || chunk.iter().filter_map(check).collect::<Vec<_>>()))
-            .collect();
-        chunks
-            .into_iter()
-            .flat_map(|h| h.join().expect("case thread"))
-            .collect()
-    });
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases failed:\n\n{}",
-        failures.len(),
-        CASES.len(),
-        failures.join("\n\n")
-    );
+    common::check_all_at_once(CASES, check);
 }
 
 /// Command-line problems have no script location but the same form and status.

@@ -16,36 +16,27 @@ use common::DATA_TWO;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Two particles of two materials, Hertz contacts, integrated (lines 1 to 14).
-const SETUP: &str = "atom_style granular
-atom_modify map array
-boundary f f f
-units si
-read_data data.two
-fix m1 all property/global youngsModulus peratomtype 5e6 2e7
-fix m2 all property/global poissonsRatio peratomtype 0.45 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8
-fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.3 0.3 0.4
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-6
-fix integr all nve/sphere
-thermo 1
-";
+fn setup() -> String {
+    format!(
+        "atom_style granular\natom_modify map array\nboundary f f f\nunits si\nread_data data.two\n{}\nthermo 1\n",
+        common::MATERIALS_TWO
+    )
+}
 
-/// The line number of the first line after [`SETUP`].
+/// The line number of the first line after [`setup`].
 const AFTER_SETUP: usize = 15;
 
 /// The message of a write to `/dev/full`.
 const FULL: &str = "No space left on device";
 
-/// A temporary folder with `data.two` and the script `in.x` = [`SETUP`] + `script`.
+/// A temporary folder with `data.two` and the script `in.x` = [`setup`] + `script`.
 fn case(script: &str) -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("temp dir");
     std::fs::write(dir.path().join("data.two"), DATA_TWO).expect("write data");
-    std::fs::write(dir.path().join("in.x"), format!("{SETUP}{script}")).expect("write script");
+    std::fs::write(dir.path().join("in.x"), format!("{}{script}", setup())).expect("write script");
     dir
 }
 
@@ -61,28 +52,11 @@ fn start(dir: &Path, args: &[&str], stdout: Stdio) -> Child {
         .expect("start granroast")
 }
 
-/// Wait for `child`, killing it (and failing the test) after `limit`.
-fn wait_within(mut child: Child, limit: Duration) -> Output {
-    let start = Instant::now();
-    while child.try_wait().expect("wait").is_none() {
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let out = child.wait_with_output().expect("output");
-            panic!(
-                "granroast did not stop within {limit:?}\n{}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(2));
-    }
-    child.wait_with_output().expect("output")
-}
-
 /// Run `in.x` in `dir` with `args` after `-in in.x`, standard output `stdout`.
 fn run_with(dir: &Path, args: &[&str], stdout: Stdio) -> Output {
     let mut all = vec!["-in", "in.x"];
     all.extend_from_slice(args);
-    wait_within(start(dir, &all, stdout), Duration::from_secs(60))
+    common::wait_within(start(dir, &all, stdout), Duration::from_secs(60))
 }
 
 /// Standard output into `/dev/full`.
@@ -123,7 +97,7 @@ fn a_closed_standard_output_stops_the_script_quietly() {
         reader.read_line(&mut line).expect("read a line");
     }
     drop(reader); // as `head -3` does
-    let out = wait_within(child, Duration::from_secs(60));
+    let out = common::wait_within(child, Duration::from_secs(60));
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(141), "exit status; stderr:\n{err}");
     assert!(err.is_empty(), "nothing on stderr, found:\n{err}");
@@ -149,7 +123,7 @@ fn a_full_standard_output_is_an_error() {
     assert!(log.contains(&format!("ERROR: {msg}")), "{log}");
     // help and version too
     for flag in ["-h", "--version"] {
-        let out = wait_within(start(dir.path(), &[flag], full()), Duration::from_secs(30));
+        let out = common::wait_within(start(dir.path(), &[flag], full()), Duration::from_secs(30));
         assert_error(&out, "ERROR: cannot write to standard output: ", FULL);
     }
 }
@@ -165,7 +139,7 @@ fn a_full_or_closed_standard_error_is_no_panic() {
             .stderr(stderr_to)
             .spawn()
             .expect("start granroast");
-        let status: ExitStatus = wait_within(child, Duration::from_secs(30)).status;
+        let status: ExitStatus = common::wait_within(child, Duration::from_secs(30)).status;
         assert_eq!(status.code(), Some(1), "{status:?}");
     }
 }
@@ -190,7 +164,7 @@ fn dump_write_errors_stop_the_run_at_their_step() {
         ("custom/vtk 1 links/full.vtu id", 0, "links/full.vtu"),
     ];
     for (dump, step, file) in dumps {
-        let script = format!("{SETUP}dump d all {dump}\nrun 10\n");
+        let script = format!("{}dump d all {dump}\nrun 10\n", setup());
         std::fs::write(dir.path().join("in.x"), script).expect("write script");
         let out = run_with(dir.path(), &["-log", "none"], Stdio::null());
         let msg = format!("step {step}: cannot write dump file {file}: {FULL}");

@@ -9,7 +9,7 @@
 //! Latin-1 byte 0xE9 (`é`), which the echoed line shows as U+FFFD.
 
 mod common;
-use common::DATA_TWO;
+use common::{Mark, DATA_TWO};
 
 use granroast_engine::commands;
 use std::io::Write;
@@ -25,14 +25,7 @@ units si
 read_data data.two";
 
 /// Materials, contact model, time step, integration (8 lines).
-const MAT: &str = "fix m1 all property/global youngsModulus peratomtype 5e6 2e7
-fix m2 all property/global poissonsRatio peratomtype 0.45 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8
-fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.3 0.3 0.4
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-6
-fix integr all nve/sphere";
+const MAT: &str = common::MATERIALS_TWO;
 
 /// The byte written for `¤`.
 const LATIN1_E_ACUTE: u8 = 0xE9;
@@ -58,15 +51,6 @@ fn case_with(
     let mut files = vec![("in.x", script.into())];
     files.extend(more.iter().map(|(n, t)| (*n, t.to_string())));
     Case { name, files, msg }
-}
-
-/// Where the marked text is: file, 1-based line and column, the marked text and the line.
-struct Mark {
-    file: String,
-    line: usize,
-    col: usize,
-    word: String,
-    text: String,
 }
 
 fn expand(s: &str) -> String {
@@ -130,47 +114,6 @@ fn run(dir: &Path, args: &[&str], stdin: &[u8]) -> Output {
     child.wait_with_output().expect("output")
 }
 
-/// What is wrong with the error `out` for `mark` and `msg`, if anything.
-fn check_error(out: &Output, mark: &Mark, msg: &str) -> Option<String> {
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let fail = |what: String| Some(format!("{what}\n--- stderr:\n{err}"));
-    if err.contains("panicked") || stdout.contains("panicked") {
-        return fail("panicked".into());
-    }
-    if out.status.code() != Some(1) {
-        return fail(format!("exit status {:?}, expected 1", out.status.code()));
-    }
-    let head = format!("ERROR: {}:{}:{}: ", mark.file, mark.line, mark.col);
-    if !err.starts_with(&head) {
-        return fail(format!("expected stderr to start with '{head}'"));
-    }
-    if !err.contains(msg) {
-        return fail(format!("expected the message to contain '{msg}'"));
-    }
-    let lines: Vec<&str> = err.trim_end_matches('\n').lines().collect();
-    let [.., echo, caret] = lines[..] else {
-        return fail("expected the line and a caret line".into());
-    };
-    if echo != format!("  {}", mark.text) {
-        return fail(format!("expected the line '  {}'", mark.text));
-    }
-    let carets = caret.strip_prefix(&" ".repeat(mark.col + 1)).unwrap_or("");
-    let underlined: String = mark
-        .text
-        .chars()
-        .skip(mark.col - 1)
-        .take(carets.len())
-        .collect();
-    if carets.is_empty() || carets.chars().any(|c| c != '^') || underlined != mark.word {
-        return fail(format!(
-            "the carets underline '{underlined}', expected '{}'",
-            mark.word
-        ));
-    }
-    None
-}
-
 /// Check one case; returns a description of what is wrong, if anything.
 fn check(c: &Case) -> Option<String> {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -181,28 +124,12 @@ fn check(c: &Case) -> Option<String> {
         &["-in", "in.x", "-log", "none", "-screen", "none"],
         b"",
     );
-    check_error(&out, &mark, c.msg).map(|what| format!("{}: {what}", c.name))
+    common::error_problem(&out, &mark, c.msg).map(|what| format!("{}: {what}", c.name))
 }
 
 /// Run all cases, several at a time; fail with every case that failed.
 fn check_all(cases: &[Case]) {
-    let failures: Vec<String> = std::thread::scope(|s| {
-        let chunks: Vec<_> = cases
-            .chunks(cases.len().div_ceil(8))
-            .map(|chunk| s.spawn(move || chunk.iter().filter_map(check).collect::<Vec<_>>()))
-            .collect();
-        chunks
-            .into_iter()
-            .flat_map(|h| h.join().expect("case thread"))
-            .collect()
-    });
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases failed:\n\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n\n")
-    );
+    common::check_all_at_once(cases, check);
 }
 
 /// Run a script that must succeed; returns standard output.
@@ -353,7 +280,7 @@ fn bytes_that_are_not_utf8_are_an_error_at_their_place() {
         word: "\u{fffd}".into(),
         text: "# caf\u{fffd}".into(),
     };
-    if let Some(what) = check_error(&out, &mark, "<stdin> is not UTF-8 text") {
+    if let Some(what) = common::error_problem(&out, &mark, "<stdin> is not UTF-8 text") {
         panic!("standard input: {what}");
     }
 }

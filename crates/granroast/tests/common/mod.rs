@@ -4,7 +4,8 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output};
+use std::time::{Duration, Instant};
 
 /// Two spheres of two materials about to collide (the data file of tests/data/reference/two_spheres).
 pub const DATA_TWO: &str = "LIGGGHTS data file: two spheres
@@ -175,4 +176,117 @@ pub fn compare_dumps(
         }
     }
     worst
+}
+
+/// Materials, contact model, time step and integration for the two spheres of
+/// [`DATA_TWO`] (8 lines).
+pub const MATERIALS_TWO: &str = "fix m1 all property/global youngsModulus peratomtype 5e6 2e7
+fix m2 all property/global poissonsRatio peratomtype 0.45 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.3 0.3 0.4
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-6
+fix integr all nve/sphere";
+
+/// Wait for `child`, killing it (and failing the test) after `limit`.
+pub fn wait_within(mut child: Child, limit: Duration) -> Output {
+    let start = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let out = child.wait_with_output().expect("output");
+            panic!(
+                "granroast did not stop within {limit:?}\n{}\n{}",
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.wait_with_output().expect("output")
+}
+
+/// Check every case with `check` (None: it passed; each case may run granroast), eight
+/// groups of cases at a time; fail with every case that failed.
+pub fn check_all_at_once<C: Sync>(cases: &[C], check: impl Fn(&C) -> Option<String> + Sync) {
+    let check = &check;
+    let failures: Vec<String> = std::thread::scope(|s| {
+        let groups: Vec<_> = cases
+            .chunks(cases.len().div_ceil(8).max(1))
+            .map(|group| s.spawn(move || group.iter().filter_map(check).collect::<Vec<_>>()))
+            .collect();
+        groups
+            .into_iter()
+            .flat_map(|h| h.join().expect("case thread"))
+            .collect()
+    });
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n\n")
+    );
+}
+
+/// Where an error must point: the file, line and column of the word to blame (1-based),
+/// the word (empty: just past the end of the line) and the line as granroast shows it.
+pub struct Mark {
+    pub file: String,
+    pub line: usize,
+    pub col: usize,
+    pub word: String,
+    pub text: String,
+}
+
+/// What is wrong with the error in `out`, if anything: it must be
+/// `ERROR: FILE:LINE:COL: ...` containing `msg`, then the line and carets under exactly
+/// the marked word (one caret for an empty word), with exit status 1 and no panic.
+pub fn error_problem(out: &Output, mark: &Mark, msg: &str) -> Option<String> {
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let fail = |what: String| Some(format!("{what}\n--- stderr:\n{err}"));
+    if err.contains("panicked") || stdout.contains("panicked") {
+        return fail("panicked".into());
+    }
+    if out.status.code() != Some(1) {
+        return fail(format!("exit status {:?}, expected 1", out.status.code()));
+    }
+    let head = format!("ERROR: {}:{}:{}: ", mark.file, mark.line, mark.col);
+    if !err.starts_with(&head) {
+        return fail(format!("expected stderr to start with '{head}'"));
+    }
+    if !err.contains(msg) {
+        return fail(format!("expected the message to contain '{msg}'"));
+    }
+    let lines: Vec<&str> = err.trim_end_matches('\n').lines().collect();
+    let [.., echo, caret] = lines[..] else {
+        return fail("expected the line and a caret line".into());
+    };
+    if echo != format!("  {}", mark.text) {
+        return fail(format!("expected the line '  {}'", mark.text));
+    }
+    let carets = caret.strip_prefix(&" ".repeat(mark.col + 1)).unwrap_or("");
+    if carets.is_empty() || carets.chars().any(|ch| ch != '^') {
+        return fail(format!("expected carets from column {}", mark.col));
+    }
+    let underlined: String = mark
+        .text
+        .chars()
+        .skip(mark.col - 1)
+        .take(carets.len())
+        .collect();
+    let right = if mark.word.is_empty() {
+        carets.len() == 1
+    } else {
+        underlined == mark.word
+    };
+    if !right {
+        return fail(format!(
+            "the carets underline '{underlined}', expected '{}'",
+            mark.word
+        ));
+    }
+    None
 }
