@@ -138,7 +138,7 @@ impl Governor {
     pub fn report(&self, workers: &Workers) -> Option<String> {
         (self.steps_on_one > 0).then(|| {
             format!(
-                "other programs were using the cores: {} of this run's {} steps ran on one thread instead of {} (a thread of the run got as little as {:.0} % of a core over {} windows of {} ms; spinning threads wait for each other, so one thread was faster). The results are the same.",
+                "the cores were busy (other programs, or more threads than cores): {} of this run's {} steps ran on one thread instead of {} (a thread of the run got as little as {:.0} % of a core over {} windows of {} ms; spinning threads wait for each other, so one thread was faster). The results are the same.",
                 self.steps_on_one,
                 self.steps,
                 workers.configured_threads(),
