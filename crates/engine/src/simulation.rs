@@ -592,23 +592,9 @@ impl ExprContext for AtomContext<'_> {
                     if func == "grmask" { 2 } else { 1 },
                     args.len()
                 )),
-                _ => group_value(sim, func, args).map(Resolved::Global),
+                _ => crate::output::thermo::group_function(sim, func, args).map(Resolved::Global),
             }
         })
-    }
-}
-
-/// The value of group function `func` of a formula (see
-/// [`crate::output::thermo::group_function`]). `bound()` of a group without particles is an
-/// error: there are no bounds to give (LIGGGHTS gives 1e20 and -1e20 there).
-fn group_value(sim: &Simulation, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
-    let v = crate::output::thermo::group_function(sim, func, args)?;
-    match (func, args) {
-        ("bound", [group, _]) if v.is_infinite() => Err(format!(
-            "bound({}) in variable formula: group {group} has no particles, so it has no bounds",
-            args.join(",")
-        )),
-        _ => Ok(v),
     }
 }
 
@@ -705,7 +691,7 @@ impl ExprContext for EvalContext<'_> {
         self.sim.keyword_value(name, self.depth)
     }
     fn group_function(&mut self, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
-        group_value(self.sim, func, args)
+        crate::output::thermo::group_function(self.sim, func, args)
     }
 }
 

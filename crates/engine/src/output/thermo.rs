@@ -320,6 +320,14 @@ pub fn group_function(
                 "zmax" => (2, true),
                 s => return Err(format!("bound(): expected xmin, xmax, ymin, ymax, zmin or zmax, found '{s}'")),
             };
+            // a group without particles has no bounds (LIGGGHTS gives 1e20 and -1e20 there)
+            if members(g).next().is_none() {
+                return Err(format!(
+                    "bound({}) in variable formula: group {} has no particles, so it has no bounds",
+                    args.join(","),
+                    args[0]
+                ));
+            }
             let it = members(g).map(|i| p.x[i][d]);
             Ok(if hi { it.fold(f64::NEG_INFINITY, f64::max) } else { it.fold(f64::INFINITY, f64::min) })
         }
