@@ -11,6 +11,11 @@
 //!
 //! The library never exits and never panics on user input; the command-line
 //! program prints the error and exits with status 1.
+//!
+//! A warning about a script word is shown the same way without `ERROR: `
+//! ([`located`]): the log adds `WARNING: ` in front. The caret line is padded
+//! by display width (wide CJK characters take two columns, combining marks
+//! none; tabs stay tabs), so the carets sit under the word in a terminal.
 
 use std::fmt;
 use std::sync::Arc;
@@ -73,23 +78,48 @@ impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.span {
             None => write!(f, "ERROR: {}", self.message),
-            Some(s) => {
-                writeln!(
-                    f,
-                    "ERROR: {}:{}:{}: {}",
-                    s.file, s.line, s.col, self.message
-                )?;
-                writeln!(f, "  {}", s.text)?;
-                let pad: String = s
-                    .text
-                    .chars()
-                    .take(s.col.saturating_sub(1))
-                    .map(|c| if c == '\t' { '\t' } else { ' ' })
-                    .collect();
-                write!(f, "  {}{}", pad, "^".repeat(s.len.max(1)))
-            }
+            Some(s) => write!(f, "ERROR: {}", located(s, &self.message)),
         }
     }
+}
+
+/// `message` located at `span`, in three lines: `FILE:LINE:COL: message`, the line as
+/// written (indented by two spaces) and carets under the word. An [`InputError`] prints as
+/// `ERROR: ` and this; a warning about a word is this text, given to the log's `warn`
+/// (which puts `WARNING: ` in front).
+pub fn located(span: &Span, message: &str) -> String {
+    format!(
+        "{}:{}:{}: {message}\n  {}\n  {}",
+        span.file,
+        span.line,
+        span.col,
+        span.text,
+        caret_line(span)
+    )
+}
+
+/// The carets under the word of `span`, after the padding that brings them under it: one
+/// space per display column of the text before the word (two for a wide character, none for a
+/// combining mark), a tab for a tab, and one caret per display column of the word (at least
+/// one; a column past the end of the text counts one).
+fn caret_line(span: &Span) -> String {
+    use unicode_width::UnicodeWidthChar;
+    let before = span.col.saturating_sub(1);
+    let mut line = String::new();
+    for c in span.text.chars().take(before) {
+        if c == '\t' {
+            line.push('\t');
+        } else {
+            line.extend(std::iter::repeat_n(' ', c.width().unwrap_or(0)));
+        }
+    }
+    // a column past the end of the text (a word missing there) counts one
+    let mut width = span.len;
+    for c in span.text.chars().skip(before).take(span.len) {
+        width = width - 1 + if c == '\t' { 1 } else { c.width().unwrap_or(0) };
+    }
+    line.extend(std::iter::repeat_n('^', width.max(1)));
+    line
 }
 
 impl From<std::io::Error> for InputError {
@@ -115,5 +145,53 @@ mod tests {
         let s = e.to_string();
         assert!(s.starts_with("ERROR: in.x:3:7: bad\n"));
         assert!(s.ends_with("\n        ^^^^"));
+    }
+
+    fn span(text: &str, col: usize, len: usize) -> Span {
+        Span {
+            file: "in.x".into(),
+            line: 17,
+            col,
+            len,
+            text: text.into(),
+        }
+    }
+
+    /// The caret line of `located` (its last line).
+    fn carets(text: &str, col: usize, len: usize) -> String {
+        let s = located(&span(text, col, len), "m");
+        s.rsplit('\n').next().unwrap().to_string()
+    }
+
+    #[test]
+    fn located_is_the_error_without_its_prefix() {
+        let s = span("fix h all heat/gran", 11, 9);
+        let text = located(&s, "what is wrong");
+        assert_eq!(
+            text,
+            "in.x:17:11: what is wrong\n  fix h all heat/gran\n            ^^^^^^^^^"
+        );
+        assert_eq!(
+            InputError::at(s, "what is wrong").to_string(),
+            format!("ERROR: {text}")
+        );
+    }
+
+    #[test]
+    fn carets_sit_under_the_word_after_wide_characters() {
+        let pad = |n: usize| " ".repeat(2 + n);
+        // `print "温度" screen no`: the two CJK characters take two columns each
+        assert_eq!(
+            carets("print \"温度\" screen no", 12, 6),
+            pad(13) + "^^^^^^"
+        );
+        // a wide word gets two carets per character
+        assert_eq!(carets("region 温度 block", 8, 2), pad(7) + "^^^^");
+        // a combining mark takes no column: e and U+0301 show as one é
+        assert_eq!(carets("print \"e\u{301}\" xx", 12, 2), pad(10) + "^^");
+        // a missing word just past the end of the line gets one caret
+        assert_eq!(carets("温度", 4, 1), pad(4) + "^");
+        // tabs stay tabs
+        assert_eq!(carets("温\t\tlj", 4, 2), pad(2) + "\t\t^^");
     }
 }

@@ -61,6 +61,10 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
         pair.material =
             Some(MaterialTable::build(&pair.model, &w.props, ntypes).map_err(|e| e.or_at(span))?);
     }
+    let s = &w.neighbor.settings;
+    if let Some(msg) = crate::neighbor::limit::page_error(s.one, s.page) {
+        return Err(InputError::at(span.clone(), msg));
+    }
     for f in sim.fixes.iter_mut() {
         f.init(&mut sim.world).map_err(|e| e.or_at(span))?;
     }
@@ -106,6 +110,17 @@ fn warn_integrated_twice(sim: &mut Simulation) {
     }
 }
 
+/// Warn when the neighbor cutoff reaches across a periodic box (see
+/// [`crate::neighbor::reach`]).
+fn warn_cutoff_beyond_box(sim: &mut Simulation) {
+    let w = &sim.world;
+    let (skin, max_radius) = (w.neighbor.settings.skin, w.particles.max_radius());
+    let cutoff = w.neighbor.cutoff(&w.particles);
+    if let Some(msg) = crate::neighbor::reach::beyond_box(&w.domain, cutoff, max_radius, skin) {
+        sim.log.warn(&msg);
+    }
+}
+
 /// History values per pair needed by the current pair style.
 fn hist_len(sim: &Simulation) -> usize {
     sim.world
@@ -140,6 +155,9 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
     }
     let w = &mut sim.world;
     let cutoff = w.neighbor.cutoff(&w.particles);
+    if let Some(msg) = crate::neighbor::reach::ghosts_error(&w.domain, cutoff, w.particles.nlocal) {
+        return Err(InputError::new(format!("at step {}: {msg}", w.step)));
+    }
     let (sort, domain) = (w.spatial_sort, &w.domain);
     let order = |p: &mut crate::particles::Particles| {
         if sort {
@@ -148,10 +166,11 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
         domain.make_ghosts(p, cutoff);
     };
     let step = w.step;
-    w.neighbor
+    let built = w
+        .neighbor
         .build_after(step, &mut w.particles, hl, &w.workers, order);
     w.timers.add(Part::Neighbor, t);
-    Ok(())
+    built.map_err(|overflow| InputError::new(overflow.to_string()))
 }
 
 /// Clear forces, compute contacts, add ghost forces back. With `post_force`, the step's
@@ -429,6 +448,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     sim.log.line("Setting up run ...");
     // setup
     pre_exchange(sim).map_err(|e| e.or_at(span))?;
+    warn_cutoff_beyond_box(sim);
     sim.world.neighbor.force_rebuild = true;
     rebuild(sim).map_err(|e| e.or_at(span))?;
     sum_dirflux(sim, true);

@@ -124,6 +124,7 @@ impl Simulation {
         self.computes.clear();
         self.thermo = Thermo::default();
         self.dumps.clear();
+        self.restart = None;
     }
 
     /// Run a script given as text.

@@ -377,3 +377,99 @@ fn bad_input_points_at_the_word() {
         assert!(text.contains(msg), "{line}: expected '{msg}' in\n{text}");
     }
 }
+
+/// The insert fix line of the checks below: ten particles of `pdd1`, once.
+const INS_ONCE: &str = "fix ins all insert/pack seed 32452867 distributiontemplate pdd1 insert_every once region reg particles_in_region 10";
+
+/// An insert fix line with particles left to insert after its first step.
+const INS_RATE: &str = "fix ins all insert/rate/region seed 32452867 distributiontemplate pdd1 nparticles 100 particlerate 1000 insert_every 1000 region reg";
+
+/// Radii of the particles a script inserted (from `dump.ins`'s last snapshot), sorted.
+fn radii(dir: &Path) -> Vec<f64> {
+    let mut r: Vec<f64> = last_snapshot(dir).iter().map(|p| p.0).collect();
+    r.sort_by(f64::total_cmp);
+    r.dedup();
+    r
+}
+
+#[test]
+fn a_template_or_distribution_defined_again_is_an_error_where_it_changes_the_particles() {
+    // (lines after SETUP, the line at fault as an index into them, the word, the message)
+    let pts1_new = "fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.006";
+    let pdd1_new = "fix pdd1 all particledistribution/discrete 32452843 2 pts1 0.5 pts2 0.5";
+    let cases = [
+        // the distribution the insert fix copies still holds the earlier pts1
+        (
+            vec![pts1_new, INS_ONCE, "run 1"],
+            1,
+            "pdd1",
+            "distribution pdd1 (in.t:21) holds template pts1 as in.t:19 defined it, but in.t:22 defined pts1 again",
+        ),
+        // the insert fix has particles left to insert from the earlier definitions
+        (
+            vec![INS_ONCE, pts1_new, "run 1"],
+            1,
+            "pts1",
+            "fix pts1 is defined again here with other values, but fix ins (in.t:22) inserts distribution pdd1 (in.t:21), made from the earlier pts1 (in.t:19)",
+        ),
+        (
+            vec![INS_ONCE, pdd1_new, "run 1"],
+            1,
+            "pdd1",
+            "fix pdd1 is defined again here with other values, but fix ins (in.t:22) copied the earlier pdd1 (in.t:21)",
+        ),
+        (
+            vec![INS_RATE, pdd1_new, "run 1"],
+            1,
+            "pdd1",
+            "fix pdd1 is defined again here with other values, but fix ins (in.t:22) copied the earlier pdd1 (in.t:21)",
+        ),
+    ];
+    let nsetup = SETUP.lines().count();
+    check_all_at_once(&cases, |(lines, bad, word, msg)| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("in.t"),
+            format!("{SETUP}{}\n", lines.join("\n")),
+        )
+        .unwrap();
+        let out = granroast(dir.path(), &["-in", "in.t", "-log", "none"]);
+        let text = lines[*bad];
+        let mark = Mark {
+            file: "in.t".into(),
+            line: nsetup + bad + 1,
+            col: text.find(&format!(" {word} ")).unwrap() + 2,
+            word: word.to_string(),
+            text: text.to_string(),
+        };
+        error_problem(&out, &mark, msg)
+    });
+}
+
+#[test]
+fn a_template_defined_again_is_fine_where_it_changes_nothing() {
+    let pts1_same = "fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.005";
+    let pts1_new = "fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.006";
+    // the same values again, or another seed for a constant radius (nothing is drawn)
+    let (dir, _) = run(&format!("{pts1_same}\n{INS_ONCE}\n{DUMP}run 1\n"), &[]);
+    assert_eq!(radii(dir.path()), [0.005, 0.008]);
+    let pts1_seed = pts1_same.replace("15485863", "15485917");
+    let (dir, _) = run(&format!("{pts1_seed}\n{INS_ONCE}\n{DUMP}run 1\n"), &[]);
+    assert_eq!(radii(dir.path()), [0.005, 0.008]);
+    // the templates and the distribution removed: the insert fix inserts its copy
+    let (dir, _) = run(
+        &format!("{INS_ONCE}\nunfix pdd1\nunfix pts1\n{DUMP}run 1\n"),
+        &[],
+    );
+    assert_eq!(radii(dir.path()), [0.005, 0.008]);
+    // the first insert fix is done inserting: new definitions for a second one
+    let (dir, out) = run(
+        &format!(
+            "{INS_ONCE}\nrun 1\n{pts1_new}\nfix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0\n\
+             fix ins2 all insert/pack seed 32452879 distributiontemplate pdd1 insert_every once region reg particles_in_region 20\n\
+             {DUMP}run 1\n"
+        ),
+        &[],
+    );
+    assert_eq!(radii(dir.path()), [0.005, 0.006, 0.008], "{out}");
+}

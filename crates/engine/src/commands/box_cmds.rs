@@ -3,6 +3,7 @@
 use crate::domain::{BoxBounds, Region};
 use crate::error::{InputError, Result, Span};
 use crate::particles::NewParticle;
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::simulation::Simulation;
 use std::sync::Arc;
@@ -14,13 +15,17 @@ pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         super::check_id(w, "region ID")?;
     }
     let bounds = sim.world.domain.bounds.clone();
-    let region = Region::parse(args, bounds.as_ref())?;
+    let mut seen = Seen::new();
+    let region = Region::parse(args, bounds.as_ref(), &mut seen)?;
     if sim.world.region(&region.id).is_some() {
         let span = id_word.map(|w| w.span).unwrap_or_else(|| args.end_span());
         return Err(InputError::at(
             span,
             format!("region {} is already defined", region.id),
         ));
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     sim.world.regions.push(region);
     Ok(())

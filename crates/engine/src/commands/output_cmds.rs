@@ -1,10 +1,13 @@
 //! Output commands: thermo, thermo_style, thermo_modify, dump, dump_modify,
-//! undump, write_dump.
+//! undump, write_dump. A keyword of thermo_modify, dump_modify or write_dump's
+//! `modify` given twice keeps its last value, as in LIGGGHTS, with a warning
+//! (thermo_modify's `format` once per target: `format 2` and `format 3` are two).
 
 use crate::error::{InputError, Result};
 use crate::output::cformat::Format;
 use crate::output::dump::{self, Dump, Style};
-use crate::output::{thermo, values};
+use crate::output::{files, thermo, values};
+use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::simulation::Simulation;
 use crate::world::LostPolicy;
@@ -162,7 +165,10 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             args.error_next("missing argument: expected a keyword (lost, norm, format, flush)")
         );
     }
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
+        let mut key_words = 1;
         match args.choice(
             "thermo_modify keyword",
             &[
@@ -189,6 +195,8 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 args.yes_no("flush")?;
             }
             "format" => {
+                // `format int`, `format 2`, ...: one key per target
+                key_words = 2;
                 let which = args.word("format target (int, float, line or a column number)")?;
                 let fw = args.word("C format string")?;
                 match which.text.as_str() {
@@ -239,6 +247,10 @@ pub fn thermo_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 )))
             }
         }
+        seen.given_words(args, at, key_words);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     Ok(())
 }
@@ -332,12 +344,14 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             format!("dump {} already exists: undump it first", idw.text),
         ));
     }
-    let d = if vtk {
+    let mut d = if vtk {
         Dump::new_vtk(idw.text.clone(), group, every, file, fields)
             .map_err(|m| InputError::at(fw.span.clone(), m))?
     } else {
         Dump::new(idw.text.clone(), group, every, file, fields)
     };
+    d.at = Some(fw.span.clone());
+    files::claim(sim, files::Output::Dump(&idw.text), fw, &d.files())?;
     sim.dumps.push(d);
     Ok(())
 }
@@ -358,7 +372,9 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         ));
     }
     let vtk = sim.dumps[k].is_vtk();
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice(
             "dump_modify keyword",
             &[
@@ -389,6 +405,7 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 let d = &mut sim.dumps[k];
                 if fw.text == "none" {
                     d.reset_formats();
+                    seen.given(args, at);
                     continue;
                 }
                 let parts: Vec<&str> = fw.text.split_whitespace().collect();
@@ -446,6 +463,10 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 )))
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     Ok(())
 }
@@ -477,8 +498,10 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         let fields = read_fields(sim, args)?;
         let mut d = Dump::new_vtk("write_dump".into(), group, 1, fw.text.clone(), fields)
             .map_err(|m| InputError::at(fw.span.clone(), m))?;
+        let mut seen = Seen::new();
         if args.eat("modify") {
             while !args.is_done() {
+                let at = args.position();
                 match args.choice("modify keyword", &["sort", "pad", "label"])? {
                     "sort" => d.sort = args.choice("sort", &["id", "off"])? == "id",
                     "pad" => d.pad = pad(args)?,
@@ -489,9 +512,13 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         }
                     }
                 }
+                seen.given(args, at);
             }
         }
         args.finish()?;
+        for text in seen.take_warnings() {
+            sim.log.warn(&text);
+        }
         return d.write(sim).map_err(|e| InputError::at(fw.span.clone(), e));
     }
     if sw.text != "custom" {
@@ -513,8 +540,10 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         file.replace('*', &sim.world.step.to_string()),
         fields,
     );
+    let mut seen = Seen::new();
     if args.eat("modify") {
         while !args.is_done() {
+            let at = args.position();
             match args.choice("modify keyword", &["format", "sort"])? {
                 "format" => {
                     let fw = args.word("format")?;
@@ -533,9 +562,13 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 }
                 _ => d.sort = args.choice("sort", &["id", "off"])? == "id",
             }
+            seen.given(args, at);
         }
     }
     args.finish()?;
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
+    }
     let text = dump::snapshot(sim, d.group, &d.fields, &d.formats, d.sort)
         .map_err(|e| InputError::at(gw.span.clone(), e))?;
     std::fs::write(&d.file, text).map_err(|e| {

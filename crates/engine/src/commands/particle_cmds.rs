@@ -1,7 +1,10 @@
 //! Commands on particles: group, set, velocity, delete_atoms, displace_atoms.
+//! A keyword of set, velocity or delete_atoms given twice keeps its last value,
+//! as in LIGGGHTS, with a warning (set's `property/atom` once per property).
 
 use crate::error::{InputError, Result};
 use crate::particles::sphere_mass;
+use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::simulation::Simulation;
 
@@ -258,7 +261,11 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if args.is_done() {
         return Err(args.error_next("missing argument: expected a keyword (diameter, density, type, vx, vy, vz, omega, property/atom)"));
     }
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
+        // `property/atom NAME` is one key per property
+        let mut key_words = 1;
         let kw = args.word("set keyword")?;
         let p = &mut sim.world.particles;
         match kw.text.as_str() {
@@ -319,6 +326,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 }
             }
             "property/atom" | "property/peratom" => {
+                key_words = 2;
                 let nw = args.word("property name (e.g. Temp, heatSource)")?;
                 let Some(col) = p.find(&nw.text).filter(|_| !nw.text.starts_with('_')) else {
                     let names: Vec<&str> = p
@@ -360,6 +368,10 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 ))
             }
         }
+        seen.given_words(args, at, key_words);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     sim.log.line(&format!(
         "  setting atom values ... {} settings made",
@@ -390,13 +402,19 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 }
             }
             let mut sum = false;
+            let mut seen = Seen::new();
             while !args.is_done() {
+                let at = args.position();
                 match args.choice("velocity keyword", &["sum", "units"])? {
                     "sum" => sum = args.yes_no("sum")?,
                     _ => {
                         units(args)?;
                     }
                 }
+                seen.given(args, at);
+            }
+            for text in seen.take_warnings() {
+                sim.log.warn(&text);
             }
             let p = &mut sim.world.particles;
             for &i in &sel {
@@ -453,7 +471,9 @@ pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word(&format!("{style} ID"))?;
     let sel = selection(sim, style, idw)?;
     let mut compress = true;
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice("delete_atoms keyword", &["compress", "mol"])? {
             "compress" => compress = args.yes_no("compress")?,
             _ => {
@@ -462,6 +482,10 @@ pub fn delete_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 }
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     let p = &mut sim.world.particles;
     p.clear_ghosts();
@@ -644,7 +668,9 @@ fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Resu
         return Err(args.error_last("the random seed must be a positive integer"));
     }
     let (mut gaussian, mut mom, mut sum) = (false, true, false);
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice(
             "velocity create keyword",
             &["dist", "mom", "rot", "sum", "loop", "units", "temp", "bias"],
@@ -672,6 +698,10 @@ fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Resu
                 )))
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     let kb = boltzmann(sim.world.units);
     let p = &mut sim.world.particles;

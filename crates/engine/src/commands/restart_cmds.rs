@@ -1,6 +1,7 @@
 //! Restart commands: write_restart, read_restart (the format: [`crate::output::restart`]).
 
 use crate::error::{InputError, Result};
+use crate::output::files as output_files;
 use crate::script::Args;
 use crate::simulation::Simulation;
 
@@ -52,8 +53,10 @@ pub fn restart(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         return Ok(());
     }
     let mut files = vec![args.str("restart file name")?.to_string()];
+    let mut words = vec![args.last()];
     if !args.is_done() {
         files.push(args.str("second restart file name")?.to_string());
+        words.push(args.last());
     }
     if let Some(k) = args.peek() {
         return Err(InputError::at(
@@ -63,6 +66,15 @@ pub fn restart(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 k.text
             ),
         ));
+    }
+    let patterns = output_files::restart_files(&files);
+    for (word, pattern) in words.iter().zip(&patterns) {
+        output_files::claim(
+            sim,
+            output_files::Output::Restart,
+            word,
+            std::slice::from_ref(pattern),
+        )?;
     }
     sim.restart = Some(PeriodicRestart {
         every: n as i64,

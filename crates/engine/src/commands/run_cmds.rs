@@ -6,6 +6,7 @@ use crate::contact::ContactModel;
 use crate::error::{InputError, Result};
 use crate::fix::{self, FixHeader};
 use crate::run::RunOptions;
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::simulation::Simulation;
 use crate::world::PairStyle;
@@ -44,7 +45,9 @@ pub fn neigh_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         return Err(args.error_next("missing argument: expected a keyword (delay, every, check)"));
     }
     let s = &mut sim.world.neighbor.settings;
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice(
             "neigh_modify keyword",
             &[
@@ -61,15 +64,20 @@ pub fn neigh_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     );
                 }
             }
-            "one" | "page" => {
-                args.positive("size")?;
-            }
+            // checked against each other when a run starts, as LIGGGHTS does (a script may
+            // set them in either order): see run::init
+            "one" => s.one = args.positive("one (neighbors of one particle)")?,
+            "page" => s.page = args.positive("page (pairs of a page)")?,
             kw => {
                 return Err(args.error_last(format!(
                     "neigh_modify {kw} is not supported yet by granroast"
                 )))
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     Ok(())
 }
@@ -109,7 +117,9 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         pre: true,
         post: true,
     };
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice(
             "run keyword",
             &["upto", "pre", "post", "start", "stop", "every"],
@@ -131,6 +141,10 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 )))
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     if sim.world.step.checked_add(opts.steps).is_none() {
         return Err(InputError::at(
@@ -308,8 +322,12 @@ pub fn pair_style(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         }
         o => return Err(InputError::at(sw.span.clone(), format!("unknown pair style '{o}': expected gran"))),
     }
-    let model = ContactModel::parse(args)?;
+    let mut seen = Seen::new();
+    let model = ContactModel::parse_with(args, &mut seen)?;
     args.finish()?;
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
+    }
     sim.world.pair = Some(PairStyle {
         model,
         coeff_set: false,

@@ -1,7 +1,10 @@
 //! Script-level commands: variable, print, include, label, jump, next, echo,
-//! log, clear.
+//! log, clear. A keyword of print given twice keeps its last value, as in
+//! LIGGGHTS, with a warning.
 
 use crate::error::{InputError, Result};
+use crate::output::files;
+use crate::script::cursor::Seen;
 use crate::script::lexer;
 use crate::script::variables::VarKind;
 use crate::script::{Args, Word};
@@ -122,7 +125,9 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let w = args.word("text to print")?;
     let mut screen = true;
     let mut file: Option<(&Word, bool)> = None;
+    let mut seen = Seen::new();
     while let Some(k) = args.peek() {
+        let at = args.position();
         if !["screen", "file", "append", "universe"].contains(&k.text.as_str()) {
             return Err(InputError::at(
                 k.span.clone(),
@@ -134,12 +139,27 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         }
         match args.choice("print keyword", &["screen", "file", "append", "universe"])? {
             "screen" => screen = args.yes_no("screen")?,
-            "file" => file = Some((args.word("file name")?, false)),
-            "append" => file = Some((args.word("file name")?, true)),
+            kw @ ("file" | "append") => {
+                let fw = args.word("file name")?;
+                // both name the one output file
+                if let Some((first, _)) = seen.repeat("file", &k.span) {
+                    let msg = format!(
+                        "{kw} names a second output file (the first at column {}): the text goes to {} only, as in LIGGGHTS (which also creates or empties the first file; granroast leaves it alone)",
+                        first.col, fw.text
+                    );
+                    seen.warn(&k.span, &msg);
+                }
+                file = Some((fw, kw == "append"));
+                continue;
+            }
             _ => {
                 args.yes_no("universe")?;
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     // substitute variables in the text (quotes kept literally)
     let text = substitute_text(sim, w)?;
@@ -377,6 +397,9 @@ pub fn log(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let fw = args.word("log file name or none")?;
     let append = args.eat("append");
     args.finish()?;
+    if fw.text != "none" {
+        files::claim(sim, files::Output::Log, fw, std::slice::from_ref(&fw.text))?;
+    }
     let command = &args.line().words[0].span;
     sim.log
         .close_file()
@@ -389,7 +412,9 @@ pub fn log(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             fw.span.clone(),
             format!("cannot open log file {}: {e}", fw.text),
         )
-    })
+    })?;
+    sim.log.set_file_at(fw.span.clone());
+    Ok(())
 }
 
 /// `clear`.

@@ -1,8 +1,11 @@
 //! Set-up commands: units, atom_style, atom_modify, boundary, newton,
-//! communicate, comm_modify, processors, dimension.
+//! communicate, comm_modify, processors, dimension. A keyword of atom_modify,
+//! communicate or comm_modify given twice keeps its last value, as in
+//! LIGGGHTS, with a warning.
 
 use crate::domain::Face;
 use crate::error::{InputError, Result};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::simulation::Simulation;
 use crate::world::Units;
@@ -85,7 +88,9 @@ pub fn atom_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if args.is_done() {
         return Err(args.error_next("missing argument: expected a keyword (map, sort)"));
     }
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice("atom_modify keyword", &["map", "sort", "first", "id"])? {
             "map" => {
                 // as LIGGGHTS: "Atom_modify map command after simulation box is defined"
@@ -109,6 +114,10 @@ pub fn atom_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 return Err(args.error_last("atom_modify first is not supported yet by granroast"));
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     Ok(())
 }
@@ -169,24 +178,26 @@ pub fn newton(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
 }
 
 /// `communicate single vel yes` (and `cutoff X`): accepted for one process.
-pub fn communicate(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+pub fn communicate(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let style = args.choice("communication style", &["single", "multi"])?;
     if style == "multi" {
         return Err(args.error_last("communicate multi is not supported yet by granroast"));
     }
-    comm_keywords(args)
+    comm_keywords(sim, args)
 }
 
 /// `comm_modify vel yes [cutoff X]`.
-pub fn comm_modify(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+pub fn comm_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if args.is_done() {
         return Err(args.error_next("missing argument: expected a keyword (vel, cutoff)"));
     }
-    comm_keywords(args)
+    comm_keywords(sim, args)
 }
 
-fn comm_keywords(args: &mut Args) -> Result<()> {
+fn comm_keywords(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let mut seen = Seen::new();
     while !args.is_done() {
+        let at = args.position();
         match args.choice("communication keyword", &["vel", "cutoff", "mode", "group"])? {
             "vel" => {
                 args.yes_no("vel")?;
@@ -203,6 +214,10 @@ fn comm_keywords(args: &mut Args) -> Result<()> {
                 ));
             }
         }
+        seen.given(args, at);
+    }
+    for text in seen.take_warnings() {
+        sim.log.warn(&text);
     }
     Ok(())
 }

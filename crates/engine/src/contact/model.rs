@@ -13,7 +13,8 @@
 //! ```
 //!
 //! followed by option keywords, each with the value `on` or `off`, in any
-//! order (a repeated option takes the last value):
+//! order (a repeated option takes the last value, as in LIGGGHTS, and warns:
+//! see [`ContactModel::parse_with`]):
 //!
 //! | option | models | default | effect |
 //! |---|---|---|---|
@@ -26,10 +27,12 @@
 //!
 //! For `pair_style gran` the options follow the model names directly; for
 //! `fix wall/gran` LIGGGHTS requires them after the wall keywords
-//! (`primitive ...`, `shear ...`), so a wall calls [`ContactModel::parse`]
-//! for the names, reads its own keywords, then [`ContactModel::parse_options`].
+//! (`primitive ...`, `shear ...`), so a wall calls [`ContactModel::parse_with`]
+//! for the names, reads its own keywords, then [`ContactModel::parse_options`],
+//! all with one [`Seen`], so that an option given twice anywhere on the line warns.
 
 use crate::error::Result;
+use crate::script::cursor::Seen;
 use crate::script::Args;
 
 /// The normal force model.
@@ -227,8 +230,16 @@ const SLOTS: [Slot; 5] = [
 impl ContactModel {
     /// Parse `model ... [tangential ...] [cohesion ...] [rolling_friction ...]
     /// [surface ...]` and the option keywords that follow, stopping before the
-    /// first word that is neither (e.g. `primitive` of `fix wall/gran`).
+    /// first word that is neither (e.g. `primitive` of `fix wall/gran`). An option
+    /// given twice takes its last value; the warning about it is dropped here: use
+    /// [`ContactModel::parse_with`] to show it.
     pub fn parse(args: &mut Args) -> Result<ContactModel> {
+        ContactModel::parse_with(args, &mut Seen::new())
+    }
+
+    /// [`ContactModel::parse`], noting the option keywords in `seen`, whose warnings
+    /// (an option given twice) the caller shows.
+    pub fn parse_with(args: &mut Args, seen: &mut Seen) -> Result<ContactModel> {
         let mut m = ContactModel {
             normal: NormalKind::Hertz,
             tangential: TangentialKind::Off,
@@ -246,6 +257,11 @@ impl ContactModel {
             let Some(slot) = SLOTS.iter().position(|s| s.keyword == word) else {
                 break;
             };
+            if slot + 1 == next_slot {
+                return Err(args.error_next(format!(
+                    "'{word}' is given twice: LIGGGHTS reads each of model, tangential, cohesion, rolling_friction, surface once, in this order (and stops here with 'wrong keyword order')"
+                )));
+            }
             if slot < next_slot {
                 return Err(args.error_next(format!(
                     "'{word}' must come before '{}': LIGGGHTS reads model, tangential, cohesion, rolling_friction, surface in this order",
@@ -285,14 +301,14 @@ impl ContactModel {
             }
             next_slot = slot + 1;
         }
-        m.parse_options(args)?;
+        m.parse_options(args, seen)?;
         Ok(m)
     }
 
     /// Parse option keywords (`limitForce on` ...) until a word that is not
     /// an option keyword. An option that exists in LIGGGHTS but not for the
-    /// selected models is an error, as in LIGGGHTS.
-    pub fn parse_options(&mut self, args: &mut Args) -> Result<()> {
+    /// selected models is an error, as in LIGGGHTS. Each option is noted in `seen`.
+    pub fn parse_options(&mut self, args: &mut Args, seen: &mut Seen) -> Result<()> {
         while let Some(word) = args.peek_str() {
             if OPTIONS_LIGGGHTS.contains(&word) {
                 return Err(args.error_next(format!(
@@ -315,8 +331,10 @@ impl ContactModel {
                     "option '{word}' belongs to {needs}, which is not selected"
                 )));
             }
+            let at = args.position();
             args.eat(word);
             let value = on_off(args, word)?;
+            seen.given(args, at);
             let o = &mut self.options;
             match word {
                 "tangential_damping" => o.tangential_damping = value,
@@ -437,6 +455,23 @@ mod tests {
     }
 
     #[test]
+    fn an_option_given_twice_keeps_the_last_and_warns() {
+        let l = line(
+            "model hertz tangential history limitForce on tangential_damping off limitForce off",
+        );
+        let mut a = Args::new(&l, 0);
+        let mut seen = Seen::new();
+        let m = ContactModel::parse_with(&mut a, &mut seen).unwrap();
+        assert!(!m.options.limit_force && !m.options.tangential_damping);
+        let w = seen.take_warnings();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].starts_with("in.t:1:69: limitForce is given twice (first at column 32); the last value, off, is used, as in LIGGGHTS\n"),
+            "{w:?}"
+        );
+    }
+
+    #[test]
     fn errors_name_the_problem() {
         let e = parse("model hertz/stiffness").unwrap_err();
         assert!(
@@ -448,6 +483,13 @@ mod tests {
         assert!(e.message.contains("hertz, hooke"), "{}", e.message);
         let e = parse("model hertz rolling_friction cdt tangential history").unwrap_err();
         assert!(e.message.contains("order"), "{}", e.message);
+        let e = parse("model hertz tangential history tangential no_history").unwrap_err();
+        assert!(
+            e.message.starts_with("'tangential' is given twice"),
+            "{}",
+            e.message
+        );
+        assert_eq!(e.span.unwrap().col, 32);
         let e = parse("model hertz viscous on").unwrap_err();
         assert!(e.message.contains("model hooke"), "{}", e.message);
         let e = parse("model hertz limitForce yes").unwrap_err();

@@ -24,12 +24,13 @@
 //! * `units` defaults to `box`. `units lattice` is accepted and means the same:
 //!   LIGGGHTS scales by the lattice spacings, which are 1 until a `lattice`
 //!   command is given, and granroast has no `lattice` command.
+//! * `side` or `units` given twice keeps the last value, with a warning.
 //! * `move`, `rotate`, `open`, variable radii (`v_name`) and the styles
 //!   `delete`, `cone`, `prism`, `mesh/tet`, `union`, `intersect` and `wedge`
 //!   are rejected by name as not supported yet.
 
 use crate::error::{InputError, Result};
-use crate::script::cursor::parse_f64;
+use crate::script::cursor::{parse_f64, Seen};
 use crate::script::{Args, Word};
 
 /// Axis-aligned bounds: the simulation box or a region's bounding box.
@@ -231,12 +232,14 @@ impl Shape {
 impl Region {
     /// Parse after the word `region` (args positioned at ID). `bounds` is the
     /// simulation box if it exists yet (needed only for `EDGE`). Reads every
-    /// word of the line.
-    pub fn parse(args: &mut Args, bounds: Option<&BoxBounds>) -> Result<Region> {
+    /// word of the line. `side` or `units` given twice keeps its last value, as
+    /// in LIGGGHTS; the warning goes to `seen`.
+    pub fn parse(args: &mut Args, bounds: Option<&BoxBounds>, seen: &mut Seen) -> Result<Region> {
         let id = args.str("region ID")?.to_string();
         let shape = shape(args, &id, bounds)?;
         let mut inside = true;
         while let Some(w) = args.peek() {
+            let kw_at = args.position();
             args.word("region keyword")?;
             match w.text.as_str() {
                 "side" => inside = args.choice("region side", &["in", "out"])? == "in",
@@ -251,6 +254,7 @@ impl Region {
                     return Err(at(w, msg));
                 }
             }
+            seen.given(args, kw_at);
         }
         Ok(Region { id, shape, inside })
     }
@@ -419,7 +423,7 @@ mod tests {
         let raw = logical_lines("in.t", src);
         let mut s = |_r: Substitution<'_>| -> Result<String> { Ok(String::new()) };
         let line = parse_line(&raw[0], &mut s).unwrap();
-        Region::parse(&mut Args::new(&line, 1), b)
+        Region::parse(&mut Args::new(&line, 1), b, &mut Seen::new())
     }
 
     fn ok(src: &str) -> Region {

@@ -20,11 +20,13 @@
 //! sizes, as after LIGGGHTS's `pre_force`.
 //!
 //! `reset yes` is accepted and, as in LIGGGHTS 3.8.0 for diameters, changes
-//! nothing: the diameters stay as the fix left them after a run.
+//! nothing: the diameters stay as the fix left them after a run. `scale` or
+//! `reset` given twice keeps its last value, as in LIGGGHTS, with a warning.
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
 use crate::particles::sphere_mass;
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
@@ -46,7 +48,7 @@ pub struct Adapt {
 }
 
 /// `fix ID group adapt N atom diameter v_NAME [scale yes|no] [reset yes|no]`.
-pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let every = args.i64("adapt interval N (steps, 0: only when a run starts)")?;
     if every < 0 {
         return Err(args.error_last(format!(
@@ -55,8 +57,10 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
     }
     let mut var: Option<String> = None;
     let (mut scale, mut reset) = (false, false);
-    while let Some(w) = args.peek() {
-        match w.text.as_str() {
+    let mut seen = Seen::new();
+    while let Some(word) = args.peek() {
+        let at = args.position();
+        match word.text.as_str() {
             "atom" => {
                 args.word("attribute")?;
                 let attr = args.word("atom parameter (diameter)")?;
@@ -92,7 +96,7 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
                 };
                 if var.is_some() {
                     return Err(InputError::at(
-                        w.span.clone(),
+                        word.span.clone(),
                         "a second attribute in one fix adapt is not supported yet by granroast: use one fix adapt per attribute",
                     ));
                 }
@@ -100,24 +104,26 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
             }
             "pair" | "kspace" => {
                 return Err(InputError::at(
-                    w.span.clone(),
+                    word.span.clone(),
                     format!(
                         "fix adapt {} is not supported yet by granroast: it adapts atom diameter only",
-                        w.text
+                        word.text
                     ),
                 ))
             }
             "scale" => {
                 args.word("keyword")?;
                 scale = args.yes_no("scale")?;
+                seen.given(args, at);
             }
             "reset" => {
                 args.word("keyword")?;
                 reset = args.yes_no("reset")?;
+                seen.given(args, at);
             }
             other => {
                 return Err(InputError::at(
-                    w.span.clone(),
+                    word.span.clone(),
                     format!(
                         "unknown fix adapt argument '{other}': expected atom diameter v_name, then scale or reset"
                     ),
@@ -125,6 +131,7 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
             }
         }
     }
+    w.warnings.extend(seen.take_warnings());
     let Some(var) = var else {
         return Err(args.error_next(
             "missing argument: expected what to adapt, atom diameter v_name (pair and kspace are not supported yet by granroast)",

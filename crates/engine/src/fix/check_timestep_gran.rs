@@ -13,11 +13,13 @@
 //!
 //! It warns when `dt > FRACTION_R dt_r`, `dt > FRACTION_H dt_h`, `2 v_max dt >
 //! skin` or `2 v_max dt > r_min` (`warn no`: silent; `error yes`: the run
-//! stops at the start of the next step). Global vector: `f_ID[1] = dt/dt_r`,
+//! stops at the start of the next step; a keyword given twice keeps its last
+//! value, as in LIGGGHTS, with a warning). Global vector: `f_ID[1] = dt/dt_r`,
 //! `f_ID[2] = dt/dt_h`, `f_ID[3] = 2 v_max dt / skin` (0 until first computed).
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 use std::f64::consts::PI;
@@ -39,27 +41,31 @@ pub struct CheckTimestepGran {
 }
 
 /// Parse the fix line.
-pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let span = args.last().span.clone();
     let every = args.positive("nevery (check every this many steps)")? as i64;
     let fraction_r = args.f64_where("fraction of the Rayleigh time", "positive", |v| v > 0.0)?;
     let fraction_h = args.f64_where("fraction of the Hertz time", "positive", |v| v > 0.0)?;
     let (mut warn, mut error, mut vmax_user) = (true, false, 0.0);
-    while let Some(w) = args.peek() {
+    let mut seen = Seen::new();
+    while let Some(kw) = args.peek() {
+        let at = args.position();
         match args.word("keyword")?.text.as_str() {
             "warn" => warn = args.yes_no("warn")?,
             "error" => error = args.yes_no("error")?,
             "vmax" => vmax_user = args.f64_where("vmax", "zero or positive", |v| v >= 0.0)?,
             other => {
                 return Err(InputError::at(
-                    w.span.clone(),
+                    kw.span.clone(),
                     format!(
                         "unknown fix check/timestep/gran keyword '{other}': expected warn, error or vmax"
                     ),
                 ))
             }
         }
+        seen.given(args, at);
     }
+    w.warnings.extend(seen.take_warnings());
     Ok(Box::new(CheckTimestepGran {
         header,
         every,

@@ -18,11 +18,18 @@
 //! Explicit Euler is stable only for `dt < m cp / sum(hc)`; the fix checks this
 //! at the start of each run and after each neighbor rebuild and warns with
 //! the particle's ID and the largest stable step.
+//!
+//! A keyword given twice warns at the second: `contact_area`, `area_correction`
+//! and `store_contact_data` keep their last value, `initial_temperature` its
+//! first, each as LIGGGHTS 3.8.0 does (its `heat/gran` reads no keyword after a
+//! second `initial_temperature`; its `heat/gran/conduction` stops there with
+//! "unknown keyword", and so does granroast's).
 
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
 use crate::heat::{AreaMode, Conduction, StabilityWatch};
 use crate::particles::{PropId, PropSpec};
+use crate::script::cursor::{times, Seen};
 use crate::script::Args;
 use crate::world::World;
 
@@ -71,20 +78,30 @@ pub fn check_stability(w: &mut World, group: u32, capacity: &[f64], cols: &HeatC
 }
 
 /// Parse one of the heat/gran keywords at the cursor; Ok(false) if the word is not one.
+/// Each keyword is noted in `seen` (a repeat warns there); `style` is the fix's style, for
+/// the warning about a second `initial_temperature`.
 pub fn parse_heat_keyword(
     args: &mut Args,
     opts: &mut HeatOptions,
-    seen_t0: &mut bool,
+    seen: &mut Seen,
+    style: &str,
 ) -> Result<bool> {
     let Some(k) = args.peek_str() else {
         return Ok(false);
     };
+    let at = args.position();
     match k {
         "initial_temperature" => {
-            args.word("keyword")?;
-            opts.initial_temperature =
-                args.f64_where("initial_temperature", ">= 0 K", |v| v >= 0.0)?;
-            *seen_t0 = true;
+            let kw = args.word("keyword")?;
+            let t0 = args.f64_where("initial_temperature", ">= 0 K", |v| v >= 0.0)?;
+            match seen.repeat("initial_temperature", &kw.span) {
+                None => opts.initial_temperature = t0,
+                Some((first, count)) => {
+                    let msg = second_t0_message(args, style, &first, count, opts);
+                    seen.warn(&kw.span, &msg);
+                }
+            }
+            return Ok(true);
         }
         "contact_area" => {
             args.word("keyword")?;
@@ -106,7 +123,35 @@ pub fn parse_heat_keyword(
         }
         _ => return Ok(false),
     }
+    seen.given(args, at);
     Ok(true)
+}
+
+/// The warning at a second `initial_temperature`: the first value stays, as in LIGGGHTS.
+fn second_t0_message(
+    args: &Args,
+    style: &str,
+    first: &Span,
+    count: usize,
+    opts: &HeatOptions,
+) -> String {
+    let head = format!(
+        "initial_temperature is given {} (first at column {}); the first value, {}, is used",
+        times(count),
+        first.col,
+        opts.initial_temperature
+    );
+    if style == "heat/gran/roasting" {
+        return format!("{head}, as fix heat/gran does in LIGGGHTS");
+    }
+    if args.is_done() {
+        format!("{head}, as in LIGGGHTS")
+    } else {
+        format!(
+            "{head}, as in LIGGGHTS, whose heat/gran also ignores every word after this one \
+             (granroast reads them)"
+        )
+    }
 }
 
 /// The columns a heat fix owns.
@@ -277,9 +322,19 @@ pub struct HeatGran {
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let span = args.line().words[0].span.clone();
     let mut opts = HeatOptions::default();
-    let mut seen = false;
+    let mut seen = Seen::new();
     while !args.is_done() {
-        if !parse_heat_keyword(args, &mut opts, &mut seen)? {
+        if let (Some("initial_temperature"), Some(first), "heat/gran/conduction") = (
+            args.peek_str(),
+            seen.first("initial_temperature"),
+            header.style.as_str(),
+        ) {
+            return Err(args.error_next(format!(
+                "initial_temperature is given twice (first at column {}): give it once (LIGGGHTS's heat/gran/conduction stops here with 'unknown keyword'; its heat/gran keeps the first)",
+                first.col
+            )));
+        }
+        if !parse_heat_keyword(args, &mut opts, &mut seen, &header.style)? {
             let k = args.peek_str().unwrap_or("");
             let msg = if k == "conduction"
                 || k == "time_scale"
@@ -299,7 +354,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             return Err(args.error_next(msg));
         }
     }
-    if !seen {
+    if !seen.contains("initial_temperature") {
         return Err(args.error_next(format!(
             "fix {} needs 'initial_temperature T0'",
             header.style
@@ -309,6 +364,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         return Err(args.error_last("area_correction yes works only with contact_area overlap"));
     }
     let cols = register_columns(w, &header, &opts, &span)?;
+    w.warnings.extend(seen.take_warnings());
     Ok(Box::new(HeatGran {
         header,
         opts,

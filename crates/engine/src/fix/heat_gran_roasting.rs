@@ -37,6 +37,7 @@ use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result, Span};
 use crate::heat::AreaMode;
 use crate::particles::{PropId, PropSpec};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
@@ -66,15 +67,16 @@ pub struct HeatGranRoasting {
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let span = args.line().words[0].span.clone();
     let mut opts = HeatOptions::default();
-    let mut seen_t0 = false;
+    let mut seen = Seen::new();
     let mut conduction = true;
     let mut time_scale: Option<(f64, Span)> = None;
     let mut parameters: Option<(f64, Span)> = None;
     let mut delete_below = None;
     while !args.is_done() {
-        if parse_heat_keyword(args, &mut opts, &mut seen_t0)? {
+        if parse_heat_keyword(args, &mut opts, &mut seen, &header.style)? {
             continue;
         }
+        let at = args.position();
         let k = args.word("keyword")?;
         match k.text.as_str() {
             "conduction" => conduction = args.yes_no("conduction")?,
@@ -106,8 +108,9 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 ))
             }
         }
+        seen.given(args, at);
     }
-    if !seen_t0 {
+    if !seen.contains("initial_temperature") {
         return Err(args.error_next("fix heat/gran/roasting needs 'initial_temperature T0'"));
     }
     if opts.area_correction && opts.area != AreaMode::Overlap {
@@ -134,6 +137,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         forward: false,
         reverse: false,
     });
+    w.warnings.extend(seen.take_warnings());
     Ok(Box::new(HeatGranRoasting {
         header,
         span,

@@ -16,6 +16,7 @@
 use super::insertion::{self, Common, Kw, Rand};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
@@ -46,12 +47,14 @@ pub struct InsertPack {
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let mut target: Option<(Target, crate::error::Span)> = None;
     let mut dup = None;
+    let mut seen = Seen::new();
     let c = insertion::parse_common(
         w,
         header,
         args,
         true,
         "volumefraction_region, particles_in_region, mass_in_region",
+        &mut seen,
         |kw, args| {
             let t = match kw {
                 "volumefraction_region" => Target::VolumeFraction(args.f64_where(
@@ -65,7 +68,11 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 }
                 _ => return Ok(Kw::Unknown),
             };
-            if target.is_some() && dup.is_none() {
+            // another target is an error; the same one again keeps its last value (Seen)
+            let other = |(prev, _): &(Target, crate::error::Span)| {
+                std::mem::discriminant(prev) != std::mem::discriminant(&t)
+            };
+            if target.as_ref().is_some_and(other) && dup.is_none() {
                 dup = Some(args.last().span.clone());
             }
             target = Some((t, args.last().span.clone()));
@@ -78,6 +85,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             "give exactly one of volumefraction_region, particles_in_region and mass_in_region",
         ));
     }
+    w.warnings.extend(seen.take_warnings());
     let Some((target, tspan)) = target else {
         return Err(args.error_next(format!(
             "fix {} needs one of volumefraction_region F, particles_in_region N and mass_in_region M",
@@ -171,6 +179,10 @@ impl Fix for InsertPack {
     }
     fn init(&mut self, w: &mut World) -> Result<()> {
         insertion::check_types(&self.c, w)?;
+        if self.next.is_some() {
+            let c = &self.c;
+            insertion::check_before_run(&c.dist, &w.insertion, &c.header.id, &c.span)?;
+        }
         self.setup_pending = true;
         Ok(())
     }

@@ -14,6 +14,7 @@
 use super::insertion::{self, Common, Kw, Rand};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
@@ -64,12 +65,14 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let mut amount: Option<Amount> = None;
     let mut rate: Option<(Rate, Span)> = None;
     let mut twice: Option<(Span, &str)> = None;
+    let mut seen = Seen::new();
     let c = insertion::parse_common(
         w,
         header,
         args,
         false,
         "nparticles, mass, particlerate, massrate",
+        &mut seen,
         |kw, args| {
             match kw {
                 "nparticles" | "mass" => {
@@ -82,21 +85,27 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                             a.f64_where("mass (a number or INF)", "positive", |v| v > 0.0)
                         })?)
                     };
-                    if amount.is_some() && twice.is_none() {
+                    // the other one is an error; the same one again keeps its last value (Seen)
+                    let other =
+                        |prev: &Amount| std::mem::discriminant(prev) != std::mem::discriminant(&a);
+                    if amount.as_ref().is_some_and(other) && twice.is_none() {
                         twice = Some((args.last().span.clone(), "nparticles and mass"));
                     }
                     amount = Some(a);
                 }
                 "particlerate" | "massrate" => {
                     let v = args.f64_where(kw, "positive", |v| v > 0.0)?;
-                    if rate.is_some() && twice.is_none() {
-                        twice = Some((args.last().span.clone(), "particlerate and massrate"));
-                    }
                     let r = if kw == "particlerate" {
                         Rate::Particles(v)
                     } else {
                         Rate::Mass(v)
                     };
+                    let other = |(prev, _): &(Rate, Span)| {
+                        std::mem::discriminant(prev) != std::mem::discriminant(&r)
+                    };
+                    if rate.as_ref().is_some_and(other) && twice.is_none() {
+                        twice = Some((args.last().span.clone(), "particlerate and massrate"));
+                    }
                     rate = Some((r, args.last().span.clone()));
                 }
                 _ => return Ok(Kw::Unknown),
@@ -107,6 +116,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     if let Some((span, which)) = twice {
         return Err(InputError::at(span, format!("give only one of {which}")));
     }
+    w.warnings.extend(seen.take_warnings());
     let style = c.header.style.clone();
     let amount = amount.ok_or_else(|| {
         args.error_next(format!(
@@ -229,6 +239,10 @@ impl Fix for InsertRateRegion {
     }
     fn init(&mut self, w: &mut World) -> Result<()> {
         insertion::check_types(&self.c, w)?;
+        if self.next.is_some() {
+            let c = &self.c;
+            insertion::check_before_run(&c.dist, &w.insertion, &c.header.id, &c.span)?;
+        }
         self.check_capacity(w)?;
         self.setup_pending = true;
         Ok(())

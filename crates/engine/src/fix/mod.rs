@@ -30,6 +30,7 @@ pub mod nve_sphere;
 pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
 pub mod property_global;
+mod property_names;
 pub(crate) mod range_forces;
 mod roast_sweep;
 pub mod wall_gran;

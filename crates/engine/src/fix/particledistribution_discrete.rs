@@ -113,6 +113,7 @@ pub fn parse(
             seed,
             components: comps,
             rng: insertion::rng(seed, 1),
+            defined_at: args.line().words.get(1).map(|w| w.span.clone()),
         },
         warn,
     ))

@@ -18,6 +18,7 @@
 use super::insertion::{self, RadiusDist, Template};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
@@ -28,13 +29,16 @@ pub struct ParticleTemplateSphere {
 
 /// Parse the template and store it in the registry.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
-    let t = parse(&header, args)?;
+    let mut seen = Seen::new();
+    let t = parse(&header, args, &mut seen)?;
+    w.warnings.extend(seen.take_warnings());
     w.insertion.put_template(t);
     Ok(Box::new(ParticleTemplateSphere { header }))
 }
 
-/// Parse the words after the style name.
-pub fn parse(header: &FixHeader, args: &mut Args) -> Result<Template> {
+/// Parse the words after the style name. A keyword given twice keeps its last
+/// value, as in LIGGGHTS, and `seen` gets a warning for it.
+pub fn parse(header: &FixHeader, args: &mut Args, seen: &mut Seen) -> Result<Template> {
     let seed = insertion::seed(args, "seed")?;
     let mut atom_type = 1;
     let mut density = None;
@@ -43,6 +47,7 @@ pub fn parse(header: &FixHeader, args: &mut Args) -> Result<Template> {
     let mut volume_limit = 1e-12;
     let mut relative = false;
     while let Some(word) = args.peek() {
+        let at = args.position();
         let kw = args.word("keyword")?.text.as_str();
         match kw {
             "atom_type" => atom_type = args.positive("atom_type")?,
@@ -93,6 +98,7 @@ pub fn parse(header: &FixHeader, args: &mut Args) -> Result<Template> {
                 ))
             }
         }
+        seen.given(args, at);
     }
     let end = args.end_span();
     let density = density.ok_or_else(|| {
@@ -116,6 +122,7 @@ pub fn parse(header: &FixHeader, args: &mut Args) -> Result<Template> {
         radius,
         relative,
         rng: insertion::rng(seed, 0),
+        defined_at: args.line().words.get(1).map(|w| w.span.clone()),
     };
     let v = t.volume_expect();
     if v < volume_limit {
@@ -158,7 +165,7 @@ mod tests {
             style: "particletemplate/sphere".into(),
         };
         let mut args = Args::new(&line, 4);
-        parse(&header, &mut args)
+        parse(&header, &mut args, &mut Seen::new())
     }
 
     #[test]

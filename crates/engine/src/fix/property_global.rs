@@ -10,10 +10,13 @@
 //! ```
 //!
 //! The values are checked when a model reads them (it knows the valid
-//! range); here only the shape is checked.
+//! range); here only the shape is checked. A name no model reads but close to
+//! one that a model does (a typo: see [`super::property_names`]) gets a
+//! warning with a suggestion.
 
+use super::property_names;
 use super::{Fix, FixHeader, Hooks};
-use crate::error::{InputError, Result};
+use crate::error::{InputError, Result, Span};
 use crate::properties::{GlobalProperty, GlobalValue};
 use crate::script::Args;
 use crate::world::World;
@@ -42,7 +45,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         ],
     )?;
     let mut spans = Vec::new();
-    let read_rest = |args: &mut Args, spans: &mut Vec<crate::error::Span>| -> Result<Vec<f64>> {
+    let read_rest = |args: &mut Args, spans: &mut Vec<Span>| -> Result<Vec<f64>> {
         let mut vals = Vec::new();
         while !args.is_done() {
             vals.push(args.f64(&format!("value of {}", name_word.text))?);
@@ -114,6 +117,9 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             ),
         ));
     }
+    if let Some(msg) = typo_warning(&name_word.text, &name_word.span) {
+        w.warnings.push(msg);
+    }
     w.props.define(GlobalProperty {
         name: name_word.text.clone(),
         fix_id: header.id.clone(),
@@ -126,6 +132,22 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         name: name_word.text.clone(),
         value,
     }))
+}
+
+/// The warning for a name that reads as a misspelling of a property a model
+/// reads: `FILE:LINE:COL: no model reads ...; did you mean ...?`, the line and
+/// a caret line under the name.
+fn typo_warning(name: &str, at: &Span) -> Option<String> {
+    let known = property_names::typo_of(name);
+    if known.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = known.iter().map(|k| format!("'{k}'")).collect();
+    let msg = format!(
+        "no model reads a property '{name}'; did you mean {}?",
+        names.join(" or ")
+    );
+    Some(crate::error::located(at, &msg))
 }
 
 impl Fix for PropertyGlobal {

@@ -45,6 +45,7 @@ use super::PairList;
 use crate::parallel::{split_at_bounds, Bounds, PerThread, Workers};
 use crate::particles::Particles;
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Owned particles per thread below which fewer threads search (a call on the workers
 /// costs a few microseconds, a particle's search about 0.2 us). The unit tests cut their
@@ -59,6 +60,13 @@ struct Share {
     count: Vec<usize>,
     /// How many of them start in each range of the order.
     per_cut: PerThread<usize>,
+    /// How many of them each owned particle is in (either side, a periodic image counted
+    /// for its owner): the part's share of the particle's neighbors (see
+    /// [`super::limit`]).
+    near: Vec<u32>,
+    /// Whether a particle's share passed the limit: it has too many neighbors, and the
+    /// search stopped.
+    overflow: bool,
 }
 
 /// What every thread reads.
@@ -69,6 +77,10 @@ struct Search<'a> {
     /// Position, radius and ID of the particles in cell order (`bins.members()`).
     binned: &'a [([f64; 3], f64, i64)],
     skin: f64,
+    /// The owner of each ghost.
+    ghost_owner: &'a [usize],
+    /// The most neighbors one owned particle may have (see [`super::limit`]).
+    most_near: u32,
 }
 
 /// Find the pairs of all owned particles of `p` (binned in `bins`), with the history of
@@ -77,17 +89,21 @@ struct Search<'a> {
 /// list, `hist_len` history values per pair, written into the blocks of `spare` (a list
 /// no longer needed, its values overwritten: no block is allocated or freed, and no
 /// page first touched, when it is as long).
+///
+/// An owned particle with more than `most_near` neighbors (see [`super::limit`]) is an
+/// error: no list is made (a thread's search stops as soon as it has seen that many
+/// pairs with one particle).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn find_pairs(
     p: &Particles,
     bins: &Bins,
-    skin: f64,
+    (skin, most_near): (f64, u32),
     old: Option<&OldPairs<'_>>,
     hist_len: usize,
     expected: usize,
     spare: PairList,
     workers: &Workers,
-) -> PairList {
+) -> Result<PairList, TooMany> {
     let owned = p.nlocal;
     let all = bins.members().len();
     let threads = (owned / MIN_PARTICLES_PER_THREAD).clamp(1, workers.threads());
@@ -101,6 +117,8 @@ pub(super) fn find_pairs(
         bins,
         binned: &binned,
         skin,
+        ghost_owner: &p.ghost_owner,
+        most_near,
     };
     // 1. the search, each thread over its part of the member positions; it counts its
     // finds per owned particle, and per range of the order
@@ -122,6 +140,9 @@ pub(super) fn find_pairs(
     // the cell-ordered copy goes before the list is made: the peak memory of a build is
     // then the particles, the old list and the new one
     drop(binned);
+    if shares.iter().any(|share| share.overflow) {
+        return Err(TooMany);
+    }
     // 2. the order: where each range's pairs begin in the list (those of the earlier
     // ranges, from every share, before them)
     let mut bounds: Bounds = smallvec::smallvec![0];
@@ -135,29 +156,45 @@ pub(super) fn find_pairs(
     // the spare's values are all overwritten
     let mut pairs = spare.pairs;
     pairs.resize(total, [0, 0]);
+    let too_many = AtomicBool::new(false);
     {
         let mut found: PerThread<&[[u32; 2]]> = PerThread::new();
         let mut counts: PerThread<PerThread<&mut [usize]>> =
             (0..threads).map(|_| PerThread::new()).collect();
+        let mut nears: PerThread<PerThread<&[u32]>> =
+            (0..threads).map(|_| PerThread::new()).collect();
         for Share {
-            found: f, count, ..
+            found: f,
+            count,
+            near,
+            ..
         } in shares.iter_mut()
         {
             found.push(f);
             for (t, part) in split_at_bounds(count, 1, &cuts).into_iter().enumerate() {
                 counts[t].push(part);
             }
+            for (t, c) in cuts.windows(2).enumerate() {
+                nears[t].push(&near[c[0]..c[1]]);
+            }
         }
         let places = split_at_bounds(&mut pairs, 1, &bounds)
             .into_iter()
             .zip(counts)
+            .zip(nears)
             .zip(cuts.windows(2));
-        let found = &found;
-        workers.run(places, |((out, counts), cut)| {
+        let (found, too_many) = (&found, &too_many);
+        workers.run(places, |(((out, counts), nears), cut)| {
             place(found, counts, cut[0]..cut[1], out);
+            if any_too_many(&nears, most_near) {
+                too_many.store(true, Ordering::Relaxed);
+            }
         });
     }
     drop(shares);
+    if too_many.load(Ordering::Relaxed) {
+        return Err(TooMany);
+    }
     // 3. the IDs and the history, in the spare's blocks cut or grown to their size: each
     // thread fills its part in place (its history zeroed first)
     let (mut ids, mut history) = (spare.ids, spare.history);
@@ -177,12 +214,30 @@ pub(super) fn find_pairs(
             old.carry(p, pairs, ids, history);
         }
     });
-    PairList {
+    Ok(PairList {
         pairs,
         history,
         hist_len,
         ids,
-    }
+    })
+}
+
+/// Some owned particle has more neighbors than the limit allows (see [`super::limit`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TooMany;
+
+/// Whether the shares' counts of neighbors (`nears`: each share's for the same range of
+/// owned particles) add up to more than `most` for some particle.
+fn any_too_many(nears: &[&[u32]], most: u32) -> bool {
+    let Some(first) = nears.first() else {
+        return false;
+    };
+    (0..first.len()).any(|k| {
+        nears
+            .iter()
+            .fold(0u32, |sum, near| sum.saturating_add(near[k]))
+            > most
+    })
 }
 
 /// Position, radius and ID of the particles at the bins' member positions, each thread
@@ -259,12 +314,23 @@ impl Search<'_> {
     /// is kept, lower ID first, when that particle is owned. The distance test is that of
     /// a search from the lower ID's side to the bit (`(x_a - x_b)^2` and `r_a + r_b` do
     /// not depend on which particle comes first).
+    ///
+    /// Each particle's pairs are counted as its search ends, per first particle (for the
+    /// order) and per particle either side (its neighbors, see [`super::limit`]); a
+    /// particle with more neighbors than the limit in this part alone ends the search
+    /// (`share.overflow`: the pairs found are then left unfinished).
     #[inline(never)]
     fn search(&self, range: Range<usize>, share: &mut Share) {
         let owned = self.owned;
         let members = self.bins.members();
         let found = &mut share.found;
         found.clear();
+        share.overflow = false;
+        share.count.clear();
+        share.count.resize(owned, 0);
+        share.near.clear();
+        share.near.resize(owned, 0);
+        let (count, near) = (&mut share.count, &mut share.near);
         let mut len = 0;
         let mut runs: [Range<usize>; 9] = Default::default();
         for k in range {
@@ -277,6 +343,7 @@ impl Search<'_> {
                 found.resize(most, [0, 0]);
             }
             let list = &mut found[..most];
+            let before = len;
             for run in runs {
                 let cells = self.binned[run.clone()].iter().zip(&members[run.clone()]);
                 for (&(xb, rb, tb), &b) in cells {
@@ -289,12 +356,30 @@ impl Search<'_> {
                     len += usize::from(keep);
                 }
             }
+            // the particle's pairs, while they are in the cache: each first particle's
+            // count, and the neighbors of each particle (a ghost's for its owner): the
+            // partner's, and the particle's own, complete in this part now (the later
+            // positions find no pair with it)
+            let a = a as usize;
+            let owner = |i: usize| {
+                if i < owned {
+                    i
+                } else {
+                    self.ghost_owner[i - owned]
+                }
+            };
+            for pr in &list[before..len] {
+                count[pr[0] as usize] += 1;
+                near[owner((pr[0] ^ pr[1]) as usize ^ a)] += 1;
+            }
+            let mine = &mut near[owner(a)];
+            *mine += (len - before) as u32;
+            if *mine > self.most_near {
+                share.overflow = true;
+                break;
+            }
         }
         found.truncate(len);
-        share.count = vec![0; owned];
-        for pr in found.iter() {
-            share.count[pr[0] as usize] += 1;
-        }
     }
 }
 

@@ -10,11 +10,18 @@
 //! with a periodic ghost is kept only on the side of the lower ID. Contact
 //! history lives in one slot per pair and is carried across rebuilds by the
 //! pair's atom IDs, so it survives re-ordering and re-wrapping.
+//!
+//! A build that gives one particle more neighbors than `neigh_modify one` stops
+//! the run, as in LIGGGHTS ([`limit`]).
 
 pub mod bins;
 mod build;
 mod history;
+pub mod limit;
+pub mod reach;
 pub mod sort;
+
+pub use limit::Overflow;
 
 use crate::parallel::Workers;
 use crate::particles::Particles;
@@ -31,16 +38,24 @@ pub struct NeighborSettings {
     pub every: i64,
     /// Rebuild only if some particle moved more than half the skin.
     pub check: bool,
+    /// The most neighbors one particle may have in the list (`neigh_modify one`).
+    pub one: usize,
+    /// `neigh_modify page`: LIGGGHTS' page of the list, here only checked against `one`
+    /// ([`limit::page_error`]).
+    pub page: usize,
 }
 
 impl Default for NeighborSettings {
     fn default() -> Self {
-        // LIGGGHTS 3.8.0 defaults: skin 0.001 m (si), delay 10, every 1, check yes
+        // LIGGGHTS 3.8.0 defaults: skin 0.001 m (si), delay 10, every 1, check yes, one
+        // 2000, page 100000
         NeighborSettings {
             skin: 0.001,
             delay: 10,
             every: 1,
             check: true,
+            one: limit::DEFAULT_ONE,
+            page: limit::DEFAULT_PAGE,
         }
     }
 }
@@ -203,18 +218,38 @@ impl Neighbor {
 
     /// Rebuild the list (ghosts must already exist), carrying contact history by atom IDs
     /// ([`build`]: the search, on `workers`; [`history`]: the carry).
+    ///
+    /// # Panics
+    ///
+    /// When a particle has more neighbors than `neigh_modify one` (the run uses
+    /// [`Neighbor::try_build`] and [`Neighbor::build_after`], which report it).
     pub fn build(&mut self, step: i64, p: &Particles, hist_len: usize, workers: &Workers) {
+        if let Err(overflow) = self.try_build(step, p, hist_len, workers) {
+            panic!("{overflow}");
+        }
+    }
+
+    /// [`Neighbor::build`], or the particle with more neighbors than `neigh_modify one`
+    /// allows (the list is then the one before, and a build is still due).
+    pub fn try_build(
+        &mut self,
+        step: i64,
+        p: &Particles,
+        hist_len: usize,
+        workers: &Workers,
+    ) -> Result<(), Overflow> {
         let list = std::mem::take(&mut self.list);
         let old = history::OldPairs::index(&list, hist_len);
         self.bins.setup(p, self.cutoff(p));
-        let new = self.find_pairs(p, old.as_ref(), list.pairs.len(), hist_len, workers);
+        let new = self.find_pairs(step, p, old.as_ref(), list.pairs.len(), hist_len, workers);
         drop(old);
-        self.replace_list(step, p, list, new);
+        self.replace_list(step, p, list, new)
     }
 
     /// [`Neighbor::build`] after `order` (the spatial sort and the ghosts, which the list
     /// needs first): `order` and the bins run on this thread while a worker indexes the
-    /// old list's history by atom IDs (the index reads only the old list).
+    /// old list's history by atom IDs (the index reads only the old list). Fails as
+    /// [`Neighbor::try_build`] does.
     pub fn build_after(
         &mut self,
         step: i64,
@@ -222,7 +257,7 @@ impl Neighbor {
         hist_len: usize,
         workers: &Workers,
         order: impl FnOnce(&mut Particles) + Send,
-    ) {
+    ) -> Result<(), Overflow> {
         let list = std::mem::take(&mut self.list);
         let mut old = None;
         // the sort and the ghosts copy radii, they add none
@@ -235,34 +270,48 @@ impl Neighbor {
             },
             || old = history::OldPairs::index(&list, hist_len),
         );
-        let new = self.find_pairs(p, old.as_ref(), list.pairs.len(), hist_len, workers);
+        let new = self.find_pairs(step, p, old.as_ref(), list.pairs.len(), hist_len, workers);
         drop(old);
-        self.replace_list(step, p, list, new);
+        self.replace_list(step, p, list, new)
     }
 
-    /// The pairs of a new list from the bins, written into the spare list's blocks.
+    /// The pairs of a new list from the bins, written into the spare list's blocks; or
+    /// the first particle with more neighbors than `neigh_modify one`.
     fn find_pairs(
         &mut self,
+        step: i64,
         p: &Particles,
         old: Option<&history::OldPairs<'_>>,
         expected: usize,
         hist_len: usize,
         workers: &Workers,
-    ) -> PairList {
-        build::find_pairs(
-            p,
-            &self.bins,
-            self.settings.skin,
-            old,
-            hist_len,
-            expected,
-            std::mem::take(&mut self.spare),
-            workers,
-        )
+    ) -> Result<PairList, Overflow> {
+        let (skin, one) = (self.settings.skin, self.settings.one);
+        let limits = (skin, limit::most_neighbors(one));
+        let spare = std::mem::take(&mut self.spare);
+        let bins = &self.bins;
+        build::find_pairs(p, bins, limits, old, hist_len, expected, spare, workers)
+            .map_err(|_| Overflow::first(p, bins, one, skin, step))
     }
 
-    /// `new` becomes the list made at `step`, the `old` list the spare.
-    fn replace_list(&mut self, step: i64, p: &Particles, old: PairList, new: PairList) {
+    /// `new` becomes the list made at `step`, the `old` list the spare; when the build
+    /// failed, the old list stays (its history is carried by atom IDs into the build that
+    /// is still due).
+    fn replace_list(
+        &mut self,
+        step: i64,
+        p: &Particles,
+        old: PairList,
+        new: Result<PairList, Overflow>,
+    ) -> Result<(), Overflow> {
+        let new = match new {
+            Ok(new) => new,
+            Err(overflow) => {
+                self.list = old;
+                self.force_rebuild = true;
+                return Err(overflow);
+            }
+        };
         self.list = new;
         self.spare = old;
         self.x_at_build.clear();
@@ -270,6 +319,7 @@ impl Neighbor {
         self.last_build = step;
         self.builds += 1;
         self.force_rebuild = false;
+        Ok(())
     }
 }
 

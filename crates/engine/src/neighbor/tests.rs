@@ -193,7 +193,8 @@ fn history_survives_a_rebuild_for_the_pairs_that_still_touch() {
             add_ghosts(p, length);
         };
         if after {
-            nb.build_after(1, &mut p, 3, &workers, reorder);
+            nb.build_after(1, &mut p, 3, &workers, reorder)
+                .expect("within the limit");
         } else {
             reorder(&mut p);
             nb.build(1, &p, 3, &workers);

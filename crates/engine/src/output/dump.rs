@@ -71,6 +71,9 @@ pub struct Dump {
     pub pad: usize,
     /// `dump_modify first yes`: write at the first output after the definition.
     pub first: bool,
+    /// The file name's word in the `dump` command (for [`super::files::claim`]'s
+    /// messages), when the dump was defined by one.
+    pub at: Option<crate::error::Span>,
     /// The file of a dump without `*`, open from the first snapshot on.
     out: Option<File>,
 }
@@ -97,6 +100,7 @@ impl Dump {
             style: Style::Custom,
             pad: 0,
             first: false,
+            at: None,
             out: None,
         }
     }
@@ -113,6 +117,15 @@ impl Dump {
         let mut d = Dump::new(id, group, every, file, fields);
         d.style = Style::Vtk(vtk);
         Ok(d)
+    }
+
+    /// The names (with `*` for the step) of every file the dump writes: its file, and a
+    /// `custom/vtk` dump's pieces and bounding-box files.
+    pub fn files(&self) -> Vec<String> {
+        match &self.style {
+            Style::Custom => vec![self.file.clone()],
+            Style::Vtk(v) => v.files(&self.file),
+        }
     }
 
     /// Is this a `custom/vtk` dump?

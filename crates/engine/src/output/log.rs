@@ -45,6 +45,8 @@ pub struct Log {
 struct LogFile {
     /// The name as given (for messages).
     path: String,
+    /// The file name's word in the `log` command that opened it (none for `-log`).
+    at: Option<crate::error::Span>,
     out: BufWriter<File>,
 }
 
@@ -99,6 +101,7 @@ impl Log {
             .open(path)?;
         self.file = Some(LogFile {
             path: path.to_string(),
+            at: None,
             out: BufWriter::new(f),
         });
         Ok(())
@@ -110,6 +113,23 @@ impl Log {
         self.flush()?;
         self.file = None;
         Ok(())
+    }
+
+    /// The name of the open log file, as given.
+    pub fn file_path(&self) -> Option<&str> {
+        self.file.as_ref().map(|f| f.path.as_str())
+    }
+
+    /// Where the script named the open log file (the `log` command's file name).
+    pub fn file_at(&self) -> Option<&crate::error::Span> {
+        self.file.as_ref().and_then(|f| f.at.as_ref())
+    }
+
+    /// Record where the script named the open log file (see [`Log::file_at`]).
+    pub fn set_file_at(&mut self, at: crate::error::Span) {
+        if let Some(f) = self.file.as_mut() {
+            f.at = Some(at);
+        }
     }
 
     /// Whether a log file is open.

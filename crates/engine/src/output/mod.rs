@@ -1,8 +1,10 @@
-//! Output: the screen/log writer, thermo lines, dump files.
+//! Output: the screen/log writer, thermo lines, dump files (and which output writes
+//! which file: [`files`]).
 
 pub mod cformat;
 pub mod dump;
 pub mod dump_vtk;
+pub mod files;
 pub mod log;
 pub mod restart;
 pub mod thermo;

@@ -5,9 +5,13 @@
 //! `ERROR: file:line:col: expected <what>, found '<word>'` pointing at the word
 //! (or at the end of the line when the word is missing). [`Args::finish`]
 //! rejects words left over, so no argument is ever silently ignored.
+//!
+//! [`Seen`] keeps the keywords a command's keyword loop has read, so that a
+//! keyword given twice, whose last value overrides the first (as LIGGGHTS takes
+//! it, silently), gets a located warning at the second one.
 
 use super::lexer::{Line, Word};
-use crate::error::{InputError, Result, Span};
+use crate::error::{located, InputError, Result, Span};
 
 /// Reads the words of one command line, left to right.
 #[derive(Clone)]
@@ -196,6 +200,158 @@ impl<'a> Args<'a> {
     }
 }
 
+/// The keywords one command has given so far, to warn when one comes again.
+///
+/// LIGGGHTS reads most keyword loops one keyword at a time, so a keyword given twice keeps
+/// its last value and the first is silently lost; granroast does the same and says so. A
+/// loop notes each keyword once its value is read:
+///
+/// ```text
+/// let mut seen = Seen::new();
+/// while !args.is_done() {
+///     let at = args.position();
+///     match args.choice("keyword", &["norm", "lost"])? { ... }
+///     seen.given(args, at);
+/// }
+/// for text in seen.take_warnings() { sim.log.warn(&text) }   // or w.warnings.push(text)
+/// ```
+///
+/// and a repeat gives, under the second keyword,
+/// `in.x:17:53: norm is given twice (first at column 25); the last value, no, is used, as in
+/// LIGGGHTS`. Keywords that accumulate (several `set_property` pairs, thermo columns) are
+/// not noted. Where LIGGGHTS keeps another value (heat/gran keeps its first
+/// `initial_temperature`), the loop uses [`Seen::repeat`] and [`Seen::warn`] with its own
+/// message; check what LIGGGHTS does before noting a keyword.
+#[derive(Debug, Default)]
+pub struct Seen {
+    /// Each key given so far, with the span of its first keyword and its count.
+    given: Vec<(String, Span, usize)>,
+    /// The warnings, in the order of the line's words.
+    warnings: Vec<String>,
+}
+
+impl Seen {
+    /// No keyword given yet.
+    pub fn new() -> Self {
+        Seen::default()
+    }
+
+    /// Note the keyword at word `at` of `args`'s line, its value being the words after it
+    /// that `args` has read since; warn if it was given before.
+    pub fn given(&mut self, args: &Args, at: usize) {
+        self.given_words(args, at, 1);
+    }
+
+    /// [`Seen::given`] for a key of `n` words from word `at` (`format 2`, `property/atom
+    /// Temp`): the carets underline all of them, the value is the words after them.
+    pub fn given_words(&mut self, args: &Args, at: usize, n: usize) {
+        let words = &args.line().words;
+        let Some(first) = words.get(at) else {
+            return;
+        };
+        let last_key = (at + n.max(1)).min(words.len()) - 1;
+        let key: Vec<&str> = words[at..=last_key]
+            .iter()
+            .map(|w| w.text.as_str())
+            .collect();
+        let mut span = first.span.clone();
+        let end = &words[last_key].span;
+        if end.line == span.line && end.col >= span.col {
+            span.len = end.col + end.len - span.col;
+        }
+        let value = Self::value(args, last_key + 1);
+        self.note(&key.join(" "), span, &value);
+    }
+
+    /// [`Seen::given`] under the name `key` rather than the keyword's text, for keywords
+    /// that set the same thing (`print`'s `file` and `append`).
+    pub fn given_as(&mut self, args: &Args, at: usize, key: &str) {
+        if let Some(w) = args.line().words.get(at) {
+            let value = Self::value(args, at + 1);
+            self.note(key, w.span.clone(), &value);
+        }
+    }
+
+    /// Record `key` at `span`; if it was given before, the first occurrence's span and how
+    /// many times it has been given now (2 for the second). For a caller with its own
+    /// rule and message (see [`Seen::warn`]).
+    pub fn repeat(&mut self, key: &str, span: &Span) -> Option<(Span, usize)> {
+        match self.given.iter_mut().find(|(k, _, _)| k == key) {
+            Some((_, first, count)) => {
+                *count += 1;
+                Some((first.clone(), *count))
+            }
+            None => {
+                self.given.push((key.to_string(), span.clone(), 1));
+                None
+            }
+        }
+    }
+
+    /// A warning of the caller's own, `message` located at `span`.
+    pub fn warn(&mut self, span: &Span, message: &str) {
+        self.warnings.push(located(span, message));
+    }
+
+    /// Whether `key` has been given.
+    pub fn contains(&self, key: &str) -> bool {
+        self.first(key).is_some()
+    }
+
+    /// Where `key` was first given.
+    pub fn first(&self, key: &str) -> Option<&Span> {
+        self.given
+            .iter()
+            .find(|(k, _, _)| k == key)
+            .map(|(_, s, _)| s)
+    }
+
+    /// The warnings so far (each the located text for the log's `warn` or a fix's
+    /// `w.warnings`), leaving none.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
+    }
+
+    /// `key` given at `span` with the value `value`: the standard warning on a repeat.
+    fn note(&mut self, key: &str, span: Span, value: &str) {
+        if let Some((first, count)) = self.repeat(key, &span) {
+            let msg = format!(
+                "{key} is given {} (first at column {}); the last value{}, is used, as in LIGGGHTS",
+                times(count),
+                first.col,
+                if value.is_empty() {
+                    String::new()
+                } else {
+                    format!(", {value}")
+                }
+            );
+            self.warn(&span, &msg);
+        }
+    }
+
+    /// The words from `from` up to the cursor, as written (after substitution).
+    fn value(args: &Args, from: usize) -> String {
+        let words = &args.line().words;
+        let to = args.position().min(words.len());
+        words
+            .get(from..to)
+            .unwrap_or_default()
+            .iter()
+            .map(|w| w.text.as_str())
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+}
+
+/// `twice`, `3 times`, ...
+pub fn times(count: usize) -> String {
+    if count == 2 {
+        "twice".to_string()
+    } else {
+        format!("{count} times")
+    }
+}
+
 /// Parse a word as a number, LAMMPS style (`1e-3`, `.5`, `-2`, `INF` is not a number here).
 pub fn parse_f64(w: &Word, what: &str) -> Result<f64> {
     let t = w.text.as_str();
@@ -266,5 +422,52 @@ mod tests {
             .choice("unit style", &["si", "cgs"])
             .unwrap_err();
         assert!(e.message.contains("si, cgs"));
+    }
+
+    /// Read `src` as `cmd k v k v ...` (every keyword one value) through a `Seen`.
+    fn warnings_of(src: &str) -> Vec<String> {
+        let l = line(src);
+        let mut a = Args::new(&l, 1);
+        let mut seen = Seen::new();
+        while !a.is_done() {
+            let at = a.position();
+            a.word("keyword").unwrap();
+            a.word("value").unwrap();
+            seen.given(&a, at);
+        }
+        seen.take_warnings()
+    }
+
+    #[test]
+    fn a_keyword_given_twice_warns_at_the_second() {
+        let w = warnings_of("cmd norm yes lost warn norm no");
+        assert_eq!(
+            w,
+            ["in.t:1:24: norm is given twice (first at column 5); the last value, no, is used, as in LIGGGHTS\n  cmd norm yes lost warn norm no\n                         ^^^^"]
+        );
+        assert!(warnings_of("cmd norm yes lost warn").is_empty());
+        let w = warnings_of("cmd a 1 a 2 a 3");
+        assert_eq!(w.len(), 2);
+        assert!(w[1].contains("a is given 3 times (first at column 5); the last value, 3,"));
+    }
+
+    #[test]
+    fn a_key_of_two_words_underlines_both() {
+        let l = line("thermo_modify format 2 %g format 3 %g format 2 %f");
+        let mut a = Args::new(&l, 1);
+        let mut seen = Seen::new();
+        while !a.is_done() {
+            let at = a.position();
+            for what in ["format", "column", "string"] {
+                a.word(what).unwrap();
+            }
+            seen.given_words(&a, at, 2);
+        }
+        let w = seen.take_warnings();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].starts_with(
+            "in.t:1:39: format 2 is given twice (first at column 15); the last value, %f, is used"
+        ));
+        assert!(w[0].ends_with(&format!("\n  {}^^^^^^^^", " ".repeat(38))));
     }
 }

@@ -3,6 +3,7 @@
 use super::{known_ids, normal, rng, uniform, Distribution, Rand};
 use crate::error::{InputError, Result, Span};
 use crate::fix::FixHeader;
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
@@ -93,6 +94,8 @@ fn xyz(args: &mut Args, what: &str) -> Result<[f64; 3]> {
 
 /// Read the words of an insert fix: the common keywords here, the style's
 /// own through `style_kw` (which gets the keyword just read), in any order.
+/// A keyword given twice keeps its last value, as in LIGGGHTS, and `seen`
+/// gets a warning for it.
 /// `insert_every` may be `once` only when `once_ok`.
 pub fn parse_common(
     w: &World,
@@ -100,6 +103,7 @@ pub fn parse_common(
     args: &mut Args,
     once_ok: bool,
     style_keywords: &str,
+    seen: &mut Seen,
     mut style_kw: impl FnMut(&str, &mut Args) -> Result<Kw>,
 ) -> Result<Common> {
     let span = args.last().span.clone();
@@ -117,6 +121,7 @@ pub fn parse_common(
             seed: 0,
             components: Vec::new(),
             rng: rng(0, 0),
+            defined_at: None,
         },
         maxattempt: 50,
         every: None,
@@ -134,6 +139,7 @@ pub fn parse_common(
     };
     let mut region_word = None;
     while let Some(word) = args.peek() {
+        let at = args.position();
         let kw = args.word("keyword")?.text.as_str();
         match kw {
             "seed" => seed_v = Some(seed(args, "seed")?),
@@ -232,6 +238,9 @@ pub fn parse_common(
                     return Err(args.error_last(format!("set_property: {msg}")));
                 }
                 c.set_property.push((name.text.clone(), v, name.span.clone()));
+                // several properties may be set; one set twice keeps its last value
+                seen.given_words(args, at, 2);
+                continue;
             }
             "region" => {
                 let r = args.word("region ID")?;
@@ -256,6 +265,7 @@ pub fn parse_common(
                 }
             },
         }
+        seen.given(args, at);
     }
     let end = args.end_span();
     c.seed = seed_v.ok_or_else(|| {
@@ -282,6 +292,7 @@ pub fn parse_common(
             ),
         )
     })?;
+    super::check_at_definition(dist, &w.insertion, &dw.span)?;
     c.dist = dist.copy_for(c.seed);
     if !every_given {
         let what = if once_ok { "once or N" } else { "N" };

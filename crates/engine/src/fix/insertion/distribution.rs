@@ -1,6 +1,7 @@
 //! Particle templates and radius distributions, and the registry the insert fixes find them in.
 
 use super::{mix, normal, rng, uniform, Rand, CUT_SIGMAS};
+use crate::error::Span;
 use std::f64::consts::PI;
 
 /// How a template's radius is drawn.
@@ -108,6 +109,8 @@ pub struct Template {
     pub relative: bool,
     /// Draws the radii.
     pub rng: Rand,
+    /// Where the script defined it (the fix's ID word), for messages.
+    pub defined_at: Option<Span>,
 }
 
 impl Template {
@@ -128,6 +131,20 @@ impl Template {
     /// Largest radius it can give (the bounding radius).
     pub fn r_max(&self) -> f64 {
         self.radius.max()
+    }
+
+    /// Whether `other` gives the same particles: everything but the generator's
+    /// state and the place of the definition (and the seed, when the radius is
+    /// constant: nothing is drawn).
+    pub fn same_definition(&self, other: &Template) -> bool {
+        let constant = matches!(self.radius, RadiusDist::Constant(_));
+        self.id == other.id
+            && self.group == other.group
+            && (self.seed == other.seed || constant)
+            && self.atom_type == other.atom_type
+            && self.density.to_bits() == other.density.to_bits()
+            && self.radius == other.radius
+            && self.relative == other.relative
     }
 }
 
@@ -155,6 +172,8 @@ pub struct Distribution {
     pub components: Vec<Component>,
     /// Picks templates.
     pub rng: Rand,
+    /// Where the script defined it (the fix's ID word), for messages.
+    pub defined_at: Option<Span>,
 }
 
 /// A particle drawn from a distribution, to be placed.
@@ -195,6 +214,20 @@ impl Distribution {
             .iter()
             .map(|c| c.template.r_max())
             .fold(0.0, f64::max)
+    }
+
+    /// Whether `other` gives the same particles: its templates (see
+    /// [`Template::same_definition`]) and fractions; not the generators' state.
+    pub fn same_definition(&self, other: &Distribution) -> bool {
+        self.id == other.id
+            && self.group == other.group
+            && self.seed == other.seed
+            && self.components.len() == other.components.len()
+            && self.components.iter().zip(&other.components).all(|(a, b)| {
+                a.template.same_definition(&b.template)
+                    && a.mass_frac.to_bits() == b.mass_frac.to_bits()
+                    && a.number_frac.to_bits() == b.number_frac.to_bits()
+            })
     }
 
     /// A copy for an insert fix: every generator re-seeded from `owner_seed`.

@@ -29,12 +29,14 @@
 mod common;
 mod distribution;
 mod place;
+mod stale;
 #[cfg(test)]
 mod tests;
 
 pub use common::*;
 pub use distribution::*;
 pub use place::*;
+pub use stale::{check_at_definition, check_before_run};
 
 use crate::output::cformat::{format_one, Arg};
 use rand::{Rng, SeedableRng};

@@ -10,6 +10,7 @@ fn template(id: &str, r: RadiusDist, rho: f64, seed: u64) -> Template {
         radius: r,
         relative: false,
         rng: rng(seed, 0),
+        defined_at: None,
     }
 }
 
@@ -75,6 +76,7 @@ fn exact_counts_add_up_and_follow_fractions() {
             },
         ],
         rng: rng(3, 0),
+        defined_at: None,
     };
     let mut tot = [0usize; 2];
     for _ in 0..1000 {
@@ -112,6 +114,7 @@ fn copies_are_reseeded_by_owner() {
             number_frac: 1.0,
         }],
         rng: rng(3, 0),
+        defined_at: None,
     };
     let r = |s| {
         d.copy_for(s)

@@ -12,7 +12,8 @@
 //!
 //! `shear DIM V` moves the wall surface with velocity V along DIM without
 //! moving the wall. `temperature TW` makes the wall exchange heat with a heat
-//! fix (see `fix heat/gran`).
+//! fix (see `fix heat/gran`). A keyword or model option given twice keeps its
+//! last value, as in LIGGGHTS, with a warning at the second.
 
 mod group;
 mod near;
@@ -24,6 +25,7 @@ use crate::contact_pass::{WallBatch, WallLanes};
 use crate::error::{InputError, Result};
 use crate::heat::AreaMode;
 use crate::particles::{PropId, PropSpec};
+use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::timing::Part;
 use crate::world::World;
@@ -66,7 +68,8 @@ fn dim_of(c: u8) -> usize {
 
 /// Parse the wall line.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
-    let mut model = ContactModel::parse(args)?;
+    let mut seen = Seen::new();
+    let mut model = ContactModel::parse_with(args, &mut seen)?;
     let kw = args.word("primitive")?;
     if kw.text != "primitive" {
         let msg = if kw.text == "mesh" {
@@ -125,10 +128,11 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let mut area_word = None;
     loop {
         // model options (tangential_damping off, ...) may also follow the wall geometry
-        model.parse_options(args)?;
+        model.parse_options(args, &mut seen)?;
         if args.is_done() {
             break;
         }
+        let at = args.position();
         let kw = args.word("wall keyword")?;
         match kw.text.as_str() {
             "shear" => {
@@ -199,6 +203,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 )));
             }
         }
+        seen.given(args, at);
     }
     if let (Some(span), None) = (area_word, temperature) {
         return Err(InputError::at(
@@ -216,6 +221,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             reverse: false,
         })
     });
+    w.warnings.extend(seen.take_warnings());
     Ok(Box::new(WallGran {
         header,
         model,

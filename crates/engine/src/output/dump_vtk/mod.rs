@@ -210,6 +210,21 @@ impl Vtk {
         })
     }
 
+    /// The names (with `*` for the step) of the files [`Vtk::write`] writes for the dump
+    /// file `pattern`: the snapshot, its piece, the box file and its piece.
+    pub fn files(&self, pattern: &str) -> Vec<String> {
+        let boxes = box_name(pattern, self.kind, "*");
+        match self.kind {
+            Kind::Legacy | Kind::Vtu | Kind::Vtp => vec![pattern.to_string(), boxes],
+            Kind::Pvtu | Kind::Pvtp => {
+                let poly = self.kind == Kind::Pvtp;
+                let piece = piece_name(pattern, if poly { ".vtp" } else { ".vtu" });
+                let box_piece = piece_name(&boxes, ".vtr");
+                vec![pattern.to_string(), piece, boxes, box_piece]
+            }
+        }
+    }
+
     /// Write the snapshot and its box file. `name` is the dump file name with
     /// the step in place of the `*`, `pattern` the name as given, `step` the
     /// (padded) step text.
