@@ -14,7 +14,7 @@
 //! carets.
 
 mod common;
-use common::DATA_TWO;
+use common::{DATA_TWO, MATERIALS_TWO};
 
 use std::path::Path;
 use std::process::Output;
@@ -30,23 +30,20 @@ read_data data.two
 neighbor 0.002 bin
 neigh_modify delay 0";
 
-/// Materials, contact model, time step and integration, heat materials (10 lines).
-const MAT: &str = "fix m1 all property/global youngsModulus peratomtype 5e6 2e7
-fix m2 all property/global poissonsRatio peratomtype 0.45 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.6 0.6 0.8
-fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.3 0.3 0.4
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-6
-fix integr all nve/sphere
-fix k all property/global thermalConductivity peratomtype 10 2
+/// Heat materials, after [`MATERIALS_TWO`]: with it, `{M}` of the cases (10 lines).
+const HEAT: &str = "fix k all property/global thermalConductivity peratomtype 10 2
 fix c all property/global thermalCapacity peratomtype 10 8";
+
+/// Materials, contact model, time step and integration, heat materials.
+fn mat() -> String {
+    format!("{MATERIALS_TWO}\n{HEAT}")
+}
 
 /// The wall of the wall cases, up to its keywords.
 const WALL: &str =
     "fix w all wall/gran model hertz tangential history primitive type 1 zplane -0.04";
 
-/// One case: the script (`{P}`, `{M}`, `{W}` for [`PRE`], [`MAT`], [`WALL`]) with the
+/// One case: the script (`{P}`, `{M}`, `{W}` for [`PRE`], [`mat`], [`WALL`]) with the
 /// second keyword marked, and what the warning must say after `FILE:LINE:COL: `.
 struct Case {
     script: &'static str,
@@ -198,7 +195,7 @@ region box block -0.01 0.01 -0.01 0.01 0.02 0.04 units box";
 fn expand(s: &str) -> String {
     s.replace("{T}", TEMPLATES)
         .replace("{P}", PRE)
-        .replace("{M}", MAT)
+        .replace("{M}", &mat())
         .replace("{W}", WALL)
 }
 
@@ -296,8 +293,9 @@ fn keywords_that_accumulate_or_differ_do_not_warn() {
 /// The particles' mean temperature after `run 0`, from thermo.
 fn mean_temperature(heat_fix: &str) -> String {
     let script = format!(
-        "{}\n{MAT}\n{heat_fix}\ncompute t all reduce ave f_Temp\nthermo_style custom step c_t\nrun 0",
-        PRE
+        "{}\n{}\n{heat_fix}\ncompute t all reduce ave f_Temp\nthermo_style custom step c_t\nrun 0",
+        PRE,
+        mat()
     );
     let out = run(&script);
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();
@@ -337,7 +335,8 @@ fix h all heat/gran/roasting initial_temperature 350 initial_temperature 900",
 #[test]
 fn heat_gran_conduction_refuses_a_second_initial_temperature() {
     let script = format!(
-        "{PRE}\n{MAT}\nfix h all heat/gran/conduction initial_temperature 300 initial_temperature 900"
+        "{PRE}\n{}\nfix h all heat/gran/conduction initial_temperature 300 initial_temperature 900",
+        mat()
     );
     let out = run(&script);
     let mark = common::Mark {

@@ -13,9 +13,17 @@
 //!
 //! Every word remembers the column where it was written, so errors can point at
 //! it even after substitution shifted the text.
+//!
+//! A line may grow to [`MAX_LINE_CHARS`] characters by substitution: a string
+//! variable that doubles itself in a loop would otherwise take all memory (the
+//! split keeps about 20 bytes a character).
 
 use crate::error::{InputError, Result, Span};
 use std::sync::Arc;
+
+/// The most characters a line may hold after its variables are substituted
+/// (64 Mi: LIGGGHTS scripts' lines are thousands at most).
+pub const MAX_LINE_CHARS: usize = 1 << 26;
 
 /// One logical line of a script (continuations joined), not yet split.
 #[derive(Clone, Debug)]
@@ -291,6 +299,17 @@ pub fn parse_line_spanned(
                     };
                     let value =
                         subst(reference, &inner).map_err(|e| e.or_at(&raw.span(i + 1, end - i)))?;
+                    let grown = text.len() + value.chars().count() + (chars.len() - end);
+                    if grown > MAX_LINE_CHARS {
+                        return Err(InputError::at(
+                            raw.span(i + 1, end - i),
+                            format!(
+                                "with this value ({} characters) the line would be {grown} characters long, \
+                                 more than granroast reads ({MAX_LINE_CHARS}): does a variable grow without end?",
+                                value.chars().count()
+                            ),
+                        ));
+                    }
                     for vc in value.chars() {
                         text.push(vc);
                         cols.push(i + 1);
@@ -435,6 +454,30 @@ mod tests {
             .into_iter()
             .map(|w| w.text)
             .collect()
+    }
+
+    #[test]
+    fn a_line_grown_past_the_limit_by_a_substitution_is_an_error_there() {
+        let lines = logical_lines("in.x", "print ${big} done");
+        let big = "a".repeat(MAX_LINE_CHARS - 10);
+        let mut sub = |_s: Substitution<'_>| -> Result<String> { Ok(big.clone()) };
+        let e = parse_line(&lines[0], &mut sub).expect_err("too long");
+        let span = e.span.expect("located");
+        assert_eq!((span.line, span.col, span.len), (1, 7, 6), "{}", e.message);
+        assert!(
+            e.message.starts_with(&format!(
+                "with this value ({} characters) the line would be {} characters long, more than granroast reads ({MAX_LINE_CHARS})",
+                MAX_LINE_CHARS - 10,
+                MAX_LINE_CHARS + 1
+            )),
+            "{}",
+            e.message
+        );
+        // a long value under it: read
+        let long = "a".repeat(100_000);
+        let mut sub = |_s: Substitution<'_>| -> Result<String> { Ok(long.clone()) };
+        let line = parse_line(&lines[0], &mut sub).expect("under the limit");
+        assert_eq!(line.words[1].text.len(), 100_000);
     }
 
     #[test]
