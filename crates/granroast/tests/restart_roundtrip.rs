@@ -94,31 +94,45 @@ fn damaged_restart_files_are_refused() {
     // the header: magic (20 bytes), units, the box and its initial size (12 values),
     // six boundary codes, then the number of atom types
     let types_at = 20 + 8 + 12 * 8 + 6 * 8;
-    let damage = |f: &dyn Fn(&mut Vec<u8>)| {
-        let mut b = good.clone();
+    // the same records as a version 1 file (no checksum), whose records are checked one
+    // by one
+    let mut v1 = good[..good.len() - 4].to_vec();
+    v1[18] = b'1';
+    let damage = |file: &Vec<u8>, f: &dyn Fn(&mut Vec<u8>)| {
+        let mut b = file.clone();
         f(&mut b);
         b
     };
-    let cases: [(Vec<u8>, &str); 5] = [
+    let checksum = "the file is damaged: its checksum is ";
+    let cases: [(Vec<u8>, &str); 10] = [
         (
-            damage(&|b| b[types_at..types_at + 8].fill(0xff)),
+            damage(&v1, &|b| b[types_at..types_at + 8].fill(0xff)),
             "the file is damaged: impossible number of atom types 18446744073709551615",
         ),
         (
-            damage(&|b| b[28..36].fill(0xff)),
+            damage(&v1, &|b| b[28..36].fill(0xff)),
             "the file is damaged: box bounds NaN to",
         ),
         (
-            damage(&|b| b.extend_from_slice(b"garbage")),
+            damage(&v1, &|b| b.extend_from_slice(b"garbage")),
             "the file is damaged: 7 bytes after its end",
         ),
         (
-            damage(&|b| b[18] = b'2'),
-            "restart format version 2 is not one this granroast reads (it reads version 1)",
-        ),
-        (
-            damage(&|b| b.truncate(b.len() - 3)),
+            damage(&v1, &|b| b.truncate(b.len() - 3)),
             "the file is truncated",
+        ),
+        // version 2: any change is caught by the checksum, a value as well as the structure
+        (damage(&good, &|b| b[types_at + 200] ^= 1), checksum),
+        (damage(&good, &|b| b[28..36].fill(0xff)), checksum),
+        (
+            damage(&good, &|b| b.extend_from_slice(b"garbage")),
+            checksum,
+        ),
+        (damage(&good, &|b| b.truncate(b.len() - 3)), checksum),
+        (damage(&good, &|b| b.truncate(22)), "the file is truncated"),
+        (
+            damage(&good, &|b| b[18] = b'3'),
+            "restart format version 3 is not one this granroast reads (it reads versions 1 and 2)",
         ),
     ];
     for (bytes, msg) in cases {
@@ -131,6 +145,18 @@ fn damaged_restart_files_are_refused() {
         assert!(err.contains("in.x:4:14: restart file r.bad: "), "{err}");
         assert!(err.contains(msg), "expected '{msg}' in {err}");
     }
+    // a version 1 file, undamaged, is read as the version 2 file it was made from
+    let mut state = Vec::new();
+    for (name, bytes) in [("r.v1", &v1), ("r.v2", &good)] {
+        std::fs::write(d.join(name), bytes).unwrap();
+        let script = format!(
+            "atom_style granular\nnewton off\nunits si\nread_restart {name}\nwrite_dump all custom dump.{name} id x y z vx vy vz\n"
+        );
+        std::fs::write(d.join("in.x"), script).unwrap();
+        granroast_ok(d, &["-in", "in.x", "-log", "none"]);
+        state.push(std::fs::read(d.join(format!("dump.{name}"))).unwrap());
+    }
+    assert_eq!(state[0], state[1]);
 }
 
 #[test]

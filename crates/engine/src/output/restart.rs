@@ -11,15 +11,23 @@
 //! picks up its saved state and its columns.
 //!
 //! The format is little-endian binary: the magic line
-//! `granroast restart 1\n`, then length-prefixed records. It is specific to
-//! granroast (LIGGGHTS restart files cannot be read).
+//! `granroast restart 2\n`, then length-prefixed records, then the CRC-32
+//! (IEEE, `crc32fast`) of everything before it, so a file changed or cut after
+//! it was written is refused before anything is read from it. Version 1 files
+//! (the same records, no checksum) are still read. It is specific to granroast
+//! (LIGGGHTS restart files cannot be read).
 
 use crate::domain::{BoxBounds, Face};
 use crate::particles::{Column, PropSpec};
 use crate::simulation::Simulation;
 use std::collections::HashMap;
 
-const MAGIC: &[u8] = b"granroast restart 1\n";
+/// The magic line of the files written now (version 2: with the checksum).
+const MAGIC: &[u8] = b"granroast restart 2\n";
+/// The magic line of version 1 (no checksum), still read.
+const MAGIC_V1: &[u8] = b"granroast restart 1\n";
+/// Bytes of the trailing checksum.
+const CHECKSUM_LEN: usize = 4;
 
 /// Saved fix states by (fix ID, style), waiting for the fix to be defined again.
 pub type FixStates = HashMap<(String, String), Vec<f64>>;
@@ -199,11 +207,17 @@ pub fn write(sim: &Simulation) -> R<Vec<u8>> {
         o.str(&style);
         o.f64s(&s);
     }
+    let crc = crc32fast::hash(&o.0);
+    o.0.extend_from_slice(&crc.to_le_bytes());
     Ok(o.0)
 }
 
-/// Restore the state of a restart file into a simulation that has no box yet.
-pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
+/// The records of a restart file: after the magic line of version 2, the bytes
+/// before the checksum, if it matches; of version 1, all of them.
+fn records(data: &[u8]) -> R<&[u8]> {
+    if data.starts_with(MAGIC_V1) {
+        return Ok(&data[MAGIC_V1.len()..]);
+    }
     if !data.starts_with(MAGIC) {
         // a later format says which it is
         let head = &data[..data.len().min(64)];
@@ -213,15 +227,34 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
                 .take_while(|c| !c.is_whitespace())
                 .collect();
             return Err(format!(
-                "restart format version {version} is not one this granroast reads (it reads version 1)"
+                "restart format version {version} is not one this granroast reads (it reads versions 1 and 2)"
             ));
         }
         return Err("not a granroast restart file (LIGGGHTS restart files cannot be read)".into());
     }
-    let mut r = Reader {
-        data,
-        pos: MAGIC.len(),
+    let Some(body_len) = data
+        .len()
+        .checked_sub(CHECKSUM_LEN)
+        .filter(|&n| n >= MAGIC.len())
+    else {
+        return Err("the file is truncated".into());
     };
+    let (body, sum) = data.split_at(body_len);
+    let stored = u32::from_le_bytes(sum.try_into().expect("4 bytes"));
+    let crc = crc32fast::hash(body);
+    if crc != stored {
+        return Err(format!(
+            "the file is damaged: its checksum is {crc:08x}, the file says {stored:08x} \
+             (it was changed, cut or lengthened after it was written)"
+        ));
+    }
+    Ok(&body[MAGIC.len()..])
+}
+
+/// Restore the state of a restart file into a simulation that has no box yet.
+pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
+    let data = records(data)?;
+    let mut r = Reader { data, pos: 0 };
     let cgs = r.u64()? == 1;
     let mut boxes = Vec::new();
     for _ in 0..2 {
