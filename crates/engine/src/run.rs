@@ -65,10 +65,17 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
     if let Some(msg) = crate::neighbor::limit::page_error(s.one, s.page) {
         return Err(InputError::at(span.clone(), msg));
     }
+    if let Some(msg) = s.delay_error() {
+        return Err(InputError::at(span.clone(), msg));
+    }
+    let delay_warning = w.pair.as_ref().and(s.delay_warning());
     for f in sim.fixes.iter_mut() {
         f.init(&mut sim.world).map_err(|e| e.or_at(span))?;
     }
     warn_integrated_twice(sim);
+    if let Some(msg) = delay_warning {
+        sim.log.warn(&msg);
+    }
     for (i, t) in sim.world.particles.kind.iter().enumerate() {
         if *t == 0 || *t > sim.world.domain.ntypes {
             return Err(InputError::at(

@@ -232,6 +232,34 @@ fn page_must_be_ten_times_one_when_the_run_starts() {
     );
 }
 
+/// LIGGGHTS 3.8.0 stops a run whose delay is not 0 or a multiple of every ("Neighbor delay
+/// must be 0 or multiple of every setting"), and warns that granular runs want delay 0.
+#[test]
+fn delay_must_be_zero_or_a_multiple_of_every() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = lattice_script(
+        "f f f",
+        "neighbor 0.001 bin",
+        "neigh_modify delay 3 every 2",
+    );
+    let out = run_lattice(dir.path(), &bad);
+    let msg = "neigh_modify delay 3 must be 0 or a multiple of every 2, as LIGGGHTS requires";
+    if let Some(what) = error_problem(&out, &run_mark(&bad), msg) {
+        panic!("{what}");
+    }
+    let warned = "WARNING: neigh_modify delay is 4: contacts that form before the list is rebuilt can be missed; 'neigh_modify delay 0' is heavily recommended for granular pair styles";
+    for (settings, warns) in [
+        ("neigh_modify delay 4 every 2", true),
+        ("neigh_modify delay 0 every 2", false),
+    ] {
+        let script = lattice_script("f f f", "neighbor 0.001 bin", settings);
+        let out = run_lattice(dir.path(), &script);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{settings}: {stdout}");
+        assert_eq!(stdout.contains(warned), warns, "{settings}: {stdout}");
+    }
+}
+
 #[test]
 fn a_cutoff_longer_than_a_periodic_box_is_warned_about() {
     let dir = tempfile::tempdir().unwrap();

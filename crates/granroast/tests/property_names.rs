@@ -27,7 +27,7 @@ fn run_with(lines: &str, files: &[(&str, &str)]) -> String {
     for (name, text) in files {
         std::fs::write(dir.path().join(name), text).expect("write file");
     }
-    let script = format!("{BOX}{lines}{MATERIALS_TWO}\nrun 1\n");
+    let script = format!("{BOX}{lines}{MATERIALS_TWO}\nneigh_modify delay 0\nrun 1\n");
     std::fs::write(dir.path().join("in.x"), script).expect("write in.x");
     std::fs::write(dir.path().join("data.two"), DATA_TWO).expect("write data.two");
     let out = granroast(dir.path(), &["-in", "in.x", "-log", "none"]);

@@ -229,7 +229,7 @@ mod tests {
         let path = dir.join("ts.data");
         std::fs::write(&path, data).unwrap();
         let script = format!(
-            "atom_style granular\nunits si\nboundary m m m\nread_data {}\nneighbor 0.002 bin\nfix m1 all property/global youngsModulus peratomtype 7.e6\nfix m2 all property/global poissonsRatio peratomtype 0.25\nfix m3 all property/global coefficientRestitution peratomtypepair 1 0.7\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.05\npair_style gran model hertz tangential history\npair_coeff * *\ntimestep 0.00001\nfix integr all nve/sphere\nfix ts all check/timestep/gran 1 {fr} {fr}\nrun 1\n",
+            "atom_style granular\nunits si\nboundary m m m\nread_data {}\nneighbor 0.002 bin\nneigh_modify delay 0\nfix m1 all property/global youngsModulus peratomtype 7.e6\nfix m2 all property/global poissonsRatio peratomtype 0.25\nfix m3 all property/global coefficientRestitution peratomtypepair 1 0.7\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.05\npair_style gran model hertz tangential history\npair_coeff * *\ntimestep 0.00001\nfix integr all nve/sphere\nfix ts all check/timestep/gran 1 {fr} {fr}\nrun 1\n",
             path.display()
         );
         let mut s = Simulation::new(1, Log::capture());

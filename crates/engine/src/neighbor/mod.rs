@@ -60,6 +60,34 @@ impl Default for NeighborSettings {
     }
 }
 
+impl NeighborSettings {
+    /// Why `delay` and `every` do not go together, if they do not: LIGGGHTS 3.8.0 stops a
+    /// run whose delay is neither 0 nor a multiple of every ("Neighbor delay must be 0 or
+    /// multiple of every setting").
+    pub fn delay_error(&self) -> Option<String> {
+        (self.delay > 0 && self.delay % self.every != 0).then(|| {
+            format!(
+                "neigh_modify delay {} must be 0 or a multiple of every {}, as LIGGGHTS requires \
+                 (delay 0 is the setting for granular runs)",
+                self.delay, self.every
+            )
+        })
+    }
+
+    /// LIGGGHTS' warning for a granular run whose list may wait `delay` steps before a
+    /// rebuild, if it applies.
+    pub fn delay_warning(&self) -> Option<String> {
+        (self.delay > 0).then(|| {
+            format!(
+                "neigh_modify delay is {}: contacts that form before the list is rebuilt can be \
+                 missed; 'neigh_modify delay 0' is heavily recommended for granular pair styles, \
+                 as LIGGGHTS warns",
+                self.delay
+            )
+        })
+    }
+}
+
 /// The pair list with one history slot of `hist_len` values per pair.
 #[derive(Clone, Debug, Default)]
 pub struct PairList {
