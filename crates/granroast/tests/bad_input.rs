@@ -83,6 +83,8 @@ const CASES: &[Case] = &[
     case("processors", "processors ⟦2⟧ 1 1", "processors must be * or 1, found '2'"),
     case("dimension 2", "dimension ⟦2⟧", "dimension 2 is not supported yet"),
     case("communicate multi", "communicate ⟦multi⟧", "communicate multi is not supported yet"),
+    case("communicate vel no", "communicate single vel ⟦no⟧", "vel no: granular contacts need the velocities of ghost particles"),
+    case("comm_modify vel no", "comm_modify vel ⟦no⟧", "use vel yes"),
     case("comm_modify negative cutoff", "comm_modify cutoff ⟦-1⟧", "cutoff must be >= 0, found -1"),
     case("newton", "newton ⟦of⟧", "unknown newton setting 'of': expected one of on, off"),
     // ---- commands, keywords

@@ -200,7 +200,13 @@ fn comm_keywords(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         let at = args.position();
         match args.choice("communication keyword", &["vel", "cutoff", "mode", "group"])? {
             "vel" => {
-                args.yes_no("vel")?;
+                if !args.yes_no("vel")? {
+                    return Err(args.error_last(
+                        "vel no: granular contacts need the velocities of ghost particles, and \
+                         granroast always gives them (LIGGGHTS stops a granular run with vel no: \
+                         'Pair granular requires ghost atoms store velocity'): use vel yes",
+                    ));
+                }
             }
             "cutoff" => {
                 args.f64_where("cutoff", ">= 0", |v| v >= 0.0)?;
