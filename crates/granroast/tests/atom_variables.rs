@@ -34,13 +34,9 @@ Velocities
 4 0.25 0.5 -1.0 3.0 4.0 0.0
 ";
 
-const SETUP: &str = "atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-read_data data.four
+const SETUP: &str = concat!(
+    common::settings!(),
+    "read_data data.four
 neighbor 0.002 bin
 neigh_modify delay 0
 fix m1 all property/global youngsModulus peratomtype 5e6 5e6
@@ -58,7 +54,8 @@ fix heat all heat/gran initial_temperature 300
 group light type 1
 region upper block INF INF INF INF 0.05 INF units box
 compute rad all property/atom radius
-";
+"
+);
 
 /// Run `SETUP` + `script`; (success, stdout + stderr, folder).
 fn run(script: &str) -> (bool, String, tempfile::TempDir) {

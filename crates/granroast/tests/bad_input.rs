@@ -18,15 +18,12 @@ use std::time::Duration;
 
 /// The usual start of a script: settings and two particles of two types
 /// (lines 1 to 9).
-const PRE: &str = "atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-read_data data.two
+const PRE: &str = concat!(
+    common::settings!(),
+    "read_data data.two
 neighbor 0.002 bin
-neigh_modify delay 0";
+neigh_modify delay 0"
+);
 
 /// Materials, contact model, time step, integration (8 lines).
 const MAT: &str = common::MATERIALS_TWO;

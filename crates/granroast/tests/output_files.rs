@@ -9,14 +9,11 @@ use common::{check_all_at_once, error_problem, granroast, Mark, DATA_TWO, MATERI
 
 /// A box and two spheres (`common::DATA_TWO`, `common::MATERIALS_TWO` follow): enough
 /// for dumps and a run.
-const SETUP: &str = "atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-read_data data.two
-";
+const SETUP: &str = concat!(
+    common::settings!(),
+    "read_data data.two
+"
+);
 
 /// Run `SETUP` and `lines` as in.t in a fresh folder with the command-line arguments
 /// `more`; returns the output and the folder.

@@ -20,15 +20,12 @@ use std::path::Path;
 use std::process::Output;
 
 /// Settings and two particles of two types (lines 1 to 9).
-const PRE: &str = "atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-read_data data.two
+const PRE: &str = concat!(
+    common::settings!(),
+    "read_data data.two
 neighbor 0.002 bin
-neigh_modify delay 0";
+neigh_modify delay 0"
+);
 
 /// Heat materials, after [`MATERIALS_TWO`]: with it, `{M}` of the cases (10 lines).
 const HEAT: &str = "fix k all property/global thermalConductivity peratomtype 10 2

@@ -12,13 +12,9 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 /// A box with the two spheres, materials and a contact model.
-const SETUP: &str = "atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-read_data data.two
+const SETUP: &str = concat!(
+    common::settings!(),
+    "read_data data.two
 neighbor 0.002 bin
 neigh_modify delay 0
 fix m1 all property/global youngsModulus peratomtype 5e6 2e7
@@ -30,7 +26,8 @@ pair_style gran model hertz tangential history
 pair_coeff * *
 timestep 1e-6
 fix integr all nve/sphere
-";
+"
+);
 
 /// A temporary folder with `files` written into it.
 fn folder(files: &[(&str, &str)]) -> tempfile::TempDir {

@@ -7,6 +7,18 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
 use std::time::{Duration, Instant};
 
+/// The usual first six lines of a granular script, the settings before the box
+/// (`atom_style granular` to `units si`, each ending in a newline), as a literal for
+/// `concat!`: `concat!(common::settings!(), "read_data data.two\n")`.
+#[allow(unused_macros)] // each test binary compiles this module; some use it
+macro_rules! settings {
+    () => {
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n"
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use settings;
+
 /// Two spheres of two materials about to collide (the data file of tests/data/reference/two_spheres).
 pub const DATA_TWO: &str = "LIGGGHTS data file: two spheres
 
