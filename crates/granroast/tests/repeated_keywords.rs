@@ -138,6 +138,11 @@ const WARN: &[Case] = &[
         "{P}\n{M}\nfix h all heat/gran initial_temperature 300\nset atom 1 property/atom Temp 400 ⟦property/atom Temp⟧ 500",
         "500",
     ),
+    // the two names of one keyword
+    own(
+        "{P}\n{M}\nfix h all heat/gran initial_temperature 300\nset atom 1 property/atom Temp 400 ⟦property/peratom Temp⟧ 500",
+        "property/atom Temp is given twice (first at column 12); the last value, 500, is used, as in LIGGGHTS",
+    ),
     last("{P}\nvelocity all set 1 0 0 sum yes units box ⟦sum⟧ no", "no"),
     last("{P}\nvelocity all create 1 4 mom no dist gaussian ⟦mom⟧ yes", "yes"),
     last("{P}\ngroup g id 1\ndelete_atoms group g compress yes ⟦compress⟧ no", "no"),

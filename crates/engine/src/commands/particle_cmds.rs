@@ -266,6 +266,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         let at = args.position();
         // `property/atom NAME` is one key per property
         let mut key_words = 1;
+        let mut alias_key: Option<String> = None;
         let kw = args.word("set keyword")?;
         let p = &mut sim.world.particles;
         match kw.text.as_str() {
@@ -328,6 +329,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             "property/atom" | "property/peratom" => {
                 key_words = 2;
                 let nw = args.word("property name (e.g. Temp, heatSource)")?;
+                alias_key = Some(format!("property/atom {}", nw.text));
                 let Some(col) = p.find(&nw.text).filter(|_| !nw.text.starts_with('_')) else {
                     let names: Vec<&str> = p
                         .extra
@@ -368,7 +370,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 ))
             }
         }
-        seen.given_words(args, at, key_words);
+        seen.given_words_as(args, at, key_words, alias_key.take().as_deref());
     }
     for text in seen.take_warnings() {
         sim.log.warn(&text);

@@ -245,12 +245,18 @@ impl Seen {
     /// [`Seen::given`] for a key of `n` words from word `at` (`format 2`, `property/atom
     /// Temp`): the carets underline all of them, the value is the words after them.
     pub fn given_words(&mut self, args: &Args, at: usize, n: usize) {
+        self.given_words_as(args, at, n, None);
+    }
+
+    /// [`Seen::given_words`] under the name `key` when given, for keywords with aliases
+    /// (`set`'s `property/atom` and `property/peratom`): the carets and the value as there.
+    pub fn given_words_as(&mut self, args: &Args, at: usize, n: usize, key: Option<&str>) {
         let words = &args.line().words;
         let Some(first) = words.get(at) else {
             return;
         };
         let last_key = (at + n.max(1)).min(words.len()) - 1;
-        let key: Vec<&str> = words[at..=last_key]
+        let keys: Vec<&str> = words[at..=last_key]
             .iter()
             .map(|w| w.text.as_str())
             .collect();
@@ -260,7 +266,8 @@ impl Seen {
             span.len = end.col + end.len - span.col;
         }
         let value = Self::value(args, last_key + 1);
-        self.note(&key.join(" "), span, &value);
+        let key = key.map_or_else(|| keys.join(" "), str::to_string);
+        self.note(&key, span, &value);
     }
 
     /// [`Seen::given`] under the name `key` rather than the keyword's text, for keywords
