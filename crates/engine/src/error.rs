@@ -36,6 +36,13 @@ pub struct Span {
     pub text: Arc<str>,
 }
 
+impl Span {
+    /// `file:line`, for messages that point at another line than their own.
+    pub fn place(&self) -> String {
+        format!("{}:{}", self.file, self.line)
+    }
+}
+
 /// An error in the user's input, with its location when one is known.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub struct InputError {

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{granroast, DATA_TWO, MATERIALS_TWO};
+use common::{granroast_ok, DATA_TWO, MATERIALS_TWO};
 
 /// The box with the two spheres of [`DATA_TWO`] (6 lines; the next line is 7).
 const BOX: &str = "atom_style granular
@@ -30,14 +30,7 @@ fn run_with(lines: &str, files: &[(&str, &str)]) -> String {
     let script = format!("{BOX}{lines}{MATERIALS_TWO}\nneigh_modify delay 0\nrun 1\n");
     std::fs::write(dir.path().join("in.x"), script).expect("write in.x");
     std::fs::write(dir.path().join("data.two"), DATA_TWO).expect("write data.two");
-    let out = granroast(dir.path(), &["-in", "in.x", "-log", "none"]);
-    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "granroast failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
+    granroast_ok(dir.path(), &["-in", "in.x", "-log", "none"])
 }
 
 /// What is wrong with the warning in `stdout` about `name` on `line` (1-based, of

@@ -111,7 +111,7 @@ pub fn claim(sim: &Simulation, output: Output<'_>, word: &Word, files: &[String]
                     continue;
                 };
                 let whose = match &w.at {
-                    Some(at) => format!("{} ({}:{})", w.output.name(), at.file, at.line),
+                    Some(at) => format!("{} ({})", w.output.name(), at.place()),
                     None if w.output == Output::Log => {
                         "the log file (the command line's -log, default log.granroast)".to_string()
                     }

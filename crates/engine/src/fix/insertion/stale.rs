@@ -27,7 +27,7 @@ use crate::error::{InputError, Result, Span};
 /// `file:line` of a definition.
 fn place(span: &Option<Span>) -> String {
     match span {
-        Some(s) => format!("{}:{}", s.file, s.line),
+        Some(s) => s.place(),
         None => "an earlier line".to_string(),
     }
 }
@@ -76,7 +76,7 @@ pub fn check_before_run(
     user: &str,
     user_at: &Span,
 ) -> Result<()> {
-    let user_place = place(&Some(user_at.clone()));
+    let user_place = user_at.place();
     if let Some(now) = reg.distribution(&d.id) {
         if !now.same_definition(d) {
             return Err(InputError::at(
