@@ -15,7 +15,9 @@
 //!    `sum_dirflux`)
 //! 4. fixes `post_force` (gravity, walls, freeze), in definition order
 //! 5. fixes `final_integrate` (second half kick, temperatures)
-//! 6. fixes `end_of_step`
+//! 6. fixes `end_of_step`, each right after what it asked the simulation to evaluate
+//!    for it ([`Simulation::evaluate_for_fix`]: fix print's text, fix ave/time's
+//!    values); such a step counts as an output step ([`output_due`])
 //! 7. thermo and dumps when due (a thermo row first checks that the state is finite:
 //!    [`crate::finite_check`]); a write that failed in the step (a dump, the screen,
 //!    the log file: see [`crate::output::log`]) stops the run with an error at this step
@@ -73,6 +75,7 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
         f.init(&mut sim.world).map_err(|e| e.or_at(span))?;
     }
     warn_integrated_twice(sim);
+    check_thermo_fix_steps(sim, span)?;
     if let Some(msg) = delay_warning {
         sim.log.warn(&msg);
     }
@@ -83,6 +86,39 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
                 format!(
                     "particle {} has type {t}, but the box has {} atom type(s)",
                     sim.world.particles.tag[i], sim.world.domain.ntypes
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A thermo column `f_ID` or `f_ID[I]` of a fix whose values are up to date only every
+/// [`Fix::global_freq`](crate::fix::Fix::global_freq) steps (fix ave/time) needs a thermo
+/// interval that is a multiple of it, as LIGGGHTS checks at the start of a run ("Thermo
+/// and fix not computed at compatible times"); `thermo 0` prints the first and last step
+/// only and is not checked (nor by LIGGGHTS).
+fn check_thermo_fix_steps(sim: &Simulation, span: &Span) -> Result<()> {
+    let every = sim.thermo.every;
+    if every <= 0 {
+        return Ok(());
+    }
+    for k in &sim.thermo.keywords {
+        let Some(Ok(r)) = crate::output::values::parse_reference(k) else {
+            continue;
+        };
+        let fix = sim.fixes.iter().find(|f| f.header().id == r.id);
+        let Some(fix) = fix.filter(|_| r.kind == 'f') else {
+            continue;
+        };
+        let freq = fix.global_freq();
+        if every % freq != 0 {
+            return Err(InputError::at(
+                span.clone(),
+                format!(
+                    "thermo prints {k} every {every} steps, but fix {} ({}) has its values ready every {freq} steps only: make the thermo interval a multiple of {freq} (LIGGGHTS: Thermo and fix not computed at compatible times)",
+                    r.id,
+                    fix.header().style
                 ),
             ));
         }
@@ -394,19 +430,62 @@ pub fn puts_off_kicks(sim: &mut Simulation) -> bool {
     plan_kicks(sim).is_some()
 }
 
-/// Whether the end of this step (the last of the run when `last`) writes anything: a
-/// thermo row, a dump or a restart file ([`output`] writes exactly these).
+/// Whether the end of this step (the last of the run when `last`) writes or reads
+/// anything: a thermo row, a dump or a restart file ([`output`] writes exactly these), or
+/// a fix that asks to have something evaluated (fix print, fix ave/time: see
+/// [`Fix::wants_evaluation`](crate::fix::Fix::wants_evaluation)).
 fn output_due(sim: &Simulation, last: bool) -> bool {
     let step = sim.world.step;
     last || thermo_due(sim, step)
         || sim.dumps.iter().any(|d| d.due(step))
         || sim.restart.as_ref().is_some_and(|r| r.due(step))
+        || sim
+            .fixes
+            .iter()
+            .any(|f| f.wants_evaluation(&sim.world, false).is_some())
 }
 
 /// Whether this step has a thermo row (besides the first and the last of a run).
 fn thermo_due(sim: &Simulation, step: i64) -> bool {
     let every = sim.thermo.every;
     every > 0 && step % every == 0
+}
+
+/// The fixes' `end_of_step` in definition order, each after what it asked to have
+/// evaluated ([`Simulation::evaluate_for_fix`]), timed under its part.
+fn end_of_step(sim: &mut Simulation) -> Result<()> {
+    for k in 0..sim.fixes.len() {
+        if !sim.fixes[k].hooks().has(Hooks::END_OF_STEP) {
+            continue;
+        }
+        let t = Instant::now();
+        sim.evaluate_for_fix(k, false)?;
+        let fix = &mut sim.fixes[k];
+        fix.end_of_step(&mut sim.world);
+        sim.world.timers.add(fix.part(), t);
+    }
+    Ok(())
+}
+
+/// Each fix's `setup`, then what it asks to have evaluated in the set-up (fix
+/// ave/time's samples at the first step), in definition order.
+fn setup_fixes(sim: &mut Simulation) -> Result<()> {
+    for k in 0..sim.fixes.len() {
+        sim.fixes[k].setup(&mut sim.world);
+        sim.evaluate_for_fix(k, true)?;
+    }
+    report(sim);
+    Ok(())
+}
+
+/// What the fixes noted or warned about, on the screen and in the log.
+fn report(sim: &mut Simulation) {
+    for msg in std::mem::take(&mut sim.world.warnings) {
+        sim.log.warn(&msg);
+    }
+    for msg in std::mem::take(&mut sim.world.notes) {
+        sim.log.line(&msg);
+    }
 }
 
 /// Fixes that add or delete particles, before the neighbor decision.
@@ -446,6 +525,10 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
 
 fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     init(sim, span)?;
+    // as LIGGGHTS: each run counts the time on from its first step, and the next
+    // command from its last (this sets the rounding of `time`, and where
+    // `reset_timestep N` makes it jump from)
+    sim.world.move_time_origin();
     sim.world.timers.reset();
     let builds_before = sim.world.neighbor.builds;
     sim.world.neighbor.dangerous = 0;
@@ -460,9 +543,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     rebuild(sim).map_err(|e| e.or_at(span))?;
     sum_dirflux(sim, true);
     forces(sim, false, false);
-    for fix in sim.fixes.iter_mut() {
-        fix.setup(&mut sim.world);
-    }
+    setup_fixes(sim).map_err(|e| e.or_at(span))?;
     let header = sim.thermo.header();
     sim.log.line(&header);
     output(sim, opts.steps == 0, true).map_err(|e| e.or_at(span))?;
@@ -478,7 +559,6 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         governor.before_step(&sim.world.workers);
         let w = &mut sim.world;
         w.step += 1;
-        w.time += w.dt;
         match kicks {
             Some(k) if owed => {
                 let t = Instant::now();
@@ -509,16 +589,12 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         hook_but(sim, Hooks::FINAL_INTEGRATE, skip, |f, w| {
             f.final_integrate(w)
         });
-        hook(sim, Hooks::END_OF_STEP, |f, w| f.end_of_step(w));
-        for msg in std::mem::take(&mut sim.world.warnings) {
-            sim.log.warn(&msg);
-        }
-        for msg in std::mem::take(&mut sim.world.notes) {
-            sim.log.line(&msg);
-        }
+        end_of_step(sim).map_err(|e| e.or_at(span))?;
+        report(sim);
         output(sim, n + 1 == opts.steps, false).map_err(|e| e.or_at(span))?;
     }
     let loop_time = start.elapsed().as_secs_f64();
+    sim.world.move_time_origin();
     sim.has_run = true;
     if opts.post {
         print_stats(sim, loop_time, opts.steps, natoms0, builds_before);

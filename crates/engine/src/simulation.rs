@@ -5,6 +5,14 @@
 //! `label`/`jump` move within a source. Each line is split into words after
 //! variable substitution (see [`crate::script::lexer`]) and its first word is
 //! looked up in the command table [`crate::commands::COMMANDS`].
+//!
+//! Fixes see the world only; the simulation works for them at two points (see
+//! [`crate::fix`]): after each command, a fix just defined gets its output file
+//! claimed and the global values it will read checked
+//! ([`Simulation::check_new_fixes`]); during a run, what a fix asks to have
+//! evaluated (a text to substitute, global values) is evaluated right before its
+//! `end_of_step` ([`Simulation::evaluate_for_fix`]), as fix adapt's variable is
+//! before its `pre_exchange` ([`Simulation::variable_for_fix`]).
 
 use crate::commands;
 use crate::compute::Compute;
@@ -189,6 +197,7 @@ impl Simulation {
             Echo::None => {}
         }
         commands::execute(self, &line)?;
+        self.check_new_fixes()?;
         // a write to the screen or the log that failed (the echo, the command's own
         // text) stops the script at this command (see output::log)
         self.log
@@ -209,14 +218,7 @@ impl Simulation {
     fn substitute(&self, s: Substitution<'_>, at: &Span) -> Result<String> {
         match s {
             Substitution::Variable(name) => self.variable_text(name),
-            Substitution::Expression(text) => {
-                let v = self.evaluate(text, Some(at))?;
-                Ok(crate::output::cformat::format_one(
-                    "%.20g",
-                    crate::output::cformat::Arg::Float(v),
-                )
-                .unwrap_or_else(|_| v.to_string()))
-            }
+            Substitution::Expression(text) => Ok(format_g20(self.evaluate(text, Some(at))?)),
         }
     }
 
@@ -385,6 +387,209 @@ impl Simulation {
         Ok(())
     }
 
+    /// Evaluate what fix `k` asks for now ([`Fix::wants_evaluation`]: a text to
+    /// substitute, global values to read) and hand it the answer
+    /// ([`Fix::evaluated`]); nothing when it asks nothing. The run loop calls this
+    /// right before the fix's `end_of_step` (`setup`: in a run's set-up). An error
+    /// names the fix and the step and points at the word of the fix's line.
+    pub fn evaluate_for_fix(&mut self, k: usize, setup: bool) -> Result<()> {
+        use crate::fix::{Answer, Query};
+        let fix = &self.fixes[k];
+        let Some(query) = fix.wants_evaluation(&self.world, setup) else {
+            return Ok(());
+        };
+        let h = fix.header();
+        let context = format!("fix {} ({}) at step {}: ", h.id, h.style, self.world.step);
+        let answer = match query {
+            Query::Text(word) => Answer::Text(self.substitute_text(word).map_err(|mut e| {
+                e.message.insert_str(0, &context);
+                e.or_at(&word.span)
+            })?),
+            Query::Values(words) => Answer::Values(
+                words
+                    .iter()
+                    .map(|w| {
+                        self.keyword_value(&w.text, 0)
+                            .map_err(|m| InputError::at(w.span.clone(), format!("{context}{m}")))
+                    })
+                    .collect::<Result<_>>()?,
+            ),
+        };
+        self.fixes[k].evaluated(&mut self.world, answer)
+    }
+
+    /// What fixes defined by the last command need before they are used
+    /// ([`Fix::pending_checks`]): the output file claimed ([`files::claim`]: no
+    /// other output writes it), the global values they read checked
+    /// ([`Simulation::check_global_value`]); then the fix opens its file
+    /// ([`Fix::checks_passed`]). A fix that fails is removed again.
+    ///
+    /// [`files::claim`]: crate::output::files::claim
+    pub fn check_new_fixes(&mut self) -> Result<()> {
+        use crate::output::files::{claim, Output};
+        for k in 0..self.fixes.len() {
+            let fix = &self.fixes[k];
+            let Some(checks) = fix.pending_checks() else {
+                continue;
+            };
+            let mut result = checks.values.iter().try_for_each(|w| {
+                self.check_global_value(&w.text, checks.every)
+                    .map_err(|m| InputError::at(w.span.clone(), m))
+            });
+            if let (Ok(()), Some(file)) = (&result, checks.file) {
+                let id = &fix.header().id;
+                result = claim(
+                    self,
+                    Output::Fix(id),
+                    file,
+                    std::slice::from_ref(&file.text),
+                );
+            }
+            let result = result.and_then(|()| self.fixes[k].checks_passed());
+            if result.is_err() {
+                let mut f = self.fixes.remove(k);
+                f.remove(&mut self.world);
+                return result;
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `name` is a global value that a fix reading it every `every` steps can
+    /// use: `c_ID` (a compute's global scalar), `c_ID[I]` (element I of its global
+    /// vector), `f_ID`, `f_ID[I]` (the same of a fix, whose values are up to date on
+    /// those steps: its [`Fix::global_freq`] divides `every`) or `v_name` (an
+    /// equal-style variable). The message says what is wrong.
+    pub fn check_global_value(&self, name: &str, every: i64) -> std::result::Result<(), String> {
+        use crate::output::values::parse_reference;
+        let r = match parse_reference(name) {
+            Some(r) => r?,
+            None => {
+                return Err(format!(
+                "'{name}' is not a global value: expected c_ID, c_ID[I], f_ID, f_ID[I] or v_name"
+            ))
+            }
+        };
+        let (id, what) = (r.id, if r.kind == 'f' { "fix" } else { "compute" });
+        let (scalar, element, style) = match r.kind {
+            'v' => {
+                return match self.variables.get(id) {
+                    None => Err(format!("'{name}': there is no variable {id}")),
+                    Some(VarKind::Equal { .. }) => Ok(()),
+                    Some(other) => Err(format!(
+                        "'{name}': variable {id} is {}-style: only an equal-style variable gives one global value",
+                        other.style()
+                    )),
+                };
+            }
+            'c' => {
+                let c = self.computes.iter().find(|c| c.header().id == id);
+                let c = c.ok_or_else(|| format!("'{name}': there is no compute {id}"))?;
+                let element = r.index.map(|i| c.vector(self, i, 0).is_some());
+                (
+                    c.scalar(self, 0).is_some(),
+                    element,
+                    c.header().style.clone(),
+                )
+            }
+            _ => {
+                let f = self.fixes.iter().find(|f| f.header().id == id);
+                let f = f.ok_or_else(|| format!("'{name}': there is no fix {id}"))?;
+                let freq = f.global_freq();
+                if every % freq != 0 {
+                    return Err(format!(
+                        "'{name}': fix {id} ({}) has its values ready every {freq} steps only, but they would be read every {every} steps: make that a multiple of {freq}",
+                        f.header().style
+                    ));
+                }
+                let element = r.index.map(|i| f.vector(&self.world, i).is_some());
+                (
+                    f.scalar(&self.world).is_some(),
+                    element,
+                    f.header().style.clone(),
+                )
+            }
+        };
+        match (r.index, element) {
+            (None, _) if scalar => Ok(()),
+            (None, _) => Err(format!(
+                "'{name}': {what} {id} ({style}) has no global scalar{}",
+                if style == "reduce" || r.kind == 'f' {
+                    format!(" (a global vector: name an element, {name}[1])")
+                } else {
+                    String::new()
+                }
+            )),
+            (Some(_), Some(true)) => Ok(()),
+            (Some(i), _) => Err(format!(
+                "'{name}': {what} {id} ({style}) has no global vector element {i}"
+            )),
+        }
+    }
+
+    /// The text of a word with its `$x`, `${name}` and `$(formula)` substituted, as
+    /// the `print` command and fix print print it: `$(...)` with `%.20g`, an
+    /// equal-style `${name}` with `%.15g` ([`Simulation::variable_text`]). Errors
+    /// point at the reference inside the word where it was written as is or in quotes.
+    pub fn substitute_text(&self, w: &Word) -> Result<String> {
+        let chars: Vec<char> = w.text.chars().collect();
+        let mut out = String::new();
+        let mut i = 0;
+        while i < chars.len() {
+            if chars[i] != '$' {
+                out.push(chars[i]);
+                i += 1;
+                continue;
+            }
+            match chars.get(i + 1) {
+                Some('{') => {
+                    let Some(close) = chars[i + 2..].iter().position(|&c| c == '}') else {
+                        return Err(InputError::at(
+                            w.span_of(i, 2),
+                            "'${' without a closing '}'",
+                        ));
+                    };
+                    let name: String = chars[i + 2..i + 2 + close].iter().collect();
+                    let at = w.span_of(i, close + 3);
+                    if name.is_empty() {
+                        return Err(InputError::at(at, "empty variable name in '${}'"));
+                    }
+                    out.push_str(&self.variable_text(&name).map_err(|e| e.or_at(&at))?);
+                    i += 3 + close;
+                }
+                Some('(') => {
+                    let Some(end) = closing_paren(&chars, i + 1) else {
+                        return Err(InputError::at(
+                            w.span_of(i, 2),
+                            "'$(' without a matching ')'",
+                        ));
+                    };
+                    let expr: String = chars[i + 2..end].iter().collect();
+                    let v = match lexer::inner_span(&w.span, &w.text, i + 2, end - i - 2) {
+                        Some(inner) => self.evaluate(&expr, Some(&inner))?,
+                        None => self.evaluate(&expr, None).map_err(|e| e.or_at(&w.span))?,
+                    };
+                    out.push_str(&format_g20(v));
+                    i = end + 1;
+                }
+                Some(c) if !c.is_whitespace() => {
+                    let at = w.span_of(i, 2);
+                    out.push_str(
+                        &self
+                            .variable_text(&c.to_string())
+                            .map_err(|e| e.or_at(&at))?,
+                    );
+                    i += 2;
+                }
+                _ => {
+                    out.push('$');
+                    i += 1;
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// One particle's value: `ATTR[ID]` (an atom value), `v_NAME[ID]` (an
     /// atom-style variable at particle ID), `c_ID[I]` (particle I's value of a
     /// compute with a per-particle vector and no global vector) or
@@ -447,6 +652,30 @@ impl Simulation {
         };
         Some(values.map(|v| v[i]))
     }
+}
+
+/// The index of the `)` that closes the `(` at `open`, if any.
+fn closing_paren(chars: &[char], open: usize) -> Option<usize> {
+    let mut depth = 0usize;
+    for (k, &c) in chars.iter().enumerate().skip(open) {
+        match c {
+            '(' => depth += 1,
+            ')' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(k);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+/// A `$(formula)` value as LAMMPS substitutes it (`%.20g`).
+fn format_g20(v: f64) -> String {
+    crate::output::cformat::format_one("%.20g", crate::output::cformat::Arg::Float(v))
+        .unwrap_or_else(|_| v.to_string())
 }
 
 /// Most atom-style evaluations nested in one another before it counts as a cycle.

@@ -44,6 +44,20 @@ pub struct PairStyle {
     pub material: Option<MaterialTable>,
 }
 
+/// The step and time the simulated time is counted from, as LIGGGHTS 3.8.0 counts it:
+/// the time at step `n` is `time + (n - step) dt` ([`World::time`]). The origin moves to
+/// the current step when a run starts and ends and when the `timestep` command changes
+/// `dt` (so earlier steps keep their length); `reset_timestep N` leaves it, so the time jumps
+/// with the step, unless the time at `N` would be negative: then the origin is step `N`
+/// at time 0 (measured on LIGGGHTS 3.8.0).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TimeOrigin {
+    /// The simulated time at [`TimeOrigin::step`].
+    pub time: f64,
+    /// The step it was taken at.
+    pub step: i64,
+}
+
 /// Everything the time step needs that is not a fix, compute or output.
 pub struct World {
     /// Unit system (set by `units`).
@@ -64,8 +78,8 @@ pub struct World {
     pub dt: f64,
     /// Current step number.
     pub step: i64,
-    /// Simulated time at `step` (sum of the time steps taken).
-    pub time: f64,
+    /// Where the simulated time is counted from: see [`World::time`].
+    pub time_origin: TimeOrigin,
     /// Neighbor settings and list.
     pub neighbor: Neighbor,
     /// Particle-particle contact model.
@@ -133,7 +147,7 @@ impl World {
             props: GlobalProperties::default(),
             dt: 1e-8,
             step: 0,
-            time: 0.0,
+            time_origin: TimeOrigin::default(),
             neighbor: Neighbor::default(),
             pair: None,
             frozen_bits: 0,
@@ -151,6 +165,22 @@ impl World {
             spatial_sort: true,
             restart_states: Default::default(),
         }
+    }
+
+    /// The simulated time at the current step, `time + (step - origin step) dt` from the
+    /// [`TimeOrigin`], computed as LIGGGHTS computes it (so thermo's `time` is the same to
+    /// the bit, not a sum of steps).
+    pub fn time(&self) -> f64 {
+        let o = self.time_origin;
+        o.time + (self.step - o.step) as f64 * self.dt
+    }
+
+    /// Count the time on from the current step ([`TimeOrigin`]).
+    pub fn move_time_origin(&mut self) {
+        self.time_origin = TimeOrigin {
+            time: self.time(),
+            step: self.step,
+        };
     }
 
     /// A region by ID.

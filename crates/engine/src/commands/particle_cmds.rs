@@ -430,22 +430,13 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         "zero" => {
             let what = args.choice("velocity zero mode", &["linear", "angular"])?;
             args.finish()?;
+            use crate::particles::momentum::{periodic_lengths, zero_angular, zero_linear};
+            let lengths = periodic_lengths(&sim.world.domain);
             let p = &mut sim.world.particles;
-            let m: f64 = sel.iter().map(|&i| p.rmass[i]).sum();
-            if what == "linear" && m > 0.0 {
-                let mut mom = [0.0; 3];
-                for &i in &sel {
-                    for d in 0..3 {
-                        mom[d] += p.rmass[i] * p.v[i][d];
-                    }
-                }
-                for &i in &sel {
-                    for d in 0..3 {
-                        p.v[i][d] -= mom[d] / m;
-                    }
-                }
-            } else if what == "angular" && m > 0.0 {
-                zero_angular_momentum(p, &sel, m);
+            if what == "linear" {
+                zero_linear(p, &sel, [true; 3]);
+            } else {
+                zero_angular(p, &sel, lengths);
             }
         }
         "create" => velocity_create(sim, args, &sel)?,
@@ -577,76 +568,6 @@ pub(crate) fn property_range_error(name: &str, v: f64) -> Option<String> {
         "Temp" if v < 0.0 => Some(format!("Temp must be >= 0 K, found {v}")),
         _ => None,
     }
-}
-
-/// `velocity G zero angular` (LAMMPS semantics): remove the group's angular momentum about
-/// its centre of mass, `L = sum m r x v`, by subtracting the rigid rotation `w x r` with
-/// `w = I^-1 L` (I the group's inertia tensor about the centre of mass). Spins are not changed.
-fn zero_angular_momentum(p: &mut crate::particles::Particles, sel: &[usize], m: f64) {
-    let mut xcm = [0.0; 3];
-    for &i in sel {
-        for d in 0..3 {
-            xcm[d] += p.rmass[i] * p.x[i][d] / m;
-        }
-    }
-    let mut l = [0.0; 3];
-    let mut inertia = [[0.0; 3]; 3];
-    for &i in sel {
-        let r = [p.x[i][0] - xcm[0], p.x[i][1] - xcm[1], p.x[i][2] - xcm[2]];
-        let v = p.v[i];
-        let mi = p.rmass[i];
-        l[0] += mi * (r[1] * v[2] - r[2] * v[1]);
-        l[1] += mi * (r[2] * v[0] - r[0] * v[2]);
-        l[2] += mi * (r[0] * v[1] - r[1] * v[0]);
-        let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        for a in 0..3 {
-            for b in 0..3 {
-                inertia[a][b] += mi * (if a == b { r2 } else { 0.0 } - r[a] * r[b]);
-            }
-        }
-    }
-    let Some(inv) = invert3(&inertia) else {
-        return; // fewer than three non-collinear particles: no rotation to remove
-    };
-    let w: Vec<f64> = (0..3)
-        .map(|a| (0..3).map(|b| inv[a][b] * l[b]).sum())
-        .collect();
-    for &i in sel {
-        let r = [p.x[i][0] - xcm[0], p.x[i][1] - xcm[1], p.x[i][2] - xcm[2]];
-        p.v[i][0] -= w[1] * r[2] - w[2] * r[1];
-        p.v[i][1] -= w[2] * r[0] - w[0] * r[2];
-        p.v[i][2] -= w[0] * r[1] - w[1] * r[0];
-    }
-}
-
-/// Inverse of a 3 x 3 matrix, None if it is (nearly) singular.
-fn invert3(a: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
-    let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-        - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-        + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    let scale = a.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
-    if det.abs() <= 1e-12 * scale * scale * scale {
-        return None;
-    }
-    let c =
-        |r0: usize, c0: usize, r1: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
-    Some([
-        [
-            c(1, 1, 2, 2) / det,
-            -c(0, 1, 2, 2) / det,
-            c(0, 1, 1, 2) / det,
-        ],
-        [
-            -c(1, 0, 2, 2) / det,
-            c(0, 0, 2, 2) / det,
-            -c(0, 0, 1, 2) / det,
-        ],
-        [
-            c(1, 0, 2, 1) / det,
-            -c(0, 0, 2, 1) / det,
-            c(0, 0, 1, 1) / det,
-        ],
-    ])
 }
 
 /// Boltzmann constant in the unit system (J/K for si, erg/K for cgs), as LAMMPS.

@@ -82,15 +82,19 @@ pub fn neigh_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
-/// `timestep DT`.
+/// `timestep DT`: the steps from now on are `DT` long; the time counts on from the
+/// current step's ([`crate::world::TimeOrigin`]).
 pub fn timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let dt = args.f64_where("timestep", "positive", |v| v > 0.0)?;
     args.finish()?;
+    sim.world.move_time_origin();
     sim.world.dt = dt;
     Ok(())
 }
 
-/// `reset_timestep N`.
+/// `reset_timestep N`. As in LIGGGHTS 3.8.0, the time is counted from the same origin
+/// ([`crate::world::TimeOrigin`]), so it jumps with the step, except where that would
+/// make it negative: then the time starts again at 0 at step `N`.
 pub fn reset_timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let n = args.i64("step")?;
     if n < 0 {
@@ -98,6 +102,9 @@ pub fn reset_timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     args.finish()?;
     sim.world.step = n;
+    if sim.world.time() < 0.0 {
+        sim.world.time_origin = crate::world::TimeOrigin { time: 0.0, step: n };
+    }
     for d in &mut sim.dumps {
         d.last_step = None;
     }

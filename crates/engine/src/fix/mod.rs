@@ -14,6 +14,23 @@
 //! `setup` runs once when a run starts, after the first force computation
 //! (LAMMPS calls `post_force` there; so do our defaults).
 //!
+//! Fixes see the [`World`], not the simulation's variables, computes and other
+//! fixes. Two hooks let the simulation work for them:
+//!
+//! * at the end of a step (and in each run's set-up, after the fix's `setup`),
+//!   right before the fix's `end_of_step`, the run loop asks
+//!   [`Fix::wants_evaluation`]; when the fix names a [`Query`] (a text to
+//!   substitute, global values `c_ID`, `f_ID[I]`, `v_name` to read), the
+//!   simulation evaluates it and hands the [`Answer`] to [`Fix::evaluated`],
+//!   where the fix prints, averages or writes; an error there stops the run
+//!   (fix print, fix ave/time);
+//! * right after the command that defined a fix, the simulation asks
+//!   [`Fix::pending_checks`] once: the fix's output file is claimed
+//!   ([`crate::output::files`]: no two outputs write one file) and the global
+//!   values it will read are checked to exist, then [`Fix::checks_passed`]
+//!   opens the file. While the fix exists its file is an output
+//!   ([`Fix::output_file`]); `unfix` closes it.
+//!
 //! Adding a fix style: one file in this folder with a `create` function,
 //! and one line in [`STYLES`].
 
@@ -26,9 +43,11 @@ pub mod heat_gran_roasting;
 pub mod insert_pack;
 pub mod insert_rate_region;
 pub mod insertion;
+pub mod momentum;
 pub mod nve_sphere;
 pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
+pub mod print;
 pub mod property_global;
 mod property_names;
 pub(crate) mod range_forces;
@@ -36,7 +55,7 @@ mod roast_sweep;
 pub mod wall_gran;
 
 use crate::error::Result;
-use crate::script::Args;
+use crate::script::{Args, Word};
 use crate::timing::Part;
 use crate::world::World;
 
@@ -89,6 +108,40 @@ pub struct FixHeader {
 pub enum PerParticle {
     /// A registered column of `width` values per particle.
     Column(crate::particles::PropId, usize),
+}
+
+/// What a fix asks the simulation to evaluate for it ([`Fix::wants_evaluation`]).
+#[derive(Clone, Copy, Debug)]
+pub enum Query<'a> {
+    /// The text with its `$x`, `${name}` and `$(formula)` substituted, as the `print`
+    /// command does; the word as written on the fix's line, for errors.
+    Text(&'a Word),
+    /// The current values of global references: `c_ID`, `c_ID[I]`, `f_ID`, `f_ID[I]`,
+    /// `v_name` (as thermo reads them), each as written on the fix's line.
+    Values(&'a [Word]),
+}
+
+/// The simulation's answer to a [`Query`] of the same kind.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Answer {
+    /// The substituted text.
+    Text(String),
+    /// The values, in the order asked.
+    Values(Vec<f64>),
+}
+
+/// What the simulation checks once for a new fix ([`Fix::pending_checks`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Checks<'a> {
+    /// The file the fix is to write, as written on its line: no other output may write it.
+    pub file: Option<&'a Word>,
+    /// Global references the fix will read ([`Query::Values`]): each must exist and give a
+    /// global scalar (`c_ID`, `f_ID`, an equal-style `v_name`) or that vector element
+    /// (`c_ID[I]`, `f_ID[I]`).
+    pub values: &'a [Word],
+    /// The fix reads them every this many steps: a fix read must give its values on
+    /// those steps ([`Fix::global_freq`] divides it).
+    pub every: i64,
 }
 
 /// A fix: a set of hooks into the time step.
@@ -150,6 +203,39 @@ pub trait Fix: Send {
     }
     /// The values of the variable named by [`Fix::wants_variable`], one per owned particle.
     fn variable_values(&mut self, _values: Vec<f64>) {}
+    /// What the fix needs evaluated now, right before its `end_of_step` (`setup`: in
+    /// the set-up of a run, after the fix's `setup`, the step not advanced): the run
+    /// loop evaluates it and hands the [`Answer`] to [`Fix::evaluated`]. Steps where a
+    /// fix asks count as output steps (nve/sphere's last half kick is done first, see
+    /// `run::plan_kicks`), so the answer sees the finished step.
+    fn wants_evaluation(&self, _w: &World, _setup: bool) -> Option<Query<'_>> {
+        None
+    }
+    /// The answer to this step's [`Fix::wants_evaluation`]: the fix does its work with
+    /// it (prints, averages, writes its file); an error stops the run.
+    fn evaluated(&mut self, _w: &mut World, _answer: Answer) -> Result<()> {
+        Ok(())
+    }
+    /// What the simulation is to check before the fix is used, until it has been
+    /// checked ([`Fix::checks_passed`]): asked right after the command that defined it.
+    fn pending_checks(&self) -> Option<Checks<'_>> {
+        None
+    }
+    /// The checks of [`Fix::pending_checks`] passed: open the output file, write its
+    /// header. After this, `pending_checks` gives None.
+    fn checks_passed(&mut self) -> Result<()> {
+        Ok(())
+    }
+    /// The file the fix writes while it exists, as written on its line (the output
+    /// checks of [`crate::output::files`] count it).
+    fn output_file(&self) -> Option<&Word> {
+        None
+    }
+    /// Its global values (`f_ID`, `f_ID[I]`) are up to date on the steps that are
+    /// multiples of this (fix ave/time: its `Nfreq`); 1 for most fixes.
+    fn global_freq(&self) -> i64 {
+        1
+    }
     /// After the contact pass.
     fn post_force(&mut self, _w: &mut World) {}
     /// After all forces.
@@ -194,6 +280,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("heat/gran/roasting", heat_gran_roasting::create),
     ("insert/pack", insert_pack::create),
     ("insert/rate/region", insert_rate_region::create),
+    ("momentum", momentum::create),
     ("nve/sphere", nve_sphere::create),
     (
         "particledistribution/discrete",
@@ -208,6 +295,7 @@ pub const STYLES: &[(&str, Create)] = &[
         particledistribution_discrete::create,
     ),
     ("particletemplate/sphere", particletemplate_sphere::create),
+    ("print", print::create),
     ("property/global", property_global::create),
     ("wall/gran", wall_gran::create),
 ];
@@ -261,7 +349,6 @@ pub const NOT_YET: &[&str] = &[
     "mesh/surface",
     "mesh/surface/planar",
     "mesh/surface/stress",
-    "momentum",
     "move",
     "move/mesh",
     "move/mesh/file",
@@ -285,7 +372,6 @@ pub const NOT_YET: &[&str] = &[
     "particletemplate/superquadric",
     "planeforce",
     "poems",
-    "print",
     "property/atom",
     "property/atom/regiontracer/time",
     "property/atom/timetracer",

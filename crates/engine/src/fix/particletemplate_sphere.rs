@@ -36,6 +36,26 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     Ok(Box::new(ParticleTemplateSphere { header }))
 }
 
+/// The optional weighting word of `radius gaussian|lognormal [number] MU SIGMA`: scripts
+/// written for later LIGGGHTS versions name the distribution's weighting there. The radii
+/// drawn here are number-weighted (each particle's radius is one draw), so `number` is
+/// taken; `mass` and `volume` weightings are not supported yet.
+fn number_weighting(args: &mut Args, style: &str) -> Result<()> {
+    match args.peek_str() {
+        Some("number") => {
+            args.word("weighting")?;
+        }
+        Some(w @ ("mass" | "volume")) => {
+            args.word("weighting")?;
+            return Err(args.error_last(format!(
+                "radius {style} {w}: {w}-weighted radii are not supported yet by granroast: use 'radius {style} number MU SIGMA' (or 'radius {style} MU SIGMA'), whose radii are number-weighted"
+            )));
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
 /// Parse the words after the style name. A keyword given twice keeps its last
 /// value, as in LIGGGHTS, and `seen` gets a warning for it.
 pub fn parse(header: &FixHeader, args: &mut Args, seen: &mut Seen) -> Result<Template> {
@@ -63,6 +83,7 @@ pub fn parse(header: &FixHeader, args: &mut Args, seen: &mut Seen) -> Result<Tem
                         RadiusDist::Constant(args.f64_where("radius", "positive", |v| v > 0.0)?)
                     }
                     s => {
+                        number_weighting(args, s)?;
                         let mu = args.f64_where(&format!("{s} mean radius MU"), "positive", |v| {
                             v > 0.0
                         })?;
@@ -182,6 +203,22 @@ mod tests {
         assert!((t.r_max() - 1.3).abs() < 1e-12);
     }
 
+    /// `number` after the style, as scripts for later LIGGGHTS versions write it, is the
+    /// same distribution as without it.
+    #[test]
+    fn number_weighting_is_the_plain_distribution() {
+        for style in ["gaussian", "lognormal"] {
+            let line = |w: &str| {
+                format!("fix pts1 all particletemplate/sphere 7 density constant 1000 radius {style} {w} 0.008 2.5e-3")
+            };
+            let (a, b) = (
+                parse_str(&line("number")).unwrap(),
+                parse_str(&line("")).unwrap(),
+            );
+            assert_eq!(a.radius, b.radius, "{style}");
+        }
+    }
+
     /// Message part ; the line, with `@` before the word the error must point at.
     const ERRORS: &str = "
         seed must be a positive integer ; fix pts1 all particletemplate/sphere @-5 density constant 1 radius constant 1
@@ -193,7 +230,10 @@ mod tests {
         below volume_limit ; fix pts1 all particletemplate/sphere 7 density constant 1 radius @constant 1e-5
         unknown fix particletemplate/sphere keyword 'mass' ; fix pts1 all particletemplate/sphere 7 @mass 3
         radius must be positive ; fix pts1 all particletemplate/sphere 7 density constant 1 radius constant @-1
-        density must be positive ; fix pts1 all particletemplate/sphere 7 density constant @0 radius constant 1";
+        density must be positive ; fix pts1 all particletemplate/sphere 7 density constant @0 radius constant 1
+        mass-weighted radii are not supported yet ; fix pts1 all particletemplate/sphere 7 density constant 1 radius gaussian @mass 1 0.1
+        volume-weighted radii are not supported yet ; fix pts1 all particletemplate/sphere 7 density constant 1 radius lognormal @volume 1 0.1
+        expected a number for gaussian mean radius MU ; fix pts1 all particletemplate/sphere 7 density constant 1 radius gaussian number @number 1 0.1";
 
     #[test]
     fn errors_point_at_the_word() {

@@ -11,8 +11,10 @@
 //!
 //! The outputs are those that write files now: every dump (a `custom/vtk`
 //! dump's pieces and bounding-box files too), the log file (the `log`
-//! command's or the command line's `-log`) and the periodic restart files of
-//! `restart N FILE`. A dump that was `undump`ed, a log file closed or replaced
+//! command's or the command line's `-log`), the periodic restart files of
+//! `restart N FILE` and the files of fixes that write one (fix print's `file` or
+//! `append`, fix ave/time's `file`: [`crate::fix::Fix::output_file`]). A dump
+//! that was `undump`ed, a fix `unfix`ed, a log file closed or replaced
 //! and `restart 0` free their files: the check reads the outputs as they are
 //! ([`claim`]), nothing is registered. One-off files (`write_dump`,
 //! `write_restart`) are not outputs here.
@@ -39,6 +41,8 @@ pub enum Output<'a> {
     Log,
     /// `restart N FILE [FILE2]`.
     Restart,
+    /// `fix ID ...` with an output file.
+    Fix(&'a str),
 }
 
 impl Output<'_> {
@@ -47,6 +51,7 @@ impl Output<'_> {
             Output::Dump(id) => format!("dump {id}"),
             Output::Log => "log".to_string(),
             Output::Restart => "restart".to_string(),
+            Output::Fix(id) => format!("fix {id}"),
         }
     }
 }
@@ -69,6 +74,14 @@ fn writers(sim: &Simulation) -> Vec<Writer<'_>> {
             at: d.at.clone(),
         })
         .collect();
+    all.extend(sim.fixes.iter().filter_map(|f| {
+        let name = f.output_file()?;
+        Some(Writer {
+            output: Output::Fix(&f.header().id),
+            files: vec![name.text.clone()],
+            at: Some(name.span.clone()),
+        })
+    }));
     if let Some(path) = sim.log.file_path() {
         all.push(Writer {
             output: Output::Log,

@@ -150,7 +150,7 @@ pub fn write(sim: &Simulation) -> R<Vec<u8>> {
     }
     o.u64(w.domain.ntypes as u64);
     o.i64(w.step);
-    o.f64(w.time);
+    o.f64(w.time());
     o.f64(w.dt);
     let names = w.groups.by_bit();
     o.u64(names.len() as u64);
@@ -315,7 +315,7 @@ pub fn read(sim: &mut Simulation, data: &[u8]) -> R<usize> {
     w.domain.faces = faces;
     w.domain.ntypes = ntypes;
     w.step = step;
-    w.time = time;
+    w.time_origin = crate::world::TimeOrigin { time, step };
     w.dt = dt;
     w.groups.set_by_bit(names);
     let p = &mut w.particles;

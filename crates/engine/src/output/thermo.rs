@@ -168,7 +168,7 @@ pub fn keyword_value(
         "elapsed" => (w.step - sim.thermo.run_first_step) as f64,
         "atoms" => w.particles.nlocal as f64,
         "ke" => w.kinetic_energy(u32::MAX),
-        "time" => w.time,
+        "time" => w.time(),
         "dt" => w.dt,
         "vol" => w.domain.volume(),
         "cpu" => sim

@@ -14,6 +14,7 @@
 
 mod capacity;
 pub mod groups;
+pub mod momentum;
 mod reorder;
 
 pub use capacity::{capacity_error, MAX_PARTICLES};
