@@ -35,6 +35,7 @@
 //! and one line in [`STYLES`].
 
 pub mod adapt;
+pub mod ave_time;
 pub mod check_timestep_gran;
 pub mod freeze;
 pub mod gravity;
@@ -272,6 +273,7 @@ pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
 /// Every fix style granroast has. Keep sorted by name; each has a page in docs/commands/.
 pub const STYLES: &[(&str, Create)] = &[
     ("adapt", adapt::create),
+    ("ave/time", ave_time::create),
     ("check/timestep/gran", check_timestep_gran::create),
     ("freeze", freeze::create),
     ("gravity", gravity::create),
@@ -309,7 +311,6 @@ pub const NOT_YET: &[&str] = &[
     "ave/euler/stress",
     "ave/histo",
     "ave/spatial",
-    "ave/time",
     "aveforce",
     "bond/break",
     "bond/create",
