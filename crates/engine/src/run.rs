@@ -525,6 +525,11 @@ pub fn run(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
 
 fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()> {
     init(sim, span)?;
+    // before the set-up inserts anything, as LIGGGHTS initialises its computes (which
+    // `pre no` skips after the first run)
+    if opts.pre || !sim.has_run {
+        crate::compute::runs_start(sim);
+    }
     // as LIGGGHTS: each run counts the time on from its first step, and the next
     // command from its last (this sets the rounding of `time`, and where
     // `reset_timestep N` makes it jump from)

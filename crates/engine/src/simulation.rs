@@ -106,7 +106,7 @@ impl Simulation {
         Simulation {
             world: World::new(threads),
             fixes: Vec::new(),
-            computes: Vec::new(),
+            computes: crate::compute::builtins(),
             variables: Variables::default(),
             thermo: Thermo::default(),
             dumps: Vec::new(),
@@ -129,7 +129,7 @@ impl Simulation {
     pub fn clear(&mut self) {
         self.world = World::with_workers(self.world.workers.clone());
         self.fixes.clear();
-        self.computes.clear();
+        self.computes = crate::compute::builtins();
         self.thermo = Thermo::default();
         self.dumps.clear();
         self.restart = None;

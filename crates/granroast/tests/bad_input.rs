@@ -186,6 +186,7 @@ const CASES: &[Case] = &[
     case("momentum flag missing", "{P}\nfix m all momentum 10 linear 1 1 ⟦⟧", "missing argument: expected linear zflag (0 or 1) (an integer)"),
     case("momentum flag not an integer", "{P}\nfix m all momentum 10 linear ⟦1.5⟧ 1 0", "linear xflag"),
     case("momentum unknown keyword", "{P}\nfix m all momentum 10 angular ⟦rescale⟧", "fix momentum keyword"),
+    case("thermo keyword temp", "{P}\nthermo_style custom step ⟦temp⟧", "thermo keyword 'temp' does not exist (nor in LIGGGHTS 3.8.0): print the built-in temperature compute, c_thermo_temp"),
     case("fix print every zero", "{P}\nfix p all print ⟦0⟧ \"a\"", "N (print every this many steps) must be positive, found 0"),
     case("fix print without text", "{P}\nfix p all print 10 ⟦⟧", "missing argument: expected text to print"),
     case("fix print unquoted words", "{P}\nfix p all print 10 hello ⟦world⟧", "unknown fix print keyword 'world': expected file, append, screen or title"),

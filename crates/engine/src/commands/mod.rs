@@ -7,6 +7,7 @@
 //! one line to [`COMMANDS`] and a page under docs/commands/.
 
 mod box_cmds;
+mod compute_modify;
 mod output_cmds;
 pub(crate) mod particle_cmds;
 mod restart_cmds;
@@ -33,6 +34,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("comm_modify", setup_cmds::comm_modify),
     ("communicate", setup_cmds::communicate),
     ("compute", run_cmds::compute),
+    ("compute_modify", compute_modify::compute_modify),
     ("create_box", box_cmds::create_box),
     ("delete_atoms", particle_cmds::delete_atoms),
     ("dimension", setup_cmds::dimension),
@@ -83,7 +85,6 @@ pub const NOT_YET: &[&str] = &[
     "bond_style",
     "box",
     "change_box",
-    "compute_modify",
     "create_atoms",
     "delete_bonds",
     "dielectric",

@@ -27,6 +27,10 @@ fn check_keyword(sim: &Simulation, w: &Word) -> Result<()> {
     }
     let bad = |m: String| Err(InputError::at(w.span.clone(), m));
     match values::parse_reference(k) {
+        // LIGGGHTS 3.8.0 has no `temp` keyword either, but its built-in compute
+        None if k == "temp" => bad(
+            "thermo keyword 'temp' does not exist (nor in LIGGGHTS 3.8.0): print the built-in temperature compute, c_thermo_temp".to_string(),
+        ),
         None => bad(format!(
             "unknown thermo keyword '{k}': granroast has {} and c_ID, c_ID[N], f_ID, f_ID[N], v_name",
             thermo::KEYWORDS.join(" ")

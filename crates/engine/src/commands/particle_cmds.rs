@@ -570,14 +570,6 @@ pub(crate) fn property_range_error(name: &str, v: f64) -> Option<String> {
     }
 }
 
-/// Boltzmann constant in the unit system (J/K for si, erg/K for cgs), as LAMMPS.
-fn boltzmann(units: crate::world::Units) -> f64 {
-    match units {
-        crate::world::Units::Si => 1.3806504e-23,
-        crate::world::Units::Cgs => 1.3806504e-16,
-    }
-}
-
 /// `velocity G create T SEED [dist uniform|gaussian] [mom yes|no] [rot no] [sum yes|no] [loop all|local|geom]`:
 /// random velocities scaled to the temperature T (LAMMPS semantics: each particle's draw is
 /// divided by sqrt(m); with `mom yes` the group's momentum is removed; T counts 3N-3 degrees
@@ -626,7 +618,7 @@ fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Resu
     for text in seen.take_warnings() {
         sim.log.warn(&text);
     }
-    let kb = boltzmann(sim.world.units);
+    let kb = crate::compute::temp::boltzmann(sim.world.units);
     let p = &mut sim.world.particles;
     let mut order: Vec<usize> = sel.to_vec();
     order.sort_by_key(|&i| p.tag[i]);

@@ -24,6 +24,10 @@ impl Compute for Ke {
     fn header(&self) -> &ComputeHeader {
         &self.header
     }
+    /// A sum over particles: `thermo_modify norm yes` divides it, as in LIGGGHTS.
+    fn extensive(&self, _index: Option<usize>) -> bool {
+        true
+    }
     fn scalar(&self, sim: &Simulation, _depth: usize) -> Option<std::result::Result<f64, String>> {
         Some(Ok(sim.world.kinetic_energy(self.header.group)))
     }

@@ -3,15 +3,24 @@
 //!
 //! A compute is evaluated when an output asks for it; it never changes the
 //! simulation. Adding a style: one file here and one line in [`STYLES`].
+//!
+//! As in LIGGGHTS 3.8.0, one compute exists from the start: `thermo_temp`, a
+//! `compute thermo_temp all temp` ([`builtins`]). It can be changed with
+//! `compute_modify` and removed with `uncompute`; `clear` defines it again.
+//! When a run starts, before its set-up, each compute hears of it
+//! ([`runs_start`]: a temperature counts its group then).
 
 pub mod erotate_sphere;
 pub mod ke;
 pub mod property_atom;
 pub mod reduce;
+pub mod temp;
 
 use crate::error::Result;
+use crate::particles::groups::ALL_BIT;
 use crate::script::Args;
 use crate::simulation::Simulation;
+use crate::world::World;
 
 /// ID, group and style of a compute.
 #[derive(Clone, Debug)]
@@ -50,6 +59,44 @@ pub trait Compute: Send {
     ) -> Option<std::result::Result<Vec<f64>, String>> {
         None
     }
+    /// Whether `thermo_modify norm yes` divides the global scalar (`index` None) or
+    /// vector element `index` by the number of particles (an extensive value, a sum over
+    /// particles). Not unless the style says so.
+    fn extensive(&self, _index: Option<usize>) -> bool {
+        false
+    }
+    /// A run starts (before its set-up inserts anything): what a compute takes once per
+    /// run is taken now. Nothing unless the style says so.
+    fn run_starts(&mut self, _w: &World) {}
+    /// The degrees-of-freedom settings `compute_modify` changes; None for a style that
+    /// has none (only temperatures have them).
+    fn dof_settings_mut(&mut self) -> Option<&mut temp::DofSettings> {
+        None
+    }
+}
+
+/// The ID of the compute that exists from the start ([`builtins`]).
+pub const THERMO_TEMP: &str = "thermo_temp";
+
+/// The computes that exist from the start, as in LIGGGHTS 3.8.0: `thermo_temp`, a
+/// temperature of group all. A new simulation and `clear` start with them.
+pub fn builtins() -> Vec<Box<dyn Compute>> {
+    let header = ComputeHeader {
+        id: THERMO_TEMP.to_string(),
+        group: ALL_BIT,
+        style: "temp".to_string(),
+    };
+    vec![Box::new(temp::Temp::new(header))]
+}
+
+/// Tell every compute that a run starts ([`Compute::run_starts`]); the run calls this
+/// right after checking its settings, before the set-up, as LIGGGHTS initialises its
+/// computes (not for `run N pre no` after the first run, where LIGGGHTS does not).
+pub fn runs_start(sim: &mut Simulation) {
+    let w = &sim.world;
+    for c in sim.computes.iter_mut() {
+        c.run_starts(w);
+    }
 }
 
 /// Creates a compute (args positioned after the style name).
@@ -61,6 +108,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("ke", ke::create),
     ("property/atom", property_atom::create),
     ("reduce", reduce::create),
+    ("temp", temp::create),
 ];
 
 /// LIGGGHTS compute styles not available yet.
@@ -106,7 +154,6 @@ pub const NOT_YET: &[&str] = &[
     "rigid",
     "slice",
     "stress/atom",
-    "temp",
     "voronoi/atom",
     "wall/gran/local",
 ];

@@ -93,6 +93,11 @@ impl Compute for Reduce {
     fn header(&self) -> &ComputeHeader {
         &self.header
     }
+    /// `sum` is a sum over particles: `thermo_modify norm yes` divides it (scalar and
+    /// vector), as in LIGGGHTS; `min`, `max` and `ave` are not.
+    fn extensive(&self, _index: Option<usize>) -> bool {
+        matches!(self.mode, Mode::Sum)
+    }
     fn scalar(&self, sim: &Simulation, _depth: usize) -> Option<std::result::Result<f64, String>> {
         (self.inputs.len() == 1).then(|| self.reduce(sim, &self.inputs[0]))
     }

@@ -129,7 +129,7 @@ impl Thermo {
                 let f = custom.unwrap_or(&self.int_format);
                 f.write(&mut s, &[Arg::Int(v as i64)])?;
             } else {
-                let v = if self.norm && matches!(k.as_str(), "ke") {
+                let v = if self.norm && extensive(sim, k) {
                     v / natoms
                 } else {
                     v
@@ -141,6 +141,24 @@ impl Thermo {
         }
         Ok(s)
     }
+}
+
+/// Whether `thermo_modify norm yes` divides keyword `k` by the number of particles: `ke`
+/// and the extensive values of computes ([`Compute::extensive`](crate::compute::Compute::extensive)),
+/// as LIGGGHTS does.
+fn extensive(sim: &Simulation, k: &str) -> bool {
+    if k == "ke" {
+        return true;
+    }
+    let Some(Ok(r)) = parse_reference(k) else {
+        return false;
+    };
+    r.kind == 'c'
+        && sim
+            .computes
+            .iter()
+            .find(|c| c.header().id == r.id)
+            .is_some_and(|c| c.extensive(r.index))
 }
 
 /// The error of a thermo column `keyword` whose value `v` is not finite.
