@@ -310,6 +310,9 @@ fn thermo_row(sim: &mut Simulation, step: i64) -> Result<()> {
     }
     let row = sim.thermo.row(sim).map_err(|e| at_step(step, e))?;
     sim.log.line(&row);
+    if let Some(t) = sim.thermo_log.as_mut() {
+        t.line(&row).map_err(|e| at_step(step, e))?;
+    }
     Ok(())
 }
 
@@ -551,6 +554,10 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     setup_fixes(sim).map_err(|e| e.or_at(span))?;
     let header = sim.thermo.header();
     sim.log.line(&header);
+    if let Some(t) = sim.thermo_log.as_mut() {
+        let step = sim.world.step;
+        t.line(&header).map_err(|e| at_step(step, e).or_at(span))?;
+    }
     output(sim, opts.steps == 0, true).map_err(|e| e.or_at(span))?;
     // the breakdown covers the loop only, like the loop time
     sim.world.timers.reset();
@@ -600,6 +607,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     }
     let loop_time = start.elapsed().as_secs_f64();
     sim.world.move_time_origin();
+
     sim.has_run = true;
     if opts.post {
         print_stats(sim, loop_time, opts.steps, natoms0, builds_before);

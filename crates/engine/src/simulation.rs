@@ -79,6 +79,8 @@ pub struct Simulation {
     pub has_run: bool,
     /// `restart N file [file2]`: write a restart file every N steps.
     pub restart: Option<crate::commands::PeriodicRestart>,
+    /// The file of `thermo_log`, if any (kept across `thermo_style`, closed by `clear`).
+    pub thermo_log: Option<crate::output::thermo_log::ThermoLog>,
     /// Scratch buffers of the contact pass.
     pub scratch: crate::contact_pass::ContactScratch,
     /// Set once a command line (after substitution) names `directionalHeatFlux`: only
@@ -117,6 +119,7 @@ impl Simulation {
             has_run: false,
             scratch: Default::default(),
             restart: None,
+            thermo_log: None,
             names_dirflux: false,
             put_off_kicks: true,
             fuse_post_force: true,
@@ -133,6 +136,7 @@ impl Simulation {
         self.thermo = Thermo::default();
         self.dumps.clear();
         self.restart = None;
+        self.thermo_log = None;
     }
 
     /// Run a script given as text.

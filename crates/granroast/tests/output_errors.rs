@@ -173,6 +173,23 @@ fn dump_write_errors_stop_the_run_at_their_step() {
 }
 
 #[test]
+fn thermo_log_and_fix_print_write_errors_stop_at_their_step() {
+    let dir = case("thermo_log /dev/full\nrun 2\n");
+    let out = run_with(dir.path(), &["-log", "none"], Stdio::null());
+    let msg = format!("step 0: thermo_log cannot write /dev/full: {FULL}");
+    assert_error(&out, &at_line(AFTER_SETUP + 1), &msg);
+    // fix print writes its title when it is defined, then a line every N steps
+    let dir = case("fix p all print 2 \"hello\" file /dev/full\n");
+    let out = run_with(dir.path(), &["-log", "none"], Stdio::null());
+    let msg = format!("fix p (print): cannot write /dev/full: {FULL}");
+    assert_error(&out, &format!("ERROR: in.x:{AFTER_SETUP}:"), &msg);
+    let dir = case("fix p all print 2 \"hello\" title none append /dev/full\nrun 4\n");
+    let out = run_with(dir.path(), &["-log", "none"], Stdio::null());
+    let msg = format!("fix p (print) at step 2: cannot write /dev/full: {FULL}");
+    assert_error(&out, &format!("ERROR: in.x:{AFTER_SETUP}:"), &msg);
+}
+
+#[test]
 fn log_file_write_errors_stop_the_run_where_they_happen() {
     // 3000 rows overflow the log file's buffer long before the run ends
     let dir = case("run 3000\n");

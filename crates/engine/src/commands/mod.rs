@@ -64,6 +64,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("run", run_cmds::run),
     ("set", particle_cmds::set),
     ("thermo", output_cmds::thermo),
+    ("thermo_log", script_cmds::thermo_log),
     ("thermo_modify", output_cmds::thermo_modify),
     ("thermo_style", output_cmds::thermo_style),
     ("timestep", run_cmds::timestep),
@@ -119,7 +120,6 @@ pub const NOT_YET: &[&str] = &[
     "soft_particles",
     "special_bonds",
     "suffix",
-    "thermo_log",
     "write_data",
     "write_restart_on_signal",
 ];

@@ -417,6 +417,33 @@ pub fn log(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
+/// `thermo_log FILE|none`: also write the thermo output to `FILE` (see
+/// [`crate::output::thermo_log`]); `none` stops that.
+pub fn thermo_log(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let fw = args.word("thermo_log file name or none")?;
+    args.finish()?;
+    if fw.text != "none" {
+        files::claim(
+            sim,
+            files::Output::ThermoLog,
+            fw,
+            std::slice::from_ref(&fw.text),
+        )?;
+    }
+    sim.thermo_log = None;
+    if fw.text == "none" {
+        return Ok(());
+    }
+    let log = crate::output::thermo_log::ThermoLog::create(fw).map_err(|e| {
+        InputError::at(
+            fw.span.clone(),
+            format!("cannot open thermo_log file {}: {e}", fw.text),
+        )
+    })?;
+    sim.thermo_log = Some(log);
+    Ok(())
+}
+
 /// `clear`.
 pub fn clear(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     args.finish()?;

@@ -12,7 +12,7 @@
 //! The outputs are those that write files now: every dump (a `custom/vtk`
 //! dump's pieces and bounding-box files too), the log file (the `log`
 //! command's or the command line's `-log`), the periodic restart files of
-//! `restart N FILE` and the files of fixes that write one (fix print's `file` or
+//! `restart N FILE`, the file of `thermo_log` and the files of fixes that write one (fix print's `file` or
 //! `append`, fix ave/time's `file`: [`crate::fix::Fix::output_file`]). A dump
 //! that was `undump`ed, a fix `unfix`ed, a log file closed or replaced
 //! and `restart 0` free their files: the check reads the outputs as they are
@@ -43,6 +43,8 @@ pub enum Output<'a> {
     Restart,
     /// `fix ID ...` with an output file.
     Fix(&'a str),
+    /// `thermo_log FILE`.
+    ThermoLog,
 }
 
 impl Output<'_> {
@@ -52,6 +54,7 @@ impl Output<'_> {
             Output::Log => "log".to_string(),
             Output::Restart => "restart".to_string(),
             Output::Fix(id) => format!("fix {id}"),
+            Output::ThermoLog => "thermo_log".to_string(),
         }
     }
 }
@@ -82,6 +85,13 @@ fn writers(sim: &Simulation) -> Vec<Writer<'_>> {
             at: Some(name.span.clone()),
         })
     }));
+    if let Some(t) = &sim.thermo_log {
+        all.push(Writer {
+            output: Output::ThermoLog,
+            files: vec![t.name.text.clone()],
+            at: Some(t.name.span.clone()),
+        });
+    }
     if let Some(path) = sim.log.file_path() {
         all.push(Writer {
             output: Output::Log,

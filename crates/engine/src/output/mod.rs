@@ -8,6 +8,7 @@ pub mod files;
 pub mod log;
 pub mod restart;
 pub mod thermo;
+pub mod thermo_log;
 pub mod values;
 
 pub use log::Log;
