@@ -35,8 +35,10 @@
 //! and one line in [`STYLES`].
 
 pub mod adapt;
+pub mod addforce;
 pub mod ave_time;
 pub mod check_timestep_gran;
+mod force_args;
 pub mod freeze;
 pub mod gravity;
 pub mod heat_gran;
@@ -53,6 +55,8 @@ pub mod property_global;
 mod property_names;
 pub(crate) mod range_forces;
 mod roast_sweep;
+pub mod setforce;
+pub mod viscous;
 pub mod wall_gran;
 
 use crate::error::Result;
@@ -273,6 +277,7 @@ pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
 /// Every fix style granroast has. Keep sorted by name; each has a page in docs/commands/.
 pub const STYLES: &[(&str, Create)] = &[
     ("adapt", adapt::create),
+    ("addforce", addforce::create),
     ("ave/time", ave_time::create),
     ("check/timestep/gran", check_timestep_gran::create),
     ("freeze", freeze::create),
@@ -299,12 +304,13 @@ pub const STYLES: &[(&str, Create)] = &[
     ("particletemplate/sphere", particletemplate_sphere::create),
     ("print", print::create),
     ("property/global", property_global::create),
+    ("setforce", setforce::create),
+    ("viscous", viscous::create),
     ("wall/gran", wall_gran::create),
 ];
 
 /// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
 pub const NOT_YET: &[&str] = &[
-    "addforce",
     "ave/atom",
     "ave/correlate",
     "ave/euler",
@@ -383,7 +389,6 @@ pub const NOT_YET: &[&str] = &[
     "recenter",
     "region/variable",
     "rigid",
-    "setforce",
     "sph/density/continuity",
     "sph/density/corr",
     "sph/density/summation",
@@ -394,7 +399,6 @@ pub const NOT_YET: &[&str] = &[
     "store/force",
     "store/state",
     "transportequation/scalar",
-    "viscous",
     "wall/reflect",
     "wall/region",
     "wall/region/sph",

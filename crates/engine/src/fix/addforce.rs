@@ -1,0 +1,82 @@
+//! `fix ID group addforce fx fy fz [region R]`: add a constant force to each particle of
+//! the group (inside region `R`, if given), as LIGGGHTS 3.8.0 does in `post_force`, in
+//! definition order with the other fixes.
+//!
+//! Its global scalar `f_ID` is the potential energy of the added force field,
+//! `E = -sum (fx x + fy y + fz z)` over those particles with their unwrapped positions
+//! (`x + ix L` in a periodic dimension), and its global vector `f_ID[1..3]` the force they
+//! had before the addition, summed (both of the last step).
+//!
+//! Variables as components and the `energy v_name` keyword are not supported yet: an
+//! error names them.
+
+use super::force_args::{applies, components, region_keyword, Component};
+use super::{Fix, FixHeader, Hooks};
+use crate::error::Result;
+use crate::particles::momentum::periodic_lengths;
+use crate::script::Args;
+use crate::timing::Part;
+use crate::world::World;
+
+/// Adds a force.
+pub struct AddForce {
+    header: FixHeader,
+    force: [f64; 3],
+    region: Option<String>,
+    /// The potential energy and the force before the addition (last step).
+    energy: f64,
+    before: [f64; 3],
+}
+
+/// Parse `fx fy fz [region R]`.
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let values = components(args, "addforce", false)?;
+    let force = values.map(|c| match c {
+        Component::Value(v) => v,
+        Component::Null => 0.0,
+    });
+    let region = region_keyword(w, args, "addforce")?;
+    Ok(Box::new(AddForce {
+        header,
+        force,
+        region,
+        energy: 0.0,
+        before: [0.0; 3],
+    }))
+}
+
+impl Fix for AddForce {
+    fn header(&self) -> &FixHeader {
+        &self.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::POST_FORCE
+    }
+    fn part(&self) -> Part {
+        Part::Other
+    }
+    fn post_force(&mut self, w: &mut World) {
+        let lengths = periodic_lengths(&w.domain);
+        let (add, mut energy, mut before) = (self.force, 0.0, [0.0; 3]);
+        for i in 0..w.particles.nlocal {
+            if !applies(w, self.header.group, self.region.as_deref(), i) {
+                continue;
+            }
+            let p = &mut w.particles;
+            let x: [f64; 3] = [0, 1, 2].map(|d| p.x[i][d] + p.image[i][d] as f64 * lengths[d]);
+            energy -= add[0] * x[0] + add[1] * x[1] + add[2] * x[2];
+            for d in 0..3 {
+                before[d] += p.f[i][d];
+                p.f[i][d] += add[d];
+            }
+        }
+        self.energy = energy;
+        self.before = before;
+    }
+    fn scalar(&self, _w: &World) -> Option<f64> {
+        Some(self.energy)
+    }
+    fn vector(&self, _w: &World, index: usize) -> Option<f64> {
+        (1..=3).contains(&index).then(|| self.before[index - 1])
+    }
+}
