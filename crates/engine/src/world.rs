@@ -106,6 +106,8 @@ pub struct World {
     pub conduction: Option<crate::heat::Conduction>,
     /// ID of the fix that owns the particle temperature (only one heat fix may).
     pub heat_owner: Option<String>,
+    /// The per-particle properties `fix property/atom` defines: name to fix ID.
+    pub atom_properties: crate::fix::property_atom::Owners,
     /// Warnings raised inside the step, printed by the run loop.
     pub warnings: Vec<String>,
     /// Informational messages raised inside the step, printed by the run loop.
@@ -159,6 +161,7 @@ impl World {
             lost_total: 0,
             conduction: None,
             heat_owner: None,
+            atom_properties: Default::default(),
             warnings: Vec::new(),
             notes: Vec::new(),
             insertion: Default::default(),

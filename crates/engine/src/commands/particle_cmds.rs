@@ -343,7 +343,7 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                             "unknown per-particle property '{}': {}",
                             nw.text,
                             if names.is_empty() {
-                                "none is defined yet (heat fixes define Temp and heatSource)".to_string()
+                                "none is defined yet (fix property/atom defines one; heat fixes define Temp and heatSource)".to_string()
                             } else {
                                 format!("defined are {}", names.join(", "))
                             }
@@ -353,7 +353,11 @@ pub fn set(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 let width = p.column(col).spec.width;
                 let mut vals = Vec::new();
                 for k in 0..width {
-                    vals.push(args.f64(&format!("value {} of {}", k + 1, nw.text))?);
+                    vals.push(args.f64(&format!(
+                        "value {} of {} ({width} per particle)",
+                        k + 1,
+                        nw.text
+                    ))?);
                 }
                 if let Some(msg) = property_range_error(&nw.text, vals[0]) {
                     return Err(args.error_last(msg));

@@ -207,6 +207,25 @@ pub fn register_columns(
             ),
         ));
     }
+    // a user's property/atom fix of one of these names: replaced, or an error (as LIGGGHTS)
+    for (name, default) in [
+        ("Temp", opts.initial_temperature),
+        ("heatFlux", 0.0),
+        ("heatSource", 0.0),
+        (crate::simulation::DIRFLUX, 0.0),
+    ] {
+        super::property_atom::hand_over(w, name, default, &header.id, span)?;
+    }
+    if opts.store_contact_data {
+        for name in [
+            "nContactsConduction",
+            "contactAreaConduction",
+            "wallHeattransferCoeff",
+            "wallTemp",
+        ] {
+            super::property_atom::hand_over(w, name, 0.0, &header.id, span)?;
+        }
+    }
     w.heat_owner = Some(header.id.clone());
     let temp = column(w, "Temp", 1, opts.initial_temperature, true, false);
     let flux = column(w, "heatFlux", 1, 0.0, false, true);

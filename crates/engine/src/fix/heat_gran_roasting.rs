@@ -129,6 +129,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         (Some((t, _)), None) | (None, Some((t, _))) => Some(t),
         (None, None) => None,
     };
+    super::property_atom::hand_over(w, "roastDegree", 0.0, &header.id, &span)?;
     let cols = register_columns(w, &header, &opts, &span)?;
     let roast = w.particles.register(PropSpec {
         name: "roastDegree".into(),

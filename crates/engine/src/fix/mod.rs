@@ -51,6 +51,7 @@ pub mod nve_sphere;
 pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
 pub mod print;
+pub mod property_atom;
 pub mod property_global;
 mod property_names;
 pub(crate) mod range_forces;
@@ -303,6 +304,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ),
     ("particletemplate/sphere", particletemplate_sphere::create),
     ("print", print::create),
+    ("property/atom", property_atom::create),
     ("property/global", property_global::create),
     ("setforce", setforce::create),
     ("viscous", viscous::create),
@@ -379,7 +381,6 @@ pub const NOT_YET: &[&str] = &[
     "particletemplate/superquadric",
     "planeforce",
     "poems",
-    "property/atom",
     "property/atom/regiontracer/time",
     "property/atom/timetracer",
     "property/atom/tracer",

@@ -163,9 +163,16 @@ fn column_of(
         Some(crate::fix::PerParticle::Column(c, _)) => Some(c),
         // columns whose name starts with '_' are internal (contact history, conductance sums)
         None if id.starts_with('_') => None,
+        // a fix property/atom's values are named by its fix ID, as in LIGGGHTS
+        None if sim.world.atom_properties.contains_key(id) => None,
         None => p.find(id),
     };
     let Some(col) = col else {
+        if let Some(fix) = sim.world.atom_properties.get(id) {
+            return Err(format!(
+                "{id} is the property of fix {fix} (property/atom): outputs name it by the fix ID, f_{fix}"
+            ));
+        }
         return Err(if sim.fixes.iter().any(|f| f.header().id == id) {
             format!("fix {id} has no per-particle values")
         } else {

@@ -81,6 +81,10 @@ pub struct Particles {
     pub image: Vec<[i32; 3]>,
     /// Extra columns registered by fixes.
     pub extra: Vec<Column>,
+    /// Per-component values given to new particles, for columns whose components start
+    /// from different values (`fix property/atom ... vector 1 2 3`); other columns give
+    /// every component their `default`. Set by [`Particles::set_defaults`].
+    pub component_defaults: std::collections::HashMap<PropId, Vec<f64>>,
     /// Number of owned particles; the rest are ghosts.
     pub nlocal: usize,
     /// For each ghost (index - nlocal): the owner's index.
@@ -159,12 +163,20 @@ impl Particles {
                 col.data = vec![spec.default; n * spec.width];
             }
             col.spec = spec;
+            self.component_defaults.remove(&id);
             return id;
         }
         let n = self.len();
         let data = vec![spec.default; n * spec.width];
         self.extra.push(Column { spec, data });
         PropId(self.extra.len() - 1)
+    }
+
+    /// Give new particles `defaults` (one value per component, `width` of them) in
+    /// column `id`, instead of its spec's single `default` in every component.
+    pub fn set_defaults(&mut self, id: PropId, defaults: Vec<f64>) {
+        debug_assert_eq!(defaults.len(), self.extra[id.0].spec.width);
+        self.component_defaults.insert(id, defaults);
     }
 
     /// Find a registered column by name.
@@ -230,9 +242,13 @@ impl Particles {
         self.rmass.push(sphere_mass(p.radius, p.density));
         self.density.push(p.density);
         self.image.push([0; 3]);
-        for c in &mut self.extra {
-            c.data
-                .extend(std::iter::repeat_n(c.spec.default, c.spec.width));
+        for (k, c) in self.extra.iter_mut().enumerate() {
+            match self.component_defaults.get(&PropId(k)) {
+                Some(d) => c.data.extend_from_slice(d),
+                None => c
+                    .data
+                    .extend(std::iter::repeat_n(c.spec.default, c.spec.width)),
+            }
         }
         self.nlocal += 1;
     }
