@@ -198,37 +198,9 @@ const CASES: &[Case] = &[
     Case { script: "thermo_style custom step ⟦c_T[7]⟧\nrun 0", msg: "compute T has no global vector element 7" },
 ];
 
-/// Where the mark of `script` (after [`PRE`]) is, and the script without marks.
-fn mark(script: &str) -> (Mark, String) {
-    let full = format!("{PRE}\n{script}\n");
-    for (i, line) in full.lines().enumerate() {
-        if let Some(open) = line.find('⟦') {
-            let rest = &line[open + '⟦'.len_utf8()..];
-            let close = rest.find('⟧').expect("closing mark");
-            let mark = Mark {
-                file: "in.x".into(),
-                line: i + 1,
-                col: line[..open].chars().count() + 1,
-                word: rest[..close].to_string(),
-                text: line.replace(['⟦', '⟧'], ""),
-            };
-            return (mark, full.replace(['⟦', '⟧'], ""));
-        }
-    }
-    panic!("no mark in {script}");
-}
-
-/// What is wrong with the error of case `c`, if anything.
+/// What is wrong with the error of case `c` (after [`PRE`]), if anything.
 fn problem(c: &Case) -> Option<String> {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("data.two"), DATA_TWO).unwrap();
-    let (m, text) = mark(c.script);
-    std::fs::write(dir.path().join("in.x"), text).unwrap();
-    let out = granroast(
-        dir.path(),
-        &["-in", "in.x", "-log", "none", "-screen", "none"],
-    );
-    error_problem(&out, &m, c.msg).map(|p| format!("{}: {p}", c.script))
+    marked_error(&format!("{PRE}\n{}\n", c.script), c.msg).map(|p| format!("{}: {p}", c.script))
 }
 
 #[test]

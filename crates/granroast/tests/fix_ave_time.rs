@@ -191,32 +191,10 @@ const CASES: &[Case] = &[
 
 /// Check one case: None when granroast stops with the message at the marked word.
 fn check(c: &Case) -> Option<String> {
-    let dir = tempfile::tempdir().expect("temp dir");
-    std::fs::write(dir.path().join("data.two"), DATA_TWO).expect("write data");
     let head = format!("{PRE}{MATERIALS_TWO}\ncompute K all ke\nvariable s equal step\n");
-    let lines_before = head.lines().count();
     let script = format!("{head}{}\n", c.script);
-    let (at, text) = script
-        .lines()
-        .enumerate()
-        .find(|(_, l)| l.contains('⟦'))
-        .expect("a marked word");
-    let open = text.find('⟦').unwrap();
-    let close = text.find('⟧').unwrap();
-    let mark = Mark {
-        file: "in.x".into(),
-        line: at + 1,
-        col: text[..open].chars().count() + 1,
-        word: text[open + '⟦'.len_utf8()..close].to_string(),
-        text: text.replace(['⟦', '⟧'], ""),
-    };
-    assert!(at >= lines_before);
-    std::fs::write(dir.path().join("in.x"), script.replace(['⟦', '⟧'], "")).unwrap();
-    let out = granroast(
-        dir.path(),
-        &["-in", "in.x", "-log", "none", "-screen", "none"],
-    );
-    error_problem(&out, &mark, c.msg).map(|what| format!("{}: {what}", c.script))
+    assert!(marked("in.x", &script).0.line > head.lines().count());
+    marked_error(&script, c.msg).map(|what| format!("{}: {what}", c.script))
 }
 
 #[test]

@@ -6,23 +6,6 @@
 mod common;
 use common::*;
 
-/// Whether two lines are the same: the same words, numbers within 1e-12 relative
-/// (positions and energies differ from LIGGGHTS in the last bits).
-fn same_line(a: &str, b: &str) -> bool {
-    let (wa, wb): (Vec<&str>, Vec<&str>) = (
-        a.split_whitespace().collect(),
-        b.split_whitespace().collect(),
-    );
-    wa.len() == wb.len()
-        && wa
-            .iter()
-            .zip(&wb)
-            .all(|(x, y)| match (x.parse::<f64>(), y.parse::<f64>()) {
-                (Ok(u), Ok(v)) => (u - v).abs() <= 1e-12 * u.abs().max(v.abs()),
-                _ => x == y,
-            })
-}
-
 /// The lines of `got` must be those of `want`, in order.
 fn assert_same_lines(what: &str, want: &[&str], got: &[&str]) {
     assert_eq!(
@@ -31,7 +14,10 @@ fn assert_same_lines(what: &str, want: &[&str], got: &[&str]) {
         "{what}: LIGGGHTS {want:#?}\ngranroast {got:#?}"
     );
     for (a, b) in want.iter().zip(got) {
-        assert!(same_line(a, b), "{what}: LIGGGHTS '{a}', granroast '{b}'");
+        assert!(
+            same_line(a, b, 1e-12),
+            "{what}: LIGGGHTS '{a}', granroast '{b}'"
+        );
     }
 }
 

@@ -172,42 +172,16 @@ const CASES: &[Case] = &[
     Case { script: "fix ht all heat/gran initial_temperature 500\nfix hs all property/atom ⟦heatSource⟧ scalar yes no no 3", msg: "already defined by the heat fix ht" },
 ];
 
-/// Where the mark of `script` is, and the whole script without marks.
-fn mark(script: &str) -> (Mark, String) {
-    let heat = if script.contains("heat/gran") && !script.contains("thermalCapacity") {
+/// What is wrong with the error of case `c`, if anything: its script after the settings,
+/// the materials and (for a heat fix without its own) the heat materials.
+fn problem(c: &Case) -> Option<String> {
+    let heat = if c.script.contains("heat/gran") && !c.script.contains("thermalCapacity") {
         HEAT
     } else {
         ""
     };
-    let full = format!("{PRE}{MATERIALS_TWO}\n{heat}{script}\n");
-    for (i, line) in full.lines().enumerate() {
-        if let Some(open) = line.find('⟦') {
-            let rest = &line[open + '⟦'.len_utf8()..];
-            let close = rest.find('⟧').expect("closing mark");
-            let mark = Mark {
-                file: "in.x".into(),
-                line: i + 1,
-                col: line[..open].chars().count() + 1,
-                word: rest[..close].to_string(),
-                text: line.replace(['⟦', '⟧'], ""),
-            };
-            return (mark, full.replace(['⟦', '⟧'], ""));
-        }
-    }
-    panic!("no mark in {script}");
-}
-
-/// What is wrong with the error of case `c`, if anything.
-fn problem(c: &Case) -> Option<String> {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("data.two"), DATA_TWO).unwrap();
-    let (m, text) = mark(c.script);
-    std::fs::write(dir.path().join("in.x"), text).unwrap();
-    let out = granroast(
-        dir.path(),
-        &["-in", "in.x", "-log", "none", "-screen", "none"],
-    );
-    error_problem(&out, &m, c.msg).map(|p| format!("{}: {p}", c.script))
+    let full = format!("{PRE}{MATERIALS_TWO}\n{heat}{}\n", c.script);
+    marked_error(&full, c.msg).map(|p| format!("{}: {p}", c.script))
 }
 
 #[test]

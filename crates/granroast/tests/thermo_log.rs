@@ -5,23 +5,6 @@
 mod common;
 use common::*;
 
-/// Whether two lines are the same: the same words, numbers within 1e-12 relative (the
-/// kinetic energy is summed in another order than LIGGGHTS', so its last digit may differ).
-fn same_line(a: &str, b: &str) -> bool {
-    let (wa, wb): (Vec<&str>, Vec<&str>) = (
-        a.split_whitespace().collect(),
-        b.split_whitespace().collect(),
-    );
-    wa.len() == wb.len()
-        && wa
-            .iter()
-            .zip(&wb)
-            .all(|(x, y)| match (x.parse::<f64>(), y.parse::<f64>()) {
-                (Ok(u), Ok(v)) => (u - v).abs() <= 1e-12 * u.abs().max(v.abs()),
-                _ => x == y,
-            })
-}
-
 #[test]
 fn the_files_hold_what_liggghts_writes() {
     let dir = copy_case("liggghts/thermo_log");
@@ -37,7 +20,10 @@ fn the_files_hold_what_liggghts_writes() {
         let (a, b): (Vec<&str>, Vec<&str>) = (want.lines().collect(), got.lines().collect());
         assert_eq!(a.len(), b.len(), "{f}: LIGGGHTS\n{want}\ngranroast\n{got}");
         for (x, y) in a.iter().zip(&b) {
-            assert!(same_line(x, y), "{f}: LIGGGHTS '{x}', granroast '{y}'");
+            assert!(
+                same_line(x, y, 1e-12),
+                "{f}: LIGGGHTS '{x}', granroast '{y}'"
+            );
         }
     }
     // the headers follow thermo_style, the widths thermo_modify; c.txt was emptied again

@@ -162,7 +162,7 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         sim.log.warn(&text);
     }
     // substitute variables in the text (quotes kept literally)
-    let text = substitute_text(sim, w)?;
+    let text = sim.substitute_text(w)?;
     if screen {
         sim.log.line(&text);
     } else {
@@ -182,85 +182,6 @@ pub fn print(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             .map_err(|e| InputError::at(fw.span.clone(), format!("cannot write {f}: {e}")))?;
     }
     Ok(())
-}
-
-/// Substitute `$x`, `${name}`, `$(expr)` in free text (for `print`); errors
-/// point at the reference inside the word.
-fn substitute_text(sim: &Simulation, w: &Word) -> Result<String> {
-    let chars: Vec<char> = w.text.chars().collect();
-    let mut out = String::new();
-    let mut i = 0;
-    while i < chars.len() {
-        if chars[i] != '$' {
-            out.push(chars[i]);
-            i += 1;
-            continue;
-        }
-        match chars.get(i + 1) {
-            Some('{') => {
-                let Some(close) = chars[i + 2..].iter().position(|&c| c == '}') else {
-                    return Err(InputError::at(
-                        w.span_of(i, 2),
-                        "'${' without a closing '}'",
-                    ));
-                };
-                let name: String = chars[i + 2..i + 2 + close].iter().collect();
-                let at = w.span_of(i, close + 3);
-                if name.is_empty() {
-                    return Err(InputError::at(at, "empty variable name in '${}'"));
-                }
-                out.push_str(&sim.variable_text(&name).map_err(|e| e.or_at(&at))?);
-                i += 3 + close;
-            }
-            Some('(') => {
-                let mut depth = 0;
-                let mut end = None;
-                for (k, &c) in chars.iter().enumerate().skip(i + 1) {
-                    if c == '(' {
-                        depth += 1;
-                    } else if c == ')' {
-                        depth -= 1;
-                        if depth == 0 {
-                            end = Some(k);
-                            break;
-                        }
-                    }
-                }
-                let Some(end) = end else {
-                    return Err(InputError::at(
-                        w.span_of(i, 2),
-                        "'$(' without a matching ')'",
-                    ));
-                };
-                let expr: String = chars[i + 2..end].iter().collect();
-                let v = match lexer::inner_span(&w.span, &w.text, i + 2, end - i - 2) {
-                    Some(inner) => sim.evaluate(&expr, Some(&inner))?,
-                    None => sim.evaluate(&expr, None).map_err(|e| e.or_at(&w.span))?,
-                };
-                out.push_str(
-                    &crate::output::cformat::format_one(
-                        "%.20g",
-                        crate::output::cformat::Arg::Float(v),
-                    )
-                    .unwrap_or_default(),
-                );
-                i = end + 1;
-            }
-            Some(c) if !c.is_whitespace() => {
-                let at = w.span_of(i, 2);
-                out.push_str(
-                    &sim.variable_text(&c.to_string())
-                        .map_err(|e| e.or_at(&at))?,
-                );
-                i += 2;
-            }
-            _ => {
-                out.push('$');
-                i += 1;
-            }
-        }
-    }
-    Ok(out)
 }
 
 /// Most files open at once through `include`.

@@ -302,3 +302,57 @@ pub fn error_problem(out: &Output, mark: &Mark, msg: &str) -> Option<String> {
     }
     None
 }
+
+/// Whether two output lines say the same: the same words, and where both are numbers,
+/// within `rel` of each other relative to the larger (sums over particles are added in
+/// another order than LIGGGHTS adds them, so their last digits may differ).
+pub fn same_line(a: &str, b: &str, rel: f64) -> bool {
+    let (wa, wb): (Vec<&str>, Vec<&str>) = (
+        a.split_whitespace().collect(),
+        b.split_whitespace().collect(),
+    );
+    wa.len() == wb.len()
+        && wa
+            .iter()
+            .zip(&wb)
+            .all(|(x, y)| match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(u), Ok(v)) => (u - v).abs() <= rel * u.abs().max(v.abs()),
+                _ => x == y,
+            })
+}
+
+/// The word marked `⟦word⟧` in `text` (a script named `file`; `⟦⟧` marks the place just
+/// past the end of a line) as a [`Mark`], and the text without the marks. Panics when
+/// nothing is marked.
+pub fn marked(file: &str, text: &str) -> (Mark, String) {
+    for (i, line) in text.lines().enumerate() {
+        if let Some(open) = line.find('⟦') {
+            let rest = &line[open + '⟦'.len_utf8()..];
+            let close = rest.find('⟧').expect("closing mark");
+            let mark = Mark {
+                file: file.into(),
+                line: i + 1,
+                col: line[..open].chars().count() + 1,
+                word: rest[..close].to_string(),
+                text: line.replace(['⟦', '⟧'], ""),
+            };
+            return (mark, text.replace(['⟦', '⟧'], ""));
+        }
+    }
+    panic!("no marked word in {text}");
+}
+
+/// Run `script` (one word marked, see [`marked`]) as `in.x` in a new folder that holds
+/// `data.two` ([`DATA_TWO`]); what is wrong with the error it stops with (see
+/// [`error_problem`]: the place, the carets, `msg` in the message), if anything.
+pub fn marked_error(script: &str, msg: &str) -> Option<String> {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("data.two"), DATA_TWO).expect("write data");
+    let (mark, text) = marked("in.x", script);
+    std::fs::write(dir.path().join("in.x"), text).expect("write script");
+    let out = granroast(
+        dir.path(),
+        &["-in", "in.x", "-log", "none", "-screen", "none"],
+    );
+    error_problem(&out, &mark, msg)
+}
