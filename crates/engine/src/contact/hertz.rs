@@ -78,7 +78,7 @@ pub(crate) fn normal(opt: &Options, p: &PairCoeffs, k: &Kinematics) -> NormalOut
 #[cfg(test)]
 mod tests {
     use super::super::material::tests::reference_props;
-    use super::super::{parse_model as model, MaterialTable, PairContact, WallContact};
+    use super::super::{parse_model as model, MaterialTable, PairContact};
 
     /// The first contact step of the two_spheres reference case, in which
     /// the two spheres overlap by 1e-6.
@@ -146,18 +146,7 @@ mod tests {
     fn wall_uses_particle_radius_and_mass() {
         let m = model("model hertz");
         let t = MaterialTable::build(&m, &reference_props(), 2).unwrap();
-        let w = WallContact {
-            delta: [0.0, 0.0, 0.004_999],
-            overlap: 0.005 - 0.004_999,
-            radius: 0.005,
-            mass: 1e-3,
-            v: [0.0, 0.0, -1.0],
-            typei: 0,
-            wall_type: 1,
-            dt: 1e-6,
-            update_history: true,
-            ..Default::default()
-        };
+        let w = super::super::fixtures::on_floor(0.004_999, 1e-3, -1.0);
         let f = m.wall(&t, &w, &mut []);
         let p = t.get(0, 1);
         let dn = f.delta_n;

@@ -73,27 +73,10 @@ pub(crate) fn normal(opt: &Options, p: &PairCoeffs, char_vel: f64, k: &Kinematic
 #[cfg(test)]
 mod tests {
     use super::super::material::tests::{props, reference_props};
-    use super::super::{parse_model, MaterialTable, PairContact};
+    use super::super::{parse_model, MaterialTable};
     use crate::properties::GlobalValue;
 
-    fn contact() -> PairContact {
-        let d = [-0.008_99, 0.0, 0.0];
-        PairContact {
-            delta: d,
-            rsq: d[0] * d[0],
-            radi: 0.005,
-            radj: 0.004,
-            massi: 1.3e-3,
-            massj: 2.1e-3,
-            vi: [1.0, 0.0, 0.0],
-            vj: [-0.5, 0.0, 0.0],
-            typei: 0,
-            typej: 1,
-            dt: 1e-6,
-            update_history: true,
-            ..Default::default()
-        }
-    }
+    use super::super::fixtures::head_on as contact;
 
     #[test]
     fn stiffness_from_characteristic_velocity() {

@@ -24,6 +24,9 @@
 //! |---|---|
 //! | hertz | youngsModulus, poissonsRatio, coefficientRestitution |
 //! | hooke | youngsModulus, poissonsRatio, characteristicVelocity, coefficientRestitution (or, with `viscous on`, FluidViscosity, CriticalStokes, MaximumRestitution) |
+//! | hooke/hysteresis | those of hooke, and coefficientMaxElasticStiffness, coefficientAdhesionStiffness, coefficientPlasticityDepth |
+//! | hertz/stiffness | kn, kt, gamman, gammat |
+//! | hooke/stiffness | kn, kt, gamman, gammat (with `absolute_damping on`: gamman_abs, gammat_abs instead of gamman, gammat) |
 //! | tangential history / no_history | coefficientFriction |
 //! | rolling_friction cdt / epsd2 | coefficientRollingFriction |
 //! | cohesion sjkr | cohesionEnergyDensity |
@@ -68,6 +71,20 @@ pub struct PairCoeffs {
     pub rolling_friction: f64,
     /// Cohesion energy density (sjkr).
     pub cohesion_energy: f64,
+    /// `kn` (hertz/stiffness, hooke/stiffness).
+    pub kn: f64,
+    /// `kt` (hertz/stiffness, hooke/stiffness).
+    pub kt: f64,
+    /// `gamman`, or `gamman_abs` with `absolute_damping on` (hertz/stiffness, hooke/stiffness).
+    pub gamman: f64,
+    /// `gammat`, or `gammat_abs` with `absolute_damping on` (hertz/stiffness, hooke/stiffness).
+    pub gammat: f64,
+    /// coefficientMaxElasticStiffness: the largest unloading stiffness over `k_n` (hooke/hysteresis).
+    pub k2_max_ratio: f64,
+    /// coefficientAdhesionStiffness: the adhesion stiffness over `k_n` (hooke/hysteresis).
+    pub kc_ratio: f64,
+    /// coefficientPlasticityDepth (hooke/hysteresis).
+    pub plasticity_depth: f64,
 }
 
 /// Coefficients for every type pair, row-major `ntypes x ntypes`.
@@ -141,6 +158,73 @@ impl Reader<'_> {
     }
 }
 
+/// The elastic constants and the restitution-based damping of hertz, hooke and
+/// hooke/hysteresis.
+fn read_elastic(rd: &Reader<'_>, model: &ContactModel, pairs: &mut [PairCoeffs]) -> Result<()> {
+    let n = rd.ntypes;
+    let y = rd.per_type("youngsModulus", "> 0", |x| x > 0.0)?;
+    let nu = rd.per_type("poissonsRatio", "in (-1, 0.5]", |x| x > -1.0 && x <= 0.5)?;
+    for i in 0..n {
+        for j in 0..n {
+            let p = &mut pairs[i * n + j];
+            let (yi, yj, vi, vj) = (y[i], y[j], nu[i], nu[j]);
+            p.y_eff = 1. / ((1. - vi * vi) / yi + (1. - vj * vj) / yj);
+            p.g_eff = 1. / (2. * (2. - vi) * (1. + vi) / yi + 2. * (2. - vj) * (1. + vj) / yj);
+            p.two_y = 2. * p.y_eff;
+            p.eight_g = 8. * p.g_eff;
+            p.four_thirds_y = 4. / 3. * p.y_eff;
+        }
+    }
+
+    // damping
+    let viscous = model.normal != NormalKind::Hertz && model.options.viscous;
+    if viscous {
+        let mu = rd.per_pair("FluidViscosity", "> 0", |x| x > 0.0)?;
+        let stc = rd.per_pair("CriticalStokes", "> 0", |x| x > 0.0)?;
+        let emax = rd.per_pair("MaximumRestitution", "in (0, 1]", |x| x > 0.0 && x <= 1.0)?;
+        for (k, p) in pairs.iter_mut().enumerate() {
+            p.fluid_mu = mu[k];
+            p.stokes_crit = stc[k];
+            p.ln_e_max = emax[k].ln();
+        }
+    } else {
+        let e = rd.per_pair("coefficientRestitution", "in (0, 1]", |x| {
+            x > 0.0 && x <= 1.0
+        })?;
+        for (k, p) in pairs.iter_mut().enumerate() {
+            let ln = e[k].ln();
+            p.ln_e = ln;
+            p.ln_e_sq = ln * ln;
+            p.hooke_damp_den = ln * ln + std::f64::consts::PI * std::f64::consts::PI;
+            let beta = ln / (ln * ln + std::f64::consts::PI * std::f64::consts::PI).sqrt();
+            p.hertz_damp = -2. * SQRT_FIVE_OVER_SIX * beta;
+        }
+    }
+    Ok(())
+}
+
+/// The stiffness and damping tables of hertz/stiffness and hooke/stiffness, in the order
+/// LIGGGHTS 3.8.0 asks for them (kn, kt, gamman, gammat: its first missing one is named).
+fn read_stiffness(rd: &Reader<'_>, model: &ContactModel, pairs: &mut [PairCoeffs]) -> Result<()> {
+    let absolute = model.options.absolute_damping;
+    let (gn, gt) = if absolute {
+        ("gamman_abs", "gammat_abs")
+    } else {
+        ("gamman", "gammat")
+    };
+    let kn = rd.per_pair("kn", ">= 0", |x| x >= 0.0)?;
+    let kt = rd.per_pair("kt", ">= 0", |x| x >= 0.0)?;
+    let gamman = rd.per_pair(gn, ">= 0", |x| x >= 0.0)?;
+    let gammat = rd.per_pair(gt, ">= 0", |x| x >= 0.0)?;
+    for (k, p) in pairs.iter_mut().enumerate() {
+        p.kn = kn[k];
+        p.kt = kt[k];
+        p.gamman = gamman[k];
+        p.gammat = gammat[k];
+    }
+    Ok(())
+}
+
 impl MaterialTable {
     /// Read and check the properties `model` needs and precompute the
     /// coefficients of every type pair (`ntypes` atom types; wall types are
@@ -150,7 +234,10 @@ impl MaterialTable {
     /// coefficientRestitution and MaximumRestitution in (0, 1],
     /// coefficientFriction, coefficientRollingFriction and
     /// cohesionEnergyDensity >= 0, characteristicVelocity, FluidViscosity and
-    /// CriticalStokes > 0. A violation points at the offending value.
+    /// CriticalStokes > 0; kn, kt, gamman, gammat (and the `_abs` ones) >= 0,
+    /// coefficientMaxElasticStiffness > 1, coefficientAdhesionStiffness and
+    /// coefficientPlasticityDepth >= 0 (LIGGGHTS 3.8.0 checks none of these seven). A
+    /// violation points at the offending value.
     pub fn build(
         model: &ContactModel,
         props: &GlobalProperties,
@@ -161,53 +248,36 @@ impl MaterialTable {
             who: model.describe(),
             ntypes,
         };
-        let n = ntypes;
-        let mut pairs = vec![PairCoeffs::default(); n * n];
+        let mut pairs = vec![PairCoeffs::default(); ntypes * ntypes];
 
-        // elastic constants (both normal models)
-        let y = rd.per_type("youngsModulus", "> 0", |x| x > 0.0)?;
-        let nu = rd.per_type("poissonsRatio", "in (-1, 0.5]", |x| x > -1.0 && x <= 0.5)?;
-        for i in 0..n {
-            for j in 0..n {
-                let p = &mut pairs[i * n + j];
-                let (yi, yj, vi, vj) = (y[i], y[j], nu[i], nu[j]);
-                p.y_eff = 1. / ((1. - vi * vi) / yi + (1. - vj * vj) / yj);
-                p.g_eff = 1. / (2. * (2. - vi) * (1. + vi) / yi + 2. * (2. - vj) * (1. + vj) / yj);
-                p.two_y = 2. * p.y_eff;
-                p.eight_g = 8. * p.g_eff;
-                p.four_thirds_y = 4. / 3. * p.y_eff;
-            }
-        }
-
-        // damping
-        let hooke_viscous = model.normal == NormalKind::Hooke && model.options.viscous;
-        if hooke_viscous {
-            let mu = rd.per_pair("FluidViscosity", "> 0", |x| x > 0.0)?;
-            let stc = rd.per_pair("CriticalStokes", "> 0", |x| x > 0.0)?;
-            let emax = rd.per_pair("MaximumRestitution", "in (0, 1]", |x| x > 0.0 && x <= 1.0)?;
-            for (k, p) in pairs.iter_mut().enumerate() {
-                p.fluid_mu = mu[k];
-                p.stokes_crit = stc[k];
-                p.ln_e_max = emax[k].ln();
-            }
+        let stiffness = matches!(
+            model.normal,
+            NormalKind::HertzStiffness | NormalKind::HookeStiffness
+        );
+        if stiffness {
+            read_stiffness(&rd, model, &mut pairs)?;
         } else {
-            let e = rd.per_pair("coefficientRestitution", "in (0, 1]", |x| {
-                x > 0.0 && x <= 1.0
-            })?;
-            for (k, p) in pairs.iter_mut().enumerate() {
-                let ln = e[k].ln();
-                p.ln_e = ln;
-                p.ln_e_sq = ln * ln;
-                p.hooke_damp_den = ln * ln + std::f64::consts::PI * std::f64::consts::PI;
-                let beta = ln / (ln * ln + std::f64::consts::PI * std::f64::consts::PI).sqrt();
-                p.hertz_damp = -2. * SQRT_FIVE_OVER_SIX * beta;
-            }
+            read_elastic(&rd, model, &mut pairs)?;
         }
-        let char_vel = if model.normal == NormalKind::Hooke {
+        let hooke_like = matches!(
+            model.normal,
+            NormalKind::Hooke | NormalKind::HookeHysteresis
+        );
+        let char_vel = if hooke_like {
             rd.scalar("characteristicVelocity", "> 0", |x| x > 0.0)?
         } else {
             0.0
         };
+        if model.normal == NormalKind::HookeHysteresis {
+            let k2 = rd.per_pair("coefficientMaxElasticStiffness", "> 1", |x| x > 1.0)?;
+            let kc = rd.per_pair("coefficientAdhesionStiffness", ">= 0", |x| x >= 0.0)?;
+            let phi = rd.per_pair("coefficientPlasticityDepth", ">= 0", |x| x >= 0.0)?;
+            for (k, p) in pairs.iter_mut().enumerate() {
+                p.k2_max_ratio = k2[k];
+                p.kc_ratio = kc[k];
+                p.plasticity_depth = phi[k];
+            }
+        }
 
         if model.tangential != TangentialKind::Off {
             let mu = rd.per_pair("coefficientFriction", ">= 0", |x| x >= 0.0)?;

@@ -6,7 +6,8 @@
 //! combinations
 //!
 //! ```text
-//! model hertz|hooke [tangential off|no_history|history] [cohesion off|sjkr]
+//! model hertz|hooke|hertz/stiffness|hooke/stiffness|hooke/hysteresis
+//!     [tangential off|no_history|history] [cohesion off|sjkr]
 //!     [rolling_friction off|cdt|epsd2] [surface default] [option on|off ...]
 //! ```
 //!
@@ -26,8 +27,9 @@
 //!    `v_tr = v_t - delta x w_r` with `w_r = (c_i w_i + c_j w_j) / r`
 //!    (LIGGGHTS manual, `gran_surface_sphere`; the torque arm `c` follows
 //!    the pair_gran manual: "contactradius = particle radius - 0.5 delta_n").
-//! 2. **normal** ([`hertz`], [`hooke`]): spring-dashpot normal force `F_n`,
-//!    and the stiffness `k_t` and damping `gamma_t` the tangential model uses.
+//! 2. **normal** ([`hertz`], [`hooke`], [`stiffness`], [`hysteresis`]):
+//!    spring-dashpot normal force `F_n`, and the stiffness `k_t` and damping
+//!    `gamma_t` the tangential model uses.
 //! 3. **cohesion** ([`cohesion`]): an extra normal force.
 //! 4. **tangential** ([`tangential`]): Coulomb-limited friction force and its
 //!    torque `-c (en x F_t)`.
@@ -66,12 +68,16 @@
 //!   `fix wall/gran` defined after it).
 
 pub mod cohesion;
+#[cfg(test)]
+mod fixtures;
 pub mod hertz;
 pub mod hooke;
+pub mod hysteresis;
 pub mod material;
 pub mod model;
 pub mod primitive;
 pub mod rolling;
+pub mod stiffness;
 mod surface;
 pub mod tangential;
 
@@ -220,6 +226,12 @@ impl ContactModel {
         let mut n = match self.normal {
             NormalKind::Hertz => hertz::normal(&self.options, p, k),
             NormalKind::Hooke => hooke::normal(&self.options, p, mat.characteristic_velocity(), k),
+            NormalKind::HertzStiffness => stiffness::hertz(&self.options, p, k),
+            NormalKind::HookeStiffness => stiffness::hooke(&self.options, p, k),
+            NormalKind::HookeHysteresis => {
+                let deltamax = &mut history[self.hysteresis_offset()];
+                hysteresis::normal(&self.options, p, mat.characteristic_velocity(), k, deltamax)
+            }
         };
         add3(&mut out.force_i, scale(k.en, n.fn_));
 

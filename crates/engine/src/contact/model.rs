@@ -5,7 +5,7 @@
 //! except that at least the normal model must be given here):
 //!
 //! ```text
-//! model hertz|hooke
+//! model hertz|hooke|hertz/stiffness|hooke/stiffness|hooke/hysteresis
 //! tangential off|no_history|history       (default off)
 //! cohesion off|sjkr                        (default off)
 //! rolling_friction off|cdt|epsd2           (default off)
@@ -18,10 +18,11 @@
 //!
 //! | option | models | default | effect |
 //! |---|---|---|---|
-//! | `tangential_damping` | hertz, hooke | on | tangential dashpot `gamma_t` |
-//! | `limitForce` | hertz, hooke | off | clamp a negative (attractive) `F_n` to 0 |
+//! | `tangential_damping` | every normal model | on | tangential dashpot `gamma_t` |
+//! | `limitForce` | hertz, hooke, hertz/stiffness, hooke/stiffness | off | clamp a negative (attractive) `F_n` to 0 |
 //! | `ktToKnUser` | hooke | off | `k_t = 2/7 k_n` instead of `k_t = k_n` |
-//! | `viscous` | hooke | off | restitution from the local Stokes number |
+//! | `viscous` | hooke, hooke/hysteresis | off | restitution from the local Stokes number |
+//! | `absolute_damping` | hooke/stiffness | off | `gamman_abs`, `gammat_abs` are the dashpots themselves, not per unit of `m*` |
 //! | `tangential_reduce` | sjkr | off | cohesion enters the Coulomb limit |
 //! | `torsionTorque` | cdt, epsd2 | off | keep the torsional part of the rolling torque |
 //!
@@ -30,6 +31,10 @@
 //! (`primitive ...`, `shear ...`), so a wall calls [`ContactModel::parse_with`]
 //! for the names, reads its own keywords, then [`ContactModel::parse_options`],
 //! all with one [`Seen`], so that an option given twice anywhere on the line warns.
+//!
+//! LIGGGHTS 3.8.0 accepts `limitForce` and `ktToKnUser` after `model hooke/hysteresis`
+//! (that model inherits hooke's option list) but its force ignores both (measured: no
+//! clamp, `k_t = k_n`); granroast refuses them there rather than accept and ignore them.
 
 use crate::error::Result;
 use crate::script::cursor::Seen;
@@ -42,6 +47,37 @@ pub enum NormalKind {
     Hertz,
     /// Linear spring with stiffness from the characteristic velocity.
     Hooke,
+    /// Hertz with user-given stiffness and damping per type pair (`kn`, `kt`, `gamman`,
+    /// `gammat`), scaled by `sqrt(R* delta_n)`.
+    HertzStiffness,
+    /// Linear spring-dashpot with user-given `kn`, `kt`, `gamman`, `gammat` per type pair.
+    HookeStiffness,
+    /// Hooke loading with a stiffer unloading branch and adhesion (maximum overlap kept
+    /// as contact history).
+    HookeHysteresis,
+}
+
+impl NormalKind {
+    /// The model's name after `model`, as in a script.
+    pub fn name(self) -> &'static str {
+        match self {
+            NormalKind::Hertz => "hertz",
+            NormalKind::Hooke => "hooke",
+            NormalKind::HertzStiffness => "hertz/stiffness",
+            NormalKind::HookeStiffness => "hooke/stiffness",
+            NormalKind::HookeHysteresis => "hooke/hysteresis",
+        }
+    }
+
+    /// Whether the normal force grows linearly with the overlap (LIGGGHTS'
+    /// `stressStrainExponent` 1: hooke, hooke/stiffness, hooke/hysteresis; hertz and
+    /// hertz/stiffness have 1.5). The heat fix's `area_correction` depends on it.
+    pub fn is_linear(self) -> bool {
+        matches!(
+            self,
+            NormalKind::Hooke | NormalKind::HookeStiffness | NormalKind::HookeHysteresis
+        )
+    }
 }
 
 /// The tangential (friction) model.
@@ -90,6 +126,8 @@ pub struct Options {
     pub tangential_reduce: bool,
     /// `torsionTorque` (cdt, epsd2, default off).
     pub torsion_torque: bool,
+    /// `absolute_damping` (hooke/stiffness, default off).
+    pub absolute_damping: bool,
 }
 
 impl Default for Options {
@@ -101,6 +139,7 @@ impl Default for Options {
             viscous: false,
             tangential_reduce: false,
             torsion_torque: false,
+            absolute_damping: false,
         }
     }
 }
@@ -120,11 +159,14 @@ pub struct ContactModel {
     pub options: Options,
 }
 
-const NORMAL_OK: &[&str] = &["hertz", "hooke"];
-const NORMAL_LIGGGHTS: &[&str] = &[
+const NORMAL_OK: &[&str] = &[
+    "hertz",
+    "hooke",
     "hertz/stiffness",
     "hooke/stiffness",
     "hooke/hysteresis",
+];
+const NORMAL_LIGGGHTS: &[&str] = &[
     "edinburgh",
     "edinburgh/stiffness",
     "luding",
@@ -249,7 +291,7 @@ impl ContactModel {
         };
         if args.peek_str() != Some("model") {
             return Err(args.error_next(
-                "expected 'model hertz' or 'model hooke' to select the granular contact model",
+                "expected 'model hertz' (or hooke, hertz/stiffness, hooke/stiffness, hooke/hysteresis) to select the granular contact model",
             ));
         }
         let mut next_slot = 0;
@@ -274,7 +316,10 @@ impl ContactModel {
                 0 => {
                     m.normal = match name {
                         "hertz" => NormalKind::Hertz,
-                        _ => NormalKind::Hooke,
+                        "hooke" => NormalKind::Hooke,
+                        "hertz/stiffness" => NormalKind::HertzStiffness,
+                        "hooke/stiffness" => NormalKind::HookeStiffness,
+                        _ => NormalKind::HookeHysteresis,
                     }
                 }
                 1 => {
@@ -315,17 +360,32 @@ impl ContactModel {
                     "model option '{word}' is not supported yet by granroast"
                 )));
             }
-            let hertz_or_hooke = true;
-            let hooke = self.normal == NormalKind::Hooke;
+            let normal = self.normal;
+            let hysteresis = normal == NormalKind::HookeHysteresis;
+            let hooke = normal == NormalKind::Hooke;
             let sjkr = self.cohesion == CohesionKind::Sjkr;
             let rolling = self.rolling != RollingKind::Off;
             let (applies, needs) = match word {
-                "tangential_damping" | "limitForce" => (hertz_or_hooke, "model hertz or hooke"),
-                "ktToKnUser" | "viscous" => (hooke, "model hooke"),
+                "tangential_damping" => (true, "every normal model"),
+                "limitForce" => (
+                    !hysteresis,
+                    "model hertz, hooke, hertz/stiffness or hooke/stiffness",
+                ),
+                "ktToKnUser" => (hooke, "model hooke"),
+                "viscous" => (hooke || hysteresis, "model hooke or hooke/hysteresis"),
+                "absolute_damping" => (
+                    normal == NormalKind::HookeStiffness,
+                    "model hooke/stiffness",
+                ),
                 "tangential_reduce" => (sjkr, "cohesion sjkr"),
                 "torsionTorque" => (rolling, "rolling_friction cdt or epsd2"),
                 _ => return Ok(()),
             };
+            if hysteresis && matches!(word, "limitForce" | "ktToKnUser") {
+                return Err(args.error_next(format!(
+                    "option '{word}' has no effect with model hooke/hysteresis: LIGGGHTS 3.8.0 accepts it there but its force ignores it; remove it"
+                )));
+            }
             if !applies {
                 return Err(args.error_next(format!(
                     "option '{word}' belongs to {needs}, which is not selected"
@@ -341,6 +401,7 @@ impl ContactModel {
                 "limitForce" => o.limit_force = value,
                 "ktToKnUser" => o.kt_to_kn = value,
                 "viscous" => o.viscous = value,
+                "absolute_damping" => o.absolute_damping = value,
                 "tangential_reduce" => o.tangential_reduce = value,
                 _ => o.torsion_torque = value,
             }
@@ -350,8 +411,16 @@ impl ContactModel {
 
     /// Number of f64 history values per contact: 3 for `tangential history`
     /// (the shear displacement) plus 3 for `rolling_friction epsd2` (the
-    /// rolling spring torque).
+    /// rolling spring torque) plus 1 for `model hooke/hysteresis` (the maximum
+    /// overlap), in this order.
     pub fn history_len(&self) -> usize {
+        self.hysteresis_offset() + usize::from(self.normal == NormalKind::HookeHysteresis)
+    }
+
+    /// Where the maximum overlap of `model hooke/hysteresis` is kept in the history
+    /// slice: after the shear and rolling values, so that their places do not depend on
+    /// the normal model.
+    pub(crate) fn hysteresis_offset(&self) -> usize {
         let t = if self.tangential == TangentialKind::History {
             3
         } else {
@@ -377,10 +446,7 @@ impl ContactModel {
     /// The model as it would be written in a script, e.g.
     /// `model hertz tangential history`.
     pub fn describe(&self) -> String {
-        let mut s = String::from(match self.normal {
-            NormalKind::Hertz => "model hertz",
-            NormalKind::Hooke => "model hooke",
-        });
+        let mut s = format!("model {}", self.normal.name());
         s.push_str(match self.tangential {
             TangentialKind::Off => "",
             TangentialKind::NoHistory => " tangential no_history",
@@ -445,6 +511,29 @@ mod tests {
     }
 
     #[test]
+    fn stiffness_and_hysteresis_models() {
+        let (m, _) = parse("model hooke/stiffness tangential history absolute_damping on").unwrap();
+        assert_eq!(m.normal, NormalKind::HookeStiffness);
+        assert!(m.options.absolute_damping);
+        assert_eq!(m.history_len(), 3);
+        assert_eq!(m.describe(), "model hooke/stiffness tangential history");
+        let (m, _) = parse("model hertz/stiffness limitForce on").unwrap();
+        assert_eq!(m.normal, NormalKind::HertzStiffness);
+        assert!(!m.normal.is_linear() && NormalKind::HookeStiffness.is_linear());
+        let (m, _) =
+            parse("model hooke/hysteresis tangential history rolling_friction epsd2 viscous on")
+                .unwrap();
+        assert_eq!(m.normal, NormalKind::HookeHysteresis);
+        assert_eq!((m.history_len(), m.hysteresis_offset()), (7, 6));
+        let (m, _) = parse("model hooke/hysteresis").unwrap();
+        assert_eq!((m.history_len(), m.hysteresis_offset()), (1, 0));
+        let e = parse("model hooke/hysteresis ktToKnUser on").unwrap_err();
+        assert!(e.message.contains("no effect"), "{}", e.message);
+        let e = parse("model hertz/stiffness absolute_damping on").unwrap_err();
+        assert!(e.message.contains("model hooke/stiffness"), "{}", e.message);
+    }
+
+    #[test]
     fn stops_at_foreign_word() {
         let (m, rest) = parse("model hertz tangential history primitive type 1 zplane 0").unwrap();
         assert_eq!(m.describe(), "model hertz tangential history");
@@ -473,7 +562,7 @@ mod tests {
 
     #[test]
     fn errors_name_the_problem() {
-        let e = parse("model hertz/stiffness").unwrap_err();
+        let e = parse("model edinburgh").unwrap_err();
         assert!(
             e.message.contains("not supported yet by granroast"),
             "{}",

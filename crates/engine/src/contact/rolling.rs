@@ -192,16 +192,8 @@ mod tests {
         let m = parse_model("model hertz rolling_friction cdt");
         let t = MaterialTable::build(&m, &reference_props(), 2).unwrap();
         let w = WallContact {
-            delta: [0.0, 0.0, 0.004_99],
-            overlap: 0.005 - 0.004_99,
-            radius: 0.005,
-            mass: 1e-3,
             omega: [0.0, 20.0, 0.0],
-            typei: 0,
-            wall_type: 1,
-            dt: 1e-6,
-            update_history: true,
-            ..Default::default()
+            ..super::super::fixtures::on_floor(0.004_99, 1e-3, 0.0)
         };
         let f = m.wall(&t, &w, &mut []);
         assert!(f.torque_i[1] < 0.0);

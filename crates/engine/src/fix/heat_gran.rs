@@ -313,10 +313,9 @@ pub fn area_factors(w: &World, who: &str) -> Result<Vec<f64>> {
     let nu = w.props.per_type("poissonsRatio", n, who)?;
     let y0 = w.props.per_type("youngsModulusOriginal", n, who)?;
     check_positive(w, "youngsModulusOriginal", &y0)?;
-    let hooke = matches!(
-        w.pair.as_ref().map(|p| p.model.normal),
-        Some(crate::contact::NormalKind::Hooke)
-    );
+    // LIGGGHTS' stress-strain exponent: 1 for the Hooke models (hooke, hooke/stiffness,
+    // hooke/hysteresis), 3/2 for the Hertz ones
+    let hooke = w.pair.as_ref().is_some_and(|p| p.model.normal.is_linear());
     let mut f = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..n {

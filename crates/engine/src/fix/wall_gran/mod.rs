@@ -188,6 +188,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                     "limitForce",
                     "ktToKnUser",
                     "viscous",
+                    "absolute_damping",
                     "tangential_reduce",
                     "torsionTorque",
                 ];
