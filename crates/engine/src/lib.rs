@@ -40,6 +40,7 @@ pub mod error;
 pub mod finite_check;
 pub mod fix;
 pub mod heat;
+pub mod mesh;
 pub mod neighbor;
 pub mod output;
 pub mod parallel;

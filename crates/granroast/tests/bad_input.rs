@@ -32,6 +32,9 @@ const MAT: &str = common::MATERIALS_TWO;
 const HEAT: &str = "fix k all property/global thermalConductivity peratomtype 10 2
 fix c all property/global thermalCapacity peratomtype 10 8";
 
+/// A unit cube of 12 triangles (ASCII STL), for the mesh cases.
+const BOX_STL: &str = include_str!("../../../tests/data/liggghts/mesh_surface/box.stl");
+
 /// One error case: a name, the script (with `{P}`, `{M}`, `{H}` for
 /// [`PRE`], [`MAT`], [`HEAT`]), extra files, and a substring of the message.
 struct Case {
@@ -89,7 +92,7 @@ const CASES: &[Case] = &[
     case("unknown command", "⟦frobnicate⟧ 1 2", "unknown command 'frobnicate'"),
     case("minimize not yet", "{P}\n⟦minimize⟧ 1e-4 1e-6 100 1000", "the LIGGGHTS command 'minimize' is not supported yet by granroast"),
     case("create_atoms not yet", "{P}\n⟦create_atoms⟧ 1 random 10 1 NULL", "the LIGGGHTS command 'create_atoms' is not supported yet"),
-    case("fix mesh/surface not yet", "{P}\nfix cad all ⟦mesh/surface⟧ file a.stl type 1", "fix style 'mesh/surface' (LIGGGHTS) is not supported yet by granroast"),
+    case_with("wall/gran mesh not yet", "{P}\n{M}\nfix cad all mesh/surface file box.stl type 1 scale 0.05 move -0.025 -0.025 -0.025\nfix w all wall/gran model hertz tangential history ⟦mesh⟧ n_meshes 1 meshes cad", &[("box.stl", BOX_STL)], "fix wall/gran mesh is not supported yet by granroast: use primitive"),
     case("fix move/mesh not yet", "{P}\nfix mv all ⟦move/mesh⟧ mesh cad rotate origin 0 0 0", "fix style 'move/mesh' (LIGGGHTS) is not supported yet"),
     case("compute not yet", "{P}\ncompute p all ⟦pair/gran/local⟧ pos", "compute style 'pair/gran/local' (LIGGGHTS) is not supported yet"),
     case("unknown fix style", "{P}\nfix i all ⟦nve/spheer⟧", "unknown fix style 'nve/spheer'"),

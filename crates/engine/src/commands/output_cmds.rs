@@ -318,8 +318,12 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let vtk = match sw.text.as_str() {
         "custom" => false,
         "custom/vtk" => true,
-        "atom/vtk" | "mesh/stl" | "mesh/vtk" | "atom" | "xyz" | "local" | "local/gran/vtk"
-        | "image" | "movie" | "cfg" | "dcd" | "xtc" | "euler/vtk" | "decomposition/vtk" => {
+        "mesh/stl" => {
+            super::require_box(sim, args, "dump")?;
+            return crate::output::dump_mesh_stl::define(sim, args, idw, group);
+        }
+        "atom/vtk" | "mesh/vtk" | "atom" | "xyz" | "local" | "local/gran/vtk" | "image"
+        | "movie" | "cfg" | "dcd" | "xtc" | "euler/vtk" | "decomposition/vtk" => {
             return Err(InputError::at(
                 sw.span.clone(),
                 format!(
@@ -331,7 +335,7 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         o => {
             return Err(InputError::at(
                 sw.span.clone(),
-                format!("unknown dump style '{o}': expected custom or custom/vtk"),
+                format!("unknown dump style '{o}': expected custom, custom/vtk or mesh/stl"),
             ))
         }
     };

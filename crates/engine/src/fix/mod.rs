@@ -46,6 +46,7 @@ pub mod heat_gran_roasting;
 pub mod insert_pack;
 pub mod insert_rate_region;
 pub mod insertion;
+pub mod mesh_surface;
 pub mod momentum;
 pub mod nve_sphere;
 pub mod particledistribution_discrete;
@@ -175,6 +176,11 @@ pub trait Fix: Send {
     fn as_gravity(&self) -> Option<&gravity::Gravity> {
         None
     }
+    /// The triangle mesh this fix holds, if it holds one (`fix mesh/surface`): walls find
+    /// their meshes by fix ID through this.
+    fn mesh(&self) -> Option<&std::sync::Arc<crate::mesh::Mesh>> {
+        None
+    }
     /// The nve/sphere integrator this fix is, if it is one (the step may put its second
     /// half kick off to the start of the next step, see `run::plan_kicks`).
     fn as_nve_sphere(&mut self) -> Option<&mut nve_sphere::NveSphere> {
@@ -288,6 +294,8 @@ pub const STYLES: &[(&str, Create)] = &[
     ("heat/gran/roasting", heat_gran_roasting::create),
     ("insert/pack", insert_pack::create),
     ("insert/rate/region", insert_rate_region::create),
+    ("mesh/surface", mesh_surface::create),
+    ("mesh/surface/planar", mesh_surface::create),
     ("momentum", momentum::create),
     ("nve/sphere", nve_sphere::create),
     (
@@ -355,8 +363,6 @@ pub const NOT_YET: &[&str] = &[
     "lineforce",
     "massflow/mesh",
     "massflow/mesh/sieve",
-    "mesh/surface",
-    "mesh/surface/planar",
     "mesh/surface/stress",
     "move",
     "move/mesh",

@@ -45,6 +45,8 @@ pub enum Style {
     Custom,
     /// `custom/vtk`: VTK files, one per snapshot.
     Vtk(dump_vtk::Vtk),
+    /// `mesh/stl`: the meshes of `fix mesh/surface` as STL, one file per snapshot.
+    MeshStl(super::dump_mesh_stl::MeshStl),
 }
 
 /// A dump.
@@ -123,7 +125,7 @@ impl Dump {
     /// `custom/vtk` dump's pieces and bounding-box files.
     pub fn files(&self) -> Vec<String> {
         match &self.style {
-            Style::Custom => vec![self.file.clone()],
+            Style::Custom | Style::MeshStl(_) => vec![self.file.clone()],
             Style::Vtk(v) => v.files(&self.file),
         }
     }
@@ -170,6 +172,11 @@ impl Dump {
                 &name,
                 &self.step_text(step),
             )?;
+            self.last_step = Some(step);
+            return Ok(());
+        }
+        if let Style::MeshStl(m) = &self.style {
+            m.write(sim, &self.file_name(step))?;
             self.last_step = Some(step);
             return Ok(());
         }

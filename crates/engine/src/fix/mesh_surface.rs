@@ -1,0 +1,392 @@
+//! `fix ID group mesh/surface file F type T [keywords]` (and `mesh/surface/planar`): a
+//! triangle mesh wall read from an STL file (see [`crate::mesh`] for how it is built and
+//! checked, as LIGGGHTS 3.8.0 does).
+//!
+//! LIGGGHTS reads the keywords in three groups, each in any order within it, and a keyword
+//! of an earlier group after a later one is an error there ("unknown keyword or wrong
+//! keyword order"): first `type`, `precision`, `heal`, `verbose` (`type` is required:
+//! "expecting keyword 'type'"), then `scale`, `move`, `rotate`, `temperature`, then
+//! `curvature`, `curvature_tolerant`. granroast keeps the groups and says which keyword
+//! must come first. `scale`, `move` and `rotate` apply in the order given and accumulate;
+//! other keywords given twice keep the last value (with a warning).
+//!
+//! The mesh is built and checked when the fix is defined (LIGGGHTS builds it when the
+//! first run sets up; its errors are the same). The fix holds the mesh for the walls
+//! ([`Fix::mesh`]); particles of the fix's group will be the ones that see it (LIGGGHTS
+//! manual). Walls of `fix wall/gran ... mesh` do not exist in granroast yet: the mesh can be
+//! written (`dump mesh/stl`) but nothing touches it.
+
+use super::{Fix, FixHeader, Hooks};
+use crate::error::{InputError, Result};
+use crate::mesh::{self, Mesh, MeshError, MeshWarning, Options, V3};
+use crate::script::cursor::Seen;
+use crate::script::{Args, Word};
+use crate::world::World;
+use std::sync::Arc;
+
+/// A mesh wall's mesh.
+pub struct MeshSurface {
+    header: FixHeader,
+    mesh: Arc<Mesh>,
+    /// `type`: the wall's material (atom type).
+    pub atom_type: usize,
+    /// `temperature`: the wall's constant temperature, if given.
+    pub temperature: Option<f64>,
+}
+
+/// Keywords of the first group.
+const PREMESH: &[&str] = &["type", "precision", "heal", "verbose"];
+/// Keywords of the second group.
+const MESH: &[&str] = &["scale", "move", "rotate", "temperature"];
+/// Keywords of the third group.
+const SURFACE: &[&str] = &["curvature", "curvature_tolerant"];
+/// LIGGGHTS keywords granroast does not have yet, with what they are for.
+const NOT_YET: &[(&str, &str)] = &[
+    ("region", "filters the triangles read"),
+    ("min_feature_length", "excludes small features"),
+    ("element_exclusion_list", "excludes listed triangles"),
+    ("mass_temperature", "is for heatable surfaces"),
+    ("extrude_planar", "extrudes a planar mesh"),
+    ("surface_vel", "is for the wall contacts (conveyor belts)"),
+    (
+        "surface_ang_vel",
+        "is for the wall contacts (rotating surfaces)",
+    ),
+];
+
+/// One transformation, in the order given.
+enum Transform {
+    Scale(f64),
+    Move(V3),
+    Rotate(V3, f64),
+}
+
+/// `fix ID group mesh/surface[/planar] file F type T ...`.
+pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let planar = header.style == "mesh/surface/planar";
+    let kw = args.word("'file' (the STL file of the mesh)")?;
+    match kw.text.as_str() {
+        "file" => {}
+        "fix" => {
+            return Err(args.error_last(
+                "fix mesh/surface fix ID (a mesh made by extrude_planar) is not supported yet by granroast: use file",
+            ))
+        }
+        o => {
+            return Err(args.error_last(format!(
+                "expected 'file' (the STL file of the mesh), found '{o}'"
+            )))
+        }
+    }
+    let file = args.word("STL file name")?;
+    let mut opt = Options::default();
+    let mut atom_type: Option<usize> = None;
+    let mut temperature = None;
+    let mut transforms = Vec::new();
+    let mut seen = Seen::new();
+    let mut group = 0;
+    while let Some(k) = args.peek() {
+        let at = args.position();
+        let g = group_of(&k.text).ok_or_else(|| unknown(k))?;
+        if g < group {
+            let later = args.line().words[..at]
+                .iter()
+                .rev()
+                .find(|w| group_of(&w.text) == Some(group))
+                .map_or(String::new(), |w| w.text.clone());
+            return Err(InputError::at(
+                k.span.clone(),
+                format!(
+                    "{} must come before {later}: LIGGGHTS reads the keywords of fix mesh/surface in the order {} | {} | {} (and stops at one out of order)",
+                    k.text,
+                    PREMESH.join(" "),
+                    MESH.join(" "),
+                    SURFACE.join(" ")
+                ),
+            ));
+        }
+        if g > 0 && atom_type.is_none() {
+            return Err(InputError::at(
+                k.span.clone(),
+                format!(
+                    "expected keyword 'type' (the wall's material) before {}, as LIGGGHTS requires",
+                    k.text
+                ),
+            ));
+        }
+        group = g;
+        args.word("keyword")?;
+        let mut noted = true;
+        match k.text.as_str() {
+            "type" => {
+                let t = args.positive("wall atom type")?;
+                if t > w.domain.ntypes {
+                    return Err(args.error_last(format!(
+                        "wall atom type {t} does not exist: the box has {} atom types",
+                        w.domain.ntypes
+                    )));
+                }
+                atom_type = Some(t);
+            }
+            "precision" => {
+                opt.precision = args.f64_where("precision (length)", "positive", |v| v > 0.0)?
+            }
+            "heal" => {
+                opt.remove_duplicates =
+                    args.choice("heal", &["auto_remove_duplicates", "no"])? != "no"
+            }
+            "verbose" => opt.verbose = args.yes_no("verbose")?,
+            "scale" => {
+                let f = args.f64_where("scale factor", "non-zero", |v| v != 0.0)?;
+                transforms.push(Transform::Scale(f));
+                noted = false;
+            }
+            "move" => {
+                let d = [
+                    args.f64("move x")?,
+                    args.f64("move y")?,
+                    args.f64("move z")?,
+                ];
+                transforms.push(Transform::Move(d));
+                noted = false;
+            }
+            "rotate" => {
+                transforms.push(rotate(args)?);
+                noted = false;
+            }
+            "temperature" => temperature = Some(args.f64("wall temperature")?),
+            "curvature" => {
+                let c = args.f64_where(
+                    "curvature (degrees)",
+                    "between 0 and 60 (exclusive), as in LIGGGHTS",
+                    |v| v > 0.0 && v < 60.0,
+                )?;
+                opt.curvature_cos = (c * std::f64::consts::PI / 180.0).cos();
+            }
+            _ => opt.curvature_tolerant = args.yes_no("curvature_tolerant")?,
+        }
+        if noted {
+            seen.given(args, at);
+        }
+    }
+    if atom_type.is_none() {
+        return Err(args.error_next(
+            "missing argument: expected keyword 'type' (the wall's material), as LIGGGHTS requires",
+        ));
+    }
+    w.warnings.extend(seen.take_warnings());
+    let mesh = read_mesh(w, &header.id, file, &opt, &transforms, planar)?;
+    Ok(Box::new(MeshSurface {
+        header,
+        mesh: Arc::new(mesh),
+        atom_type: atom_type.unwrap_or(1),
+        temperature,
+    }))
+}
+
+/// The group (0, 1, 2) of a keyword; None if it is not one.
+fn group_of(k: &str) -> Option<usize> {
+    [PREMESH, MESH, SURFACE].iter().position(|g| g.contains(&k))
+}
+
+/// The error for a word that is not a keyword of the fix.
+fn unknown(k: &Word) -> InputError {
+    let msg = match NOT_YET.iter().find(|(n, _)| *n == k.text) {
+        Some((n, what)) => {
+            format!("fix mesh/surface keyword {n} ({what}) is not supported yet by granroast")
+        }
+        None => format!(
+            "unknown fix mesh/surface keyword '{}': expected one of {} {} {}",
+            k.text,
+            PREMESH.join(" "),
+            MESH.join(" "),
+            SURFACE.join(" ")
+        ),
+    };
+    InputError::at(k.span.clone(), msg)
+}
+
+/// `rotate axis ax ay az angle A`.
+fn rotate(args: &mut Args) -> Result<Transform> {
+    let w = args.word("'axis'")?;
+    if w.text != "axis" {
+        return Err(args.error_last(format!("expected 'axis' after rotate, found '{}'", w.text)));
+    }
+    let at = args.position();
+    let axis = [
+        args.f64("rotation axis x")?,
+        args.f64("rotation axis y")?,
+        args.f64("rotation axis z")?,
+    ];
+    if axis == [0.0; 3] {
+        let span = args.line().words[at].span.clone();
+        return Err(InputError::at(
+            span,
+            "the rotation axis must not be the zero vector",
+        ));
+    }
+    let w = args.word("'angle'")?;
+    if w.text != "angle" {
+        return Err(args.error_last(format!(
+            "expected 'angle' after the rotation axis, found '{}'",
+            w.text
+        )));
+    }
+    let a = args.f64("rotation angle (degrees)")?;
+    Ok(Transform::Rotate(axis, a))
+}
+
+/// Read, transform, build and check the mesh; errors at the file's word.
+fn read_mesh(
+    w: &mut World,
+    id: &str,
+    file: &Word,
+    opt: &Options,
+    transforms: &[Transform],
+    planar: bool,
+) -> Result<Mesh> {
+    let err = |m: String| InputError::at(file.span.clone(), m);
+    let bytes = std::fs::read(&file.text)
+        .map_err(|e| err(format!("cannot open mesh file {}: {e}", file.text)))?;
+    let tris = mesh::stl::parse(&file.text, &bytes).map_err(err)?;
+    let (mut m, dropped) = Mesh::from_triangles(id, &tris, opt);
+    let name = &file.text;
+    if !dropped.degenerate.is_empty() {
+        w.warnings.push(format!(
+            "fix {id} (mesh/surface): {} triangle(s) of {name} have two equal nodes (within precision {:e}) and are left out, as LIGGGHTS does silently: {}",
+            dropped.degenerate.len(),
+            opt.precision,
+            lines(name, &dropped.degenerate)
+        ));
+    }
+    if !dropped.duplicates.is_empty() {
+        let pairs: Vec<String> = dropped
+            .duplicates
+            .iter()
+            .map(|(a, b)| format!("{name}:{a} (same as line {b})"))
+            .collect();
+        w.warnings.push(format!(
+            "fix {id} (mesh/surface): heal auto_remove_duplicates left out {} duplicate triangle(s): {}",
+            pairs.len(),
+            pairs.join(", ")
+        ));
+    }
+    for t in transforms {
+        match *t {
+            Transform::Scale(f) => m.scale(f),
+            Transform::Move(d) => m.translate(d),
+            Transform::Rotate(a, deg) => m.rotate(a, deg),
+        }
+    }
+    let bounds = w.domain.bounds.as_ref().map(|b| {
+        let checked = [0, 1, 2].map(|d| {
+            w.domain.faces[d].iter().all(|f| {
+                matches!(
+                    f,
+                    crate::domain::Face::Fixed | crate::domain::Face::Periodic
+                )
+            })
+        });
+        (b.lo, b.hi, checked)
+    });
+    let warnings = m
+        .build(opt, bounds)
+        .map_err(|e| err(describe(id, name, &e)))?;
+    if planar {
+        m.check_planar().map_err(|e| err(describe(id, name, &e)))?;
+    }
+    for wn in warnings {
+        w.warnings.push(warning(id, name, opt, &wn));
+    }
+    Ok(m)
+}
+
+/// `file:line` for each line, at most 10 (then how many more).
+fn lines(name: &str, ls: &[usize]) -> String {
+    let mut s: Vec<String> = ls.iter().take(10).map(|l| format!("{name}:{l}")).collect();
+    if ls.len() > 10 {
+        s.push(format!("and {} more", ls.len() - 10));
+    }
+    s.join(", ")
+}
+
+/// The message of a mesh error.
+fn describe(id: &str, name: &str, e: &MeshError) -> String {
+    let head = format!("fix {id} (mesh/surface): mesh {name}");
+    match e {
+        MeshError::Empty => format!("{head} holds no triangles"),
+        MeshError::Duplicate(a, b) => format!(
+            "{head}: the triangles at {name}:{a} and {name}:{b} are duplicates: remove one, or give heal auto_remove_duplicates"
+        ),
+        MeshError::BelowCurvature(l) => format!(
+            "{head}: the triangle at {name}:{l} has an angle smaller than the curvature: improve the mesh, give a smaller curvature, or curvature_tolerant yes"
+        ),
+        MeshError::HardLimit(l) => format!(
+            "{head}: the triangle at {name}:{l} has an angle below LIGGGHTS's hard limit (cos > 0.9999995): fix or remove it"
+        ),
+        MeshError::TooManyNeighbours(l, n) => format!(
+            "{head}: the triangle at {name}:{l} has {n} neighbours, at most {} allowed (a corrupt mesh?)",
+            mesh::MAX_NEIGHBOURS
+        ),
+        MeshError::OutsideBox(n) => format!(
+            "{head}: {n} triangle(s) have their centre outside the box (LIGGGHTS: mesh elements have been lost / left the domain): check scale, move and rotate, or enlarge the box"
+        ),
+        MeshError::NotPlanar(a, b) => format!(
+            "{head} is not planar (mesh/surface/planar): the neighbouring triangles at {name}:{a} and {name}:{b} are not coplanar within the curvature"
+        ),
+    }
+}
+
+/// The text of a mesh warning.
+fn warning(id: &str, name: &str, opt: &Options, wn: &MeshWarning) -> String {
+    let head = format!("fix {id} (mesh/surface): mesh {name}");
+    let detail = |ls: &[usize]| {
+        if opt.verbose {
+            format!(": {}", lines(name, ls))
+        } else {
+            " (verbose yes lists them)".to_string()
+        }
+    };
+    match wn {
+        MeshWarning::Skewed(ls) => format!(
+            "{head}: {} triangle(s) have an angle below 0.5° (highly skewed){}",
+            ls.len(),
+            detail(ls)
+        ),
+        MeshWarning::BelowCurvature(ls) => format!(
+            "{head}: {} triangle(s) have an angle smaller than the curvature (accepted: curvature_tolerant yes){}",
+            ls.len(),
+            detail(ls)
+        ),
+        MeshWarning::Overlapping(pairs) => {
+            let list: Vec<String> = pairs
+                .iter()
+                .map(|(a, b)| format!("{name}:{a} and {name}:{b}"))
+                .collect();
+            format!(
+                "{head}: {} pair(s) of triangles are coplanar, share an edge and overlap (but are not duplicates): {}",
+                pairs.len(),
+                list.join(", ")
+            )
+        }
+    }
+}
+
+impl MeshSurface {
+    /// The mesh.
+    pub fn triangles(&self) -> &Mesh {
+        &self.mesh
+    }
+}
+
+impl Fix for MeshSurface {
+    fn header(&self) -> &FixHeader {
+        &self.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::NONE
+    }
+    fn mesh(&self) -> Option<&Arc<Mesh>> {
+        Some(&self.mesh)
+    }
+}
