@@ -13,7 +13,10 @@
 //!    the pair list; ghost contributions added back to their owners (the
 //!    directional heat flux only on the steps something may read it, see
 //!    `sum_dirflux`)
-//! 4. fixes `post_force` (gravity, walls, freeze), in definition order
+//! 4. fixes `post_force` (gravity, walls, freeze), in definition order, each right after
+//!    the variables it reads were evaluated for it
+//!    ([`Simulation::post_force_variables_for_fix`]: fix setforce's and addforce's
+//!    `v_name` components; an error stops the run at this step)
 //! 5. fixes `final_integrate` (second half kick, temperatures)
 //! 6. fixes `end_of_step`, each right after what it asked the simulation to evaluate
 //!    for it ([`Simulation::evaluate_for_fix`]: fix print's text, fix ave/time's
@@ -218,8 +221,9 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
 
 /// Clear forces, compute contacts, add ghost forces back. With `post_force`, the step's
 /// `post_force` fixes too, in the pass's tasks when they can run there (see
-/// [`crate::fix::range_forces`]), else one by one after it ([`post_force`]).
-fn forces(sim: &mut Simulation, update_history: bool, post_force: bool) {
+/// [`crate::fix::range_forces`]), else one by one after it ([`post_force_fixes`]: only
+/// its variables can fail).
+fn forces(sim: &mut Simulation, update_history: bool, post_force: bool) -> Result<()> {
     let t = Instant::now();
     let w = &mut sim.world;
     // the contact pass clears the forces, torques and the heat columns it adds to; the
@@ -245,9 +249,10 @@ fn forces(sim: &mut Simulation, update_history: bool, post_force: bool) {
     match fused {
         // the calling thread's share of the fixes counts as the walls' time
         Some(walls) => sim.world.timers.shift(Part::Pair, Part::Walls, walls),
-        None if post_force => self::post_force(sim),
+        None if post_force => return post_force_fixes(sim),
         None => {}
     }
+    Ok(())
 }
 
 /// What follows the contact pass in [`forces`]: the ghosts' contributions added to their
@@ -364,11 +369,14 @@ fn hook_but(
 
 /// The fixes' `post_force` in definition order, primitive walls that follow each other
 /// (fixes without the hook between them left aside) in one call: the same additions to
-/// every particle in the same order, one call on the workers for all of them.
-pub(crate) fn post_force(sim: &mut Simulation) {
-    let fixes = &mut sim.fixes;
+/// every particle in the same order, one call on the workers for all of them. A fix that
+/// reads variables has them evaluated right before its call
+/// ([`Simulation::post_force_variables_for_fix`]); their error stops here.
+fn post_force_fixes(sim: &mut Simulation) -> Result<()> {
     let mut k = 0;
-    while k < fixes.len() {
+    while k < sim.fixes.len() {
+        sim.post_force_variables_for_fix(k)?;
+        let fixes = &mut sim.fixes;
         if !fixes[k].hooks().has(Hooks::POST_FORCE) {
             k += 1;
             continue;
@@ -395,6 +403,14 @@ pub(crate) fn post_force(sim: &mut Simulation) {
             k += 1;
         }
     }
+    Ok(())
+}
+
+/// [`post_force_fixes`] for the unit tests, whose fixes read no variables (an error
+/// there is a failed test).
+#[cfg(test)]
+pub(crate) fn post_force(sim: &mut Simulation) {
+    post_force_fixes(sim).expect("the post_force fixes' variables");
 }
 
 /// The nve/sphere fix (its index) whose final half kick may be put off to the start of
@@ -474,6 +490,10 @@ fn end_of_step(sim: &mut Simulation) -> Result<()> {
 /// ave/time's samples at the first step), in definition order.
 fn setup_fixes(sim: &mut Simulation) -> Result<()> {
     for k in 0..sim.fixes.len() {
+        // the setup of a post_force fix calls its post_force
+        if sim.fixes[k].hooks().has(Hooks::POST_FORCE) {
+            sim.post_force_variables_for_fix(k)?;
+        }
         sim.fixes[k].setup(&mut sim.world);
         sim.evaluate_for_fix(k, true)?;
     }
@@ -550,7 +570,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     sim.world.neighbor.force_rebuild = true;
     rebuild(sim).map_err(|e| e.or_at(span))?;
     sum_dirflux(sim, true);
-    forces(sim, false, false);
+    forces(sim, false, false).map_err(|e| e.or_at(span))?;
     setup_fixes(sim).map_err(|e| e.or_at(span))?;
     let header = sim.thermo.header();
     sim.log.line(&header);
@@ -594,7 +614,7 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
             sim.world.timers.add(Part::Neighbor, t);
         }
         sum_dirflux(sim, n + 1 == opts.steps);
-        forces(sim, true, true);
+        forces(sim, true, true).map_err(|e| e.or_at(span))?;
         let last = n + 1 == opts.steps;
         owed = kicks.is_some() && !output_due(sim, last);
         let skip = kicks.filter(|_| owed);

@@ -391,6 +391,32 @@ impl Simulation {
         Ok(())
     }
 
+    /// Evaluate the variables fix `k` reads in its `post_force`
+    /// ([`crate::fix::Fix::post_force_variables`], fix setforce and addforce) and hand it
+    /// the values; nothing when it reads none. The run loop calls this right before the
+    /// fix's `post_force` (and its `setup`). An error names the fix and the step.
+    pub fn post_force_variables_for_fix(&mut self, k: usize) -> Result<()> {
+        let f = &self.fixes[k];
+        let names = f.post_force_variables();
+        if names.is_empty() {
+            return Ok(());
+        }
+        let values = names
+            .iter()
+            .map(|name| {
+                self.variable_per_particle(name).map_err(|m| {
+                    let h = f.header();
+                    InputError::new(format!(
+                        "fix {} {} at step {}: {m}",
+                        h.id, h.style, self.world.step
+                    ))
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        self.fixes[k].post_force_values(values);
+        Ok(())
+    }
+
     /// Evaluate what fix `k` asks for now ([`Fix::wants_evaluation`]: a text to
     /// substitute, global values to read) and hand it the answer
     /// ([`Fix::evaluated`]); nothing when it asks nothing. The run loop calls this

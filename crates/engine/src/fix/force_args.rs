@@ -1,6 +1,17 @@
 //! What `fix setforce` and `fix addforce` share: their three force components (a number,
-//! `NULL` for setforce, or a variable, which is not supported yet) and the `region`
-//! keyword that restricts them to the particles inside a region.
+//! `NULL` for setforce, or `v_name`, a variable) and the `region` keyword that restricts
+//! them to the particles inside a region.
+//!
+//! A variable component is evaluated every time the fix's `post_force` runs (each step,
+//! and the set-up of a run), right before it, as LIGGGHTS 3.8.0 does (measured): an
+//! equal-style variable gives one value for all particles, an atom-style one a value per
+//! particle, and both see that moment's state: the positions and velocities after the
+//! step's first half (`step`, `time` of the step), the forces of the contact pass plus what
+//! the `post_force` fixes defined before it added. The variable need not exist when the
+//! fix is defined, only when a run starts; an undefined one, or one of another style, stops
+//! the run (the fix asks the simulation through [`Fix::post_force_variables`]).
+//!
+//! [`Fix::post_force_variables`]: super::Fix::post_force_variables
 
 use crate::error::{InputError, Result};
 use crate::script::cursor::Seen;
@@ -14,32 +25,74 @@ pub enum Component {
     Value(f64),
     /// `NULL`: leave this component alone (setforce).
     Null,
+    /// `v_name`: the variable at this index of [`Components::variables`].
+    Variable(usize),
+}
+
+/// The three components of a fix, with the names of the variables among them and their
+/// values of the current `post_force` (one per owned particle, handed over by the run
+/// loop through [`Components::set_values`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Components {
+    /// `fx fy fz` as written.
+    pub comps: [Component; 3],
+    /// The names of the variables (without `v_`), in the order they were written.
+    pub variables: Vec<String>,
+    /// Their values per owned particle, as last evaluated.
+    values: Vec<Vec<f64>>,
+}
+
+impl Components {
+    /// Whether a component is a variable.
+    pub fn has_variables(&self) -> bool {
+        !self.variables.is_empty()
+    }
+    /// The values of [`Components::variables`] for this `post_force`.
+    pub fn set_values(&mut self, values: Vec<Vec<f64>>) {
+        self.values = values;
+    }
+    /// Component `d` for owned particle `i`; None for `NULL`. A variable whose values were
+    /// not handed over (cannot happen in a run) counts as `NULL`.
+    pub fn get(&self, d: usize, i: usize) -> Option<f64> {
+        match self.comps[d] {
+            Component::Value(v) => Some(v),
+            Component::Null => None,
+            Component::Variable(k) => self.values.get(k).and_then(|v| v.get(i)).copied(),
+        }
+    }
 }
 
 /// The three components `fx fy fz` of fix `style`; `NULL` is allowed where `null_ok`.
-pub fn components(args: &mut Args, style: &str, null_ok: bool) -> Result<[Component; 3]> {
-    let mut out = [Component::Null; 3];
+pub fn components(args: &mut Args, style: &str, null_ok: bool) -> Result<Components> {
+    let mut out = Components {
+        comps: [Component::Null; 3],
+        variables: Vec::new(),
+        values: Vec::new(),
+    };
     for (d, name) in ["fx", "fy", "fz"].iter().enumerate() {
         let w = args.word(&format!(
             "{name} (a number{})",
             if null_ok { " or NULL" } else { "" }
         ))?;
-        out[d] = match w.text.as_str() {
+        out.comps[d] = match w.text.as_str() {
             "NULL" if null_ok => Component::Null,
             t if t.starts_with("v_") => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!(
-                        "fix {style}: a variable as force component ({t}) is not supported yet by granroast: give a number"
-                    ),
-                ))
+                let var = &t[2..];
+                if var.is_empty() {
+                    return Err(InputError::at(
+                        w.span.clone(),
+                        format!("fix {style}: expected a variable name after 'v_' for {name}"),
+                    ));
+                }
+                out.variables.push(var.to_string());
+                Component::Variable(out.variables.len() - 1)
             }
             t => Component::Value(t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(
                 || {
                     InputError::at(
                         w.span.clone(),
                         format!(
-                            "fix {style}: expected a number{} for {name}, found '{t}'",
+                            "fix {style}: expected a number{} for {name}, found '{t}' (or v_name for a variable)",
                             if null_ok { " or NULL" } else { "" }
                         ),
                     )

@@ -215,6 +215,17 @@ pub trait Fix: Send {
     }
     /// The values of the variable named by [`Fix::wants_variable`], one per owned particle.
     fn variable_values(&mut self, _values: Vec<f64>) {}
+    /// The variables (atom- or equal-style, names without `v_`) to evaluate for the owned
+    /// particles right before each call of this fix's `post_force` (also the one of its
+    /// `setup`): fix setforce's and addforce's variable components. The run loop evaluates
+    /// them ([`crate::simulation::Simulation::post_force_variables_for_fix`]), an error
+    /// stops the run, and hands the values over with [`Fix::post_force_values`].
+    fn post_force_variables(&self) -> &[String] {
+        &[]
+    }
+    /// The values of the variables of [`Fix::post_force_variables`], in that order, one
+    /// per owned particle each.
+    fn post_force_values(&mut self, _values: Vec<Vec<f64>>) {}
     /// What the fix needs evaluated now, right before its `end_of_step` (`setup`: in
     /// the set-up of a run, after the fix's `setup`, the step not advanced): the run
     /// loop evaluates it and hands the [`Answer`] to [`Fix::evaluated`]. Steps where a

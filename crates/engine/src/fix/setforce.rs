@@ -4,10 +4,11 @@
 //! later fix adds to the set force); torques are not touched. The global vector
 //! `f_ID[1..3]` is the force those particles had before it was set, summed.
 //!
-//! Variables as components (LIGGGHTS: `v_name`, equal- or atom-style) are not supported
-//! yet: an error names them.
+//! A component may be `v_name`, an equal-style variable (one value for all) or an
+//! atom-style one (a value per particle), evaluated right before each `post_force` (see
+//! [`super::force_args`]).
 
-use super::force_args::{applies, components, region_keyword, Component};
+use super::force_args::{applies, components, region_keyword, Components};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
 use crate::script::Args;
@@ -17,7 +18,7 @@ use crate::world::World;
 /// Sets forces.
 pub struct SetForce {
     header: FixHeader,
-    values: [Component; 3],
+    values: Components,
     region: Option<String>,
     /// The force before it was set, summed over the particles set (last step).
     before: [f64; 3],
@@ -54,11 +55,17 @@ impl Fix for SetForce {
             let f = &mut w.particles.f[i];
             for d in 0..3 {
                 self.before[d] += f[d];
-                if let Component::Value(v) = self.values[d] {
+                if let Some(v) = self.values.get(d, i) {
                     f[d] = v;
                 }
             }
         }
+    }
+    fn post_force_variables(&self) -> &[String] {
+        &self.values.variables
+    }
+    fn post_force_values(&mut self, values: Vec<Vec<f64>>) {
+        self.values.set_values(values);
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
         (1..=3).contains(&index).then(|| self.before[index - 1])
