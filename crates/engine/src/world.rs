@@ -118,6 +118,8 @@ pub struct World {
     pub spatial_sort: bool,
     /// Fix states read from a restart file, by (fix ID, style), until the fix is defined again.
     pub restart_states: crate::output::restart::FixStates,
+    /// The lattice of the last `lattice` command (`lattice none 1.0` before any).
+    pub lattice: crate::commands::Lattice,
 }
 
 /// What to do when particles leave the box through a fixed boundary.
@@ -167,6 +169,7 @@ impl World {
             insertion: Default::default(),
             spatial_sort: true,
             restart_states: Default::default(),
+            lattice: Default::default(),
         }
     }
 

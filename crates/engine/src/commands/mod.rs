@@ -8,11 +8,13 @@
 
 mod box_cmds;
 mod compute_modify;
+mod lattice_cmds;
 mod output_cmds;
 pub(crate) mod particle_cmds;
 mod restart_cmds;
 
 pub use box_cmds::MAX_TYPES;
+pub use lattice_cmds::Lattice;
 pub use restart_cmds::{periodic_restart, PeriodicRestart};
 mod run_cmds;
 mod script_cmds;
@@ -35,6 +37,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("communicate", setup_cmds::communicate),
     ("compute", run_cmds::compute),
     ("compute_modify", compute_modify::compute_modify),
+    ("create_atoms", lattice_cmds::create_atoms),
     ("create_box", box_cmds::create_box),
     ("delete_atoms", particle_cmds::delete_atoms),
     ("dimension", setup_cmds::dimension),
@@ -47,6 +50,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("include", script_cmds::include),
     ("jump", script_cmds::jump),
     ("label", script_cmds::label),
+    ("lattice", lattice_cmds::lattice),
     ("log", script_cmds::log),
     ("neigh_modify", run_cmds::neigh_modify),
     ("neighbor", run_cmds::neighbor),
@@ -86,7 +90,6 @@ pub const NOT_YET: &[&str] = &[
     "bond_style",
     "box",
     "change_box",
-    "create_atoms",
     "delete_bonds",
     "dielectric",
     "dihedral_coeff",
@@ -100,7 +103,6 @@ pub const NOT_YET: &[&str] = &[
     "info",
     "kspace_modify",
     "kspace_style",
-    "lattice",
     "mass",
     "min_modify",
     "min_style",
