@@ -210,3 +210,30 @@ write_dump all custom dump.d id type x modify format \"%d %d %.17g\"
     assert_eq!(rows[0], "1 1 0.10000000000000001");
     assert_eq!(rows[1], "2 2 0.34999999999999998");
 }
+
+/// A region, `velocity set` and `displace_atoms` without `units` are in box units even
+/// with a lattice defined, as LIGGGHTS 3.8.0 does (measured on this script: 1000 atoms,
+/// vx 1, z moved by 1, where lattice units would give 27 atoms, vx 0.01 and 0.01).
+#[test]
+fn regions_velocities_and_moves_default_to_box_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = concat!(
+        common::settings!(),
+        "region box block 0 0.1 0 0.1 0 0.1 units box
+create_box 1 box
+lattice sc 0.01
+region r block 0 2 0 2 0 2
+create_atoms 1 region r
+velocity all set 1 0 0
+displace_atoms all move 0 0 1
+write_dump all custom dump.lat id x y z vx
+"
+    );
+    std::fs::write(dir.path().join("in.lat"), script).unwrap();
+    granroast_ok(dir.path(), &["-in", "in.lat", "-log", "none"]);
+    let d = read_dump(&dir.path().join("dump.lat"));
+    let rows = &d.values().next().unwrap().rows;
+    assert_eq!(rows.len(), 1000);
+    let last = rows.iter().find(|r| r[0] == 1000.0).unwrap();
+    assert_eq!(last[1..], [0.09, 0.09, 1.09, 1.0]);
+}

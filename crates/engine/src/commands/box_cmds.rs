@@ -16,7 +16,12 @@ pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     let bounds = sim.world.domain.bounds.clone();
     let mut seen = Seen::new();
-    let region = Region::parse(args, bounds.as_ref(), &mut seen)?;
+    let region = Region::parse(
+        args,
+        bounds.as_ref(),
+        sim.world.lattice.scaling(),
+        &mut seen,
+    )?;
     if sim.world.region(&region.id).is_some() {
         let span = id_word.map(|w| w.span).unwrap_or_else(|| args.end_span());
         return Err(InputError::at(

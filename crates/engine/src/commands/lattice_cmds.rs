@@ -71,6 +71,12 @@ impl Default for Lattice {
 }
 
 impl Lattice {
+    /// The style, when its spacings are not all 1: what `units lattice` would scale by
+    /// (None for the default `lattice none 1`, where lattice units are box units).
+    pub fn scaling(&self) -> Option<&'static str> {
+        (self.spacing != [1.0; 3]).then_some(self.style)
+    }
+
     /// Position of basis point `m` of cell `cell`, computed as LIGGGHTS does.
     pub fn point(&self, cell: [i64; 3], m: usize) -> [f64; 3] {
         std::array::from_fn(|d| {

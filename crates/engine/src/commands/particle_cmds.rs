@@ -414,7 +414,7 @@ pub fn velocity(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 match args.choice("velocity keyword", &["sum", "units"])? {
                     "sum" => sum = args.yes_no("sum")?,
                     _ => {
-                        units(args)?;
+                        units(args, sim.world.lattice.scaling())?;
                     }
                 }
                 seen.given(args, at);
@@ -541,7 +541,7 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     }
     let d = [args.f64("dx")?, args.f64("dy")?, args.f64("dz")?];
     if args.eat("units") {
-        units(args)?;
+        units(args, sim.world.lattice.scaling())?;
     }
     args.finish()?;
     let p = &mut sim.world.particles;
@@ -556,10 +556,24 @@ pub fn displace_atoms(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
-/// The value of a `units` keyword: `box`, or `lattice`, which is the same here (there is no
-/// `lattice` command, so the spacing is 1, as in LIGGGHTS before any `lattice` command).
-fn units(args: &mut Args) -> Result<()> {
-    args.choice("units", &["box", "lattice"]).map(|_| ())
+/// The value of a `units` keyword: `box` (LIGGGHTS 3.8.0's default for these commands), or
+/// `lattice`, the same while the lattice spacings are 1 (no `lattice` command); with
+/// another lattice LIGGGHTS scales the values by its spacings, which granroast does not yet
+/// do: an error ([`unscaled_lattice`]).
+fn units(args: &mut Args, lattice: Option<&str>) -> Result<()> {
+    if args.choice("units", &["box", "lattice"])? == "lattice" {
+        if let Some(style) = lattice {
+            return Err(args.error_last(unscaled_lattice(style)));
+        }
+    }
+    Ok(())
+}
+
+/// The error of `units lattice` while a lattice with spacings other than 1 is defined.
+pub(crate) fn unscaled_lattice(style: &str) -> String {
+    format!(
+        "units lattice with a {style} lattice defined is not supported yet by granroast (LIGGGHTS scales the values by the lattice spacings): give them in box units (units box, the default)"
+    )
 }
 
 /// Range rules of per-particle properties set by `set ... property/atom` (and by the
@@ -609,7 +623,7 @@ fn velocity_create(sim: &mut Simulation, args: &mut Args, sel: &[usize]) -> Resu
                 args.choice("loop style", &["all", "local", "geom"])?;
             }
             "units" => {
-                units(args)?;
+                units(args, sim.world.lattice.scaling())?;
             }
             kw => {
                 return Err(args.error_last(format!(

@@ -21,9 +21,10 @@
 //!   are stored as `f64::INFINITY` with the proper sign. `lo == hi` is allowed
 //!   (a flat region), `lo > hi` is an error. LIGGGHTS also wants the box for
 //!   `INF`; granroast does not need it there.
-//! * `units` defaults to `box`. `units lattice` is accepted and means the same:
-//!   LIGGGHTS scales by the lattice spacings, which are 1 until a `lattice`
-//!   command is given, and granroast has no `lattice` command.
+//! * `units` defaults to `box`, as in LIGGGHTS 3.8.0 (measured: a region without
+//!   `units` is not scaled by a lattice). `units lattice` is the same while the
+//!   lattice spacings are 1 (no `lattice` command); LIGGGHTS scales by other
+//!   spacings, which granroast refuses for now (an error at `lattice`).
 //! * `side` or `units` given twice keeps the last value, with a warning.
 //! * `move`, `rotate`, `open`, variable radii (`v_name`) and the styles
 //!   `delete`, `cone`, `prism`, `mesh/tet`, `union`, `intersect` and `wedge`
@@ -234,7 +235,14 @@ impl Region {
     /// simulation box if it exists yet (needed only for `EDGE`). Reads every
     /// word of the line. `side` or `units` given twice keeps its last value, as
     /// in LIGGGHTS; the warning goes to `seen`.
-    pub fn parse(args: &mut Args, bounds: Option<&BoxBounds>, seen: &mut Seen) -> Result<Region> {
+    /// `scaled_lattice` is the lattice style when its spacings are not 1 (`units lattice`
+    /// is then refused: see [`crate::commands::Lattice::scaling`]).
+    pub fn parse(
+        args: &mut Args,
+        bounds: Option<&BoxBounds>,
+        scaled_lattice: Option<&str>,
+        seen: &mut Seen,
+    ) -> Result<Region> {
         let id = args.str("region ID")?.to_string();
         let shape = shape(args, &id, bounds)?;
         let mut inside = true;
@@ -244,7 +252,13 @@ impl Region {
             match w.text.as_str() {
                 "side" => inside = args.choice("region side", &["in", "out"])? == "in",
                 // lattice: the spacing is 1 without a lattice command, as in LIGGGHTS.
-                "units" => _ = args.choice("region units", &["box", "lattice"])?,
+                "units" => {
+                    let u = args.choice("region units", &["box", "lattice"])?;
+                    if let (Some(style), "lattice") = (scaled_lattice, u) {
+                        let msg = crate::commands::particle_cmds::unscaled_lattice(style);
+                        return Err(args.error_last(msg));
+                    }
+                }
                 kw @ ("move" | "rotate" | "open") => {
                     let msg = format!("region keyword '{kw}' is not supported yet by granroast");
                     return Err(at(w, msg));
@@ -423,7 +437,7 @@ mod tests {
         let raw = logical_lines("in.t", src);
         let mut s = |_r: Substitution<'_>| -> Result<String> { Ok(String::new()) };
         let line = parse_line(&raw[0], &mut s).unwrap();
-        Region::parse(&mut Args::new(&line, 1), b, &mut Seen::new())
+        Region::parse(&mut Args::new(&line, 1), b, None, &mut Seen::new())
     }
 
     fn ok(src: &str) -> Region {
