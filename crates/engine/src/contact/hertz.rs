@@ -32,7 +32,7 @@
 
 use super::material::PairCoeffs;
 use super::model::Options;
-use super::surface::{Kinematics, NormalOut};
+use super::surface::{spring_dashpot, Kinematics, NormalOut};
 
 /// The Hertz normal force and the stiffness/damping handed to the
 /// tangential and rolling models.
@@ -60,19 +60,7 @@ pub(crate) fn normal(opt: &Options, p: &PairCoeffs, k: &Kinematics) -> NormalOut
     // LIGGGHTS divides kn and kt by force->nktv2p here; that factor is 1 in
     // the unit systems granular runs use (si, cgs, lj), so it is left out.
 
-    // Dashpot first, then spring, then their sum: the order LIGGGHTS adds.
-    let fn_damping = -gamman * k.vn;
-    let fn_contact = kn * k.deltan;
-    let mut fn_ = fn_damping + fn_contact;
-    if opt.limit_force && fn_ < 0.0 {
-        fn_ = 0.0;
-    }
-    NormalOut {
-        fn_,
-        kn,
-        kt,
-        gammat,
-    }
+    spring_dashpot(opt, kn, kt, gamman, gammat, k)
 }
 
 #[cfg(test)]

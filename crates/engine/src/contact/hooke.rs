@@ -27,7 +27,7 @@
 
 use super::material::PairCoeffs;
 use super::model::Options;
-use super::surface::{Kinematics, NormalOut};
+use super::surface::{spring_dashpot, Kinematics, NormalOut};
 use std::f64::consts::PI;
 
 /// The Hooke normal force and the stiffness/damping handed on.
@@ -56,18 +56,7 @@ pub(crate) fn normal(opt: &Options, p: &PairCoeffs, char_vel: f64, k: &Kinematic
     let gamman = (4. * meff * kn * ln_sq / den).sqrt();
     let gammat = if opt.tangential_damping { gamman } else { 0.0 };
 
-    let fn_damping = -gamman * k.vn;
-    let fn_contact = kn * k.deltan;
-    let mut fn_ = fn_damping + fn_contact;
-    if opt.limit_force && fn_ < 0.0 {
-        fn_ = 0.0;
-    }
-    NormalOut {
-        fn_,
-        kn,
-        kt,
-        gammat,
-    }
+    spring_dashpot(opt, kn, kt, gamman, gammat, k)
 }
 
 #[cfg(test)]

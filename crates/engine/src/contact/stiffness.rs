@@ -26,31 +26,7 @@
 
 use super::material::PairCoeffs;
 use super::model::Options;
-use super::surface::{Kinematics, NormalOut};
-
-/// The dashpot and spring forces added in LIGGGHTS' order, clamped by `limitForce`.
-#[inline(always)]
-fn spring_dashpot(
-    opt: &Options,
-    kn: f64,
-    kt: f64,
-    gamman: f64,
-    gammat: f64,
-    k: &Kinematics,
-) -> NormalOut {
-    let fn_damping = -gamman * k.vn;
-    let fn_contact = kn * k.deltan;
-    let mut fn_ = fn_damping + fn_contact;
-    if opt.limit_force && fn_ < 0.0 {
-        fn_ = 0.0;
-    }
-    NormalOut {
-        fn_,
-        kn,
-        kt,
-        gammat: if opt.tangential_damping { gammat } else { 0.0 },
-    }
-}
+use super::surface::{spring_dashpot, Kinematics, NormalOut};
 
 /// The hooke/stiffness normal force and the stiffness/damping handed on.
 #[inline(always)]

@@ -23,6 +23,7 @@
 //! `v_r = v_i - v_wall`, `m* = m_i` (frozen or not) and `R* = R_i`. Each step
 //! is kept because it rounds differently from the direct formula.
 
+use super::model::Options;
 use super::{PairContact, WallContact};
 
 /// Contact geometry and relative motion: what LIGGGHTS' default surface
@@ -79,6 +80,33 @@ pub(crate) struct NormalOut {
     pub kt: f64,
     /// Tangential damping coefficient.
     pub gammat: f64,
+}
+
+/// The normal force of a spring `kn` and a dashpot `gamman`, added in LIGGGHTS' order
+/// (dashpot first, then spring, then their sum) and clamped at 0 by `limitForce`, with the
+/// stiffnesses and the tangential damping (0 without `tangential_damping`) handed on: the
+/// last step of every normal model.
+#[inline(always)]
+pub(crate) fn spring_dashpot(
+    opt: &Options,
+    kn: f64,
+    kt: f64,
+    gamman: f64,
+    gammat: f64,
+    k: &Kinematics,
+) -> NormalOut {
+    let fn_damping = -gamman * k.vn;
+    let fn_contact = kn * k.deltan;
+    let mut fn_ = fn_damping + fn_contact;
+    if opt.limit_force && fn_ < 0.0 {
+        fn_ = 0.0;
+    }
+    NormalOut {
+        fn_,
+        kn,
+        kt,
+        gammat: if opt.tangential_damping { gammat } else { 0.0 },
+    }
 }
 
 impl Kinematics {
