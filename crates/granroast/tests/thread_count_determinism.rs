@@ -162,3 +162,31 @@ fn every_instruction_set_gives_the_same_dumps() {
     let pairs = same_for_every_run(dir.path(), "data.small", &script, "f_wx0[1]", &runs);
     assert!((2_000..16_384).contains(&pairs), "{pairs} pairs");
 }
+
+/// A script written for MPI (`processors 2 1 *`) runs on threads with a warning at the
+/// command, and gives what the same script with `processors * * *` gives, to the bit.
+#[test]
+fn a_process_grid_runs_on_threads_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("data.two"), DATA_TWO).unwrap();
+    let script = |grid: &str, dump: &str| {
+        format!(
+            "processors {grid}\n{}read_data data.two\nneigh_modify delay 0\n{}\ndump d all custom 10 {dump} id x y z vx vy vz fx fy fz\ndump_modify d sort id\nrun 40\n",
+            common::settings!(),
+            MATERIALS_TWO
+        )
+    };
+    std::fs::write(dir.path().join("in.mpi"), script("2 1 *", "dump.mpi")).unwrap();
+    std::fs::write(dir.path().join("in.one"), script("* * *", "dump.one")).unwrap();
+    let out = granroast_ok(dir.path(), &["-in", "in.mpi", "-log", "none"]);
+    assert!(
+        out.contains(
+            "WARNING: in.mpi:1:12: processors 2 1 *: granroast runs as one process, on threads"
+        ),
+        "{out}"
+    );
+    let out = granroast_ok(dir.path(), &["-in", "in.one", "-log", "none"]);
+    assert!(!out.contains("WARNING: in.one:1:"), "{out}");
+    let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
+    assert_eq!(read("dump.mpi"), read("dump.one"));
+}

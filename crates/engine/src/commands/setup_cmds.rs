@@ -229,17 +229,37 @@ fn comm_keywords(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 }
 
 /// `processors Px Py Pz`: one process only for now (`*` or 1).
-pub fn processors(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
+///
+/// A grid of more processes (`processors 2 1 1`, for a script run with `mpirun -np 2`) is
+/// taken with a warning: granroast runs as one process on threads, whatever the grid, and
+/// its results do not depend on their number.
+pub fn processors(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let mut grid = Vec::new();
     for d in ["x", "y", "z"] {
-        let w = args.word(&format!("number of processes in {d} (* or 1)"))?;
-        if w.text != "*" && w.text != "1" {
+        let w = args.word(&format!(
+            "number of processes in {d} (* or a positive integer)"
+        ))?;
+        if w.text != "*" && !w.text.parse::<u32>().is_ok_and(|n| n > 0) {
             return Err(InputError::at(
                 w.span.clone(),
-                format!("granroast runs as one process (with threads: -threads N); processors must be * or 1, found '{}'", w.text),
+                format!(
+                    "processors takes * or a positive integer per dimension, found '{}'",
+                    w.text
+                ),
             ));
         }
+        grid.push(w);
     }
-    args.finish()
+    args.finish()?;
+    if grid.iter().any(|w| w.text != "*" && w.text != "1") {
+        let text: Vec<&str> = grid.iter().map(|w| w.text.as_str()).collect();
+        let msg = format!(
+            "processors {}: granroast runs as one process, on threads (-threads N, default all cores), so the process grid is not used; the results do not depend on the number of threads",
+            text.join(" ")
+        );
+        sim.log.warn(&crate::error::located(&grid[0].span, &msg));
+    }
+    Ok(())
 }
 
 /// `dimension 3` (2d granular simulations are not supported).
