@@ -13,7 +13,7 @@
 //!
 //! The `energy v_name` keyword is not supported yet: an error names it.
 
-use super::force_args::{applies, components, region_keyword, Components};
+use super::force_args::{applies, components, find_region, region_keyword, Components};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
 use crate::particles::momentum::periodic_lengths;
@@ -58,8 +58,9 @@ impl Fix for AddForce {
         let lengths = periodic_lengths(&w.domain);
         let (mut energy, mut before) = (0.0, [0.0; 3]);
         let constant = !self.force.has_variables();
+        let region = find_region(&w.regions, self.region.as_deref());
         for i in 0..w.particles.nlocal {
-            if !applies(w, self.header.group, self.region.as_deref(), i) {
+            if !applies(&w.particles, self.header.group, region, i) {
                 continue;
             }
             // addforce allows no NULL: every component has a value

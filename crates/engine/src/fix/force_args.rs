@@ -13,7 +13,9 @@
 //!
 //! [`Fix::post_force_variables`]: super::Fix::post_force_variables
 
+use crate::domain::Region;
 use crate::error::{InputError, Result};
+use crate::particles::Particles;
 use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
@@ -147,10 +149,14 @@ pub fn region_keyword(w: &mut World, args: &mut Args, style: &str) -> Result<Opt
     Ok(region)
 }
 
+/// The region named by `id` among `regions`, looked up once per `post_force` (None: no
+/// region named, every particle of the group takes the force).
+pub fn find_region<'a>(regions: &'a [Region], id: Option<&str>) -> Option<&'a Region> {
+    id.and_then(|id| regions.iter().find(|r| r.id == id))
+}
+
 /// Whether owned particle `i` takes the force: in `group`, and inside `region` if one is
-/// named (tested at its current position, as LIGGGHTS does).
-pub fn applies(w: &World, group: u32, region: Option<&str>, i: usize) -> bool {
-    let p = &w.particles;
-    p.mask[i] & group != 0
-        && region.is_none_or(|id| w.region(id).is_none_or(|r| r.contains(p.x[i])))
+/// given (tested at its current position, as LIGGGHTS does).
+pub fn applies(p: &Particles, group: u32, region: Option<&Region>, i: usize) -> bool {
+    p.mask[i] & group != 0 && region.is_none_or(|r| r.contains(p.x[i]))
 }

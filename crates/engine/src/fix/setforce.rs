@@ -8,7 +8,7 @@
 //! atom-style one (a value per particle), evaluated right before each `post_force` (see
 //! [`super::force_args`]).
 
-use super::force_args::{applies, components, region_keyword, Components};
+use super::force_args::{applies, components, find_region, region_keyword, Components};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
 use crate::script::Args;
@@ -48,8 +48,9 @@ impl Fix for SetForce {
     }
     fn post_force(&mut self, w: &mut World) {
         self.before = [0.0; 3];
+        let region = find_region(&w.regions, self.region.as_deref());
         for i in 0..w.particles.nlocal {
-            if !applies(w, self.header.group, self.region.as_deref(), i) {
+            if !applies(&w.particles, self.header.group, region, i) {
                 continue;
             }
             let f = &mut w.particles.f[i];
