@@ -114,6 +114,8 @@ pub struct World {
     pub notes: Vec<String>,
     /// Particle templates and distributions of the insertion fixes, by fix ID.
     pub insertion: crate::fix::insertion::Registry,
+    /// The meshes of `fix mesh/surface`, for the mesh walls.
+    pub meshes: crate::mesh::Meshes,
     /// Sort particles along the bins at each neighbor rebuild (memory locality).
     pub spatial_sort: bool,
     /// Fix states read from a restart file, by (fix ID, style), until the fix is defined again.
@@ -167,6 +169,7 @@ impl World {
             warnings: Vec::new(),
             notes: Vec::new(),
             insertion: Default::default(),
+            meshes: Default::default(),
             spatial_sort: true,
             restart_states: Default::default(),
             lattice: Default::default(),

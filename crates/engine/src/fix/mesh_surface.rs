@@ -11,27 +11,21 @@
 //! other keywords given twice keep the last value (with a warning).
 //!
 //! The mesh is built and checked when the fix is defined (LIGGGHTS builds it when the
-//! first run sets up; its errors are the same). The fix holds the mesh for the walls
-//! ([`Fix::mesh`]); particles of the fix's group will be the ones that see it (LIGGGHTS
-//! manual). Walls of `fix wall/gran ... mesh` do not exist in granroast yet: the mesh can be
-//! written (`dump mesh/stl`) but nothing touches it.
+//! first run sets up; its errors are the same) and put into the world's meshes under the
+//! fix ID ([`crate::mesh::Meshes`]), where `fix wall/gran ... mesh` finds it and
+//! `dump mesh/stl` writes it. The particles that touch it are those of the wall's group.
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
-use crate::mesh::{self, Mesh, MeshError, MeshWarning, Options, V3};
+use crate::mesh::{self, Mesh, MeshError, MeshWall, MeshWarning, Options, V3};
 use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::world::World;
-use std::sync::Arc;
 
-/// A mesh wall's mesh.
+/// A mesh wall's mesh: the fix reads it into the world's meshes (`World::meshes`, under
+/// the fix ID) and takes it out again when unfixed.
 pub struct MeshSurface {
     header: FixHeader,
-    mesh: Arc<Mesh>,
-    /// `type`: the wall's material (atom type).
-    pub atom_type: usize,
-    /// `temperature`: the wall's constant temperature, if given.
-    pub temperature: Option<f64>,
 }
 
 /// Keywords of the first group.
@@ -176,12 +170,10 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     }
     w.warnings.extend(seen.take_warnings());
     let mesh = read_mesh(w, &header.id, file, &opt, &transforms, planar)?;
-    Ok(Box::new(MeshSurface {
-        header,
-        mesh: Arc::new(mesh),
-        atom_type: atom_type.unwrap_or(1),
-        temperature,
-    }))
+    let atom_type = atom_type.unwrap_or(1);
+    w.meshes
+        .insert(MeshWall::new(&header.id, mesh, atom_type, temperature));
+    Ok(Box::new(MeshSurface { header }))
 }
 
 /// The group (0, 1, 2) of a keyword; None if it is not one.
@@ -372,13 +364,6 @@ fn warning(id: &str, name: &str, opt: &Options, wn: &MeshWarning) -> String {
     }
 }
 
-impl MeshSurface {
-    /// The mesh.
-    pub fn triangles(&self) -> &Mesh {
-        &self.mesh
-    }
-}
-
 impl Fix for MeshSurface {
     fn header(&self) -> &FixHeader {
         &self.header
@@ -386,7 +371,10 @@ impl Fix for MeshSurface {
     fn hooks(&self) -> Hooks {
         Hooks::NONE
     }
-    fn mesh(&self) -> Option<&Arc<Mesh>> {
-        Some(&self.mesh)
+    fn mesh_id(&self) -> Option<&str> {
+        Some(&self.header.id)
+    }
+    fn remove(&mut self, w: &mut World) {
+        w.meshes.remove(&self.header.id);
     }
 }

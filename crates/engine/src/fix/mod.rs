@@ -176,9 +176,9 @@ pub trait Fix: Send {
     fn as_gravity(&self) -> Option<&gravity::Gravity> {
         None
     }
-    /// The triangle mesh this fix holds, if it holds one (`fix mesh/surface`): walls find
-    /// their meshes by fix ID through this.
-    fn mesh(&self) -> Option<&std::sync::Arc<crate::mesh::Mesh>> {
+    /// The ID under which this fix keeps a mesh in the world's meshes, if it made one
+    /// (`fix mesh/surface`): `dump mesh/stl` writes the meshes in the order of their fixes.
+    fn mesh_id(&self) -> Option<&str> {
         None
     }
     /// The nve/sphere integrator this fix is, if it is one (the step may put its second

@@ -49,7 +49,11 @@
 //! triangles (a non-manifold mesh), where the last pair seen decides.
 
 pub mod geometry;
+pub mod near;
 pub mod stl;
+pub mod store;
+
+pub use store::{MeshWall, Meshes};
 
 /// A point or vector.
 pub type V3 = [f64; 3];
@@ -679,6 +683,24 @@ impl Mesh {
     /// Number of active edges of triangle `i` (LIGGGHTS `dump mesh/vtk aedges`).
     pub fn active_edges(&self, i: usize) -> usize {
         self.edge_active[i].iter().filter(|&&a| a).count()
+    }
+
+    /// Whether triangles `a` and `b` are coplanar neighbours in the sense of LIGGGHTS's
+    /// `SurfaceMesh::areCoplanarNodeNeighs` (the mesh contact history asks it): they share
+    /// an edge or at least one node (within `precision`), and `|n_a · n_b| > cos(curvature)`
+    /// (strictly, unlike the topology's `>=`).
+    pub fn coplanar_node_neighbours(&self, a: usize, b: usize) -> bool {
+        let linked = self.neighbours[a].contains(&b)
+            || shared_nodes(
+                &self.nodes[a],
+                &self.center[a],
+                self.r_bound[a],
+                &self.nodes[b],
+                &self.center[b],
+                self.r_bound[b],
+                self.precision,
+            ) > 0;
+        linked && dot(&self.normal[a], &self.normal[b]).abs() > self.curvature_cos
     }
 
     /// Number of active corners of triangle `i` (`dump mesh/vtk acorners`).

@@ -32,25 +32,22 @@ pub struct MeshStl {
 impl MeshStl {
     /// The meshes to write, in order; an error names a listed fix that is gone.
     fn meshes<'a>(&self, sim: &'a Simulation) -> Result<Vec<&'a Mesh>, String> {
+        let meshes = &sim.world.meshes;
         if self.meshes.is_empty() {
             return Ok(sim
                 .fixes
                 .iter()
-                .filter_map(|f| f.mesh())
-                .map(|m| &**m)
+                .filter_map(|f| f.mesh_id())
+                .filter_map(|id| meshes.get(id))
+                .map(|m| &m.mesh)
                 .collect());
         }
         self.meshes
             .iter()
             .map(|id| {
-                sim.fixes
-                    .iter()
-                    .find(|f| f.header().id == *id)
-                    .and_then(|f| f.mesh())
-                    .map(|m| &**m)
-                    .ok_or_else(|| {
-                        format!("dump mesh/stl: fix {id} (mesh/surface) no longer exists")
-                    })
+                meshes.get(id).map(|m| &m.mesh).ok_or_else(|| {
+                    format!("dump mesh/stl: fix {id} (mesh/surface) no longer exists")
+                })
             })
             .collect()
     }
@@ -132,7 +129,7 @@ pub fn define(
             _ => {}
         }
         match sim.fixes.iter().find(|f| f.header().id == w.text) {
-            Some(f) if f.mesh().is_some() => meshes.push(w.text.clone()),
+            Some(f) if f.mesh_id().is_some() => meshes.push(w.text.clone()),
             Some(f) => {
                 return Err(InputError::at(
                     w.span.clone(),

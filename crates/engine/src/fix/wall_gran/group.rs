@@ -124,7 +124,7 @@ impl<'w> WallCall<'w> {
         let builds = w.neighbor.builds;
         super::near::update(&mut walls, w, builds);
         let cond = w.conduction.as_ref().filter(|c| c.enabled);
-        let heat = cond.filter(|_| walls.iter().any(|x| x.temperature.is_some()));
+        let heat = cond.filter(|_| walls.iter().any(|x| x.conducting().is_some()));
         let sum_conductance = heat.is_some_and(|c| c.stability.due(builds));
         let p = &mut w.particles;
         let wall_data = take(p, heat.and_then(|c| c.wall_data));
@@ -287,7 +287,7 @@ impl WallRange<'_> {
                 dt,
                 update_history,
                 heat: wall
-                    .temperature
+                    .conducting()
                     .zip(self.conduction)
                     .map(|(tw, c)| (tw, c, p.values(c.temp))),
                 batch: WallBatch::new(&wall.model, hl, mat, dt, update_history)

@@ -16,6 +16,8 @@
 //! last value, as in LIGGGHTS, with a warning at the second.
 
 mod group;
+mod mesh_history;
+mod mesh_wall;
 mod near;
 
 use super::{Fix, FixHeader, Hooks};
@@ -60,6 +62,10 @@ pub struct WallGran {
     lanes: Vec<WallLanes>,
     /// Whether the warning that the wall's temperature has no effect was given.
     warned_no_heat: bool,
+    /// Whether the wall conducts heat yet: LIGGGHTS turns wall conduction on at the end
+    /// of the wall's first run set-up, so the set-up forces of that run carry no wall heat
+    /// (`f_heatFlux` at its step 0).
+    heat_ready: bool,
 }
 
 fn dim_of(c: u8) -> usize {
@@ -70,17 +76,18 @@ fn dim_of(c: u8) -> usize {
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let mut seen = Seen::new();
     let mut model = ContactModel::parse_with(args, &mut seen)?;
-    let kw = args.word("primitive")?;
+    let kw = args.word("wall style (primitive or mesh)")?;
+    if kw.text == "mesh" {
+        return mesh_wall::create(w, header, args, model, seen);
+    }
     if kw.text != "primitive" {
-        let msg = if kw.text == "mesh" {
-            "fix wall/gran mesh is not supported yet by granroast: use primitive".to_string()
-        } else {
+        return Err(InputError::at(
+            kw.span.clone(),
             format!(
-                "expected 'primitive' after the contact model, found '{}'",
+                "expected 'primitive' or 'mesh' after the contact model, found '{}'",
                 kw.text
-            )
-        };
-        return Err(InputError::at(kw.span.clone(), msg));
+            ),
+        ));
     }
     if !args.eat("type") {
         return Err(args.error_next("expected 'type T' (the wall's material type) after primitive"));
@@ -238,6 +245,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         near_force: Vec::new(),
         lanes: Vec::new(),
         warned_no_heat: false,
+        heat_ready: false,
     }))
 }
 
@@ -263,6 +271,11 @@ fn batched_walls() -> bool {
 const NEAR_PREFETCH: usize = 8;
 
 impl WallGran {
+    /// The wall temperature, once the wall conducts heat (see `heat_ready`).
+    pub(crate) fn conducting(&self) -> Option<f64> {
+        self.temperature.filter(|_| self.heat_ready)
+    }
+
     /// The number of particles near the wall (for tests).
     #[cfg(test)]
     pub(crate) fn near_count(&self) -> usize {
@@ -452,6 +465,7 @@ impl Fix for WallGran {
             ));
         }
         self.apply(w, false);
+        self.heat_ready = true;
     }
     fn particles_changed(&mut self, _w: &mut World) {}
     fn post_force(&mut self, w: &mut World) {

@@ -1,0 +1,685 @@
+//! `fix ID group wall/gran model ... tangential ... mesh n_meshes N meshes M1 ... MN
+//! [contact_area ...] [model options]`: the particles of the group collide with the
+//! triangles of the meshes of `fix mesh/surface` (see [`crate::mesh`]), as in LIGGGHTS 3.8.0
+//! (`FixWallGran::post_force_mesh`; facts read off it and measured).
+//!
+//! Each step, for each mesh in the order listed and each of its triangles in ascending
+//! index, each particle listed near the triangle at the last neighbor build
+//! ([`crate::mesh::near`]) is tested: the closest point of the triangle to the centre `x`
+//! ([`crate::mesh::geometry::closest_point`]; a point on an inactive edge or corner gives
+//! no contact) at distance `d` touches when `d - r <= 0`. The contact then goes through
+//! the contact history of the particle with the mesh ([`super::mesh_history`]: one contact
+//! over a flat surface made of several triangles, and the tangential history carried from
+//! one of them to the next), and the contact model is the walls' one (see
+//! [`crate::contact`]) with
+//!
+//! ```text
+//! delta = x - closest,   overlap = r - d,   meff = m,   v_wall = Σ_k β_k v_k
+//! ```
+//!
+//! `β` the barycentric coordinates of the contact point and `v_k` the node velocities of a
+//! moving mesh (zero at rest), and the material of the mesh's atom type. The force and
+//! torque are added to the particle in that order, so a particle touching several
+//! triangles gets their forces in LIGGGHTS's order and sum. granroast computes it particle
+//! by particle (each particle's triangles in the same order), which is the same sum.
+//!
+//! Heat: a mesh with `temperature T` (given to `fix mesh/surface`) conducts heat with a
+//! heat fix exactly like a primitive wall with that temperature (`contact_area` of this
+//! fix); the per-particle `wallHeattransferCoeff` of `store_contact_data` takes the
+//! coefficient of the particle's last contact, as LIGGGHTS assigns it. As for primitive
+//! walls, the set-up forces of the wall's first run carry no heat (LIGGGHTS turns wall
+//! conduction on at the end of that set-up).
+//!
+//! Differences from LIGGGHTS: the `temperature` keyword, which LIGGGHTS ignores for mesh
+//! walls, is accepted with a warning; several `wall/gran ... mesh` fixes may coexist
+//! (LIGGGHTS allows one, but that one may list several meshes).
+
+use super::mesh_history::Contacts;
+use crate::contact::{ContactModel, MaterialTable, WallContact};
+use crate::error::{InputError, Result};
+use crate::fix::{Fix, FixHeader, Hooks};
+use crate::heat::AreaMode;
+use crate::heat::Conduction;
+use crate::mesh::geometry::{closest_point, Region};
+use crate::mesh::near::TriangleGrid;
+use crate::mesh::MeshWall;
+use crate::parallel::{split_at_bounds as split, Bounds, PerThread};
+use crate::particles::Particles;
+use crate::script::cursor::Seen;
+use crate::script::Args;
+use crate::timing::Part;
+use crate::world::World;
+use std::collections::HashMap;
+use std::ops::Range;
+
+/// A mesh wall.
+pub struct WallGranMesh {
+    header: FixHeader,
+    model: ContactModel,
+    material: Option<MaterialTable>,
+    /// The fix IDs of the meshes, in the order listed.
+    mesh_ids: Vec<String>,
+    /// Contact area of wall conduction.
+    area: AreaMode,
+    /// Per mesh: its triangle grid, with the mesh generation it was made for.
+    grids: Vec<Option<(u64, TriangleGrid)>>,
+    /// The near particles (indices, ascending) at the last build, and their tags.
+    near: Vec<u32>,
+    near_tags: Vec<i64>,
+    /// Where the triangles of (near particle `n`, mesh `k`) start in `tris`, at
+    /// `n * meshes + k` (one more entry at the end).
+    start: Vec<u32>,
+    /// The near triangles, ascending for each near particle and mesh.
+    tris: Vec<u32>,
+    /// The contacts of (near particle, mesh), indexed like `start`.
+    contacts: Vec<Contacts>,
+    /// `neighbor.builds` when the lists were made.
+    near_build: Option<u64>,
+    /// Contacts read from a restart file, by particle tag, until the first build.
+    restored: HashMap<i64, Vec<Contacts>>,
+    warned_no_heat: bool,
+    /// Whether the wall conducts heat yet (from the end of its first run set-up on, as in
+    /// LIGGGHTS: see the primitive walls).
+    heat_ready: bool,
+}
+
+/// Parse the rest of a `wall/gran` line from `mesh` on (`model` and `seen` from the part
+/// before it).
+pub fn create(
+    w: &mut World,
+    header: FixHeader,
+    args: &mut Args,
+    mut model: ContactModel,
+    mut seen: Seen,
+) -> Result<Box<dyn Fix>> {
+    if !args.eat("n_meshes") {
+        return Err(args.error_next("expected 'n_meshes N' (how many meshes) after mesh"));
+    }
+    let count = args.positive("number of meshes")?;
+    if !args.eat("meshes") {
+        return Err(args.error_next(format!(
+            "expected 'meshes' and the {count} fix ID(s) of fix mesh/surface after n_meshes {count}"
+        )));
+    }
+    let mut mesh_ids: Vec<String> = Vec::new();
+    for k in 0..count {
+        let word = match args.peek() {
+            Some(word) => word,
+            None => {
+                return Err(args.error_next(format!(
+                    "n_meshes {count} but only {k} mesh ID(s) given: expected {} more fix mesh/surface ID(s)",
+                    count - k
+                )))
+            }
+        };
+        let Some(mesh) = w.meshes.get(&word.text) else {
+            let msg = format!(
+                "{} is not the ID of a fix mesh/surface defined before (n_meshes {count} expects {count} mesh ID(s){})",
+                word.text,
+                if w.meshes.is_empty() {
+                    String::new()
+                } else {
+                    let ids: Vec<&str> = w.meshes.iter().map(|m| m.fix_id.as_str()).collect();
+                    format!("; defined: {}", ids.join(", "))
+                }
+            );
+            return Err(InputError::at(word.span.clone(), msg));
+        };
+        if mesh_ids.contains(&mesh.fix_id) {
+            return Err(InputError::at(
+                word.span.clone(),
+                format!("mesh {} is listed twice", word.text),
+            ));
+        }
+        mesh_ids.push(mesh.fix_id.clone());
+        args.word("mesh ID")?;
+    }
+    let mut area = AreaMode::Overlap;
+    loop {
+        model.parse_options(args, &mut seen)?;
+        if args.is_done() {
+            break;
+        }
+        let at = args.position();
+        let kw = args.word("wall keyword")?;
+        match kw.text.as_str() {
+            "contact_area" => {
+                area = match args.choice(
+                    "wall contact_area mode",
+                    &["overlap", "constant", "projection"],
+                )? {
+                    "overlap" => AreaMode::Overlap,
+                    "projection" => AreaMode::Projection,
+                    _ => {
+                        AreaMode::Constant(args.f64_where("contact area", "positive", |v| v > 0.0)?)
+                    }
+                };
+            }
+            "temperature" => {
+                args.f64_where("wall temperature", ">= 0 K", |v| v >= 0.0)?;
+                w.warnings.push(format!(
+                    "fix {} wall/gran: 'temperature' is ignored for a mesh wall, as in LIGGGHTS: give the temperature to fix mesh/surface",
+                    header.id
+                ));
+            }
+            "shear" | "wiggle" | "rotate" => {
+                return Err(args.error_last(format!(
+                    "fix wall/gran keyword '{}' is for primitive walls only: move a mesh with fix move/mesh",
+                    kw.text
+                )));
+            }
+            "n_meshes" | "meshes" => {
+                return Err(args.error_last(format!(
+                    "'{}' given again: n_meshes {count} meshes ... lists the meshes once",
+                    kw.text
+                )));
+            }
+            "store_force"
+            | "store_force_contact"
+            | "store_force_contact_stress"
+            | "track_energy" => {
+                return Err(args.error_last(format!(
+                    "fix wall/gran keyword '{}' is not supported yet by granroast",
+                    kw.text
+                )));
+            }
+            other => {
+                return Err(args.error_last(format!(
+                    "unknown fix wall/gran keyword '{other}' for a mesh wall: expected contact_area or a model option of the wall's model (tangential_damping, limitForce, ...)"
+                )));
+            }
+        }
+        seen.given(args, at);
+    }
+    w.warnings.extend(seen.take_warnings());
+    let n = mesh_ids.len();
+    Ok(Box::new(WallGranMesh {
+        header,
+        model,
+        material: None,
+        mesh_ids,
+        area,
+        grids: vec![None; n],
+        near: Vec::new(),
+        near_tags: Vec::new(),
+        start: vec![0],
+        tris: Vec::new(),
+        contacts: Vec::new(),
+        near_build: None,
+        restored: HashMap::new(),
+        warned_no_heat: false,
+        heat_ready: false,
+    }))
+}
+
+impl WallGranMesh {
+    /// The meshes, in the order listed (those that no longer exist are left out; `init`
+    /// stops a run before that can happen).
+    fn meshes<'w>(&self, w: &'w World) -> Vec<Option<&'w MeshWall>> {
+        self.mesh_ids.iter().map(|id| w.meshes.get(id)).collect()
+    }
+
+    /// Make the near lists for the current neighbor build, if not made yet: each particle
+    /// of the group with the triangles of each mesh within `r + skin`, its contacts taken
+    /// along by tag.
+    fn update_near(&mut self, w: &World) {
+        let builds = w.neighbor.builds;
+        if self.near_build == Some(builds) {
+            return;
+        }
+        let nm = self.mesh_ids.len();
+        let mut old: HashMap<i64, Vec<Contacts>> = std::mem::take(&mut self.restored);
+        let contacts = std::mem::take(&mut self.contacts);
+        for (n, row) in contacts.chunks(nm.max(1)).enumerate() {
+            if row.iter().any(|c| !c.is_empty()) {
+                old.insert(self.near_tags[n], row.to_vec());
+            }
+        }
+        let p = &w.particles;
+        let group = self.header.group;
+        let skin = w.neighbor.settings.skin;
+        let rmax = (0..p.nlocal)
+            .filter(|&i| p.mask[i] & group != 0)
+            .map(|i| p.radius[i])
+            .fold(0.0, f64::max);
+        let reach = rmax + skin;
+        let meshes = self.meshes(w);
+        for (grid, mesh) in self.grids.iter_mut().zip(&meshes) {
+            let Some(mesh) = mesh else {
+                *grid = None;
+                continue;
+            };
+            let stale = match grid {
+                Some((generation, g)) => *generation != mesh.generation || g.reach < reach,
+                None => true,
+            };
+            if stale {
+                *grid = Some((mesh.generation, TriangleGrid::build(&mesh.mesh, reach)));
+            }
+        }
+        self.near.clear();
+        self.near_tags.clear();
+        self.start.clear();
+        self.start.push(0);
+        self.tris.clear();
+        let mut rows: Vec<Contacts> = Vec::new();
+        for i in 0..p.nlocal {
+            if p.mask[i] & group == 0 {
+                continue;
+            }
+            let first = self.tris.len();
+            for (grid, mesh) in self.grids.iter().zip(&meshes) {
+                if let (Some((_, g)), Some(m)) = (grid, mesh) {
+                    g.near(&m.mesh, &p.x[i], p.radius[i], skin, &mut self.tris);
+                }
+                self.start.push(self.tris.len() as u32);
+            }
+            if self.tris.len() == first {
+                self.start.truncate(self.start.len() - nm);
+                continue;
+            }
+            self.near.push(i as u32);
+            self.near_tags.push(p.tag[i]);
+            let at = self.start.len() - 1 - nm;
+            let mut row = old
+                .remove(&p.tag[i])
+                .unwrap_or_else(|| vec![Contacts::default(); nm]);
+            for (k, c) in row.iter_mut().enumerate() {
+                let (a, b) = (self.start[at + k] as usize, self.start[at + k + 1] as usize);
+                c.rebuilt(&self.tris[a..b]);
+            }
+            rows.extend(row);
+        }
+        self.contacts = rows;
+        self.near_build = Some(builds);
+    }
+
+    /// Compute the contacts and add their forces, torques and heat to the particles: the
+    /// near particles cut into one range per thread, each particle's contacts computed
+    /// on one thread in LIGGGHTS's order (the same bits for any number of threads).
+    fn apply(&mut self, w: &mut World, update_history: bool) {
+        let Some(mat) = self.material.take() else {
+            return;
+        };
+        self.update_near(w);
+        let builds = w.neighbor.builds;
+        let cond = w
+            .conduction
+            .as_ref()
+            .filter(|c| c.enabled && self.heat_ready);
+        let heat = cond.filter(|_| {
+            self.mesh_ids
+                .iter()
+                .any(|id| w.meshes.get(id).is_some_and(|m| m.temperature.is_some()))
+        });
+        let sum_conductance = heat.is_some_and(|c| c.stability.due(builds));
+        let cols = [
+            heat.map(|c| c.flux),
+            heat.filter(|_| sum_conductance).map(|c| c.conductance),
+            heat.and_then(|c| c.wall_data),
+        ];
+        let p = &mut w.particles;
+        let mut taken =
+            cols.map(|c| c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data)));
+        let mut f = std::mem::take(&mut p.f);
+        let mut torque = std::mem::take(&mut p.torque);
+        {
+            let p = &w.particles;
+            let meshes = self.meshes(w);
+            let step = MeshStep {
+                p,
+                meshes: &meshes,
+                model: &self.model,
+                mat: &mat,
+                area: self.area,
+                heat: heat.map(|c| (c, p.values(c.temp))),
+                hl: self.model.history_len(),
+                dt: w.dt,
+                update_history,
+                near: &self.near,
+                start: &self.start,
+                tris: &self.tris,
+            };
+            let n = p.nlocal;
+            let near = self.near.len();
+            let threads = (near / MIN_NEAR_PER_THREAD).clamp(1, w.workers.threads().max(1));
+            // the near particles' ranges, and the particle ranges they lie in
+            let near_bounds: Bounds = (0..=threads).map(|t| t * near / threads).collect();
+            let mut bounds: Bounds = near_bounds
+                .iter()
+                .map(|&b| self.near.get(b).map_or(n, |&i| i as usize))
+                .collect();
+            bounds[0] = 0;
+            let nm = self.mesh_ids.len();
+            let width = |v: &Vec<f64>| usize::from(!v.is_empty());
+            let [flux, g, wall_data] = &mut taken;
+            let (wf, wg, ww) = (width(flux), width(g), width(wall_data));
+            let near_cut: Bounds = near_bounds.iter().map(|&b| b * nm).collect();
+            let tasks = split(&mut f[..n], 1, &bounds)
+                .into_iter()
+                .zip(split(&mut torque[..n], 1, &bounds))
+                .zip(split(flux.as_mut_slice(), wf, &bounds))
+                .zip(split(g.as_mut_slice(), wg, &bounds))
+                .zip(split(wall_data.as_mut_slice(), ww, &bounds))
+                .zip(split(&mut self.contacts, 1, &near_cut))
+                .zip(near_bounds.windows(2).zip(bounds.windows(2)))
+                .map(
+                    |((((((f, torque), flux), g), wall_data), contacts), (r, b))| MeshTask {
+                        lo: b[0],
+                        near: r[0]..r[1],
+                        f,
+                        torque,
+                        flux,
+                        g,
+                        wall_data,
+                        contacts,
+                    },
+                );
+            let tasks: PerThread<MeshTask<'_>> = tasks.collect();
+            w.workers.run(tasks, |t| step.run(t));
+        }
+        let p = &mut w.particles;
+        p.f = f;
+        p.torque = torque;
+        for (c, v) in cols.into_iter().zip(taken) {
+            if let Some(c) = c {
+                p.extra[c.0].data = v;
+            }
+        }
+        self.material = Some(mat);
+    }
+}
+
+/// Near particles per thread below which fewer threads are used.
+const MIN_NEAR_PER_THREAD: usize = if cfg!(test) { 4 } else { 128 };
+
+/// What every thread reads while computing a mesh wall's contacts.
+struct MeshStep<'a> {
+    p: &'a Particles,
+    meshes: &'a [Option<&'a MeshWall>],
+    model: &'a ContactModel,
+    mat: &'a MaterialTable,
+    area: AreaMode,
+    /// The conduction model and the temperatures, when a mesh conducts heat.
+    heat: Option<(&'a Conduction, &'a [f64])>,
+    hl: usize,
+    dt: f64,
+    update_history: bool,
+    near: &'a [u32],
+    start: &'a [u32],
+    tris: &'a [u32],
+}
+
+/// One thread's share: the near particles `near` (indices into the near list), which lie
+/// in the particle range starting at `lo` whose columns the task holds (the heat ones
+/// empty unless summed), and their contacts.
+struct MeshTask<'a> {
+    lo: usize,
+    near: Range<usize>,
+    f: &'a mut [[f64; 3]],
+    torque: &'a mut [[f64; 3]],
+    flux: &'a mut [f64],
+    g: &'a mut [f64],
+    wall_data: &'a mut [f64],
+    contacts: &'a mut [Contacts],
+}
+
+impl MeshStep<'_> {
+    /// The contacts of the task's near particles, each with each mesh in turn.
+    fn run(&self, t: MeshTask<'_>) {
+        let p = self.p;
+        let nm = self.meshes.len();
+        let first = t.near.start;
+        for n in t.near.clone() {
+            let i = self.near[n] as usize;
+            let k = i - t.lo;
+            let (x, r) = (p.x[i], p.radius[i]);
+            for (m, mw) in self.meshes.iter().enumerate() {
+                let Some(mw) = mw else {
+                    continue;
+                };
+                let mesh = &mw.mesh;
+                let row = n * nm + m;
+                let contacts = &mut t.contacts[row - first * nm];
+                contacts.mark();
+                let (a, b) = (self.start[row] as usize, self.start[row + 1] as usize);
+                for &tri in &self.tris[a..b] {
+                    let Some(c) = closest_point(mesh, tri as usize, &x, true) else {
+                        continue;
+                    };
+                    if c.distance - r > 0.0 {
+                        continue;
+                    }
+                    let face = c.region == Region::Face;
+                    let Some(slot) = contacts.touch(mesh, tri, face, self.hl) else {
+                        continue;
+                    };
+                    let overlap = r - c.distance;
+                    let contact = WallContact {
+                        delta: [-c.delta[0], -c.delta[1], -c.delta[2]],
+                        overlap,
+                        radius: r,
+                        mass: p.rmass[i],
+                        v: p.v[i],
+                        omega: p.omega[i],
+                        v_wall: mw.velocity_at(tri as usize, &c.bary),
+                        typei: p.kind[i] - 1,
+                        wall_type: mw.atom_type - 1,
+                        dt: self.dt,
+                        update_history: self.update_history,
+                    };
+                    let out = self.model.wall(self.mat, &contact, contacts.history(slot));
+                    for d in 0..3 {
+                        t.f[k][d] += out.force_i[d];
+                        t.torque[k][d] += out.torque_i[d];
+                    }
+                    if let (Some(tw), Some((cond, temp))) = (mw.temperature, self.heat) {
+                        let hc = cond.wall_conductance(
+                            r,
+                            overlap,
+                            p.kind[i] - 1,
+                            mw.atom_type - 1,
+                            self.area,
+                        );
+                        t.flux[k] += hc * (tw - temp[i]);
+                        if !t.g.is_empty() {
+                            t.g[k] += hc;
+                        }
+                        if !t.wall_data.is_empty() {
+                            t.wall_data[k] = hc;
+                        }
+                    }
+                }
+                contacts.clean_up();
+            }
+        }
+    }
+}
+
+impl Fix for WallGranMesh {
+    fn header(&self) -> &FixHeader {
+        &self.header
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks::POST_FORCE
+    }
+    fn part(&self) -> Part {
+        Part::Walls
+    }
+    fn init(&mut self, w: &mut World) -> Result<()> {
+        for id in &self.mesh_ids {
+            if w.meshes.get(id).is_none() {
+                return Err(InputError::new(format!(
+                    "fix {} wall/gran: mesh {id} no longer exists (fix {id} was unfixed)",
+                    self.header.id
+                )));
+            }
+        }
+        let who = format!("fix {} wall/gran", self.header.id);
+        self.material = Some(
+            MaterialTable::build(&self.model, &w.props, w.domain.ntypes).map_err(|mut e| {
+                e.message = format!("{who}: {}", e.message);
+                e
+            })?,
+        );
+        Ok(())
+    }
+    fn setup(&mut self, w: &mut World) {
+        let hot = self
+            .mesh_ids
+            .iter()
+            .filter_map(|id| w.meshes.get(id))
+            .find(|m| m.temperature.is_some());
+        if let (Some(m), None, false) = (hot, &w.conduction, self.warned_no_heat) {
+            self.warned_no_heat = true;
+            w.warnings.push(format!(
+                "fix {} wall/gran: the temperature of mesh {} has no effect: no fix heat/gran/conduction (or heat/gran/roasting) conducts heat",
+                self.header.id, m.fix_id
+            ));
+        }
+        self.apply(w, false);
+        self.heat_ready = true;
+    }
+    fn particles_changed(&mut self, _w: &mut World) {
+        // the indices are stale; the contacts follow the particles by tag at the next look
+        self.near_build = None;
+    }
+    fn post_force(&mut self, w: &mut World) {
+        self.apply(w, true);
+    }
+    fn restart_state(&self) -> Option<Vec<f64>> {
+        let nm = self.mesh_ids.len();
+        let hl = self.model.history_len();
+        let mut out = vec![nm as f64, hl as f64];
+        let rows = self
+            .near_tags
+            .iter()
+            .zip(self.contacts.chunks(nm.max(1)))
+            .map(|(&t, r)| (t, r.to_vec()))
+            .chain(self.restored.iter().map(|(&t, r)| (t, r.clone())));
+        for (tag, row) in rows {
+            for (k, c) in row.iter().enumerate() {
+                let full: Vec<_> = c.slots.iter().flatten().collect();
+                if full.is_empty() {
+                    continue;
+                }
+                out.extend([tag as f64, k as f64, full.len() as f64]);
+                for s in full {
+                    out.push(s.tri as f64);
+                    out.extend_from_slice(&s.hist);
+                }
+            }
+        }
+        Some(out)
+    }
+    fn restore_state(&mut self, state: &[f64]) {
+        let nm = self.mesh_ids.len();
+        let hl = self.model.history_len();
+        if state.len() < 2 || state[0] as usize != nm || state[1] as usize != hl {
+            // a different wall under the same ID: nothing to carry over
+            return;
+        }
+        let mut at = 2;
+        while at + 3 <= state.len() {
+            let (tag, k, count) = (
+                state[at] as i64,
+                state[at + 1] as usize,
+                state[at + 2] as usize,
+            );
+            at += 3;
+            let row = self
+                .restored
+                .entry(tag)
+                .or_insert_with(|| vec![Contacts::default(); nm]);
+            for _ in 0..count {
+                if at + 1 + hl > state.len() || k >= nm {
+                    return;
+                }
+                row[k].slots.push(Some(super::mesh_history::Slot {
+                    tri: state[at] as u32,
+                    keep: true,
+                    hist: state[at + 1..at + 1 + hl].iter().copied().collect(),
+                }));
+                at += 1 + hl;
+            }
+        }
+        self.near_build = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::contact_pass::tests::{packing_file, setup};
+
+    /// A floor of 8 triangles at z = 0.012 through the first layer of the packing, with a
+    /// ridge: two faces rising from y = 0.03 to y = 0.045 (z 0.02) and back.
+    fn floor_stl() -> String {
+        let mut s = String::from("solid t\n");
+        let mut tri = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
+            s += "facet normal 0 0 1\nouter loop\n";
+            for v in [a, b, c] {
+                s += &format!("vertex {} {} {}\n", v[0], v[1], v[2]);
+            }
+            s += "endloop\nendfacet\n";
+        };
+        let (lo, hi, z) = (0.001, 0.084, 0.012);
+        for (y0, y1) in [(lo, 0.03), (0.06, hi)] {
+            tri([lo, y0, z], [hi, y0, z], [hi, y1, z]);
+            tri([lo, y0, z], [hi, y1, z], [lo, y1, z]);
+        }
+        let ridge = 0.02;
+        tri([lo, 0.03, z], [hi, 0.03, z], [hi, 0.045, ridge]);
+        tri([lo, 0.03, z], [hi, 0.045, ridge], [lo, 0.045, ridge]);
+        tri([lo, 0.045, ridge], [hi, 0.045, ridge], [hi, 0.06, z]);
+        tri([lo, 0.045, ridge], [hi, 0.06, z], [lo, 0.06, z]);
+        s + "endsolid t\n"
+    }
+
+    /// Forces, torques and every column after a few steps, as bits.
+    fn state(threads: usize) -> Vec<u64> {
+        let (dir, data) = packing_file(&format!("meshwall{threads}"), 8, 3);
+        let stl = dir.join("floor.stl");
+        std::fs::write(&stl, floor_stl()).unwrap();
+        let mut sim = setup(&data, "model hertz tangential history", "", threads);
+        sim.command(&format!(
+            "fix cad all mesh/surface file {} type 2 temperature 450\n\
+             fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad\n\
+             fix integr all nve/sphere\nrun 5",
+            stl.display()
+        ))
+        .unwrap_or_else(|e| panic!("{e}"));
+        let p = &sim.world.particles;
+        let mut out: Vec<u64> = Vec::new();
+        for v in
+            p.f.iter()
+                .chain(&p.torque)
+                .chain(&p.x)
+                .chain(&p.v)
+                .chain(&p.omega)
+        {
+            out.extend(v.iter().map(|x| x.to_bits()));
+        }
+        for c in &p.extra {
+            out.extend(c.data.iter().map(|x| x.to_bits()));
+        }
+        let wall = sim
+            .fixes
+            .iter_mut()
+            .find(|f| f.header().id == "w")
+            .unwrap()
+            .restart_state()
+            .unwrap();
+        assert!(wall.len() > 100, "few mesh contacts: {}", wall.len());
+        out.extend(wall.iter().map(|x| x.to_bits()));
+        let _ = std::fs::remove_dir_all(&dir);
+        out
+    }
+
+    #[test]
+    fn the_mesh_contacts_computed_on_the_threads_are_those_of_one_thread() {
+        let one = state(1);
+        for threads in [2, 3] {
+            assert!(state(threads) == one, "{threads} threads differ from one");
+        }
+    }
+}

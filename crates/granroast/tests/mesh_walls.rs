@@ -1,0 +1,132 @@
+//! Mesh walls (`fix wall/gran ... mesh`) against LIGGGHTS 3.8.0 (tests/data/liggghts/
+//! mesh_wall and mesh_heat, see the README there): the unchanged scripts give LIGGGHTS's
+//! dumps to the bit (heat fluxes to round-off), up to each case's horizon; a run split by
+//! a restart file gives the one-process run's numbers; thread counts change nothing.
+
+mod common;
+use common::*;
+
+/// Run `script` with `vars` in a copy of `case`; the dump it writes (`dump.ref`) is
+/// compared with `reference` exactly (`loose` columns to `loose_tol`) up to `horizon`.
+fn exact(case: &str, script: &str, vars: &[&str], reference: &str, horizon: Option<i64>) {
+    let dir = copy_case(&format!("liggghts/{case}"));
+    let mut args = vec!["-in", script, "-log", "none", "-screen", "none"];
+    args.extend_from_slice(vars);
+    granroast_ok(dir.path(), &args);
+    compare_dumps(
+        &dir.path().join(reference),
+        &dir.path().join("dump.ref"),
+        0.0,
+        horizon,
+        &["f_heatFlux"],
+        1e-15,
+    );
+}
+
+#[test]
+fn spheres_on_faces_edges_corners_and_coplanar_seams_match_liggghts_to_the_bit() {
+    exact("mesh_wall", "in.few", &[], "dump.few", None);
+}
+
+#[test]
+fn spheres_on_the_seam_of_coplanar_triangles_feel_one_contact_as_in_liggghts() {
+    exact("mesh_wall", "in.seam", &[], "dump.seam", None);
+}
+
+#[test]
+fn a_bed_poured_into_a_mesh_container_matches_liggghts_to_the_bit() {
+    exact(
+        "mesh_wall",
+        "in.liggghts",
+        &["-var", "skin", "0.001"],
+        "dump.mesh_wall",
+        Some(1000),
+    );
+}
+
+#[test]
+fn hooke_with_rolling_friction_on_mesh_walls_matches_liggghts_to_the_bit() {
+    exact(
+        "mesh_wall",
+        "in.hooke",
+        &["-var", "skin", "0.001"],
+        "dump.hooke",
+        Some(400),
+    );
+}
+
+#[test]
+fn a_hot_mesh_floor_heats_the_bed_as_in_liggghts() {
+    // temperatures to the bit; the pair heat flows are summed in another order (1 ulp)
+    exact("mesh_heat", "in.liggghts", &[], "dump.mesh_heat", None);
+}
+
+#[test]
+fn mesh_contact_histories_survive_a_restart() {
+    let dir = copy_case("liggghts/mesh_wall");
+    let d = dir.path();
+    let script = std::fs::read_to_string(d.join("in.few")).unwrap();
+    let (head, _) = script.split_once("dump d all").unwrap();
+    let body = head.split_once("read_data data.few\n").unwrap().1;
+    let dump = "dump d all custom 500 dump.end id x y z vx vy vz omegax omegay omegaz\n\
+        dump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\n";
+    let start = "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
+        communicate single vel yes\nunits si\n";
+    // one process; the split at step 3000, while sphere 3 is on the pyramid's apex and
+    // the others slide or roll on faces and edges
+    let whole = format!("{start}read_data data.few\n{body}run 3000\n{dump}run 3000\n");
+    std::fs::write(d.join("in.whole"), whole).unwrap();
+    granroast_ok(d, &["-in", "in.whole", "-log", "none", "-screen", "none"]);
+    std::fs::rename(d.join("dump.end"), d.join("dump.whole")).unwrap();
+    let first = format!("{start}read_data data.few\n{body}run 3000\nwrite_restart restart.*\n");
+    std::fs::write(d.join("in.first"), first).unwrap();
+    granroast_ok(d, &["-in", "in.first", "-log", "none", "-screen", "none"]);
+    let second = format!("{start}read_restart restart.3000\n{body}{dump}run 3000\n");
+    std::fs::write(d.join("in.second"), second).unwrap();
+    granroast_ok(d, &["-in", "in.second", "-log", "none", "-screen", "none"]);
+    let a = std::fs::read_to_string(d.join("dump.whole")).unwrap();
+    let b = std::fs::read_to_string(d.join("dump.end")).unwrap();
+    assert!(a.contains("ITEM: TIMESTEP\n6000\n"));
+    assert_eq!(a, b, "the split run differs from the one-process run");
+    // without the wall's saved contacts the run goes another way
+    let forgetful = format!(
+        "{start}read_restart restart.3000\n{}{dump}run 3000\n",
+        body.replace("fix walls all", "fix walls2 all")
+    );
+    std::fs::write(d.join("in.forgetful"), forgetful).unwrap();
+    granroast_ok(
+        d,
+        &["-in", "in.forgetful", "-log", "none", "-screen", "none"],
+    );
+    let c = std::fs::read_to_string(d.join("dump.end")).unwrap();
+    assert_ne!(a, c, "the contact histories made no difference");
+}
+
+#[test]
+fn the_mesh_wall_gives_the_same_bits_on_any_number_of_threads() {
+    let dir = copy_case("liggghts/mesh_wall");
+    let d = dir.path();
+    let mut dumps = Vec::new();
+    for threads in ["1", "2", "3"] {
+        granroast_ok(
+            d,
+            &[
+                "-in",
+                "in.liggghts",
+                "-var",
+                "skin",
+                "0.001",
+                "-log",
+                "none",
+                "-screen",
+                "none",
+                "--threads",
+                threads,
+            ],
+        );
+        dumps.push(std::fs::read_to_string(d.join("dump.ref")).unwrap());
+    }
+    assert!(dumps[0].contains("ITEM: TIMESTEP\n4000\n"));
+    assert_eq!(dumps[0], dumps[1], "2 threads differ from 1");
+    assert_eq!(dumps[0], dumps[2], "3 threads differ from 1");
+}
