@@ -212,6 +212,8 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
         domain.make_ghosts(p, cutoff);
     };
     let step = w.step;
+    // moving meshes: surface properties from the moved nodes, and the nodes noted
+    w.meshes.rebuilt();
     let built = w
         .neighbor
         .build_after(step, &mut w.particles, hl, &w.workers, order);
@@ -416,7 +418,8 @@ pub(crate) fn post_force(sim: &mut Simulation) {
 /// The nve/sphere fix (its index) whose final half kick may be put off to the start of
 /// the next step, to be done there in one sweep with the initial one
 /// ([`NveSphere::both_kicks`](crate::fix::nve_sphere::NveSphere::both_kicks)), if the
-/// run's fixes allow it: that fix is the only one with an initial_integrate hook, and
+/// run's fixes allow it: that fix is the only one with an initial_integrate hook besides
+/// fixes that leave the motion alone (mesh movers: they run after the kicks), and
 /// every fix with a final_integrate or end_of_step hook besides it leaves the motion
 /// alone ([`Fix::leaves_motion_alone`](crate::fix::Fix::leaves_motion_alone)). Steps with
 /// output due still do the final kick in its place (see [`output_due`]).
@@ -424,8 +427,12 @@ fn plan_kicks(sim: &mut Simulation) -> Option<usize> {
     if !sim.put_off_kicks {
         return None;
     }
+    // (a mesh mover's initial_integrate touches no particle)
     let starts: Vec<usize> = (0..sim.fixes.len())
-        .filter(|&k| sim.fixes[k].hooks().has(Hooks::INITIAL_INTEGRATE))
+        .filter(|&k| {
+            let f = &sim.fixes[k];
+            f.hooks().has(Hooks::INITIAL_INTEGRATE) && !f.leaves_motion_alone()
+        })
         .collect();
     let [nve] = starts[..] else {
         return None;
@@ -599,6 +606,9 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
                     nve.both_kicks(&mut sim.world);
                 }
                 sim.world.timers.add(fix.part(), t);
+                hook_but(sim, Hooks::INITIAL_INTEGRATE, Some(k), |f, w| {
+                    f.initial_integrate(w)
+                });
             }
             _ => hook(sim, Hooks::INITIAL_INTEGRATE, |f, w| f.initial_integrate(w)),
         }
@@ -611,6 +621,12 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
         } else {
             let t = Instant::now();
             sim.world.particles.forward();
+            // a mesh that moved more than half the skin since the build: the next step
+            // rebuilds (as LIGGGHTS's fix mesh asks for one)
+            let w = &mut sim.world;
+            if w.meshes.moved_too_far(w.neighbor.settings.skin) {
+                w.neighbor.force_rebuild = true;
+            }
             sim.world.timers.add(Part::Neighbor, t);
         }
         sum_dirflux(sim, n + 1 == opts.steps);

@@ -130,3 +130,70 @@ fn the_mesh_wall_gives_the_same_bits_on_any_number_of_threads() {
     assert_eq!(dumps[0], dumps[1], "2 threads differ from 1");
     assert_eq!(dumps[0], dumps[2], "3 threads differ from 1");
 }
+
+// ---- moving meshes (tests/data/liggghts/move_mesh): fix move/mesh and surface velocities
+
+#[test]
+fn a_rotating_hot_drum_tumbles_and_heats_its_charge_as_in_liggghts() {
+    exact(
+        "move_mesh",
+        "in.drum",
+        &["-var", "skin", "0.001"],
+        "dump.drum",
+        Some(1000),
+    );
+}
+
+#[test]
+fn superposed_movers_and_a_rocking_gate_match_liggghts_to_the_bit() {
+    exact("move_mesh", "in.plate", &[], "dump.plate", None);
+}
+
+#[test]
+fn movers_added_and_unfixed_between_runs_match_liggghts_to_the_bit() {
+    exact(
+        "move_mesh",
+        "in.rotate_then_run",
+        &[],
+        "dump.rotate_then_run",
+        None,
+    );
+    // with the wall defined before the movers, a run's set-up force sees the velocity
+    // the mesh had at the end of the run before
+    exact("move_mesh", "in.wall_first", &[], "dump.wall_first", None);
+}
+
+#[test]
+fn a_conveyor_belt_and_a_turntable_drag_their_spheres_as_in_liggghts() {
+    exact("move_mesh", "in.conveyor", &[], "dump.conveyor", None);
+}
+
+#[test]
+fn vibrating_meshes_match_liggghts_to_the_bit() {
+    exact("move_mesh", "in.vib", &[], "dump.vib", None);
+}
+
+#[test]
+fn a_moving_mesh_and_its_movers_survive_a_restart() {
+    let dir = copy_case("liggghts/move_mesh");
+    let d = dir.path();
+    let script = std::fs::read_to_string(d.join("in.plate")).unwrap();
+    let (head, _) = script.split_once("dump d all").unwrap();
+    let (start, body) = head.split_once("read_data data.plate\n").unwrap();
+    let dump = "dump d all custom 500 dump.end id x y z vx vy vz omegax omegay omegaz\n\
+        dump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\" sort id\n";
+    let whole = format!("{start}read_data data.plate\n{body}run 6000\n{dump}run 6000\n");
+    std::fs::write(d.join("in.whole"), whole).unwrap();
+    granroast_ok(d, &["-in", "in.whole", "-log", "none", "-screen", "none"]);
+    std::fs::rename(d.join("dump.end"), d.join("dump.whole")).unwrap();
+    let first = format!("{start}read_data data.plate\n{body}run 6000\nwrite_restart restart.*\n");
+    std::fs::write(d.join("in.first"), first).unwrap();
+    granroast_ok(d, &["-in", "in.first", "-log", "none", "-screen", "none"]);
+    let second = format!("{start}read_restart restart.6000\n{body}{dump}run 6000\n");
+    std::fs::write(d.join("in.second"), second).unwrap();
+    granroast_ok(d, &["-in", "in.second", "-log", "none", "-screen", "none"]);
+    let a = std::fs::read_to_string(d.join("dump.whole")).unwrap();
+    let b = std::fs::read_to_string(d.join("dump.end")).unwrap();
+    assert!(a.contains("ITEM: TIMESTEP\n12000\n"));
+    assert_eq!(a, b, "the split run differs from the one-process run");
+}

@@ -225,7 +225,7 @@ pub fn fix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         .expect("just added");
     let key = (f.header().id.clone(), f.header().style.clone());
     if let Some(state) = sim.world.restart_states.remove(&key) {
-        f.restore_state(&state);
+        f.restore_state(&mut sim.world, &state);
     }
     // what the fix reported when created (e.g. a distribution's table)
     for msg in std::mem::take(&mut sim.world.notes) {

@@ -327,10 +327,10 @@ impl Fix for HeatGranRoasting {
             self.cols.temp,
         ))
     }
-    fn restart_state(&self) -> Option<Vec<f64>> {
+    fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         Some(vec![self.released, self.heat_in])
     }
-    fn restore_state(&mut self, state: &[f64]) {
+    fn restore_state(&mut self, _w: &mut World, state: &[f64]) {
         if let [released, heat_in] = state {
             self.released = *released;
             self.heat_in = *heat_in;

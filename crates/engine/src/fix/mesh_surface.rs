@@ -33,7 +33,12 @@ const PREMESH: &[&str] = &["type", "precision", "heal", "verbose"];
 /// Keywords of the second group.
 const MESH: &[&str] = &["scale", "move", "rotate", "temperature"];
 /// Keywords of the third group.
-const SURFACE: &[&str] = &["curvature", "curvature_tolerant"];
+const SURFACE: &[&str] = &[
+    "curvature",
+    "curvature_tolerant",
+    "surface_vel",
+    "surface_ang_vel",
+];
 /// LIGGGHTS keywords granroast does not have yet, with what they are for.
 const NOT_YET: &[(&str, &str)] = &[
     ("region", "filters the triangles read"),
@@ -41,11 +46,6 @@ const NOT_YET: &[(&str, &str)] = &[
     ("element_exclusion_list", "excludes listed triangles"),
     ("mass_temperature", "is for heatable surfaces"),
     ("extrude_planar", "extrudes a planar mesh"),
-    ("surface_vel", "is for the wall contacts (conveyor belts)"),
-    (
-        "surface_ang_vel",
-        "is for the wall contacts (rotating surfaces)",
-    ),
 ];
 
 /// One transformation, in the order given.
@@ -79,6 +79,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let mut transforms = Vec::new();
     let mut seen = Seen::new();
     let mut group = 0;
+    let mut surface_motion: Option<(&Word, SurfaceMotion)> = None;
     while let Some(k) = args.peek() {
         let at = args.position();
         let g = group_of(&k.text).ok_or_else(|| unknown(k))?;
@@ -157,6 +158,27 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 )?;
                 opt.curvature_cos = (c * std::f64::consts::PI / 180.0).cos();
             }
+            "surface_vel" | "surface_ang_vel" => {
+                if let Some((first, _)) = &surface_motion {
+                    return Err(InputError::at(
+                        k.span.clone(),
+                        format!(
+                            "{} after {}: a mesh has one surface velocity (surface_vel or surface_ang_vel), as in LIGGGHTS",
+                            k.text, first.text
+                        ),
+                    ));
+                }
+                let motion = if k.text == "surface_vel" {
+                    SurfaceMotion::Velocity([
+                        surface_number(args, "surface velocity x")?,
+                        surface_number(args, "surface velocity y")?,
+                        surface_number(args, "surface velocity z")?,
+                    ])
+                } else {
+                    surface_rotation(args)?
+                };
+                surface_motion = Some((k, motion));
+            }
             _ => opt.curvature_tolerant = args.yes_no("curvature_tolerant")?,
         }
         if noted {
@@ -171,9 +193,134 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     w.warnings.extend(seen.take_warnings());
     let mesh = read_mesh(w, &header.id, file, &opt, &transforms, planar)?;
     let atom_type = atom_type.unwrap_or(1);
-    w.meshes
-        .insert(MeshWall::new(&header.id, mesh, atom_type, temperature));
+    let mut wall = MeshWall::new(&header.id, mesh, atom_type, temperature);
+    if let Some((_, motion)) = surface_motion {
+        wall.node_velocity = Some(motion.node_velocities(&wall.mesh));
+        wall.surface_velocity = true;
+    }
+    w.meshes.insert(wall);
     Ok(Box::new(MeshSurface { header }))
+}
+
+/// `surface_vel` or `surface_ang_vel`: the surface moves within itself, the nodes stay.
+enum SurfaceMotion {
+    /// `surface_vel vx vy vz`.
+    Velocity(V3),
+    /// `surface_ang_vel origin O axis a omega W`: the unit axis and the angular velocity.
+    Rotation { origin: V3, axis: V3, omega: f64 },
+}
+
+/// A number of `surface_vel`/`surface_ang_vel` (`v_name` is not supported yet).
+fn surface_number(args: &mut Args, what: &str) -> Result<f64> {
+    if let Some(w) = args.peek().filter(|w| w.text.starts_with("v_")) {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "a variable ({}) as a fix mesh/surface surface velocity is not supported yet by granroast: give a number",
+                w.text
+            ),
+        ));
+    }
+    args.f64(what)
+}
+
+/// `KEYWORD x y z` of `surface_ang_vel`.
+fn surface_vector(args: &mut Args, keyword: &str) -> Result<V3> {
+    let w = args.word(&format!("'{keyword}'"))?;
+    if w.text != keyword {
+        return Err(args.error_last(format!(
+            "expected '{keyword} x y z' in surface_ang_vel origin ... axis ... omega ..., found '{}'",
+            w.text
+        )));
+    }
+    Ok([
+        surface_number(args, &format!("{keyword} x"))?,
+        surface_number(args, &format!("{keyword} y"))?,
+        surface_number(args, &format!("{keyword} z"))?,
+    ])
+}
+
+/// `origin x y z axis x y z omega W` of `surface_ang_vel`.
+fn surface_rotation(args: &mut Args) -> Result<SurfaceMotion> {
+    let origin = surface_vector(args, "origin")?;
+    let at = args.position();
+    let axis = surface_vector(args, "axis")?;
+    if axis == [0.0; 3] {
+        let span = args.line().words[at + 1].span.clone();
+        return Err(InputError::at(
+            span,
+            "the surface_ang_vel axis must not be the zero vector",
+        ));
+    }
+    let w = args.word("'omega'")?;
+    if w.text != "omega" {
+        return Err(args.error_last(format!(
+            "expected 'omega W' (angular velocity, rad/time) after the axis, found '{}'",
+            w.text
+        )));
+    }
+    let omega = surface_number(args, "angular velocity omega")?;
+    let inv = 1.0 / mag(&axis);
+    Ok(SurfaceMotion::Rotation {
+        origin,
+        axis: [axis[0] * inv, axis[1] * inv, axis[2] * inv],
+        omega,
+    })
+}
+
+/// `|v|`.
+fn mag(v: &V3) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// `v - (v·n) n`, the part of `v` in the plane of unit normal `n`.
+fn in_plane(v: &V3, n: &V3) -> V3 {
+    let d = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+    [v[0] - n[0] * d, v[1] - n[1] * d, v[2] - n[2] * d]
+}
+
+impl SurfaceMotion {
+    /// The node velocities, as LIGGGHTS's `FixMeshSurface::setVel` / `setAngVel` set them
+    /// once from the mesh as placed: the velocity's part in each triangle's plane, scaled
+    /// back to the full speed (`surface_vel`: the same for the three nodes; zero where the
+    /// velocity is normal to the triangle); for `surface_ang_vel` per node, from
+    /// `U = -ω ((x - O) × â)`.
+    fn node_velocities(&self, mesh: &Mesh) -> Vec<[V3; 3]> {
+        let scaled = |t: V3, speed: f64| -> V3 {
+            let len = mag(&t);
+            if len > 0.0 {
+                let inv = 1.0 / len;
+                [t[0] * inv * speed, t[1] * inv * speed, t[2] * inv * speed]
+            } else {
+                [0.0; 3]
+            }
+        };
+        (0..mesh.len())
+            .map(|i| {
+                let n = &mesh.normal[i];
+                match self {
+                    SurfaceMotion::Velocity(vs) => {
+                        let v = scaled(in_plane(vs, n), mag(vs));
+                        [v; 3]
+                    }
+                    SurfaceMotion::Rotation {
+                        origin,
+                        axis,
+                        omega,
+                    } => mesh.nodes[i].map(|x| {
+                        let r = [x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]];
+                        let c = [
+                            r[1] * axis[2] - r[2] * axis[1],
+                            r[2] * axis[0] - r[0] * axis[2],
+                            r[0] * axis[1] - r[1] * axis[0],
+                        ];
+                        let u = [-omega * c[0], -omega * c[1], -omega * c[2]];
+                        scaled(in_plane(&u, n), mag(&u))
+                    }),
+                }
+            })
+            .collect()
+    }
 }
 
 /// The group (0, 1, 2) of a keyword; None if it is not one.
@@ -376,5 +523,35 @@ impl Fix for MeshSurface {
     }
     fn remove(&mut self, w: &mut World) {
         w.meshes.remove(&self.header.id);
+    }
+    /// A mesh that has moved: its nodes and centres (as LIGGGHTS, whose mesh restart holds
+    /// the moved nodes; the surface properties follow from the nodes at the run set-up).
+    fn restart_state(&self, w: &World) -> Option<Vec<f64>> {
+        let m = w.meshes.get(&self.header.id)?;
+        if m.generation == 0 {
+            return None;
+        }
+        let mut out = vec![m.mesh.len() as f64];
+        for (nodes, c) in m.mesh.nodes.iter().zip(&m.mesh.center) {
+            out.extend(nodes.iter().flatten());
+            out.extend(c);
+        }
+        Some(out)
+    }
+    fn restore_state(&mut self, w: &mut World, state: &[f64]) {
+        let Some(m) = w.meshes.get_mut(&self.header.id) else {
+            return;
+        };
+        let n = m.mesh.len();
+        if state.first() != Some(&(n as f64)) || state.len() != 1 + 12 * n {
+            // another mesh under this ID: it stays as read
+            return;
+        }
+        for (i, v) in state[1..].chunks(12).enumerate() {
+            m.mesh.nodes[i] = [[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]];
+            m.mesh.center[i] = [v[9], v[10], v[11]];
+        }
+        m.mesh.refresh_surface();
+        m.generation += 1;
     }
 }

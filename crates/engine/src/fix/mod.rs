@@ -48,6 +48,7 @@ pub mod insert_rate_region;
 pub mod insertion;
 pub mod mesh_surface;
 pub mod momentum;
+pub mod move_mesh;
 pub mod nve_sphere;
 pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
@@ -280,11 +281,11 @@ pub trait Fix: Send {
     /// Particles were added, removed or re-ordered (history kept in columns moves by itself).
     fn particles_changed(&mut self, _w: &mut World) {}
     /// State to keep in restart files (beyond the particle columns), if any.
-    fn restart_state(&self) -> Option<Vec<f64>> {
+    fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         None
     }
     /// Take back the state saved by `restart_state` (the fix was defined again after `read_restart`).
-    fn restore_state(&mut self, _state: &[f64]) {}
+    fn restore_state(&mut self, _w: &mut World, _state: &[f64]) {}
     /// Called on `unfix`: undo what the fix set up in the world.
     fn remove(&mut self, _w: &mut World) {}
 }
@@ -308,6 +309,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("mesh/surface", mesh_surface::create),
     ("mesh/surface/planar", mesh_surface::create),
     ("momentum", momentum::create),
+    ("move/mesh", move_mesh::create),
     ("nve/sphere", nve_sphere::create),
     (
         "particledistribution/discrete",
@@ -376,7 +378,6 @@ pub const NOT_YET: &[&str] = &[
     "massflow/mesh/sieve",
     "mesh/surface/stress",
     "move",
-    "move/mesh",
     "move/mesh/file",
     "move/mesh/gran",
     "multicontact/halfspace",

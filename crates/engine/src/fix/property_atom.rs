@@ -277,7 +277,7 @@ impl Fix for PropertyAtom {
     }
     /// With restart `yes`: the column's index and width (the restart file holds every
     /// column, in order, so the index finds it again after `read_restart`).
-    fn restart_state(&self) -> Option<Vec<f64>> {
+    fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         self.restart
             .then(|| vec![self.col.0 as f64, self.width as f64])
     }

@@ -216,7 +216,7 @@ pub fn quat_rotate(v: &V3, q: &[f64; 4]) -> V3 {
 }
 
 /// Centre of three nodes as LIGGGHTS sums them.
-fn centre_of(n: &[V3; 3]) -> V3 {
+pub(crate) fn centre_of(n: &[V3; 3]) -> V3 {
     let mut c = [0.0; 3];
     for node in n {
         for d in 0..3 {
@@ -424,6 +424,12 @@ impl Mesh {
         };
         self.corners(&inside);
         self.quality(opt, overlapping)
+    }
+
+    /// The surface properties again from the nodes (a moving mesh at a neighbor build:
+    /// LIGGGHTS's `refreshOwned`), the centres and bounding radii kept.
+    pub fn refresh_surface(&mut self) {
+        self.surface_properties();
     }
 
     /// Edge vectors and lengths, normals, edge normals, obtuse index and area of every

@@ -9,13 +9,15 @@
 //! the order in which LIGGGHTS's loop over triangles adds their forces to the particle.
 //!
 //! To find them quickly, [`TriangleGrid`] puts each triangle into the cubic cells (edge
-//! `h >= reach`, `reach` the largest `r + skin`) whose centre lies within
-//! `reach + h √3 / 2` of it: a triangle within `reach` of a point is then in the list of
-//! the point's cell, and a particle looks at its own cell only.
+//! `h >= reach`, `reach` the largest `r + skin`) that meet its bounding box grown by
+//! `reach` and whose centre lies within `reach + h √3 / 2` of its plane: a triangle within
+//! `reach` of a point is then in the list of the point's cell, and a particle looks at its
+//! own cell only, testing each triangle there exactly. A moving mesh has its grid made
+//! again at every neighbor build, in place (the cells' lists keep their memory).
 
 use super::geometry::closest_point;
 use super::{Mesh, V3};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// Cells per mesh extent at most, along each axis: a mesh much larger than a particle gets
 /// larger cells rather than millions of them.
@@ -28,13 +30,21 @@ pub struct TriangleGrid {
     cell: f64,
     /// The largest `r + skin` the grid serves.
     pub reach: f64,
-    /// Triangle indices (ascending) of each cell that holds any.
-    cells: HashMap<[i64; 3], Vec<u32>>,
+    /// Triangle indices (ascending) of each cell that holds any (or held any at an earlier
+    /// making: then empty).
+    cells: FxHashMap<[i64; 3], Vec<u32>>,
 }
 
 impl TriangleGrid {
     /// The grid of `mesh` for spheres with `r + skin <= reach`.
     pub fn build(mesh: &Mesh, reach: f64) -> TriangleGrid {
+        let mut g = TriangleGrid::default();
+        g.rebuild(mesh, reach);
+        g
+    }
+
+    /// Make the grid again for `mesh` (moved) and `reach`, reusing its memory.
+    pub fn rebuild(&mut self, mesh: &Mesh, reach: f64) {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         for n in mesh.nodes.iter().flatten() {
@@ -48,7 +58,12 @@ impl TriangleGrid {
             .max(extent / MAX_CELLS_PER_AXIS)
             .max(f64::MIN_POSITIVE);
         let margin = reach + cell * 3f64.sqrt() / 2.0;
-        let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+        let used = self.cells.values().filter(|v| !v.is_empty()).count();
+        if cell != self.cell || self.cells.len() > 4 * used.max(64) {
+            self.cells.clear();
+        } else {
+            self.cells.values_mut().for_each(Vec::clear);
+        }
         for (t, nodes) in mesh.nodes.iter().enumerate() {
             let mut a = [0i64; 3];
             let mut b = [0i64; 3];
@@ -61,20 +76,23 @@ impl TriangleGrid {
                 a[d] = key_of(mn - reach, cell);
                 b[d] = key_of(mx + reach, cell);
             }
+            let (n0, normal) = (&nodes[0], &mesh.normal[t]);
             for i in a[0]..=b[0] {
                 for j in a[1]..=b[1] {
                     for k in a[2]..=b[2] {
-                        let centre = [i, j, k].map(|c| (c as f64 + 0.5) * cell);
-                        let near = closest_point(mesh, t, &centre, false)
-                            .is_some_and(|c| c.distance <= margin);
-                        if near {
-                            cells.entry([i, j, k]).or_default().push(t as u32);
+                        let c = [i, j, k].map(|c| (c as f64 + 0.5) * cell);
+                        let h = (c[0] - n0[0]) * normal[0]
+                            + (c[1] - n0[1]) * normal[1]
+                            + (c[2] - n0[2]) * normal[2];
+                        if h.abs() <= margin {
+                            self.cells.entry([i, j, k]).or_default().push(t as u32);
                         }
                     }
                 }
             }
         }
-        TriangleGrid { cell, reach, cells }
+        self.cell = cell;
+        self.reach = reach;
     }
 
     /// Push onto `out` the triangles (ascending) within `r + skin` of `x`, for a sphere

@@ -1,12 +1,31 @@
 //! The meshes of a simulation: the world owns them, as it owns the particles.
 //!
 //! `fix mesh/surface` reads a mesh and puts it here under its fix ID ([`Meshes::insert`]);
-//! `fix wall/gran ... mesh` reads the meshes it names each step, and a moving mesh
-//! (`fix move/mesh`) will move their nodes in place, bumping [`MeshWall::generation`] so
-//! that the walls know their triangle grids are stale. `unfix` of the mesh fix takes the
-//! mesh out again ([`Meshes::remove`]).
+//! `fix wall/gran ... mesh` reads the meshes it names each step, and `fix move/mesh`
+//! moves their nodes in place ([`MeshWall::translate`], [`MeshWall::rotate`]), bumping
+//! [`MeshWall::generation`] so that the walls know their triangle grids are stale.
+//! `unfix` of the mesh fix takes the mesh out again ([`Meshes::remove`]).
+//!
+//! A moving mesh follows LIGGGHTS 3.8.0 (`MultiNodeMesh::move/rotate`,
+//! `SurfaceMesh::refreshOwned`, `FixMesh::pre_force`; facts read off them and measured):
+//!
+//! * the nodes move by a small step each time step, never from the nodes as read: a
+//!   translation by `dx` adds it to the nodes and the centres; a rotation by `dφ` about
+//!   the axis `a` through `r` turns `x - r` by the quaternion
+//!   `q = (cos(dφ/2), â sin(dφ/2))`, `â = a (1/|a|)`, recomputes the centre as
+//!   `((0 + x_0) + x_1 + x_2) (1/3)` and turns the edge vectors, edge normals and normal by
+//!   `q` (edge lengths, area and bounding radius are kept);
+//! * the movers of a mesh (in definition order) keep reference points (the origin of a
+//!   `rotate`), which the moves of that mover and the later ones carry along: a rotation
+//!   turning a drum that also moves sideways turns it about where its axis is now;
+//! * at each neighbor build (after that step's move) and each run set-up the edge
+//!   vectors, lengths, normals, edge normals, obtuse index and area are computed again
+//!   from the nodes ([`MeshWall::rebuilt`]; not the centres and bounding radii), and the
+//!   nodes are noted; on the other steps, once a node is more than half the skin from
+//!   where it was at the last build, the next step rebuilds the neighbor lists
+//!   ([`Meshes::moved_too_far`]).
 
-use super::{Mesh, V3};
+use super::{quat_rotate, Mesh, V3};
 
 /// A mesh with what the walls need to know of it besides its triangles.
 #[derive(Clone, Debug)]
@@ -25,6 +44,22 @@ pub struct MeshWall {
     pub node_velocity: Option<Vec<[V3; 3]>>,
     /// Counts the changes of the nodes (0 for a mesh as read).
     pub generation: u64,
+    /// Whether the node velocities are a surface velocity (`surface_vel`,
+    /// `surface_ang_vel`): the surface moves within itself, the nodes stay.
+    pub surface_velocity: bool,
+    /// The `fix move/mesh` fixes that move the mesh, in definition order.
+    pub movers: Vec<Mover>,
+    /// The nodes at the last neighbor build (moving meshes).
+    pub nodes_at_build: Vec<[V3; 3]>,
+}
+
+/// A `fix move/mesh` of a mesh, with the reference point it rotates about (if any).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mover {
+    /// The fix ID.
+    pub fix_id: String,
+    /// Where its axis passes now (`rotate`); None for movers without one.
+    pub reference: Option<V3>,
 }
 
 impl MeshWall {
@@ -37,7 +72,132 @@ impl MeshWall {
             temperature,
             node_velocity: None,
             generation: 0,
+            surface_velocity: false,
+            movers: Vec::new(),
+            nodes_at_build: Vec::new(),
         }
+    }
+
+    /// Whether a mover moves the mesh, or it has a surface velocity.
+    pub fn is_moving(&self) -> bool {
+        self.node_velocity.is_some()
+    }
+
+    /// The index of mover `fix_id`.
+    pub fn mover(&self, fix_id: &str) -> Option<usize> {
+        self.movers.iter().position(|m| m.fix_id == fix_id)
+    }
+
+    /// Zero the node velocities (the first mover does so at the start of each step and at
+    /// each run set-up; the movers then add theirs).
+    pub fn zero_velocity(&mut self) {
+        let n = self.mesh.len();
+        let v = self
+            .node_velocity
+            .get_or_insert_with(|| vec![[[0.0; 3]; 3]; n]);
+        v.iter_mut().for_each(|t| *t = [[0.0; 3]; 3]);
+    }
+
+    /// Add `f(node)` to the velocity of every node (at its current position).
+    pub fn add_velocity(&mut self, f: impl Fn(&V3) -> V3) {
+        let n = self.mesh.len();
+        let v = self
+            .node_velocity
+            .get_or_insert_with(|| vec![[[0.0; 3]; 3]; n]);
+        for (vt, nodes) in v.iter_mut().zip(&self.mesh.nodes) {
+            for (vn, x) in vt.iter_mut().zip(nodes) {
+                let add = f(x);
+                for d in 0..3 {
+                    vn[d] += add[d];
+                }
+            }
+        }
+    }
+
+    /// Move the mesh by `dx` (mover `caller`): nodes, centres and the reference points of
+    /// mover `caller` and the later ones.
+    pub fn translate(&mut self, caller: usize, dx: V3) {
+        self.mesh.translate(dx);
+        for m in self.movers.iter_mut().skip(caller) {
+            if let Some(r) = &mut m.reference {
+                for d in 0..3 {
+                    r[d] += dx[d];
+                }
+            }
+        }
+        self.generation += 1;
+    }
+
+    /// Turn the mesh by `dphi` (radians) about the axis `axis` (a unit vector, normalised
+    /// once more here as LIGGGHTS does) through `origin` (mover `caller`): nodes,
+    /// centres, edge vectors, edge normals, normals, and the reference points of mover
+    /// `caller` and the later ones (with `axis` as given).
+    pub fn rotate(&mut self, caller: usize, dphi: f64, axis: V3, origin: V3) {
+        let (s, c) = ((dphi * 0.5).sin(), (dphi * 0.5).cos());
+        let inv = 1.0 / (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        let a = [axis[0] * inv, axis[1] * inv, axis[2] * inv];
+        let q = [c, a[0] * s, a[1] * s, a[2] * s];
+        let shifted = origin[0] * origin[0] + origin[1] * origin[1] + origin[2] * origin[2] > 0.0;
+        let m = &mut self.mesh;
+        for i in 0..m.len() {
+            for node in &mut m.nodes[i] {
+                let p = if shifted {
+                    [
+                        node[0] - origin[0],
+                        node[1] - origin[1],
+                        node[2] - origin[2],
+                    ]
+                } else {
+                    *node
+                };
+                let p = quat_rotate(&p, &q);
+                *node = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
+            }
+            m.center[i] = super::centre_of(&m.nodes[i]);
+            for k in 0..3 {
+                m.edge_vec[i][k] = quat_rotate(&m.edge_vec[i][k], &q);
+                m.edge_norm[i][k] = quat_rotate(&m.edge_norm[i][k], &q);
+            }
+            m.normal[i] = quat_rotate(&m.normal[i], &q);
+        }
+        let q_ref = [c, axis[0] * s, axis[1] * s, axis[2] * s];
+        for mv in self.movers.iter_mut().skip(caller) {
+            if let Some(r) = &mut mv.reference {
+                let d = [r[0] - origin[0], r[1] - origin[1], r[2] - origin[2]];
+                let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                let rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                if dd > 1e-20 * rr {
+                    let p = quat_rotate(&d, &q_ref);
+                    *r = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
+                }
+            }
+        }
+        self.generation += 1;
+    }
+
+    /// At a neighbor build or a run set-up: the surface properties again from the nodes,
+    /// and the nodes noted (moving meshes only; a mesh at rest keeps what it has).
+    pub fn rebuilt(&mut self) {
+        if self.movers.is_empty() {
+            return;
+        }
+        self.mesh.refresh_surface();
+        self.nodes_at_build.clone_from(&self.mesh.nodes);
+    }
+
+    /// Whether a node is farther than `half_skin` from where it was at the last build.
+    pub fn moved_beyond(&self, half_skin: f64) -> bool {
+        let limit = half_skin * half_skin;
+        self.mesh
+            .nodes
+            .iter()
+            .zip(&self.nodes_at_build)
+            .any(|(now, then)| {
+                now.iter().zip(then).any(|(a, b)| {
+                    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                    d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > limit
+                })
+            })
     }
 
     /// The wall velocity at the point with barycentric coordinates `bary` of triangle
@@ -96,5 +256,18 @@ impl Meshes {
     /// Whether there is no mesh.
     pub fn is_empty(&self) -> bool {
         self.walls.is_empty()
+    }
+
+    /// At a neighbor build or run set-up (see [`MeshWall::rebuilt`]).
+    pub fn rebuilt(&mut self) {
+        self.walls.iter_mut().for_each(MeshWall::rebuilt);
+    }
+
+    /// On a step without a build: whether a moving mesh has a node farther than half the
+    /// `skin` from where it was at the last build (the next step then rebuilds).
+    pub fn moved_too_far(&self, skin: f64) -> bool {
+        self.walls
+            .iter()
+            .any(|m| !m.movers.is_empty() && m.moved_beyond(0.5 * skin))
     }
 }

@@ -197,7 +197,7 @@ pub fn write(sim: &Simulation) -> R<Vec<u8>> {
         .fixes
         .iter()
         .filter_map(|f| {
-            f.restart_state()
+            f.restart_state(&sim.world)
                 .map(|s| (f.header().id.clone(), f.header().style.clone(), s))
         })
         .collect();

@@ -242,19 +242,29 @@ impl WallGranMesh {
             .filter(|&i| p.mask[i] & group != 0)
             .map(|i| p.radius[i])
             .fold(0.0, f64::max);
-        let reach = rmax + skin;
         let meshes = self.meshes(w);
+        // a moving mesh may come up to half the skin (and one step's move) closer before
+        // the next build, as a particle may: its triangles are listed from farther off
+        let reach_of = |m: &MeshWall| {
+            if m.movers.is_empty() {
+                skin
+            } else {
+                1.5 * skin
+            }
+        };
         for (grid, mesh) in self.grids.iter_mut().zip(&meshes) {
             let Some(mesh) = mesh else {
                 *grid = None;
                 continue;
             };
-            let stale = match grid {
-                Some((generation, g)) => *generation != mesh.generation || g.reach < reach,
-                None => true,
-            };
-            if stale {
-                *grid = Some((mesh.generation, TriangleGrid::build(&mesh.mesh, reach)));
+            let reach = rmax + reach_of(mesh);
+            match grid {
+                Some((generation, g)) if *generation != mesh.generation || g.reach < reach => {
+                    g.rebuild(&mesh.mesh, reach);
+                    *generation = mesh.generation;
+                }
+                Some(_) => {}
+                None => *grid = Some((mesh.generation, TriangleGrid::build(&mesh.mesh, reach))),
             }
         }
         self.near.clear();
@@ -270,7 +280,7 @@ impl WallGranMesh {
             let first = self.tris.len();
             for (grid, mesh) in self.grids.iter().zip(&meshes) {
                 if let (Some((_, g)), Some(m)) = (grid, mesh) {
-                    g.near(&m.mesh, &p.x[i], p.radius[i], skin, &mut self.tris);
+                    g.near(&m.mesh, &p.x[i], p.radius[i], reach_of(m), &mut self.tris);
                 }
                 self.start.push(self.tris.len() as u32);
             }
@@ -547,7 +557,7 @@ impl Fix for WallGranMesh {
     fn post_force(&mut self, w: &mut World) {
         self.apply(w, true);
     }
-    fn restart_state(&self) -> Option<Vec<f64>> {
+    fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         let nm = self.mesh_ids.len();
         let hl = self.model.history_len();
         let mut out = vec![nm as f64, hl as f64];
@@ -572,7 +582,7 @@ impl Fix for WallGranMesh {
         }
         Some(out)
     }
-    fn restore_state(&mut self, state: &[f64]) {
+    fn restore_state(&mut self, _w: &mut World, state: &[f64]) {
         let nm = self.mesh_ids.len();
         let hl = self.model.history_len();
         if state.len() < 2 || state[0] as usize != nm || state[1] as usize != hl {
@@ -667,7 +677,7 @@ mod tests {
             .iter_mut()
             .find(|f| f.header().id == "w")
             .unwrap()
-            .restart_state()
+            .restart_state(&sim.world)
             .unwrap();
         assert!(wall.len() > 100, "few mesh contacts: {}", wall.len());
         out.extend(wall.iter().map(|x| x.to_bits()));
