@@ -12,8 +12,11 @@
 //! `h >= reach`, `reach` the largest `r + skin`) that meet its bounding box grown by
 //! `reach` and whose centre lies within `reach + h √3 / 2` of its plane: a triangle within
 //! `reach` of a point is then in the list of the point's cell, and a particle looks at its
-//! own cell only, testing each triangle there exactly. A moving mesh has its grid made
-//! again at every neighbor build, in place (the cells' lists keep their memory).
+//! own cell only, testing each triangle there exactly. A moving mesh gets a grid for a
+//! larger reach, which serves while no node has moved farther than the difference from
+//! where it was when the grid was made (every point of a triangle moves at most as far as
+//! its farthest node); then the grid is made again, in place (the cells' lists keep their
+//! memory).
 
 use super::geometry::closest_point;
 use super::{Mesh, V3};
@@ -28,8 +31,10 @@ const MAX_CELLS_PER_AXIS: f64 = 128.0;
 pub struct TriangleGrid {
     /// Cell edge.
     cell: f64,
-    /// The largest `r + skin` the grid serves.
+    /// The `r + skin` the grid was made for.
     pub reach: f64,
+    /// The nodes when it was made.
+    nodes: Vec<[V3; 3]>,
     /// Triangle indices (ascending) of each cell that holds any (or held any at an earlier
     /// making: then empty).
     cells: FxHashMap<[i64; 3], Vec<u32>>,
@@ -93,10 +98,28 @@ impl TriangleGrid {
         }
         self.cell = cell;
         self.reach = reach;
+        self.nodes.clone_from(&mesh.nodes);
     }
 
-    /// Push onto `out` the triangles (ascending) within `r + skin` of `x`, for a sphere
-    /// with `r + skin <= self.reach`.
+    /// Whether the grid serves spheres with `r + skin <= reach` near `mesh` as it is now:
+    /// `reach` plus the farthest any node moved since the grid was made is at most the
+    /// grid's reach.
+    pub fn serves(&self, mesh: &Mesh, reach: f64) -> bool {
+        if self.nodes.len() != mesh.len() || reach > self.reach {
+            return false;
+        }
+        let slack = self.reach - reach;
+        let limit = slack * slack;
+        self.nodes.iter().zip(&mesh.nodes).all(|(then, now)| {
+            then.iter().zip(now).all(|(a, b)| {
+                let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit
+            })
+        })
+    }
+
+    /// Push onto `out` the triangles (ascending) within `r + skin` of `x` (the mesh as it
+    /// is now), for a sphere with `r + skin` that the grid serves (see [`Self::serves`]).
     pub fn near(&self, mesh: &Mesh, x: &V3, r: f64, skin: f64, out: &mut Vec<u32>) {
         let key = x.map(|c| key_of(c, self.cell));
         let Some(list) = self.cells.get(&key) else {

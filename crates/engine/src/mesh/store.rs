@@ -139,26 +139,26 @@ impl MeshWall {
         let q = [c, a[0] * s, a[1] * s, a[2] * s];
         let shifted = origin[0] * origin[0] + origin[1] * origin[1] + origin[2] * origin[2] > 0.0;
         let m = &mut self.mesh;
-        for i in 0..m.len() {
-            for node in &mut m.nodes[i] {
-                let p = if shifted {
-                    [
-                        node[0] - origin[0],
-                        node[1] - origin[1],
-                        node[2] - origin[2],
-                    ]
-                } else {
-                    *node
-                };
-                let p = quat_rotate(&p, &q);
-                *node = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
-            }
-            m.center[i] = super::centre_of(&m.nodes[i]);
-            for k in 0..3 {
-                m.edge_vec[i][k] = quat_rotate(&m.edge_vec[i][k], &q);
-                m.edge_norm[i][k] = quat_rotate(&m.edge_norm[i][k], &q);
-            }
-            m.normal[i] = quat_rotate(&m.normal[i], &q);
+        crate::simd::vectorised(
+            #[inline(always)]
+            || {
+                let nodes = m.nodes.as_flattened_mut();
+                if shifted {
+                    for p in nodes.iter_mut() {
+                        *p = [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
+                    }
+                }
+                rotate_all(nodes, &q);
+                for p in nodes.iter_mut() {
+                    *p = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
+                }
+                rotate_all(m.edge_vec.as_flattened_mut(), &q);
+                rotate_all(m.edge_norm.as_flattened_mut(), &q);
+                rotate_all(&mut m.normal, &q);
+            },
+        );
+        for (c, nodes) in m.center.iter_mut().zip(&m.nodes) {
+            *c = super::centre_of(nodes);
         }
         let q_ref = [c, axis[0] * s, axis[1] * s, axis[2] * s];
         for mv in self.movers.iter_mut().skip(caller) {
@@ -210,6 +210,41 @@ impl MeshWall {
                 std::array::from_fn(|d| bary[0] * v[0][d] + bary[1] * v[1][d] + bary[2] * v[2][d])
             }
         }
+    }
+}
+
+/// Lanes of [`rotate_all`].
+const LANES: usize = 4;
+
+/// Rotate every vector of `vs` by the unit quaternion `q`, with the operations of
+/// [`quat_rotate`] in its order (so the same bits), four vectors at a time in lanes.
+#[inline(always)]
+fn rotate_all(vs: &mut [V3], q: &[f64; 4]) {
+    let mut chunks = vs.chunks_exact_mut(LANES);
+    let (q0, q1, q2, q3) = (q[0], q[1], q[2], q[3]);
+    let (n1, n2, n3) = (-q1, -q2, -q3);
+    for chunk in &mut chunks {
+        let x: [f64; LANES] = std::array::from_fn(|l| chunk[l][0]);
+        let y: [f64; LANES] = std::array::from_fn(|l| chunk[l][1]);
+        let z: [f64; LANES] = std::array::from_fn(|l| chunk[l][2]);
+        let mut out = [[0.0; 3]; LANES];
+        for l in 0..LANES {
+            // t = q (0, v)
+            let t0 = q0 * 0.0 - q1 * x[l] - q2 * y[l] - q3 * z[l];
+            let t1 = q0 * x[l] + 0.0 * q1 + q2 * z[l] - q3 * y[l];
+            let t2 = q0 * y[l] + 0.0 * q2 + q3 * x[l] - q1 * z[l];
+            let t3 = q0 * z[l] + 0.0 * q3 + q1 * y[l] - q2 * x[l];
+            // the vector part of t q*
+            out[l] = [
+                t0 * n1 + q0 * t1 + t2 * n3 - t3 * n2,
+                t0 * n2 + q0 * t2 + t3 * n1 - t1 * n3,
+                t0 * n3 + q0 * t3 + t1 * n2 - t2 * n1,
+            ];
+        }
+        chunk.copy_from_slice(&out);
+    }
+    for v in chunks.into_remainder() {
+        *v = quat_rotate(v, q);
     }
 }
 

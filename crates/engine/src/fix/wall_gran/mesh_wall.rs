@@ -258,13 +258,23 @@ impl WallGranMesh {
                 continue;
             };
             let reach = rmax + reach_of(mesh);
+            // a moving mesh's grid serves for a while (see `TriangleGrid::serves`)
+            let made_for = if mesh.movers.is_empty() {
+                reach
+            } else {
+                2.0 * reach
+            };
             match grid {
-                Some((generation, g)) if *generation != mesh.generation || g.reach < reach => {
-                    g.rebuild(&mesh.mesh, reach);
+                Some((generation, g)) if *generation == mesh.generation && g.reach >= reach => {}
+                Some((generation, g)) => {
+                    if !g.serves(&mesh.mesh, reach) {
+                        g.rebuild(&mesh.mesh, made_for);
+                    }
                     *generation = mesh.generation;
                 }
-                Some(_) => {}
-                None => *grid = Some((mesh.generation, TriangleGrid::build(&mesh.mesh, reach))),
+                None => {
+                    *grid = Some((mesh.generation, TriangleGrid::build(&mesh.mesh, made_for)));
+                }
             }
         }
         self.near.clear();
