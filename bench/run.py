@@ -8,6 +8,7 @@
     python3 bench/run.py --tutorial              # adds LIGGGHTS' heatTransfer_1 tutorial
     python3 bench/run.py --rebuild               # adds bed10k with the list rebuilt every 10 steps
     python3 bench/run.py --roasting              # adds bed10k with heat/gran/roasting (granroast alone)
+    python3 bench/run.py --drum                  # adds drum10k (a rotating mesh drum)
     python3 bench/run.py --out docs/bench.md     # append the table and the machine
     python3 bench/run.py --repeat 5              # best of 5, and the median of the 5 rounds' ratios
     python3 bench/run.py --scaling-rounds 12     # and thread scaling from 12 extra rounds of granroast alone
@@ -24,6 +25,12 @@ Cases (see bench/in.bench_bed):
                so this case is what measures the rebuild (sort, ghosts, bins, search,
                history carried)
     heat1      Tutorials_public/heatTransfer_1/in.heatGran, its dump line removed
+    drum10k    bench/in.bench_drum: 10097 spheres (d = 4 mm) in the lower half of a drum
+               (radius 0.07 m, length 0.1 m, a 384-triangle mesh from bench/gen_drum.py)
+               turned by fix move/mesh rotate at 60 rpm, with heat conduction from the
+               drum at 600 K; the charge starts at rest on a lattice, so over the
+               default 1000 steps it settles into the turning drum (mesh walls, the
+               mesh's motion, and rebuilds as it moves)
     roast10k   in.bench_bed on data.bed10k with `fix heat/gran/roasting` (endothermic,
                roasting above the initial 290 K) in place of the conduction fix: the cost
                of granroast's own command; LIGGGHTS 3.8.0 has no such fix, so it is
@@ -62,6 +69,7 @@ ROOT = os.path.dirname(HERE)
 CACHE = os.path.join(HERE, ".cache")
 BED10K = os.path.join(ROOT, "tests", "data", "bench", "data.bed10k")
 SCRIPT = os.path.join(HERE, "in.bench_bed")
+DRUM_SCRIPT = os.path.join(HERE, "in.bench_drum")
 TUTORIAL = "/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public/heatTransfer_1"
 SIDE = 0.0924
 
@@ -73,6 +81,7 @@ CASES = {
     "rebuild10k": (1, 1000),
     "heat1": (None, None),
     "roast10k": (1, 1000),
+    "drum10k": ("drum", 1000),
 }
 # cases that run in.bench_bed with lines replaced: the line starting with the key by the value
 EDITS = {
@@ -124,6 +133,15 @@ def data_file(n):
         subprocess.run([sys.executable, os.path.join(HERE, "tile.py"), str(n), tmp, BED10K], check=True)
         os.replace(tmp, path)
     return path
+
+
+def drum_args(steps):
+    """The folder (made once in the cache by gen_drum.py) and the arguments (less the
+    program and -threads) of the drum case for `steps` steps."""
+    d = os.path.join(CACHE, "drum")
+    if not os.path.exists(os.path.join(d, "data.drum10k")):
+        subprocess.run([sys.executable, os.path.join(HERE, "gen_drum.py"), d], check=True)
+    return d, ["-in", DRUM_SCRIPT, "-var", "nsteps", str(steps), "-log", "none"]
 
 
 def tutorial_dir(src):
@@ -436,6 +454,7 @@ def main():
     ap.add_argument("--tutorial", action="store_true", help="also run LIGGGHTS' heatTransfer_1 tutorial (heat1)")
     ap.add_argument("--rebuild", action="store_true", help="also run rebuild10k (bed10k, the list rebuilt every 10 steps)")
     ap.add_argument("--roasting", action="store_true", help="also run roast10k (bed10k with heat/gran/roasting; granroast alone)")
+    ap.add_argument("--drum", action="store_true", help="also run drum10k (a rotating mesh drum)")
     ap.add_argument("--tutorial-dir", default=TUTORIAL, help="where heatTransfer_1/in.heatGran is")
     ap.add_argument("--repeat", type=int, default=1, help="run each program this many times per case and keep the fastest")
     ap.add_argument("--granroast", default=os.path.join(ROOT, "target", "release", "granroast"),
@@ -465,6 +484,8 @@ def main():
         cases.append("rebuild10k")
     if a.roasting and "roast10k" not in cases:
         cases.append("roast10k")
+    if a.drum and "drum10k" not in cases:
+        cases.append("drum10k")
     if a.tutorial and "heat1" not in cases:
         cases.append("heat1")
     for c in cases:
@@ -477,7 +498,7 @@ def main():
                 k, v = kv.split("=")
                 steps[k] = int(v)
         else:
-            for k in ("bed10k", "bed3x3", "bed10x10", "rebuild10k", "roast10k"):
+            for k in ("bed10k", "bed3x3", "bed10x10", "rebuild10k", "roast10k", "drum10k"):
                 steps[k] = int(a.steps)
     threads = [int(t) for t in a.threads.split(",") if t]
     gr = os.path.abspath(a.granroast)
@@ -493,9 +514,9 @@ def main():
             if n is None:
                 print("%s: not compared (only the bed cases are)" % case)
                 continue
-            args = bed_args(case, n, steps[case])
+            cwd, args = drum_args(steps[case]) if n == "drum" else (CACHE, bed_args(case, n, steps[case]))
             for t in threads:
-                print("- " + compare(gr, other, args, CACHE, case, t, max(1, a.compare_rounds)))
+                print("- " + compare(gr, other, args, cwd, case, t, max(1, a.compare_rounds)))
         return
 
     rows, notes = [], []
@@ -507,6 +528,9 @@ def main():
                 notes.append("heat1: skipped, no in.heatGran under %s" % a.tutorial_dir)
                 continue
             cwd, args, label = d, ["-in", "in.heatGran", "-log", "none"], "heat1"
+        elif n == "drum":
+            cwd, args = drum_args(steps[case])
+            label = case
         else:
             cwd = CACHE
             args = bed_args(case, n, steps[case])
