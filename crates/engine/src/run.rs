@@ -214,6 +214,18 @@ fn rebuild(sim: &mut Simulation) -> Result<()> {
     let step = w.step;
     // moving meshes: surface properties from the moved nodes, and the nodes noted
     w.meshes.rebuilt();
+    if let Some(b) = w.domain.bounds.as_ref() {
+        let checked = [0, 1, 2].map(|d| {
+            w.domain.faces[d].iter().all(|f| {
+                matches!(
+                    f,
+                    crate::domain::Face::Fixed | crate::domain::Face::Periodic
+                )
+            })
+        });
+        let left = w.meshes.left_the_box(b.lo, b.hi, checked, w.step);
+        w.warnings.extend(left);
+    }
     let built = w
         .neighbor
         .build_after(step, &mut w.particles, hl, &w.workers, order);

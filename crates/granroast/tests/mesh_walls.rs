@@ -197,3 +197,59 @@ fn a_moving_mesh_and_its_movers_survive_a_restart() {
     assert!(a.contains("ITEM: TIMESTEP\n12000\n"));
     assert_eq!(a, b, "the split run differs from the one-process run");
 }
+
+#[test]
+fn a_mesh_defined_again_under_its_id_is_a_new_wall() {
+    let dir = copy_case("liggghts/mesh_wall");
+    let d = dir.path();
+    let script = std::fs::read_to_string(d.join("in.few")).unwrap();
+    let (head, _) = script.split_once("dump d all").unwrap();
+    // the floor (46 triangles) replaced by the two of seam.stl after 2000 steps: the
+    // spheres on the floor's features fall through to the new one
+    let more = "unfix floor\nfix floor all mesh/surface file seam.stl type 2 move 0 0 -0.004\n\
+        compute zmin all reduce min z\nthermo_style custom step atoms c_zmin\nrun 3000\n";
+    std::fs::write(d.join("in.again"), format!("{head}run 2000\n{more}")).unwrap();
+    let out = granroast_ok(d, &["-in", "in.again", "-log", "none"]);
+    let zmin: f64 = out
+        .lines()
+        .rev()
+        .find_map(|l| {
+            let v: Vec<&str> = l.split_whitespace().collect();
+            (v.len() == 3 && v[0] == "5000").then(|| v[2].parse().unwrap())
+        })
+        .unwrap_or_else(|| panic!("{out}"));
+    // the spheres rest on the new floor at z = -0.004 (radius 1.5-2 mm above it)
+    assert!(
+        zmin > -0.004 && zmin < -0.0015,
+        "lowest centre {zmin}: {out}"
+    );
+    // a mover of the old mesh does not move the new one: the run says so
+    let moved = format!(
+        "{head}fix lift all move/mesh mesh floor linear 0 0 0.01
+run 100
+{more}"
+    );
+    std::fs::write(d.join("in.moved"), moved).unwrap();
+    let out = granroast(d, &["-in", "in.moved", "-log", "none"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("fix lift move/mesh: mesh floor was defined again after this fix"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_mesh_moved_out_of_the_box_is_reported_once() {
+    let dir = copy_case("liggghts/move_mesh");
+    let d = dir.path();
+    let script = std::fs::read_to_string(d.join("in.plate")).unwrap();
+    let (head, _) = script.split_once("dump d all").unwrap();
+    // the gate is lifted out through the top of the box (z 0.04) in about 0.08 s
+    let up = format!("{head}fix up all move/mesh mesh gate linear 0 0 0.5\nrun 20000\n");
+    std::fs::write(d.join("in.up"), up).unwrap();
+    let out = granroast_ok(d, &["-in", "in.up", "-log", "none"]);
+    let warned = out.matches("WARNING: mesh gate has moved").count();
+    assert_eq!(warned, 1, "{out}");
+    assert!(out.contains("out of the box by step"), "{out}");
+}

@@ -336,13 +336,17 @@ impl Fix for MoveMesh {
         true
     }
     fn init(&mut self, w: &mut World) -> Result<()> {
-        if w.meshes.get(&self.mesh_id).is_none() {
-            return Err(InputError::new(format!(
+        match w.meshes.get(&self.mesh_id) {
+            None => Err(InputError::new(format!(
                 "fix {} move/mesh: mesh {} no longer exists (fix {} was unfixed)",
                 self.header.id, self.mesh_id, self.mesh_id
-            )));
+            ))),
+            Some(m) if m.mover(&self.header.id).is_none() => Err(InputError::new(format!(
+                "fix {} move/mesh: mesh {} was defined again after this fix, which moved the old one: define the fix move/mesh again",
+                self.header.id, self.mesh_id
+            ))),
+            Some(_) => Ok(()),
         }
-        Ok(())
     }
     fn setup(&mut self, w: &mut World) {
         if let Some(m) = w.meshes.get_mut(&self.mesh_id) {

@@ -26,6 +26,10 @@
 //!   ([`Meshes::moved_too_far`]).
 
 use super::{quat_rotate, Mesh, V3};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Hands every mesh made in the process a number of its own ([`MeshWall::serial`]).
+static SERIALS: AtomicU64 = AtomicU64::new(0);
 
 /// A mesh with what the walls need to know of it besides its triangles.
 #[derive(Clone, Debug)]
@@ -44,6 +48,9 @@ pub struct MeshWall {
     pub node_velocity: Option<Vec<[V3; 3]>>,
     /// Counts the changes of the nodes (0 for a mesh as read).
     pub generation: u64,
+    /// This mesh's number among all made in the process: a mesh defined again under the
+    /// same fix ID is another mesh to the walls (their grids and contacts are dropped).
+    pub serial: u64,
     /// Whether the node velocities are a surface velocity (`surface_vel`,
     /// `surface_ang_vel`): the surface moves within itself, the nodes stay.
     pub surface_velocity: bool,
@@ -51,6 +58,8 @@ pub struct MeshWall {
     pub movers: Vec<Mover>,
     /// The nodes at the last neighbor build (moving meshes).
     pub nodes_at_build: Vec<[V3; 3]>,
+    /// Whether the warning that the moving mesh left the box was given.
+    pub warned_outside: bool,
 }
 
 /// A `fix move/mesh` of a mesh, with the reference point it rotates about (if any).
@@ -72,9 +81,11 @@ impl MeshWall {
             temperature,
             node_velocity: None,
             generation: 0,
+            serial: SERIALS.fetch_add(1, Ordering::Relaxed),
             surface_velocity: false,
             movers: Vec::new(),
             nodes_at_build: Vec::new(),
+            warned_outside: false,
         }
     }
 
@@ -296,6 +307,34 @@ impl Meshes {
     /// At a neighbor build or run set-up (see [`MeshWall::rebuilt`]).
     pub fn rebuilt(&mut self) {
         self.walls.iter_mut().for_each(MeshWall::rebuilt);
+    }
+
+    /// At a build at `step`: a warning (once per mesh) for each moving mesh with triangle
+    /// centres outside the box `lo`..`hi` in a dimension whose faces are `checked` (fixed
+    /// or periodic), where LIGGGHTS stops ("Mesh elements have been lost / left the
+    /// domain"); granroast goes on (the walls do not need the box).
+    pub fn left_the_box(&mut self, lo: V3, hi: V3, checked: [bool; 3], step: i64) -> Vec<String> {
+        let mut out = Vec::new();
+        for m in self
+            .walls
+            .iter_mut()
+            .filter(|m| !m.movers.is_empty() && !m.warned_outside)
+        {
+            let outside = m
+                .mesh
+                .center
+                .iter()
+                .filter(|c| (0..3).any(|d| checked[d] && (c[d] < lo[d] || c[d] >= hi[d])))
+                .count();
+            if outside > 0 {
+                m.warned_outside = true;
+                out.push(format!(
+                    "mesh {} has moved {outside} triangle centre(s) out of the box by step {step}: LIGGGHTS stops here (\"Mesh elements have been lost / left the domain\"); granroast goes on, the particles that follow them out are lost",
+                    m.fix_id
+                ));
+            }
+        }
+        out
     }
 
     /// On a step without a build: whether a moving mesh has a node farther than half the

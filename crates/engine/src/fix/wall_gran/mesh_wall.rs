@@ -61,8 +61,9 @@ pub struct WallGranMesh {
     mesh_ids: Vec<String>,
     /// Contact area of wall conduction.
     area: AreaMode,
-    /// Per mesh: its triangle grid, with the mesh generation it was made for.
-    grids: Vec<Option<(u64, TriangleGrid)>>,
+    /// Per mesh: its triangle grid, with the serial and generation of the mesh it was made
+    /// for ([`MeshWall::serial`], [`MeshWall::generation`]).
+    grids: Vec<Option<(u64, u64, TriangleGrid)>>,
     /// The near particles (indices, ascending) at the last build, and their tags.
     near: Vec<u32>,
     near_tags: Vec<i64>,
@@ -252,7 +253,8 @@ impl WallGranMesh {
                 1.5 * skin
             }
         };
-        for (grid, mesh) in self.grids.iter_mut().zip(&meshes) {
+        let mut replaced = vec![false; nm];
+        for (k, (grid, mesh)) in self.grids.iter_mut().zip(&meshes).enumerate() {
             let Some(mesh) = mesh else {
                 *grid = None;
                 continue;
@@ -265,15 +267,27 @@ impl WallGranMesh {
                 2.0 * reach
             };
             match grid {
-                Some((generation, g)) if *generation == mesh.generation && g.reach >= reach => {}
-                Some((generation, g)) => {
-                    if !g.serves(&mesh.mesh, reach) {
+                Some((serial, generation, g)) if *serial == mesh.serial => {
+                    let same = *generation == mesh.generation && g.reach >= reach;
+                    if !same && !g.serves(&mesh.mesh, reach) {
                         g.rebuild(&mesh.mesh, made_for);
                     }
                     *generation = mesh.generation;
                 }
-                None => {
-                    *grid = Some((mesh.generation, TriangleGrid::build(&mesh.mesh, made_for)));
+                _ => {
+                    // a new mesh (or one defined again under its ID): its old contacts go
+                    replaced[k] = grid.is_some();
+                    let g = TriangleGrid::build(&mesh.mesh, made_for);
+                    *grid = Some((mesh.serial, mesh.generation, g));
+                }
+            }
+        }
+        if replaced.iter().any(|&r| r) {
+            for row in old.values_mut() {
+                for (c, &r) in row.iter_mut().zip(&replaced) {
+                    if r {
+                        *c = Contacts::default();
+                    }
                 }
             }
         }
@@ -289,7 +303,7 @@ impl WallGranMesh {
             }
             let first = self.tris.len();
             for (grid, mesh) in self.grids.iter().zip(&meshes) {
-                if let (Some((_, g)), Some(m)) = (grid, mesh) {
+                if let (Some((_, _, g)), Some(m)) = (grid, mesh) {
                     g.near(&m.mesh, &p.x[i], p.radius[i], reach_of(m), &mut self.tris);
                 }
                 self.start.push(self.tris.len() as u32);
