@@ -359,6 +359,7 @@ impl Fix for MoveMesh {
         let dt = w.dt;
         self.time += dt;
         let t = self.time;
+        let workers = &w.workers;
         let Some(m) = w.meshes.get_mut(&self.mesh_id) else {
             return;
         };
@@ -373,7 +374,7 @@ impl Fix for MoveMesh {
             m.add_velocity(|_| v);
         };
         let turn = |m: &mut crate::mesh::MeshWall, w: f64, axis: V3, origin: V3| {
-            m.rotate(k, w * dt, axis, origin);
+            m.rotate(k, w * dt, axis, origin, workers);
             let spin = [w * axis[0], w * axis[1], w * axis[2]];
             m.add_velocity(|x| {
                 cross(

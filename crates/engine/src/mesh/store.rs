@@ -143,34 +143,68 @@ impl MeshWall {
     /// once more here as LIGGGHTS does) through `origin` (mover `caller`): nodes,
     /// centres, edge vectors, edge normals, normals, and the reference points of mover
     /// `caller` and the later ones (with `axis` as given).
-    pub fn rotate(&mut self, caller: usize, dphi: f64, axis: V3, origin: V3) {
+    /// A mesh of many triangles is turned on the `workers`' threads, each over a range of
+    /// triangles (the same bits: every vector is turned on its own).
+    pub fn rotate(
+        &mut self,
+        caller: usize,
+        dphi: f64,
+        axis: V3,
+        origin: V3,
+        workers: &crate::parallel::Workers,
+    ) {
         let (s, c) = ((dphi * 0.5).sin(), (dphi * 0.5).cos());
         let inv = 1.0 / (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
         let a = [axis[0] * inv, axis[1] * inv, axis[2] * inv];
         let q = [c, a[0] * s, a[1] * s, a[2] * s];
         let shifted = origin[0] * origin[0] + origin[1] * origin[1] + origin[2] * origin[2] > 0.0;
         let m = &mut self.mesh;
-        crate::simd::vectorised(
-            #[inline(always)]
-            || {
-                let nodes = m.nodes.as_flattened_mut();
-                if shifted {
-                    for p in nodes.iter_mut() {
-                        *p = [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
-                    }
+        let n = m.len();
+        let threads = (n / MIN_TRIANGLES_PER_THREAD).clamp(1, workers.threads().max(1));
+        let bounds: crate::parallel::Bounds = (0..=threads).map(|t| t * n / threads).collect();
+        let tasks: crate::parallel::PerThread<_> =
+            crate::parallel::split_at_bounds(&mut m.nodes, 1, &bounds)
+                .into_iter()
+                .zip(crate::parallel::split_at_bounds(
+                    &mut m.edge_vec,
+                    1,
+                    &bounds,
+                ))
+                .zip(crate::parallel::split_at_bounds(
+                    &mut m.edge_norm,
+                    1,
+                    &bounds,
+                ))
+                .zip(crate::parallel::split_at_bounds(&mut m.normal, 1, &bounds))
+                .zip(crate::parallel::split_at_bounds(&mut m.center, 1, &bounds))
+                .collect();
+        workers.run(
+            tasks,
+            |((((nodes, edge_vec), edge_norm), normal), center)| {
+                crate::simd::vectorised(
+                    #[inline(always)]
+                    || {
+                        let nodes = nodes.as_flattened_mut();
+                        if shifted {
+                            for p in nodes.iter_mut() {
+                                *p = [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
+                            }
+                        }
+                        rotate_all(nodes, &q);
+                        for p in nodes.iter_mut() {
+                            *p = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
+                        }
+                        rotate_all(edge_vec.as_flattened_mut(), &q);
+                        rotate_all(edge_norm.as_flattened_mut(), &q);
+                        rotate_all(normal, &q);
+                    },
+                );
+                let nodes: &[[V3; 3]] = nodes;
+                for (c, tri) in center.iter_mut().zip(nodes) {
+                    *c = super::centre_of(tri);
                 }
-                rotate_all(nodes, &q);
-                for p in nodes.iter_mut() {
-                    *p = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
-                }
-                rotate_all(m.edge_vec.as_flattened_mut(), &q);
-                rotate_all(m.edge_norm.as_flattened_mut(), &q);
-                rotate_all(&mut m.normal, &q);
             },
         );
-        for (c, nodes) in m.center.iter_mut().zip(&m.nodes) {
-            *c = super::centre_of(nodes);
-        }
         let q_ref = [c, axis[0] * s, axis[1] * s, axis[2] * s];
         for mv in self.movers.iter_mut().skip(caller) {
             if let Some(r) = &mut mv.reference {
@@ -223,6 +257,10 @@ impl MeshWall {
         }
     }
 }
+
+/// Triangles per thread below which a mesh is turned on fewer threads (turning a
+/// triangle takes some 10 ns; a call on the workers a few microseconds).
+const MIN_TRIANGLES_PER_THREAD: usize = if cfg!(test) { 4 } else { 2048 };
 
 /// Lanes of [`rotate_all`].
 const LANES: usize = 4;
@@ -343,5 +381,90 @@ impl Meshes {
         self.walls
             .iter()
             .any(|m| !m.movers.is_empty() && m.moved_beyond(0.5 * skin))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{Options, RawTriangle};
+
+    /// A fan of 40 triangles about the y axis, rotating with a linear mover before it.
+    fn drum() -> MeshWall {
+        let raw: Vec<RawTriangle> = (0..40)
+            .map(|k| {
+                let a = |j: usize| 2.0 * std::f64::consts::PI * j as f64 / 40.0;
+                let p = |j: usize, y: f64| [0.05 * a(j).cos(), y, 0.05 * a(j).sin()];
+                RawTriangle {
+                    nodes: [p(k, -0.02), p(k + 1, -0.02), p(k + 1, 0.02)],
+                    line: k + 1,
+                }
+            })
+            .collect();
+        let opt = Options::default();
+        let (mut m, _) = Mesh::from_triangles("d", &raw, &opt);
+        m.build(&opt, None).unwrap();
+        let mut w = MeshWall::new("d", m, 1, None);
+        w.movers.push(Mover {
+            fix_id: "slide".into(),
+            reference: None,
+        });
+        w.movers.push(Mover {
+            fix_id: "turn".into(),
+            reference: Some([0.001, 0.0, -0.002]),
+        });
+        w
+    }
+
+    fn bits(w: &MeshWall) -> Vec<u64> {
+        let m = &w.mesh;
+        let vs = m.nodes.iter().flatten().chain(m.edge_vec.iter().flatten());
+        let vs = vs
+            .chain(m.edge_norm.iter().flatten())
+            .chain(&m.normal)
+            .chain(&m.center);
+        let refs = w.movers.iter().filter_map(|m| m.reference);
+        vs.chain(refs.collect::<Vec<_>>().iter())
+            .flat_map(|v| v.map(f64::to_bits))
+            .collect()
+    }
+
+    #[test]
+    fn a_mesh_turned_on_the_threads_is_the_mesh_turned_on_one() {
+        let mut runs = Vec::new();
+        for threads in [1, 2, 3] {
+            let workers = crate::parallel::Workers::new(threads);
+            let mut w = drum();
+            for _ in 0..50 {
+                w.translate(0, [1e-5, 0.0, 2e-6]);
+                let origin = w.movers[1].reference.unwrap();
+                w.rotate(1, 0.01, [0.0, 1.0, 0.0], origin, &workers);
+            }
+            runs.push(bits(&w));
+        }
+        assert_ne!(bits(&drum()), runs[0], "the mesh moved");
+        assert!(runs[1] == runs[0], "2 threads differ");
+        assert!(runs[2] == runs[0], "3 threads differ");
+    }
+
+    #[test]
+    fn the_rotation_in_lanes_gives_the_bits_of_the_quaternion_product() {
+        let q = [0.9, 0.1, -0.3, 0.2];
+        let inv = 1.0 / q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let q = q.map(|x| x * inv);
+        let mut vs: Vec<V3> = (0..11)
+            .map(|k| {
+                [
+                    k as f64 * 0.3 - 1.0,
+                    0.7 - k as f64 * 0.11,
+                    (k * k) as f64 * 0.01,
+                ]
+            })
+            .collect();
+        let want: Vec<V3> = vs.iter().map(|v| quat_rotate(v, &q)).collect();
+        rotate_all(&mut vs, &q);
+        for (a, b) in vs.iter().zip(&want) {
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+        }
     }
 }
