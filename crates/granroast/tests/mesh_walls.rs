@@ -34,6 +34,14 @@ fn spheres_on_the_seam_of_coplanar_triangles_feel_one_contact_as_in_liggghts() {
 }
 
 #[test]
+fn the_group_of_the_mesh_fix_says_which_particles_touch_the_mesh_as_in_liggghts() {
+    // sphere 2 is not in the mesh's group: it falls through and leaves the box
+    exact("mesh_wall", "in.group_mesh", &[], "dump.group_mesh", None);
+    // the wall's group is not used
+    exact("mesh_wall", "in.group_wall", &[], "dump.group_wall", None);
+}
+
+#[test]
 fn a_bed_poured_into_a_mesh_container_matches_liggghts_to_the_bit() {
     exact(
         "mesh_wall",

@@ -194,6 +194,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let mesh = read_mesh(w, &header.id, file, &opt, &transforms, planar)?;
     let atom_type = atom_type.unwrap_or(1);
     let mut wall = MeshWall::new(&header.id, mesh, atom_type, temperature);
+    wall.group = header.group;
     if let Some((_, motion)) = surface_motion {
         wall.node_velocity = Some(motion.node_velocities(&wall.mesh));
         wall.surface_velocity = true;

@@ -40,6 +40,9 @@ pub struct MeshWall {
     pub mesh: Mesh,
     /// The wall's material: an atom type, 1-based as in the script (`type T`).
     pub atom_type: usize,
+    /// The group bit of the mesh fix: only its particles see the mesh (and of those only
+    /// the ones in the group of the wall using it), as in LIGGGHTS.
+    pub group: u32,
     /// `temperature T`: the wall's constant temperature for heat conduction, if given.
     pub temperature: Option<f64>,
     /// The velocity of each node of each triangle when the mesh moves; None at rest (the
@@ -78,6 +81,7 @@ impl MeshWall {
             fix_id: fix_id.to_string(),
             mesh,
             atom_type,
+            group: u32::MAX,
             temperature,
             node_velocity: None,
             generation: 0,

@@ -3,8 +3,11 @@
 //! triangles of the meshes of `fix mesh/surface` (see [`crate::mesh`]), as in LIGGGHTS 3.8.0
 //! (`FixWallGran::post_force_mesh`; facts read off it and measured).
 //!
-//! Each step, for each mesh in the order listed and each of its triangles in ascending
-//! index, each particle listed near the triangle at the last neighbor build
+//! The particles that see a mesh are those of the group of its `fix mesh/surface`; the
+//! wall's own group is not used (as in LIGGGHTS 3.8.0, measured; granroast warns when it
+//! is not `all`). Each step, for each mesh in the order
+//! listed and each of its triangles in ascending index, each particle listed near the
+//! triangle at the last neighbor build
 //! ([`crate::mesh::near`]) is tested: the closest point of the triangle to the centre `x`
 //! ([`crate::mesh::geometry::closest_point`]; a point on an inactive edge or corner gives
 //! no contact) at distance `d` touches when `d - r <= 0`. The contact then goes through
@@ -193,6 +196,12 @@ pub fn create(
         seen.given(args, at);
     }
     w.warnings.extend(seen.take_warnings());
+    if header.group_name != "all" {
+        w.warnings.push(format!(
+            "fix {} wall/gran: a mesh wall does not use its group ({}), as in LIGGGHTS: the group of each mesh's fix mesh/surface says which particles touch it",
+            header.id, header.group_name
+        ));
+    }
     let n = mesh_ids.len();
     Ok(Box::new(WallGranMesh {
         header,
@@ -237,12 +246,8 @@ impl WallGranMesh {
             }
         }
         let p = &w.particles;
-        let group = self.header.group;
         let skin = w.neighbor.settings.skin;
-        let rmax = (0..p.nlocal)
-            .filter(|&i| p.mask[i] & group != 0)
-            .map(|i| p.radius[i])
-            .fold(0.0, f64::max);
+        let rmax = p.radius[..p.nlocal].iter().copied().fold(0.0, f64::max);
         let meshes = self.meshes(w);
         // a moving mesh may come up to half the skin (and one step's move) closer before
         // the next build, as a particle may: its triangles are listed from farther off
@@ -298,13 +303,13 @@ impl WallGranMesh {
         self.tris.clear();
         let mut rows: Vec<Contacts> = Vec::new();
         for i in 0..p.nlocal {
-            if p.mask[i] & group == 0 {
-                continue;
-            }
             let first = self.tris.len();
             for (grid, mesh) in self.grids.iter().zip(&meshes) {
                 if let (Some((_, _, g)), Some(m)) = (grid, mesh) {
-                    g.near(&m.mesh, &p.x[i], p.radius[i], reach_of(m), &mut self.tris);
+                    // the particles of the mesh fix's group see the mesh
+                    if p.mask[i] & m.group != 0 {
+                        g.near(&m.mesh, &p.x[i], p.radius[i], reach_of(m), &mut self.tris);
+                    }
                 }
                 self.start.push(self.tris.len() as u32);
             }
