@@ -352,18 +352,43 @@ fn at_step(step: i64, msg: impl std::fmt::Display) -> InputError {
     InputError::new(format!("step {step}: {msg}"))
 }
 
-/// Run the fixes' hook `f` (named `which`) in definition order, timing each under its
-/// part; fixes that do not use the hook are passed over (and not timed: reading the clock
-/// for every fix and hook cost 2 % of a small system's step).
-fn hook(
-    sim: &mut Simulation,
-    which: Hooks,
-    f: fn(&mut dyn crate::fix::Fix, &mut crate::world::World),
-) {
-    hook_but(sim, which, None, f);
+/// The fixes' `initial_integrate` in definition order (passing over the fix at index
+/// `skip`), each right after the equal-style variables it reads were evaluated for it
+/// ([`Fix::initial_integrate_variables`](crate::fix::Fix::initial_integrate_variables):
+/// fix move/mesh's variable styles; an error stops the run at this step).
+fn initial_integrate_fixes(sim: &mut Simulation, skip: Option<usize>) -> Result<()> {
+    for k in 0..sim.fixes.len() {
+        if !sim.fixes[k].hooks().has(Hooks::INITIAL_INTEGRATE) || skip == Some(k) {
+            continue;
+        }
+        let names = sim.fixes[k].initial_integrate_variables();
+        if !names.is_empty() {
+            let values = names
+                .iter()
+                .map(|name| {
+                    sim.equal_value(name, 0).map_err(|e| {
+                        let h = sim.fixes[k].header();
+                        InputError::new(format!(
+                            "fix {} {} at step {}: {}",
+                            h.id, h.style, sim.world.step, e.message
+                        ))
+                    })
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            sim.fixes[k].initial_integrate_values(values);
+        }
+        let t = Instant::now();
+        let fix = &mut sim.fixes[k];
+        fix.initial_integrate(&mut sim.world);
+        sim.world.timers.add(fix.part(), t);
+    }
+    Ok(())
 }
 
-/// [`hook`], passing over the fix at index `skip`.
+/// Run the fixes' hook `f` (named `which`) in definition order, timing each under its
+/// part, passing over the fix at index `skip`; fixes that do not use the hook are passed
+/// over (and not timed: reading the clock for every fix and hook cost 2 % of a small
+/// system's step).
 fn hook_but(
     sim: &mut Simulation,
     which: Hooks,
@@ -618,11 +643,9 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
                     nve.both_kicks(&mut sim.world);
                 }
                 sim.world.timers.add(fix.part(), t);
-                hook_but(sim, Hooks::INITIAL_INTEGRATE, Some(k), |f, w| {
-                    f.initial_integrate(w)
-                });
+                initial_integrate_fixes(sim, Some(k)).map_err(|e| e.or_at(span))?;
             }
-            _ => hook(sim, Hooks::INITIAL_INTEGRATE, |f, w| f.initial_integrate(w)),
+            _ => initial_integrate_fixes(sim, None).map_err(|e| e.or_at(span))?,
         }
         pre_exchange(sim).map_err(|e| e.or_at(span))?;
         let step = sim.world.step;

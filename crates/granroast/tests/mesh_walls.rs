@@ -177,6 +177,25 @@ fn a_conveyor_belt_and_a_turntable_drag_their_spheres_as_in_liggghts() {
 }
 
 #[test]
+fn movers_driven_by_variables_match_liggghts_to_the_bit() {
+    exact("move_mesh", "in.linvar", &[], "dump.linvar", None);
+    exact("move_mesh", "in.rotvar", &[], "dump.rotvar", None);
+}
+
+#[test]
+fn a_variable_that_cannot_be_evaluated_stops_the_run_at_its_step() {
+    let dir = copy_case("liggghts/move_mesh");
+    let d = dir.path();
+    let script = std::fs::read_to_string(d.join("in.rotvar")).unwrap();
+    let bad = script.replace("variable w equal 3*time", "variable w atom x");
+    std::fs::write(d.join("in.bad"), bad).unwrap();
+    let out = granroast(d, &["-in", "in.bad", "-log", "none"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("fix mv1 move/mesh at step 1:"), "{err}");
+}
+
+#[test]
 fn vibrating_meshes_match_liggghts_to_the_bit() {
     exact("move_mesh", "in.vib", &[], "dump.vib", None);
 }

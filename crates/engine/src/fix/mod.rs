@@ -227,6 +227,16 @@ pub trait Fix: Send {
     /// The values of the variables of [`Fix::post_force_variables`], in that order, one
     /// per owned particle each.
     fn post_force_values(&mut self, _values: Vec<Vec<f64>>) {}
+    /// The equal-style variables (names without `v_`) the fix reads right before each
+    /// call of its `initial_integrate` (fix move/mesh's `linear/variable`,
+    /// `rotate/variable`): the run loop evaluates them at that step
+    /// (`run::initial_integrate_fixes`), an error stops the run, and hands the values over
+    /// with [`Fix::initial_integrate_values`].
+    fn initial_integrate_variables(&self) -> &[String] {
+        &[]
+    }
+    /// The values of the variables of [`Fix::initial_integrate_variables`], in that order.
+    fn initial_integrate_values(&mut self, _values: Vec<f64>) {}
     /// What the fix needs evaluated now, right before its `end_of_step` (`setup`: in
     /// the set-up of a run, after the fix's `setup`, the step not advanced): the run
     /// loop evaluates it and hands the [`Answer`] to [`Fix::evaluated`]. Steps where a

@@ -25,6 +25,9 @@
 //! vibrot origin P axis a order n amplitude C_j phase φ_j period T_j:
 //!                                 w = - Σ_j (C_j ω_j) sin(ω_j t + φ_j),  dφ = w dt about
 //!                                 the axis through P,  v += (w â) × (x - P)
+//! linear/variable v_x v_y v_z:    as linear with V the variables' values at the step
+//! rotate/variable origin P axis a omega v_w:
+//!                                 as rotate with ω the variable's value at the step
 //! ```
 //!
 //! The moves are steps, not positions from the total time: a wiggle drifts slowly from
@@ -43,6 +46,13 @@ use std::f64::consts::PI;
 #[derive(Clone, Debug, PartialEq)]
 enum Motion {
     Linear(V3),
+    /// `linear/variable`: the velocity of the variables, evaluated each step.
+    LinearVariable(V3),
+    /// `rotate/variable`: the angular velocity of the variable, evaluated each step.
+    RotateVariable {
+        axis: V3,
+        omega: f64,
+    },
     Wiggle {
         amplitude: V3,
         omega: f64,
@@ -83,6 +93,8 @@ pub struct MoveMesh {
     motion: Motion,
     /// The fix's time: the sum of the time steps since it was defined.
     time: f64,
+    /// The equal-style variables of `linear/variable` (3) or `rotate/variable` (1).
+    variables: Vec<String>,
 }
 
 /// `a (1/|a|)`, the sum of squares from the left (LIGGGHTS `vectorNormalize3D`).
@@ -237,6 +249,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         keyword_value(args, "period", "period", "positive", |v| v > 0.0).map(omega_of)
     };
     let mut reference = None;
+    let mut variables = Vec::new();
     let motion = match style.text.as_str() {
         "linear" => Motion::Linear([
             args.f64("velocity x")?,
@@ -286,21 +299,30 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 modes: modes(args)?,
             }
         }
-        "linear/variable" | "rotate/variable" => {
-            return Err(InputError::at(
-                style.span.clone(),
-                format!(
-                    "fix move/mesh style {} is not supported yet by granroast: use {}",
-                    style.text,
-                    style.text.trim_end_matches("/variable")
-                ),
-            ))
+        "linear/variable" => {
+            for what in ["x velocity", "y velocity", "z velocity"] {
+                variables.push(variable_name(args, what)?);
+            }
+            Motion::LinearVariable([0.0; 3])
+        }
+        "rotate/variable" => {
+            reference = Some(keyword_vector(args, "origin", "origin")?);
+            let axis = axis(args)?;
+            let w = args.word("'omega'")?;
+            if w.text != "omega" {
+                return Err(args.error_last(format!(
+                    "expected 'omega v_name' (the angular velocity, rad/time), found '{}'",
+                    w.text
+                )));
+            }
+            variables.push(variable_name(args, "angular velocity")?);
+            Motion::RotateVariable { axis, omega: 0.0 }
         }
         o => {
             return Err(InputError::at(
                 style.span.clone(),
                 format!(
-                    "unknown fix move/mesh style '{o}': expected linear, wiggle, rotate, riggle, viblin or vibrot"
+                    "unknown fix move/mesh style '{o}': expected linear, linear/variable, wiggle, rotate, rotate/variable, riggle, viblin or vibrot"
                 ),
             ))
         }
@@ -322,7 +344,20 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         mesh_id,
         motion,
         time: 0.0,
+        variables,
     }))
+}
+
+/// `v_name` (an equal-style variable, evaluated at each step): the name.
+fn variable_name(args: &mut Args, what: &str) -> Result<String> {
+    let w = args.word(&format!("{what} (v_name, an equal-style variable)"))?;
+    match w.text.strip_prefix("v_") {
+        Some(name) if !name.is_empty() => Ok(name.to_string()),
+        _ => Err(args.error_last(format!(
+            "expected the {what} as v_name (an equal-style variable), found '{}'",
+            w.text
+        ))),
+    }
 }
 
 impl Fix for MoveMesh {
@@ -334,6 +369,16 @@ impl Fix for MoveMesh {
     }
     fn leaves_motion_alone(&self) -> bool {
         true
+    }
+    fn initial_integrate_variables(&self) -> &[String] {
+        &self.variables
+    }
+    fn initial_integrate_values(&mut self, values: Vec<f64>) {
+        match (&mut self.motion, &values[..]) {
+            (Motion::LinearVariable(v), &[x, y, z]) => *v = [x, y, z],
+            (Motion::RotateVariable { omega, .. }, &[w]) => *omega = w,
+            _ => {}
+        }
     }
     fn init(&mut self, w: &mut World) -> Result<()> {
         match w.meshes.get(&self.mesh_id) {
@@ -384,7 +429,11 @@ impl Fix for MoveMesh {
             });
         };
         match &self.motion {
-            Motion::Linear(v) => shift(m, *v),
+            Motion::Linear(v) | Motion::LinearVariable(v) => shift(m, *v),
+            Motion::RotateVariable { axis, omega } => {
+                let origin = m.movers[k].reference.unwrap_or([0.0; 3]);
+                turn(m, *omega, *axis, origin);
+            }
             Motion::Wiggle { amplitude, omega } => {
                 let s = omega * (omega * t).cos();
                 shift(m, [s * amplitude[0], s * amplitude[1], s * amplitude[2]]);
