@@ -245,6 +245,7 @@ fn forces(sim: &mut Simulation, update_history: bool, post_force: bool) -> Resul
     if let Some(col) = w.conduction.as_ref().and_then(|c| c.wall_data) {
         w.particles.values_mut(col).fill(0.0);
     }
+    w.meshes.zero_loads();
     let plan = if post_force && sim.fuse_post_force {
         RangeForces::plan(&mut sim.fixes, w)
     } else {

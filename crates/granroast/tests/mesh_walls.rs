@@ -280,3 +280,58 @@ fn a_mesh_moved_out_of_the_box_is_reported_once() {
     assert_eq!(warned, 1, "{out}");
     assert!(out.contains("out of the box by step"), "{out}");
 }
+
+/// The thermo rows (all-numeric lines of 5 or more numbers) of a log or of the screen.
+fn thermo_rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .filter_map(|l| {
+            let v: Option<Vec<f64>> = l.split_whitespace().map(|w| w.parse().ok()).collect();
+            v.filter(|v| v.len() >= 5)
+        })
+        .collect()
+}
+
+/// Run `script` of `case` and compare its thermo rows with LIGGGHTS's `log`: each column
+/// to `tol` relative to its largest magnitude in the log, the columns `exact` to the bit.
+fn thermo_like(case: &str, script: &str, vars: &[&str], log: &str, tol: f64, exact: &[usize]) {
+    let dir = copy_case(&format!("liggghts/{case}"));
+    let mut args = vec!["-in", script, "-log", "none"];
+    args.extend_from_slice(vars);
+    let ours = thermo_rows(&granroast_ok(dir.path(), &args));
+    let theirs = thermo_rows(&std::fs::read_to_string(dir.path().join(log)).unwrap());
+    assert_eq!(ours.len(), theirs.len(), "thermo rows");
+    for c in 0..theirs[0].len() {
+        let scale = theirs
+            .iter()
+            .map(|r| r[c].abs())
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        for (a, b) in ours.iter().zip(&theirs) {
+            let bad = if exact.contains(&c) {
+                a[c] != b[c]
+            } else {
+                (a[c] - b[c]).abs() > tol * scale
+            };
+            assert!(
+                !bad,
+                "step {}, column {c}: {} against LIGGGHTS {}",
+                b[0], a[c], b[c]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_force_and_torque_on_a_stressed_mesh_are_liggghts_ones() {
+    // six spheres at rest on the floor: their weight, and its torque about (0.02, 0.02, 0)
+    thermo_like("mesh_wall", "in.stress", &[], "log.stress", 1e-12, &[0, 1]);
+    // the charge of the turning drum, and the reference point turning with the drum
+    thermo_like(
+        "move_mesh",
+        "in.stress_drum",
+        &["-var", "skin", "0.001"],
+        "log.stress_drum",
+        1e-9,
+        &[0, 1, 9, 10],
+    );
+}

@@ -32,6 +32,9 @@ pub struct MeshSurface {
 const PREMESH: &[&str] = &["type", "precision", "heal", "verbose"];
 /// Keywords of the second group.
 const MESH: &[&str] = &["scale", "move", "rotate", "temperature"];
+/// Keywords of `mesh/surface/stress`, after the third group.
+const STRESS: &[&str] = &["reference_point", "stress", "wear"];
+
 /// Keywords of the third group.
 const SURFACE: &[&str] = &[
     "curvature",
@@ -58,6 +61,9 @@ enum Transform {
 /// `fix ID group mesh/surface[/planar] file F type T ...`.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
     let planar = header.style == "mesh/surface/planar";
+    let stressed = header.style == "mesh/surface/stress";
+    let mut reference = [0.0; 3];
+    let mut stress = stressed;
     let kw = args.word("'file' (the STL file of the mesh)")?;
     match kw.text.as_str() {
         "file" => {}
@@ -82,7 +88,9 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let mut surface_motion: Option<(&Word, SurfaceMotion)> = None;
     while let Some(k) = args.peek() {
         let at = args.position();
-        let g = group_of(&k.text).ok_or_else(|| unknown(k))?;
+        let g = group_of(&k.text)
+            .filter(|&g| g < 3 || stressed)
+            .ok_or_else(|| unknown(k))?;
         if g < group {
             let later = args.line().words[..at]
                 .iter()
@@ -158,6 +166,23 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 )?;
                 opt.curvature_cos = (c * std::f64::consts::PI / 180.0).cos();
             }
+            "reference_point" => {
+                reference = [
+                    args.f64("reference point x")?,
+                    args.f64("reference point y")?,
+                    args.f64("reference point z")?,
+                ];
+            }
+            "stress" => {
+                stress = args.choice("stress", &["on", "off"])? == "on";
+            }
+            "wear" => {
+                if args.choice("wear", &["finnie", "off"])? == "finnie" {
+                    return Err(args.error_last(
+                        "wear finnie (the per-triangle Finnie wear model) is not supported yet by granroast: use wear off",
+                    ));
+                }
+            }
             "surface_vel" | "surface_ang_vel" => {
                 if let Some((first, _)) = &surface_motion {
                     return Err(InputError::at(
@@ -195,6 +220,12 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let atom_type = atom_type.unwrap_or(1);
     let mut wall = MeshWall::new(&header.id, mesh, atom_type, temperature);
     wall.group = header.group;
+    if stress {
+        wall.load = Some(crate::mesh::store::MeshLoad {
+            reference,
+            ..Default::default()
+        });
+    }
     if let Some((_, motion)) = surface_motion {
         wall.node_velocity = Some(motion.node_velocities(&wall.mesh));
         wall.surface_velocity = true;
@@ -326,7 +357,9 @@ impl SurfaceMotion {
 
 /// The group (0, 1, 2) of a keyword; None if it is not one.
 fn group_of(k: &str) -> Option<usize> {
-    [PREMESH, MESH, SURFACE].iter().position(|g| g.contains(&k))
+    [PREMESH, MESH, SURFACE, STRESS]
+        .iter()
+        .position(|g| g.contains(&k))
 }
 
 /// The error for a word that is not a keyword of the fix.
@@ -335,6 +368,10 @@ fn unknown(k: &Word) -> InputError {
         Some((n, what)) => {
             format!("fix mesh/surface keyword {n} ({what}) is not supported yet by granroast")
         }
+        None if STRESS.contains(&k.text.as_str()) => format!(
+            "keyword {} is for fix mesh/surface/stress (the force and torque on the mesh)",
+            k.text
+        ),
         None => format!(
             "unknown fix mesh/surface keyword '{}': expected one of {} {} {}",
             k.text,
@@ -521,6 +558,17 @@ impl Fix for MeshSurface {
     }
     fn mesh_id(&self) -> Option<&str> {
         Some(&self.header.id)
+    }
+    /// `mesh/surface/stress`: 1-3 the force the particles exert on the mesh, 4-6 its torque
+    /// about the reference point, 7-9 the reference point (moving with the mesh).
+    fn vector(&self, w: &World, index: usize) -> Option<f64> {
+        let l = w.meshes.get(&self.header.id)?.load.as_ref()?;
+        match index {
+            1..=3 => Some(l.force[index - 1]),
+            4..=6 => Some(l.torque[index - 4]),
+            7..=9 => Some(l.reference[index - 7]),
+            _ => None,
+        }
     }
     fn remove(&mut self, w: &mut World) {
         w.meshes.remove(&self.header.id);

@@ -63,6 +63,22 @@ pub struct MeshWall {
     pub nodes_at_build: Vec<[V3; 3]>,
     /// Whether the warning that the moving mesh left the box was given.
     pub warned_outside: bool,
+    /// `fix mesh/surface/stress`: the force and torque the particles exert on the mesh.
+    pub load: Option<MeshLoad>,
+}
+
+/// The total force and torque the particles exert on a mesh in the last force computation
+/// (`fix mesh/surface/stress`, LIGGGHTS's `MeshModuleStress`): each contact adds
+/// `-f` (`f` the force it added to the particle, as the particle's force after less
+/// before) and `(c - r) × (-f)`, `c` the contact point and `r` the reference point.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshLoad {
+    /// The reference point of the torque; it moves with the mesh.
+    pub reference: V3,
+    /// The total force on the mesh.
+    pub force: V3,
+    /// The total torque about the reference point.
+    pub torque: V3,
 }
 
 /// A `fix move/mesh` of a mesh, with the reference point it rotates about (if any).
@@ -90,6 +106,7 @@ impl MeshWall {
             movers: Vec::new(),
             nodes_at_build: Vec::new(),
             warned_outside: false,
+            load: None,
         }
     }
 
@@ -133,6 +150,11 @@ impl MeshWall {
     /// mover `caller` and the later ones.
     pub fn translate(&mut self, caller: usize, dx: V3) {
         self.mesh.translate(dx);
+        if let Some(l) = &mut self.load {
+            for d in 0..3 {
+                l.reference[d] += dx[d];
+            }
+        }
         for m in self.movers.iter_mut().skip(caller) {
             if let Some(r) = &mut m.reference {
                 for d in 0..3 {
@@ -209,6 +231,16 @@ impl MeshWall {
                 }
             },
         );
+        if let Some(l) = &mut self.load {
+            let r = &l.reference;
+            let p = if shifted {
+                [r[0] - origin[0], r[1] - origin[1], r[2] - origin[2]]
+            } else {
+                *r
+            };
+            let p = quat_rotate(&p, &q);
+            l.reference = [p[0] + origin[0], p[1] + origin[1], p[2] + origin[2]];
+        }
         let q_ref = [c, axis[0] * s, axis[1] * s, axis[2] * s];
         for mv in self.movers.iter_mut().skip(caller) {
             if let Some(r) = &mut mv.reference {
@@ -344,6 +376,15 @@ impl Meshes {
     /// Whether there is no mesh.
     pub fn is_empty(&self) -> bool {
         self.walls.is_empty()
+    }
+
+    /// Before a force computation: the loads of the meshes (`fix mesh/surface/stress`)
+    /// start from zero.
+    pub fn zero_loads(&mut self) {
+        for l in self.walls.iter_mut().filter_map(|m| m.load.as_mut()) {
+            l.force = [0.0; 3];
+            l.torque = [0.0; 3];
+        }
     }
 
     /// At a neighbor build or run set-up (see [`MeshWall::rebuilt`]).

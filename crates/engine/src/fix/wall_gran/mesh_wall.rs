@@ -45,7 +45,7 @@ use crate::heat::AreaMode;
 use crate::heat::Conduction;
 use crate::mesh::geometry::{closest_point, Region};
 use crate::mesh::near::TriangleGrid;
-use crate::mesh::MeshWall;
+use crate::mesh::{MeshWall, V3};
 use crate::parallel::{split_at_bounds as split, Bounds, PerThread};
 use crate::particles::Particles;
 use crate::script::cursor::Seen;
@@ -79,6 +79,11 @@ pub struct WallGranMesh {
     contacts: Vec<Contacts>,
     /// `neighbor.builds` when the lists were made.
     near_build: Option<u64>,
+    /// The load (force on the mesh, torque about its reference point) of (near particle,
+    /// mesh), indexed like `contacts`, when a mesh has one (`fix mesh/surface/stress`;
+    /// else empty): summed in particle order after the threads, so the same bits on any
+    /// number of them.
+    loads: Vec<[f64; 6]>,
     /// Contacts read from a restart file, by particle tag, until the first build.
     restored: HashMap<i64, Vec<Contacts>>,
     warned_no_heat: bool,
@@ -215,6 +220,7 @@ pub fn create(
         start: vec![0],
         tris: Vec::new(),
         contacts: Vec::new(),
+        loads: Vec::new(),
         near_build: None,
         restored: HashMap::new(),
         warned_no_heat: false,
@@ -341,6 +347,7 @@ impl WallGranMesh {
             return;
         };
         self.update_near(w);
+        let nm = self.mesh_ids.len();
         let builds = w.neighbor.builds;
         let cond = w
             .conduction
@@ -362,6 +369,15 @@ impl WallGranMesh {
             cols.map(|c| c.map_or_else(Vec::new, |c| std::mem::take(&mut p.extra[c.0].data)));
         let mut f = std::mem::take(&mut p.f);
         let mut torque = std::mem::take(&mut p.torque);
+        let loaded: Vec<bool> = self
+            .mesh_ids
+            .iter()
+            .map(|id| w.meshes.get(id).is_some_and(|m| m.load.is_some()))
+            .collect();
+        self.loads.clear();
+        if loaded.contains(&true) {
+            self.loads.resize(self.contacts.len(), [0.0; 6]);
+        }
         {
             let p = &w.particles;
             let meshes = self.meshes(w);
@@ -389,11 +405,12 @@ impl WallGranMesh {
                 .map(|&b| self.near.get(b).map_or(n, |&i| i as usize))
                 .collect();
             bounds[0] = 0;
-            let nm = self.mesh_ids.len();
             let width = |v: &Vec<f64>| usize::from(!v.is_empty());
             let [flux, g, wall_data] = &mut taken;
             let (wf, wg, ww) = (width(flux), width(g), width(wall_data));
             let near_cut: Bounds = near_bounds.iter().map(|&b| b * nm).collect();
+            let wl = usize::from(!self.loads.is_empty());
+            let mut loads = split(&mut self.loads, wl, &near_cut).into_iter();
             let tasks = split(&mut f[..n], 1, &bounds)
                 .into_iter()
                 .zip(split(&mut torque[..n], 1, &bounds))
@@ -412,10 +429,23 @@ impl WallGranMesh {
                         g,
                         wall_data,
                         contacts,
+                        loads: loads.next().unwrap_or_default(),
                     },
                 );
             let tasks: PerThread<MeshTask<'_>> = tasks.collect();
             w.workers.run(tasks, |t| step.run(t));
+        }
+        // the meshes' loads, in particle order
+        for (k, id) in self.mesh_ids.iter().enumerate() {
+            let Some(load) = w.meshes.get_mut(id).and_then(|m| m.load.as_mut()) else {
+                continue;
+            };
+            for row in self.loads.iter().skip(k).step_by(nm.max(1)) {
+                for d in 0..3 {
+                    load.force[d] += row[d];
+                    load.torque[d] += row[3 + d];
+                }
+            }
         }
         let p = &mut w.particles;
         p.f = f;
@@ -461,6 +491,8 @@ struct MeshTask<'a> {
     g: &'a mut [f64],
     wall_data: &'a mut [f64],
     contacts: &'a mut [Contacts],
+    /// The loads of the task's rows (empty when no mesh has one).
+    loads: &'a mut [[f64; 6]],
 }
 
 impl MeshStep<'_> {
@@ -508,9 +540,27 @@ impl MeshStep<'_> {
                         update_history: self.update_history,
                     };
                     let out = self.model.wall(self.mat, &contact, contacts.history(slot));
+                    let before = t.f[k];
                     for d in 0..3 {
                         t.f[k][d] += out.force_i[d];
                         t.torque[k][d] += out.torque_i[d];
+                    }
+                    if let (Some(l), false) = (&mw.load, t.loads.is_empty()) {
+                        // the force on the mesh: minus what the particle's force changed
+                        // by; the torque about the reference point at the contact point
+                        let frc: V3 = std::array::from_fn(|d| -(t.f[k][d] - before[d]));
+                        let point: V3 = std::array::from_fn(|d| x[d] + c.delta[d]);
+                        let r: V3 = std::array::from_fn(|d| point[d] - l.reference[d]);
+                        let sums = &mut t.loads[row - first * nm];
+                        let tq = [
+                            r[1] * frc[2] - r[2] * frc[1],
+                            r[2] * frc[0] - r[0] * frc[2],
+                            r[0] * frc[1] - r[1] * frc[0],
+                        ];
+                        for d in 0..3 {
+                            sums[d] += frc[d];
+                            sums[3 + d] += tq[d];
+                        }
                     }
                     if let (Some(tw), Some((cond, temp))) = (mw.temperature, self.heat) {
                         let hc = cond.wall_conductance(
