@@ -69,18 +69,27 @@ fn the_turning_drum_lifts_its_beans_and_heats_them_from_its_wall() {
             "50000",
         ],
     );
-    // step time atoms ke xmean Tmin Tmean Tmax fraction
+    // step time atoms ke xmean power Tmin Tmean Tmax fraction (row 0: step 0, no beans yet)
     let r = rows(&out);
-    let (first, last) = (&r[0], &r[r.len() - 1]);
-    assert_eq!(last[0], 50000.0, "{out}");
+    let (first, last) = (&r[1], &r[r.len() - 1]);
+    assert_eq!((first[0], last[0]), (10000.0, 50000.0), "{out}");
     assert!(last[2] > 200.0, "the beans were poured in: {out}");
     // the drum turns about +y: its bottom moves towards -x and carries the charge up there
     assert!(
         last[4] < -0.01,
         "the charge is lifted up the -x side: {out}"
     );
-    assert!(last[6] > first[6] + 10.0, "the wall heats the beans: {out}");
-    assert!(last[7] < 500.0, "no bean hotter than the drum: {out}");
+    // the drive holds the lifted charge: a power of about m g |x| omega (the beans' weight
+    // acting off the axis), from the torque the beans exert on the drum mesh
+    let mass = last[2] * 1170.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.0032f64.powi(3);
+    let lift = mass * 9.81 * last[4].abs() * 2.0 * std::f64::consts::PI;
+    let power = last[5];
+    assert!(
+        power > 0.5 * lift && power < 2.0 * lift,
+        "power {power} against {lift}: {out}"
+    );
+    assert!(last[7] > first[7] + 10.0, "the wall heats the beans: {out}");
+    assert!(last[8] < 500.0, "no bean hotter than the drum: {out}");
     // the drum written at step 25000 has turned by half a turn (0.5 s at 1 s a turn): its
     // first node, (0.05, -0.02, 0) in drum.stl, is at (-0.05, -0.02, 0)
     let half = std::fs::read_to_string(dir.path().join("drum_25000.stl")).unwrap();
