@@ -604,13 +604,7 @@ impl Fix for WallGranMesh {
                 )));
             }
         }
-        let who = format!("fix {} wall/gran", self.header.id);
-        self.material = Some(
-            MaterialTable::build(&self.model, &w.props, w.domain.ntypes).map_err(|mut e| {
-                e.message = format!("{who}: {}", e.message);
-                e
-            })?,
-        );
+        self.material = Some(super::wall_material(&self.header, &self.model, w)?);
         Ok(())
     }
     fn setup(&mut self, w: &mut World) {

@@ -249,6 +249,18 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     }))
 }
 
+/// The material table of wall fix `header`'s contact model: an error names the fix.
+pub(crate) fn wall_material(
+    header: &FixHeader,
+    model: &ContactModel,
+    w: &World,
+) -> Result<crate::contact::MaterialTable> {
+    crate::contact::MaterialTable::build(model, &w.props, w.domain.ntypes).map_err(|mut e| {
+        e.message = format!("fix {} wall/gran: {}", header.id, e.message);
+        e
+    })
+}
+
 #[cfg(test)]
 thread_local! {
     /// Tests: compute the walls with the scalar model (the batched kernel's reference).
@@ -444,15 +456,7 @@ impl Fix for WallGran {
                 self.header.id, self.wall_type, w.domain.ntypes
             )));
         }
-        let who = format!("fix {} wall/gran", self.header.id);
-        self.material = Some(
-            crate::contact::MaterialTable::build(&self.model, &w.props, w.domain.ntypes).map_err(
-                |mut e| {
-                    e.message = format!("{who}: {}", e.message);
-                    e
-                },
-            )?,
-        );
+        self.material = Some(wall_material(&self.header, &self.model, w)?);
         Ok(())
     }
     fn setup(&mut self, w: &mut World) {
