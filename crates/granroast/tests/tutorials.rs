@@ -25,8 +25,8 @@ fn tutorial(name: &str, script: &str) -> Option<PathBuf> {
     }
 }
 
-/// One row of a scatter table (the temperature columns are NaN where the
-/// table has none).
+/// One row of a scatter table (the temperature and moving-mesh columns are
+/// NaN where the table has none).
 #[derive(Debug, Clone)]
 struct Row {
     inserted: f64,
@@ -37,6 +37,11 @@ struct Row {
     mean_t: f64,
     min_t: f64,
     max_t: f64,
+    mean_x: f64,
+    ke_30000: f64,
+    ke_45000: f64,
+    erot_45000: f64,
+    erot_70000: f64,
 }
 
 fn scatter(name: &str) -> Vec<Row> {
@@ -58,6 +63,11 @@ fn scatter(name: &str) -> Vec<Row> {
                 mean_t: get("mean_T"),
                 min_t: get("min_T"),
                 max_t: get("max_T"),
+                mean_x: get("mean_x"),
+                ke_30000: get("ke_30000"),
+                ke_45000: get("ke_45000"),
+                erot_45000: get("erot_45000"),
+                erot_70000: get("erot_70000"),
             }
         })
         .collect()
@@ -108,9 +118,29 @@ fn inserted(out: &str) -> usize {
 /// and `run 0` appended (they measure the final state and do not change it).
 /// Returns the screen output and the final snapshot.
 fn run_tutorial(name: &str, script: &str, fields: &str) -> Option<(String, Snapshot)> {
+    run_tutorial_in(name, script, fields).map(|(_, out, s)| (out, s))
+}
+
+/// [`run_tutorial`], also returning the directory it ran in (with the
+/// tutorial's `post/` output). A `meshes/` folder of the tutorial is copied
+/// next to the script.
+fn run_tutorial_in(
+    name: &str,
+    script: &str,
+    fields: &str,
+) -> Option<(tempfile::TempDir, String, Snapshot)> {
     let src = tutorial(name, script)?;
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("post")).unwrap();
+    let meshes = src.parent().unwrap().join("meshes");
+    if meshes.is_dir() {
+        let to = dir.path().join("meshes");
+        std::fs::create_dir(&to).unwrap();
+        for e in std::fs::read_dir(&meshes).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
     let mut text = std::fs::read_to_string(src).unwrap();
     let formats: Vec<&str> = fields
         .split_whitespace()
@@ -130,7 +160,7 @@ fn run_tutorial(name: &str, script: &str, fields: &str) -> Option<(String, Snaps
     let out = granroast_ok(dir.path(), &["-in", script, "-log", "none"]);
     let snap = read_dump(&dir.path().join("final.dump"));
     let s = snap.values().last().unwrap().clone();
-    Some((out, s))
+    Some((dir, out, s))
 }
 
 /// Column `name` of a snapshot.
@@ -149,6 +179,42 @@ fn max(v: &[f64]) -> f64 {
 
 fn min(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+/// The value of the thermo column `name` in the last thermo row of step `step`.
+fn thermo_at(out: &str, name: &str, step: i64) -> f64 {
+    let mut col = None;
+    let mut found = None;
+    for l in out.lines() {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        if w.first() == Some(&"Step") {
+            col = w.iter().position(|c| *c == name);
+            continue;
+        }
+        if let Some(c) = col {
+            match (w.first().and_then(|s| s.parse::<i64>().ok()), w.get(c)) {
+                (Some(s), Some(v)) => {
+                    if s == step {
+                        found = v.parse::<f64>().ok();
+                    }
+                }
+                _ => col = None,
+            }
+        }
+    }
+    found.unwrap_or_else(|| panic!("no thermo {name} at step {step}:\n{out}"))
+}
+
+/// The vertices of an ASCII STL file, in file order.
+fn stl_vertices(path: &Path) -> Vec<[f64; 3]> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix("vertex "))
+        .map(|v| {
+            let x: Vec<f64> = v.split_whitespace().map(|c| c.parse().unwrap()).collect();
+            [x[0], x[1], x[2]]
+        })
+        .collect()
 }
 
 /// Last value of the thermo column `name` in each thermo table of `out`.
@@ -460,4 +526,96 @@ fn heat_transfer_2_heats_like_liggghts() {
     within("mean T", mean(&t), band(&lig, |r| r.mean_t, 0.3));
     within("min T", min(&t), band(&lig, |r| r.min_t, 0.01));
     within("max T", max(&t), band(&lig, |r| r.max_t, 0.01));
+}
+
+/// movingMeshGran: spheres of radius 40 mm inserted into the lower half of a
+/// box (insert/pack up to 1500 in the region, every 2000 steps until step
+/// 8000; the region fills, so 1335 - 1355 go in), settling; at step 30000 an
+/// STL bucket becomes a wall (`fix wall/gran ... mesh`), moves at (-0.5, 0,
+/// -0.3) m/s into the bed for 0.75 s (`fix move/mesh linear`, to step
+/// 45000), then turns about the y axis (period 2 s) for 1.25 s, lifting
+/// particles and pouring them out. About 20 s in release mode.
+///
+/// The bucket's position is exact: its vertices at steps 45000 and 70000
+/// (the tutorial's `post/dump*.stl`) are those of step 30000 moved by the
+/// velocity for 0.75 s, then turned by 225 degrees. The particles are
+/// compared with LIGGGHTS's scatter over five seeds, each band widened on
+/// both sides by its own spread (or a floor): the count, the final bed (mean
+/// centre x and z, top particle), the kinetic energy when the bucket is
+/// added (a settled bed, bounded above), at the end of the linear move and
+/// at the end of the rotation, and the rotational energy at both ends. With
+/// a bucket that does not move (or no bucket wall) the kinetic energy at
+/// steps 45000 and 70000 is below 2e-5 J instead of 6 - 10 J and the top
+/// particle is 0.3 m lower. granroast at ff9fe85 inserts too few (1305 -
+/// 1314): it gives the insertions at steps 2001 - 6001 about half the tries
+/// LIGGGHTS's insert/pack gives them (see tests/data/tutorials/README.md).
+#[test]
+fn moving_mesh_gran_lifts_like_liggghts() {
+    let Some((dir, out, s)) = run_tutorial_in(
+        "movingMeshGran",
+        "in.movingMeshGran",
+        "id type radius x y z vx vy vz",
+    ) else {
+        return;
+    };
+
+    // the bucket: linear move for 15000 steps of 5e-5 s, then 25000 steps of a
+    // rotation of period 2 s about the y axis through the origin
+    let post = dir.path().join("post");
+    let v30 = stl_vertices(&post.join("dump30000.stl"));
+    let v45 = stl_vertices(&post.join("dump45000.stl"));
+    let v70 = stl_vertices(&post.join("dump70000.stl"));
+    assert!(!v30.is_empty() && v45.len() == v30.len() && v70.len() == v30.len());
+    let shift = [-0.5 * 0.75, 0.0, -0.3 * 0.75];
+    let (sin, cos) = (2.0 * std::f64::consts::PI * 1.25 / 2.0).sin_cos();
+    for ((a, b), c) in v30.iter().zip(&v45).zip(&v70) {
+        let m = [a[0] + shift[0], a[1] + shift[1], a[2] + shift[2]];
+        let t = [m[0] * cos + m[2] * sin, m[1], -m[0] * sin + m[2] * cos];
+        for k in 0..3 {
+            // the STL files print 6 digits
+            assert!(
+                (b[k] - m[k]).abs() < 2e-5 && (c[k] - t[k]).abs() < 2e-5,
+                "bucket vertex {a:?}: {b:?} at step 45000 (expected {m:?}), {c:?} at step 70000 (expected {t:?})"
+            );
+        }
+    }
+
+    let lig = scatter("movingMeshGran");
+    let n = inserted(&out);
+    within("inserted", n as f64, band(&lig, |r| r.inserted, 1.0));
+    assert_eq!(s.rows.len(), n);
+    // the script ignores lost particles: none are lost
+    assert_eq!(thermo_at(&out, "Atoms", 70000), n as f64);
+
+    let (x, z) = (column(&s, "x"), column(&s, "z"));
+    within("mean z", mean(&z), band(&lig, |r| r.mean_z, 1e-3));
+    within("mean x", mean(&x), band(&lig, |r| r.mean_x, 1e-3));
+    // the top particle: within a radius at least
+    within("max z", max(&z), band(&lig, |r| r.max_z, 0.04));
+
+    let (_, hi) = range(&lig, |r| r.ke_30000);
+    let ke = thermo_at(&out, "KinEng", 30000);
+    assert!(ke < 10.0 * hi, "KE at step 30000 {ke}, LIGGGHTS up to {hi}");
+    let ke = |step| thermo_at(&out, "KinEng", step);
+    let erot = |step| thermo_at(&out, "1", step);
+    within(
+        "KE at step 45000",
+        ke(45000),
+        band(&lig, |r| r.ke_45000, 0.0),
+    );
+    within(
+        "KE at step 70000",
+        ke(70000),
+        band(&lig, |r| r.ke_final, 0.0),
+    );
+    within(
+        "rotational KE at step 45000",
+        erot(45000),
+        band(&lig, |r| r.erot_45000, 0.0),
+    );
+    within(
+        "rotational KE at step 70000",
+        erot(70000),
+        band(&lig, |r| r.erot_70000, 0.0),
+    );
 }

@@ -8,14 +8,22 @@ If the dump has a temperature column (f_Temp[0] or f_Temp), four more
 columns: heat_final (last value of the thermo column f_heattransfer, the
 total thermal energy; headed heattran by LIGGGHTS, heattransfer by granroast), mean_T, min_T, max_T (particle temperatures of the
 final state).
+If thermo steps are given after the seed (movingMeshGran: 30000 45000 70000,
+the ends of the settling run with the bucket wall, of its linear move and of
+its rotation), more columns: mean_x (mean centre x of the final state), then
+per step ke_STEP and erot_STEP (thermo KinEng and the rotational energy of
+the tutorial's `compute 1 all erotate/sphere`, column `1` or `c_1`, in the
+thermo row of that step).
 
-usage: measure.py LOG FINAL_DUMP SEED
+usage: measure.py LOG FINAL_DUMP SEED [STEP ...]
 (works on LIGGGHTS and granroast logs: reads the thermo tables and the
 'inserted N particle templates' line)"""
 import re
 import sys
 
 log, dump, seed = sys.argv[1:4]
+steps = [int(a) for a in sys.argv[4:]]
+at_step = {}  # step -> (KinEng, c_1) of the last thermo row of that step
 inserted = 0
 ke_by_run = []  # last KinEng of each thermo table
 heat = None  # last f_heattransfer
@@ -38,6 +46,10 @@ for line in open(log, errors="replace"):
         for k in ("KinEng", "ke"):
             if k in cols:
                 ke_by_run[-1] = vals[cols.index(k)]
+        if steps:
+            ke_col = next(k for k in ("KinEng", "ke") if k in cols)
+            rot_col = next(k for k in ("1", "c_1") if k in cols)
+            at_step[int(vals[0])] = (vals[cols.index(ke_col)], vals[cols.index(rot_col)])
         # the column of f_heattransfer: LIGGGHTS cuts the name to 8 characters
         for k in ("heattran", "heattransfer", "f_heattransfer"):
             if k in cols:
@@ -58,4 +70,9 @@ tcol = next((c for c in ("f_Temp[0]", "f_Temp") if c in head), None)
 if tcol:
     ts = [r[tcol] for r in rows]
     line += f",{heat:.8g},{sum(ts)/len(ts):.8g},{min(ts):.8g},{max(ts):.8g}"
+if steps:
+    xs = [r["x"] for r in rows]
+    line += f",{sum(xs)/len(xs):.6g}"
+    for st in steps:
+        line += ",{:.6g},{:.6g}".format(*at_step[st])
 print(line)

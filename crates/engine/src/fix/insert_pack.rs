@@ -139,7 +139,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
 }
 
 impl InsertPack {
-    /// How many particles this insertion step should add.
+    /// How many particles this insertion step should add; notes how full the region is
+    /// already (`Common::filled`, which sets the batch's tries as LIGGGHTS's `calc_maxtry`).
     fn missing(&mut self, w: &World) -> usize {
         let region = w.region(&self.c.region).expect("region exists");
         let p = &w.particles;
@@ -159,14 +160,20 @@ impl InsertPack {
                 0
             }
         };
-        match self.target {
-            Target::Particles(t) => t.saturating_sub(n),
+        let (missing, filled) = match self.target {
+            Target::Particles(t) => (t.saturating_sub(n), n as f64 / t as f64),
             Target::VolumeFraction(f) => {
                 let v = region.volume().expect("bounded");
-                rounded((f * v - vol) / self.c.dist.volume_expect(), &mut self.rng)
+                let n = rounded((f * v - vol) / self.c.dist.volume_expect(), &mut self.rng);
+                (n, vol / (f * v))
             }
-            Target::Mass(m) => rounded((m - mass) / self.c.dist.mass_expect(), &mut self.rng),
-        }
+            Target::Mass(m) => (
+                rounded((m - mass) / self.c.dist.mass_expect(), &mut self.rng),
+                mass / m,
+            ),
+        };
+        self.c.filled = filled.clamp(0.0, 1.0);
+        missing
     }
 }
 

@@ -45,6 +45,7 @@ pub mod heat_gran;
 pub mod heat_gran_roasting;
 pub mod insert_pack;
 pub mod insert_rate_region;
+pub mod insert_stream;
 pub mod insertion;
 pub mod mesh_surface;
 pub mod momentum;
@@ -316,6 +317,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("heat/gran/roasting", heat_gran_roasting::create),
     ("insert/pack", insert_pack::create),
     ("insert/rate/region", insert_rate_region::create),
+    ("insert/stream", insert_stream::create),
     ("mesh/surface", mesh_surface::create),
     ("mesh/surface/planar", mesh_surface::create),
     ("mesh/surface/stress", mesh_surface::create),
@@ -383,7 +385,6 @@ pub const NOT_YET: &[&str] = &[
     "external",
     "fiber/spring/simple",
     "heat/gran/radiation",
-    "insert/stream",
     "lineforce",
     "massflow/mesh",
     "massflow/mesh/sieve",

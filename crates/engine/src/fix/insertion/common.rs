@@ -28,7 +28,8 @@ pub enum Velocity {
 }
 
 impl Velocity {
-    pub(super) fn sample(&self, r: &mut Rand) -> [f64; 3] {
+    /// One velocity drawn from it.
+    pub fn sample(&self, r: &mut Rand) -> [f64; 3] {
         match self {
             Velocity::Constant(v) => *v,
             Velocity::Uniform(v, dv) => [0, 1, 2].map(|k| v[k] + dv[k] * (2.0 * uniform(r) - 1.0)),
@@ -48,6 +49,11 @@ pub struct Common {
     pub dist: Distribution,
     /// `maxattempt` (default 50).
     pub maxattempt: usize,
+    /// How full the region already is for the coming batch of insert/pack (particles,
+    /// volume or mass in it over the target, in [0, 1]): LIGGGHTS's `calc_maxtry` gives
+    /// the batch `n maxattempt / (1 - filled)` tries, so that a batch topping up a nearly
+    /// full region does not give up early; 0 for the other styles.
+    pub filled: f64,
     /// `insert_every`: `None` for `once`.
     pub every: Option<i64>,
     /// `start`: first insertion step (default: the step after the fix line).
@@ -84,6 +90,22 @@ pub enum Kw {
 
 const COMMON_KEYWORDS: &str = "seed, distributiontemplate, maxattempt, insert_every, start, overlapcheck, all_in, random_distribute, vel, omega, set_property, region, verbose, check_dist_from_subdomain_border, ntry_mc, compress_tags, orientation";
 
+/// The common keywords of a style that inserts into no region.
+const COMMON_KEYWORDS_NO_REGION: &str = "seed, distributiontemplate, maxattempt, insert_every, start, overlapcheck, all_in, random_distribute, vel, omega, set_property, verbose, compress_tags, orientation";
+
+/// The error for a keyword neither the common reader nor the style's knows.
+fn unknown(span: &Span, style: &str, kw: &str, opts: Opts, style_keywords: &str) -> InputError {
+    let common = if opts.region {
+        COMMON_KEYWORDS
+    } else {
+        COMMON_KEYWORDS_NO_REGION
+    };
+    InputError::at(
+        span.clone(),
+        format!("unknown fix {style} keyword '{kw}': expected {common}, {style_keywords}"),
+    )
+}
+
 fn xyz(args: &mut Args, what: &str) -> Result<[f64; 3]> {
     let mut v = [0.0; 3];
     for (k, d) in ["x", "y", "z"].iter().enumerate() {
@@ -96,7 +118,8 @@ fn xyz(args: &mut Args, what: &str) -> Result<[f64; 3]> {
 /// own through `style_kw` (which gets the keyword just read), in any order.
 /// A keyword given twice keeps its last value, as in LIGGGHTS, and `seen`
 /// gets a warning for it.
-/// `insert_every` may be `once` only when `once_ok`.
+/// `insert_every` may be `once` only when `once_ok`. `region` and
+/// `insert_every` must be given.
 pub fn parse_common(
     w: &World,
     header: FixHeader,
@@ -104,8 +127,39 @@ pub fn parse_common(
     once_ok: bool,
     style_keywords: &str,
     seen: &mut Seen,
+    style_kw: impl FnMut(&str, &mut Args) -> Result<Kw>,
+) -> Result<Common> {
+    let opts = Opts {
+        once_ok,
+        region: true,
+    };
+    parse_common_as(w, header, args, opts, style_keywords, seen, style_kw)
+}
+
+/// How [`parse_common_as`] reads a style's line.
+#[derive(Clone, Copy, Debug)]
+pub struct Opts {
+    /// `insert_every once` is allowed.
+    pub once_ok: bool,
+    /// The style inserts into a region: `region` (required), `insert_every` (required),
+    /// `check_dist_from_subdomain_border` and `ntry_mc` are common keywords. Without
+    /// it (insert/stream) the first three are not keywords of the style, `insert_every`
+    /// may be left out ([`Common::every`] is then `None`) and `ntry_mc` goes to the
+    /// style's reader.
+    pub region: bool,
+}
+
+/// [`parse_common`] with the style's [`Opts`].
+pub fn parse_common_as(
+    w: &World,
+    header: FixHeader,
+    args: &mut Args,
+    opts: Opts,
+    style_keywords: &str,
+    seen: &mut Seen,
     mut style_kw: impl FnMut(&str, &mut Args) -> Result<Kw>,
 ) -> Result<Common> {
+    let once_ok = opts.once_ok;
     let span = args.last().span.clone();
     let style = header.style.clone();
     let mut seed_v = None;
@@ -124,6 +178,7 @@ pub fn parse_common(
             defined_at: None,
         },
         maxattempt: 50,
+        filled: 0.0,
         every: None,
         start: w.step + 1,
         overlapcheck: true,
@@ -141,6 +196,19 @@ pub fn parse_common(
     while let Some(word) = args.peek() {
         let at = args.position();
         let kw = args.word("keyword")?.text.as_str();
+        let region_kw = matches!(
+            kw,
+            "region" | "check_dist_from_subdomain_border" | "ntry_mc"
+        );
+        if region_kw && !opts.region {
+            match style_kw(kw, args)? {
+                Kw::Taken => {
+                    seen.given(args, at);
+                    continue;
+                }
+                Kw::Unknown => return Err(unknown(&word.span, &style, kw, opts, style_keywords)),
+            }
+        }
         match kw {
             "seed" => seed_v = Some(seed(args, "seed")?),
             "distributiontemplate" => {
@@ -163,7 +231,9 @@ pub fn parse_common(
                     if v == 0 && once_ok {
                         every = None;
                     } else if v <= 0 {
-                        return Err(args.error_last(format!("insert_every must be positive, found {v}")));
+                        return Err(
+                            args.error_last(format!("insert_every must be positive, found {v}"))
+                        );
                     } else {
                         every = Some(v);
                     }
@@ -194,7 +264,9 @@ pub fn parse_common(
             }
             "compress_tags" => {
                 if args.yes_no("compress_tags")? {
-                    return Err(args.error_last("compress_tags yes is not supported yet by granroast"));
+                    return Err(
+                        args.error_last("compress_tags yes is not supported yet by granroast")
+                    );
                 }
             }
             "orientation" => {
@@ -212,7 +284,11 @@ pub fn parse_common(
                 c.vel = match style {
                     "constant" => Velocity::Constant(v),
                     s => {
-                        let what = if s == "uniform" { "vel amplitude" } else { "vel deviation" };
+                        let what = if s == "uniform" {
+                            "vel amplitude"
+                        } else {
+                            "vel deviation"
+                        };
                         let dv = xyz(args, what)?;
                         if dv.iter().any(|&x| x < 0.0) {
                             return Err(args.error_last(format!("{what}s must not be negative")));
@@ -237,7 +313,8 @@ pub fn parse_common(
                 {
                     return Err(args.error_last(format!("set_property: {msg}")));
                 }
-                c.set_property.push((name.text.clone(), v, name.span.clone()));
+                c.set_property
+                    .push((name.text.clone(), v, name.span.clone()));
                 // several properties may be set; one set twice keeps its last value
                 seen.given_words(args, at, 2);
                 continue;
@@ -256,12 +333,7 @@ pub fn parse_common(
             other => match style_kw(other, args)? {
                 Kw::Taken => {}
                 Kw::Unknown => {
-                    return Err(InputError::at(
-                        word.span.clone(),
-                        format!(
-                            "unknown fix {style} keyword '{other}': expected {COMMON_KEYWORDS}, {style_keywords}"
-                        ),
-                    ))
+                    return Err(unknown(&word.span, &style, other, opts, style_keywords))
                 }
             },
         }
@@ -294,7 +366,7 @@ pub fn parse_common(
     })?;
     super::check_at_definition(dist, &w.insertion, &dw.span)?;
     c.dist = dist.copy_for(c.seed);
-    if !every_given {
+    if !every_given && opts.region {
         let what = if once_ok { "once or N" } else { "N" };
         return Err(InputError::at(
             end.clone(),
@@ -302,6 +374,9 @@ pub fn parse_common(
         ));
     }
     c.every = every;
+    if !opts.region {
+        return Ok(c);
+    }
     let Some(rw) = region_word else {
         return Err(InputError::at(
             end,

@@ -330,6 +330,12 @@ pub struct Registry {
     pub templates: Vec<Template>,
     /// `fix particledistribution/discrete` definitions.
     pub distributions: Vec<Distribution>,
+    /// The IDs of the `fix insert/stream` fixes, in the order they were made: the first
+    /// moves the particles of all of them until their release, as in LIGGGHTS.
+    pub stream_fixes: Vec<String>,
+    /// The ID of the last `fix insert/stream` taken out (unfixed or about to be defined
+    /// again), if no other is left.
+    pub stream_removed: Option<String>,
 }
 
 impl Registry {

@@ -7,7 +7,7 @@ use crate::world::World;
 use std::collections::HashMap;
 
 /// Uniform cell grid of spheres for the overlap test.
-struct Grid {
+pub(crate) struct Grid {
     cell: f64,
     cells: HashMap<[i64; 3], Vec<usize>>,
     spheres: Vec<([f64; 3], f64)>,
@@ -19,6 +19,28 @@ struct Grid {
 }
 
 impl Grid {
+    /// An empty grid of cubic cells of side `cell` (at least the largest sum of two radii
+    /// it is asked about), without periodic images or bounds: [`Grid::insert`] adds each
+    /// sphere as given.
+    pub(crate) fn new(cell: f64) -> Grid {
+        Grid {
+            cell,
+            cells: HashMap::new(),
+            spheres: Vec::new(),
+            period: [0.0; 3],
+            lo: [f64::NEG_INFINITY; 3],
+            hi: [f64::INFINITY; 3],
+        }
+    }
+
+    /// Add one sphere as it is (no images, no bounds test).
+    pub(crate) fn insert(&mut self, p: [f64; 3], r: f64) {
+        let key = self.key(p);
+        self.spheres.push((p, r));
+        let i = self.spheres.len() - 1;
+        self.cells.entry(key).or_default().push(i);
+    }
+
     fn key(&self, x: [f64; 3]) -> [i64; 3] {
         x.map(|v| (v / self.cell).floor() as i64)
     }
@@ -38,10 +60,7 @@ impl Grid {
                 for &c in &sz {
                     let p = [x[0] + a, x[1] + b, x[2] + c];
                     if (0..3).all(|k| p[k] >= self.lo[k] && p[k] <= self.hi[k]) {
-                        let key = self.key(p);
-                        self.spheres.push((p, r));
-                        let i = self.spheres.len() - 1;
-                        self.cells.entry(key).or_default().push(i);
+                        self.insert(p, r);
                     }
                 }
             }
@@ -49,7 +68,7 @@ impl Grid {
     }
 
     /// Whether a sphere at `x` of radius `r` overlaps one in the grid.
-    fn overlaps(&self, x: [f64; 3], r: f64) -> bool {
+    pub(crate) fn overlaps(&self, x: [f64; 3], r: f64) -> bool {
         let k = self.key(x);
         for i in -1..=1 {
             for j in -1..=1 {
@@ -81,6 +100,8 @@ pub struct Batch {
     pub inserted: usize,
     /// Their total mass.
     pub mass: f64,
+    /// The tries it had (see `Common::filled`).
+    pub tries: usize,
 }
 
 /// Place a batch of `n` particles of `c.dist` in the region; the positions and
@@ -112,36 +133,7 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
             format!("inserting {n} particles: {msg}"),
         ));
     }
-    // the columns set_property names
-    let mut props = Vec::new();
-    for (name, v, span) in &c.set_property {
-        let id = w.particles.find(name).ok_or_else(|| {
-            let have: Vec<&str> = w
-                .particles
-                .extra
-                .iter()
-                .map(|c| c.spec.name.as_str())
-                .collect();
-            InputError::at(
-                span.clone(),
-                format!(
-                    "set_property: there is no per-particle property '{name}' (defined: {})",
-                    if have.is_empty() {
-                        "none".to_string()
-                    } else {
-                        have.join(", ")
-                    }
-                ),
-            )
-        })?;
-        if w.particles.column(id).spec.width != 1 {
-            return Err(InputError::at(
-                span.clone(),
-                format!("set_property: {name} is not a scalar property"),
-            ));
-        }
-        props.push((id, *v));
-    }
+    let props = property_columns(c, w)?;
     let drawn = c.dist.draw(n, c.exact);
     let r_new = drawn.iter().map(|d| d.radius).fold(0.0, f64::max);
     // where centres may go, before the region test
@@ -179,7 +171,14 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
         }
         grid = Some(g);
     }
-    let mut budget = n.saturating_mul(c.maxattempt);
+    // LIGGGHTS's calc_maxtry: more tries for a batch that tops up a region already filled
+    let plain = n.saturating_mul(c.maxattempt);
+    let mut budget = if c.filled > 0.0 && c.filled < 1.0 {
+        (plain as f64 / (1.0 - c.filled)) as usize
+    } else {
+        plain
+    };
+    batch.tries = budget;
     let mut tag = w.particles.max_tag();
     for d in &drawn {
         let r = d.radius;
@@ -253,6 +252,41 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
     Ok(batch)
 }
 
+/// The columns that `set_property` names, with their values (an error at the name for a
+/// property that does not exist or is not a scalar).
+pub fn property_columns(c: &Common, w: &World) -> Result<Vec<(crate::particles::PropId, f64)>> {
+    let mut props = Vec::new();
+    for (name, v, span) in &c.set_property {
+        let id = w.particles.find(name).ok_or_else(|| {
+            let have: Vec<&str> = w
+                .particles
+                .extra
+                .iter()
+                .map(|c| c.spec.name.as_str())
+                .collect();
+            InputError::at(
+                span.clone(),
+                format!(
+                    "set_property: there is no per-particle property '{name}' (defined: {})",
+                    if have.is_empty() {
+                        "none".to_string()
+                    } else {
+                        have.join(", ")
+                    }
+                ),
+            )
+        })?;
+        if w.particles.column(id).spec.width != 1 {
+            return Err(InputError::at(
+                span.clone(),
+                format!("set_property: {name} is not a scalar property"),
+            ));
+        }
+        props.push((id, *v));
+    }
+    Ok(props)
+}
+
 /// The global vector of the insertion fixes: `[1]` particles inserted so far, `[2]` their mass.
 pub fn totals_vector(total: usize, total_mass: f64, index: usize) -> Option<f64> {
     match index {
@@ -308,7 +342,7 @@ pub fn short_warning(id: &str, b: &Batch, step: i64, maxattempt: usize) -> Strin
         "Particle insertion {id}: less insertions than requested: inserted {} of {} particles at step {step} (after {} tries at {} per particle: the region is too full; lower the target or raise maxattempt)",
         b.inserted,
         b.requested,
-        b.requested * maxattempt,
+        b.tries.max(b.requested * maxattempt),
         maxattempt
     )
 }
