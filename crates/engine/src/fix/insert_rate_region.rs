@@ -11,26 +11,12 @@
 //!
 //! Global vector: `f_ID[1]` particles inserted so far, `f_ID[2]` their mass.
 
-use super::insertion::{self, Common, Kw, Rand};
+use super::insertion::{self, Amount, Common, Kw, Rand, Rate, RateKeywords};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
 use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
-
-/// How much to insert in total.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Amount {
-    Particles(Option<usize>),
-    Mass(Option<f64>),
-}
-
-/// How fast.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Rate {
-    Particles(f64),
-    Mass(f64),
-}
 
 /// Inserts at a rate.
 pub struct InsertRateRegion {
@@ -47,24 +33,9 @@ pub struct InsertRateRegion {
     total_mass: f64,
 }
 
-fn inf_or<T>(
-    args: &mut Args,
-    what: &str,
-    read: impl Fn(&mut Args) -> Result<T>,
-) -> Result<Option<T>> {
-    if args.peek_str() == Some("INF") {
-        args.word(what)?;
-        Ok(None)
-    } else {
-        read(args).map(Some)
-    }
-}
-
 /// Parse the fix line.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
-    let mut amount: Option<Amount> = None;
-    let mut rate: Option<(Rate, Span)> = None;
-    let mut twice: Option<(Span, &str)> = None;
+    let mut counts = RateKeywords::default();
     let mut seen = Seen::new();
     let c = insertion::parse_common(
         w,
@@ -75,47 +46,14 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         &mut seen,
         |kw, args| {
             match kw {
-                "nparticles" | "mass" => {
-                    let a = if kw == "nparticles" {
-                        Amount::Particles(inf_or(args, "nparticles", |a| {
-                            a.positive("nparticles (a number or INF)")
-                        })?)
-                    } else {
-                        Amount::Mass(inf_or(args, "mass", |a| {
-                            a.f64_where("mass (a number or INF)", "positive", |v| v > 0.0)
-                        })?)
-                    };
-                    // the other one is an error; the same one again keeps its last value (Seen)
-                    let other =
-                        |prev: &Amount| std::mem::discriminant(prev) != std::mem::discriminant(&a);
-                    if amount.as_ref().is_some_and(other) && twice.is_none() {
-                        twice = Some((args.last().span.clone(), "nparticles and mass"));
-                    }
-                    amount = Some(a);
-                }
-                "particlerate" | "massrate" => {
-                    let v = args.f64_where(kw, "positive", |v| v > 0.0)?;
-                    let r = if kw == "particlerate" {
-                        Rate::Particles(v)
-                    } else {
-                        Rate::Mass(v)
-                    };
-                    let other = |(prev, _): &(Rate, Span)| {
-                        std::mem::discriminant(prev) != std::mem::discriminant(&r)
-                    };
-                    if rate.as_ref().is_some_and(other) && twice.is_none() {
-                        twice = Some((args.last().span.clone(), "particlerate and massrate"));
-                    }
-                    rate = Some((r, args.last().span.clone()));
-                }
+                _ if counts.parse(kw, args)? => {}
                 _ => return Ok(Kw::Unknown),
             }
             Ok(Kw::Taken)
         },
     )?;
-    if let Some((span, which)) = twice {
-        return Err(InputError::at(span, format!("give only one of {which}")));
-    }
+    counts.check_pairs()?;
+    let RateKeywords { amount, rate, .. } = counts;
     w.warnings.extend(seen.take_warnings());
     let style = c.header.style.clone();
     let amount = amount.ok_or_else(|| {

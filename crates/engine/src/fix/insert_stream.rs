@@ -47,7 +47,7 @@
 //! random numbers); a volume whose bounding box leaves the box gives a warning at each
 //! insertion. Global vector: `f_ID[1]` particles inserted so far, `f_ID[2]` their mass.
 
-use super::insertion::{self, Common, Kw, Rand};
+use super::insertion::{self, Amount, Common, Kw, Rand, Rate, RateKeywords};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
 use crate::mesh::V3;
@@ -68,20 +68,6 @@ const TINY: f64 = 1e-14;
 const SMALL_TRIMESH: f64 = 1e-10;
 /// Draws of a face point with `all_in yes` (LIGGGHTS's `MAXTRY_WITHIN`).
 const MAXTRY_WITHIN: usize = 500;
-
-/// How much to insert in total.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Amount {
-    Particles(Option<usize>),
-    Mass(Option<f64>),
-}
-
-/// How fast.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Rate {
-    Particles(f64),
-    Mass(f64),
-}
 
 /// The face: what the insertion reads of the mesh.
 #[derive(Clone, Debug)]
@@ -145,19 +131,6 @@ pub struct InsertStream {
     total_mass: f64,
 }
 
-fn inf_or<T>(
-    args: &mut Args,
-    what: &str,
-    read: impl Fn(&mut Args) -> Result<T>,
-) -> Result<Option<T>> {
-    if args.peek_str() == Some("INF") {
-        args.word(what)?;
-        Ok(None)
-    } else {
-        read(args).map(Some)
-    }
-}
-
 fn sub(a: &V3, b: &V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
@@ -201,9 +174,7 @@ fn in_triangle(x: &V3, t: &[V3; 3]) -> bool {
 
 /// Parse the fix line.
 pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<dyn Fix>> {
-    let mut amount: Option<Amount> = None;
-    let mut rate: Option<(Rate, Span)> = None;
-    let mut twice: Option<(Span, &str)> = None;
+    let mut counts = RateKeywords::default();
     let mut face: Option<crate::script::Word> = None;
     let mut extrude: Option<(f64, Span)> = None;
     let mut duration: Option<(i64, Span)> = None;
@@ -225,38 +196,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         &mut seen,
         |kw, args| {
             match kw {
-                "nparticles" | "mass" => {
-                    let a = if kw == "nparticles" {
-                        Amount::Particles(inf_or(args, "nparticles", |a| {
-                            a.positive("nparticles (a number or INF)")
-                        })?)
-                    } else {
-                        Amount::Mass(inf_or(args, "mass", |a| {
-                            a.f64_where("mass (a number or INF)", "positive", |v| v > 0.0)
-                        })?)
-                    };
-                    let other =
-                        |prev: &Amount| std::mem::discriminant(prev) != std::mem::discriminant(&a);
-                    if amount.as_ref().is_some_and(other) && twice.is_none() {
-                        twice = Some((args.last().span.clone(), "nparticles and mass"));
-                    }
-                    amount = Some(a);
-                }
-                "particlerate" | "massrate" => {
-                    let v = args.f64_where(kw, "positive", |v| v > 0.0)?;
-                    let r = if kw == "particlerate" {
-                        Rate::Particles(v)
-                    } else {
-                        Rate::Mass(v)
-                    };
-                    let other = |(prev, _): &(Rate, Span)| {
-                        std::mem::discriminant(prev) != std::mem::discriminant(&r)
-                    };
-                    if rate.as_ref().is_some_and(other) && twice.is_none() {
-                        twice = Some((args.last().span.clone(), "particlerate and massrate"));
-                    }
-                    rate = Some((r, args.last().span.clone()));
-                }
+                _ if counts.parse(kw, args)? => {}
                 "insertion_face" => {
                     face = Some(args.word("insertion_face (the ID of a fix mesh/surface)")?.clone());
                 }
@@ -301,9 +241,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             Ok(Kw::Taken)
         },
     )?;
-    if let Some((span, which)) = twice {
-        return Err(InputError::at(span, format!("give only one of {which}")));
-    }
+    counts.check_pairs()?;
+    let RateKeywords { amount, rate, .. } = counts;
     if c.every.is_some() {
         every_span = seen.first("insert_every").cloned();
     }

@@ -29,6 +29,7 @@
 mod common;
 mod distribution;
 mod place;
+mod rate;
 mod stale;
 #[cfg(test)]
 mod tests;
@@ -36,6 +37,7 @@ mod tests;
 pub use common::*;
 pub use distribution::*;
 pub use place::*;
+pub use rate::{Amount, Rate, RateKeywords};
 pub use stale::{check_at_definition, check_before_run};
 
 use crate::output::cformat::{format_one, Arg};
