@@ -154,6 +154,13 @@ fn heat_zcyl() {
 }
 
 #[test]
+fn heat_two_walls() {
+    // f_wallHeattransferCoeff is the last wall's hc (not the sum): the loose 1e-8 of the
+    // flux columns is far below the difference (1e-1 relative)
+    case("heat_two_walls", &[], "dump.heat_two_walls", None);
+}
+
+#[test]
 fn heat_collide() {
     case("heat_collide", &[], "dump.heat_collide", None);
 }

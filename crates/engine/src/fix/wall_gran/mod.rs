@@ -424,8 +424,10 @@ impl WallGran {
             if !c.sums.g.is_empty() {
                 c.sums.g[k] += hc;
             }
+            // store_contact_data's wallHeattransferCoeff: the coefficient of the
+            // particle's last conducting wall contact, as LIGGGHTS assigns it
             if !c.wall_data.is_empty() {
-                c.wall_data[k] += hc;
+                c.wall_data[k] = hc;
             }
         }
         // the particle's two rows taken once (indexed inside the loop, the columns were
