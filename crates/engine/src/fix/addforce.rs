@@ -18,7 +18,6 @@ use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
 use crate::particles::momentum::periodic_lengths;
 use crate::script::Args;
-use crate::timing::Part;
 use crate::world::World;
 
 /// Adds a force.
@@ -50,9 +49,6 @@ impl Fix for AddForce {
     }
     fn hooks(&self) -> Hooks {
         Hooks::POST_FORCE
-    }
-    fn part(&self) -> Part {
-        Part::Other
     }
     fn post_force(&mut self, w: &mut World) {
         let lengths = periodic_lengths(&w.domain);

@@ -7,7 +7,6 @@
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
 use crate::script::Args;
-use crate::timing::Part;
 use crate::world::World;
 
 /// Freezes its group.
@@ -32,9 +31,6 @@ impl Fix for Freeze {
     }
     fn hooks(&self) -> Hooks {
         Hooks::POST_FORCE
-    }
-    fn part(&self) -> Part {
-        Part::Other
     }
     fn post_force(&mut self, w: &mut World) {
         let p = &mut w.particles;

@@ -12,7 +12,6 @@ use super::force_args::{applies, components, find_region, region_keyword, Compon
 use super::{Fix, FixHeader, Hooks};
 use crate::error::Result;
 use crate::script::Args;
-use crate::timing::Part;
 use crate::world::World;
 
 /// Sets forces.
@@ -42,9 +41,6 @@ impl Fix for SetForce {
     }
     fn hooks(&self) -> Hooks {
         Hooks::POST_FORCE
-    }
-    fn part(&self) -> Part {
-        Part::Other
     }
     fn post_force(&mut self, w: &mut World) {
         self.before = [0.0; 3];
