@@ -50,7 +50,7 @@
 use super::insertion::{self, Amount, Common, Kw, Rand, Rate, RateKeywords};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
-use crate::mesh::V3;
+use crate::mesh::{dot, mag, sub, V3};
 use crate::particles::{NewParticle, PropId, PropSpec};
 use crate::script::cursor::Seen;
 use crate::script::Args;
@@ -131,15 +131,6 @@ pub struct InsertStream {
     total_mass: f64,
 }
 
-fn sub(a: &V3, b: &V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: &V3, b: &V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn mag(a: &V3) -> f64 {
-    dot(a, a).sqrt()
-}
 fn scaled(a: &V3, s: f64) -> V3 {
     [a[0] * s, a[1] * s, a[2] * s]
 }

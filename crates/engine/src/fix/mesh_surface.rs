@@ -17,7 +17,9 @@
 
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
-use crate::mesh::{self, Mesh, MeshError, MeshWall, MeshWarning, Options, V3};
+use crate::mesh::{
+    self, cross, dot, mag, normalised, sub, Mesh, MeshError, MeshWall, MeshWarning, Options, V3,
+};
 use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::world::World;
@@ -292,22 +294,16 @@ fn surface_rotation(args: &mut Args) -> Result<SurfaceMotion> {
         )));
     }
     let omega = surface_number(args, "angular velocity omega")?;
-    let inv = 1.0 / mag(&axis);
     Ok(SurfaceMotion::Rotation {
         origin,
-        axis: [axis[0] * inv, axis[1] * inv, axis[2] * inv],
+        axis: normalised(&axis),
         omega,
     })
 }
 
-/// `|v|`.
-fn mag(v: &V3) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
-
 /// `v - (v·n) n`, the part of `v` in the plane of unit normal `n`.
 fn in_plane(v: &V3, n: &V3) -> V3 {
-    let d = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+    let d = dot(v, n);
     [v[0] - n[0] * d, v[1] - n[1] * d, v[2] - n[2] * d]
 }
 
@@ -340,12 +336,7 @@ impl SurfaceMotion {
                         axis,
                         omega,
                     } => mesh.nodes[i].map(|x| {
-                        let r = [x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]];
-                        let c = [
-                            r[1] * axis[2] - r[2] * axis[1],
-                            r[2] * axis[0] - r[0] * axis[2],
-                            r[0] * axis[1] - r[1] * axis[0],
-                        ];
+                        let c = cross(&sub(&x, origin), axis);
                         let u = [-omega * c[0], -omega * c[1], -omega * c[2]];
                         scaled(in_plane(&u, n), mag(&u))
                     }),

@@ -37,7 +37,7 @@
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
 use crate::mesh::store::Mover;
-use crate::mesh::V3;
+use crate::mesh::{cross, normalised, V3};
 use crate::script::Args;
 use crate::world::World;
 use std::f64::consts::PI;
@@ -97,21 +97,6 @@ pub struct MoveMesh {
     variables: Vec<String>,
 }
 
-/// `a (1/|a|)`, the sum of squares from the left (LIGGGHTS `vectorNormalize3D`).
-fn normalised(a: V3) -> V3 {
-    let inv = 1.0 / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    [a[0] * inv, a[1] * inv, a[2] * inv]
-}
-
-/// `a × b`.
-fn cross(a: &V3, b: &V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 /// `2π / period`.
 fn omega_of(period: f64) -> f64 {
     2.0 * PI / period
@@ -138,7 +123,7 @@ fn axis(args: &mut Args) -> Result<V3> {
         let span = args.line().words[at + 1].span.clone();
         return Err(InputError::at(span, "the axis must not be the zero vector"));
     }
-    Ok(normalised(a))
+    Ok(normalised(&a))
 }
 
 /// Read `KEYWORD value`, a number with `rule`.

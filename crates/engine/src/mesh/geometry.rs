@@ -24,7 +24,7 @@
 //! is `r - distance` (a contact when positive), the contact normal from the wall to the
 //! centre `-delta / distance`.
 
-use super::{Mesh, V3};
+use super::{dot, sub, Mesh, V3};
 
 /// LIGGGHTS `SMALL_TRIMESH`: tolerance of the edge projections.
 const SMALL: f64 = 1e-10;
@@ -74,14 +74,6 @@ impl Closest {
             None
         }
     }
-}
-
-fn sub(a: &V3, b: &V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: &V3, b: &V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// `a + s b`.

@@ -172,15 +172,19 @@ pub fn nodes_equal(a: &V3, b: &V3, prec: f64) -> bool {
     (0..3).all(|d| comp_double(a[d], b[d], prec))
 }
 
-fn sub(a: &V3, b: &V3) -> V3 {
+/// `a - b`. (The vector helpers of the mesh code, its walls and movers: each in LIGGGHTS's
+/// order of operations, which the bit-identical results rely on.)
+pub(crate) fn sub(a: &V3, b: &V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-fn dot(a: &V3, b: &V3) -> f64 {
+/// `a · b`, summed from the left.
+pub(crate) fn dot(a: &V3, b: &V3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-fn cross(a: &V3, b: &V3) -> V3 {
+/// `a × b`.
+pub(crate) fn cross(a: &V3, b: &V3) -> V3 {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -188,8 +192,14 @@ fn cross(a: &V3, b: &V3) -> V3 {
     ]
 }
 
-fn mag(a: &V3) -> f64 {
+/// `|a|`.
+pub(crate) fn mag(a: &V3) -> f64 {
     dot(a, a).sqrt()
+}
+
+/// `a (1/|a|)` (LIGGGHTS `vectorNormalize3D`).
+pub(crate) fn normalised(a: &V3) -> V3 {
+    div(a, mag(a))
 }
 
 /// `v * (1/s)` (LIGGGHTS `vectorScalarDiv3D`).
@@ -224,6 +234,18 @@ pub(crate) fn centre_of(n: &[V3; 3]) -> V3 {
         }
     }
     div(&c, 3.0)
+}
+
+/// Whether a node of `now` lies farther than `dist` from where it was in `then` (the same
+/// triangles): `|x_now - x_then|² > dist²`.
+pub fn moved_beyond(then: &[[V3; 3]], now: &[[V3; 3]], dist: f64) -> bool {
+    let limit = dist * dist;
+    now.iter().zip(then).any(|(now, then)| {
+        now.iter().zip(then).any(|(a, b)| {
+            let d = sub(a, b);
+            dot(&d, &d) > limit
+        })
+    })
 }
 
 /// Largest distance of a node from the centre.

@@ -108,14 +108,7 @@ impl TriangleGrid {
         if self.nodes.len() != mesh.len() || reach > self.reach {
             return false;
         }
-        let slack = self.reach - reach;
-        let limit = slack * slack;
-        self.nodes.iter().zip(&mesh.nodes).all(|(then, now)| {
-            then.iter().zip(now).all(|(a, b)| {
-                let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-                d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit
-            })
-        })
+        !super::moved_beyond(&self.nodes, &mesh.nodes, self.reach - reach)
     }
 
     /// Push onto `out` the triangles (ascending) within `r + skin` of `x` (the mesh as it

@@ -268,17 +268,7 @@ impl MeshWall {
 
     /// Whether a node is farther than `half_skin` from where it was at the last build.
     pub fn moved_beyond(&self, half_skin: f64) -> bool {
-        let limit = half_skin * half_skin;
-        self.mesh
-            .nodes
-            .iter()
-            .zip(&self.nodes_at_build)
-            .any(|(now, then)| {
-                now.iter().zip(then).any(|(a, b)| {
-                    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-                    d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > limit
-                })
-            })
+        super::moved_beyond(&self.nodes_at_build, &self.mesh.nodes, half_skin)
     }
 
     /// The wall velocity at the point with barycentric coordinates `bary` of triangle

@@ -236,8 +236,8 @@ impl WallGranMesh {
     }
 
     /// Make the near lists for the current neighbor build, if not made yet: each particle
-    /// of the group with the triangles of each mesh within `r + skin`, its contacts taken
-    /// along by tag.
+    /// with the triangles within `r + skin` of each mesh whose group it is in, its contacts
+    /// taken along by tag.
     fn update_near(&mut self, w: &World) {
         let builds = w.neighbor.builds;
         if self.near_build == Some(builds) {
@@ -245,10 +245,11 @@ impl WallGranMesh {
         }
         let nm = self.mesh_ids.len();
         let mut old: HashMap<i64, Vec<Contacts>> = std::mem::take(&mut self.restored);
-        let contacts = std::mem::take(&mut self.contacts);
-        for (n, row) in contacts.chunks(nm.max(1)).enumerate() {
+        let mut contacts = std::mem::take(&mut self.contacts).into_iter();
+        for &tag in &self.near_tags {
+            let row: Vec<Contacts> = contacts.by_ref().take(nm).collect();
             if row.iter().any(|c| !c.is_empty()) {
-                old.insert(self.near_tags[n], row.to_vec());
+                old.insert(tag, row);
             }
         }
         let p = &w.particles;
@@ -552,11 +553,7 @@ impl MeshStep<'_> {
                         let point: V3 = std::array::from_fn(|d| x[d] + c.delta[d]);
                         let r: V3 = std::array::from_fn(|d| point[d] - l.reference[d]);
                         let sums = &mut t.loads[row - first * nm];
-                        let tq = [
-                            r[1] * frc[2] - r[2] * frc[1],
-                            r[2] * frc[0] - r[0] * frc[2],
-                            r[0] * frc[1] - r[1] * frc[0],
-                        ];
+                        let tq = crate::mesh::cross(&r, &frc);
                         for d in 0..3 {
                             sums[d] += frc[d];
                             sums[3 + d] += tq[d];
