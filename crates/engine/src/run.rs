@@ -79,6 +79,7 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
     }
     warn_integrated_twice(sim);
     check_thermo_fix_steps(sim, span)?;
+    check_dump_fix_steps(sim, span)?;
     if let Some(msg) = delay_warning {
         sim.log.warn(&msg);
     }
@@ -129,8 +130,42 @@ fn check_thermo_fix_steps(sim: &Simulation, span: &Span) -> Result<()> {
     Ok(())
 }
 
-/// Warn (as LAMMPS does) when particles are in the groups of more than one integrator:
-/// each would move them, so they move twice as far a step.
+/// A dump column `f_ID` or `f_ID[I]` of a fix whose per-particle values are complete only
+/// every [`Fix::global_freq`](crate::fix::Fix::global_freq) steps (fix ave/atom: between
+/// its outputs it holds partial sums) needs a dump interval that is a multiple of it, as
+/// LIGGGHTS checks at the start of a run ("Dump custom and fix not computed at compatible
+/// times").
+fn check_dump_fix_steps(sim: &Simulation, span: &Span) -> Result<()> {
+    for d in &sim.dumps {
+        for k in &d.fields {
+            let Some(Ok(r)) = crate::output::values::parse_reference(k) else {
+                continue;
+            };
+            let fix = sim.fixes.iter().find(|f| f.header().id == r.id);
+            let Some(fix) = fix.filter(|_| r.kind == 'f') else {
+                continue;
+            };
+            let freq = fix.global_freq();
+            if d.every % freq != 0 {
+                return Err(InputError::at(
+                    span.clone(),
+                    format!(
+                        "dump {} writes {k} every {} steps, but fix {} ({}) has its values ready every {freq} steps only: make the dump interval a multiple of {freq} (LIGGGHTS: Dump custom and fix not computed at compatible times)",
+                        d.id,
+                        d.every,
+                        r.id,
+                        fix.header().style
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Warn (as LAMMPS does) when particles are in the groups of more than one integrator
+/// (nve, nve/limit, nve/noforce, nve/sphere; LIGGGHTS: "One or more atoms are time
+/// integrated more than once"): each moves them, so they move twice as far a step.
 fn warn_integrated_twice(sim: &mut Simulation) {
     let integrators: Vec<(u32, &str)> = sim
         .fixes
@@ -453,7 +488,8 @@ pub(crate) fn post_force(sim: &mut Simulation) {
     post_force_fixes(sim).expect("the post_force fixes' variables");
 }
 
-/// The nve/sphere fix (its index) whose final half kick may be put off to the start of
+/// The nve/sphere fix (its index; or fix nve, the same integrator without the rotation)
+/// whose final half kick may be put off to the start of
 /// the next step, to be done there in one sweep with the initial one
 /// ([`NveSphere::both_kicks`](crate::fix::nve_sphere::NveSphere::both_kicks)), if the
 /// run's fixes allow it: that fix is the only one with an initial_integrate hook besides

@@ -444,6 +444,15 @@ impl Simulation {
                     })
                     .collect::<Result<_>>()?,
             ),
+            Query::PerParticle(words) => Answer::PerParticle(
+                words
+                    .iter()
+                    .map(|w| {
+                        crate::output::values::per_particle(self, &w.text)
+                            .map_err(|m| InputError::at(w.span.clone(), format!("{context}{m}")))
+                    })
+                    .collect::<Result<_>>()?,
+            ),
         };
         self.fixes[k].evaluated(&mut self.world, answer)
     }
@@ -466,6 +475,13 @@ impl Simulation {
                 self.check_global_value(&w.text, checks.every)
                     .map_err(|m| InputError::at(w.span.clone(), m))
             });
+            if result.is_ok() {
+                result = checks.per_particle.iter().try_for_each(|w| {
+                    crate::output::values::check_per_particle(self, &w.text)
+                        .and_then(|()| self.check_per_particle_freq(&w.text, checks.every))
+                        .map_err(|m| InputError::at(w.span.clone(), m))
+                });
+            }
             if let (Ok(()), Some(file)) = (&result, checks.file) {
                 let id = &fix.header().id;
                 result = claim(
@@ -481,6 +497,33 @@ impl Simulation {
                 f.remove(&mut self.world);
                 return result;
             }
+        }
+        Ok(())
+    }
+
+    /// Whether the per-particle value `name`, read every `every` steps, is complete on
+    /// those steps: a fix's values (`f_ID`) are complete every [`Fix::global_freq`]
+    /// steps (fix ave/atom: partial sums in between), which must divide `every`
+    /// (LIGGGHTS: "Fix for fix ave/spatial not computed at compatible time").
+    pub fn check_per_particle_freq(
+        &self,
+        name: &str,
+        every: i64,
+    ) -> std::result::Result<(), String> {
+        let Some(Ok(r)) = crate::output::values::parse_reference(name) else {
+            return Ok(());
+        };
+        let fix = self.fixes.iter().find(|f| f.header().id == r.id);
+        let Some(fix) = fix.filter(|_| r.kind == 'f') else {
+            return Ok(());
+        };
+        let freq = fix.global_freq();
+        if every % freq != 0 {
+            return Err(format!(
+                "'{name}': fix {} ({}) has its values ready every {freq} steps only, but they would be read every {every} steps: make that a multiple of {freq}",
+                r.id,
+                fix.header().style
+            ));
         }
         Ok(())
     }
@@ -501,6 +544,11 @@ impl Simulation {
             }
         };
         let (id, what) = (r.id, if r.kind == 'f' { "fix" } else { "compute" });
+        if r.index2.is_some() && r.kind != 'f' {
+            return Err(format!(
+                "'{name}': only fixes have global arrays (row, column) in granroast, such as fix ave/spatial"
+            ));
+        }
         let (scalar, element, style) = match r.kind {
             'v' => {
                 return match self.variables.get(id) {
@@ -532,7 +580,10 @@ impl Simulation {
                         f.header().style
                     ));
                 }
-                let element = r.index.map(|i| f.vector(&self.world, i).is_some());
+                let element = match (r.index, r.index2) {
+                    (Some(i), Some(j)) => Some(f.array(&self.world, i, j).is_some()),
+                    (i, _) => i.map(|i| f.vector(&self.world, i).is_some()),
+                };
                 (
                     f.scalar(&self.world).is_some(),
                     element,

@@ -8,16 +8,6 @@ use common::*;
 
 use std::path::Path;
 
-/// The numeric thermo rows with `ncols` columns of a log or a screen output.
-fn thermo_rows(text: &str, ncols: usize) -> Vec<Vec<f64>> {
-    text.lines()
-        .filter_map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map_while(|w| w.parse().ok()).collect();
-            (v.len() == ncols && l.split_whitespace().count() == ncols).then_some(v)
-        })
-        .collect()
-}
-
 /// Compare the thermo rows of LIGGGHTS' log `log` with granroast's `out`, to 1e-12 of
 /// each column's largest value.
 fn compare_thermo(dir: &Path, log: &str, out: &str, ncols: usize, nrows: usize) {

@@ -6,7 +6,7 @@
 use crate::error::{InputError, Result};
 use crate::output::cformat::Format;
 use crate::output::dump::{self, Dump, Style};
-use crate::output::{files, thermo, values};
+use crate::output::{dump_local, files, thermo, values};
 use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::simulation::Simulation;
@@ -112,14 +112,15 @@ fn numeric_format(w: &Word, text: &str) -> Result<Format> {
     Ok(f)
 }
 
-/// One format per dump column; a real-valued column (anything but id, type, ix, iy, iz)
-/// needs a float conversion.
-fn dump_formats(w: &Word, parts: &[&str], fields: &[String]) -> Result<Vec<Format>> {
+/// One format per dump column; a real-valued column (anything but id, type, ix, iy, iz
+/// of a custom dump, index of a local dump) needs a float conversion.
+fn dump_formats(w: &Word, parts: &[&str], d: &Dump) -> Result<Vec<Format>> {
     parts
         .iter()
-        .zip(fields)
-        .map(|(part, field)| {
-            if values::is_integer(field) {
+        .zip(&d.fields)
+        .enumerate()
+        .map(|(k, (part, field))| {
+            if d.integer_column(k) {
                 numeric_format(w, part)
             } else {
                 float_format(w, part, &format!("column {field} holds"))
@@ -314,7 +315,7 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("dump ID")?;
     let gw = args.word("group ID")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;
-    let sw = args.word("dump style (custom or custom/vtk)")?;
+    let sw = args.word("dump style (custom, custom/vtk, local or mesh/stl)")?;
     let vtk = match sw.text.as_str() {
         "custom" => false,
         "custom/vtk" => true,
@@ -322,20 +323,21 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             super::require_box(sim, args, "dump")?;
             return crate::output::dump_mesh_stl::define(sim, args, idw, group);
         }
-        "atom/vtk" | "mesh/vtk" | "atom" | "xyz" | "local" | "local/gran/vtk" | "image"
-        | "movie" | "cfg" | "dcd" | "xtc" | "euler/vtk" | "decomposition/vtk" => {
+        "local" => return dump_local(sim, args, idw),
+        "atom/vtk" | "mesh/vtk" | "atom" | "xyz" | "local/gran/vtk" | "image" | "movie" | "cfg"
+        | "dcd" | "xtc" | "euler/vtk" | "decomposition/vtk" => {
             return Err(InputError::at(
                 sw.span.clone(),
                 format!(
-                    "dump style {} is not supported yet by granroast: use custom or custom/vtk",
-                    sw.text
-                ),
+                "dump style {} is not supported yet by granroast: use custom, custom/vtk or local",
+                sw.text
+            ),
             ))
         }
         o => {
             return Err(InputError::at(
                 sw.span.clone(),
-                format!("unknown dump style '{o}': expected custom, custom/vtk or mesh/stl"),
+                format!("unknown dump style '{o}': expected custom, custom/vtk, local or mesh/stl"),
             ))
         }
     };
@@ -358,6 +360,55 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     } else {
         Dump::new(idw.text.clone(), group, every, file, fields)
     };
+    d.at = Some(fw.span.clone());
+    files::claim(sim, files::Output::Dump(&idw.text), fw, &d.files())?;
+    sim.dumps.push(d);
+    Ok(())
+}
+
+/// `dump ID group local N FILE fields...` (after the style word): `index` and columns of
+/// local computes, `c_ID[N]` (see [`crate::output::dump_local`]).
+fn dump_local(sim: &mut Simulation, args: &mut Args, idw: &Word) -> Result<()> {
+    let every = args.positive("dump interval N")? as i64;
+    let fw = args.word("dump file name")?;
+    let mut names = Vec::new();
+    let mut fields = Vec::new();
+    while let Some(w) = args.peek() {
+        args.word("field")?;
+        let f =
+            dump_local::parse_field(sim, &w.text).map_err(|m| InputError::at(w.span.clone(), m))?;
+        names.push(w.text.clone());
+        fields.push(f);
+    }
+    if fields.is_empty() {
+        return Err(args.error_next(
+            "missing argument: expected dump local fields (index c_ID[1] c_ID[2] ...)",
+        ));
+    }
+    if !fields
+        .iter()
+        .any(|f| matches!(f, dump_local::LocalField::Compute { .. }))
+    {
+        return Err(InputError::at(
+            args.last().span.clone(),
+            "dump local needs at least one column of a local compute (c_ID[N], e.g. of compute pair/gran/local), as in LIGGGHTS",
+        ));
+    }
+    super::require_box(sim, args, "dump")?;
+    check_writable(fw)?;
+    if sim.dumps.iter().any(|d| d.id == idw.text) {
+        return Err(InputError::at(
+            idw.span.clone(),
+            format!("dump {} already exists: undump it first", idw.text),
+        ));
+    }
+    let mut d = Dump::new_local(
+        idw.text.clone(),
+        every,
+        fw.text.clone(),
+        names,
+        dump_local::LocalDump { fields },
+    );
     d.at = Some(fw.span.clone());
     files::claim(sim, files::Output::Dump(&idw.text), fw, &d.files())?;
     sim.dumps.push(d);
@@ -427,8 +478,13 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                         ),
                     ));
                 }
-                let formats = dump_formats(fw, &parts, &d.fields)?;
+                let formats = dump_formats(fw, &parts, d)?;
                 d.formats = formats;
+            }
+            "sort" if matches!(sim.dumps[k].style, Style::Local(_)) => {
+                return Err(args.error_last(
+                    "dump_modify sort is not supported yet by granroast for local dumps (rows come in the computes' order)",
+                ))
             }
             "sort" => {
                 let w = args.word("sort setting (id or off)")?;
@@ -566,7 +622,7 @@ pub fn write_dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                             ),
                         ));
                     }
-                    d.formats = dump_formats(fw, &parts, &d.fields)?;
+                    d.formats = dump_formats(fw, &parts, &d)?;
                 }
                 _ => d.sort = args.choice("sort", &["id", "off"])? == "id",
             }

@@ -308,6 +308,8 @@ pub fn uncompute(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             )
         })?;
     sim.computes.remove(k);
+    // displace/atom and msd: their stored positions go with them (LIGGGHTS's fix STORE)
+    compute::displace_atom::forget(&mut sim.world, &idw.text);
     Ok(())
 }
 

@@ -10,8 +10,19 @@
 //! When a run starts, before its set-up, each compute hears of it
 //! ([`runs_start`]: a temperature counts its group then).
 
+pub mod com;
+pub mod contact_atom;
+pub mod displace_atom;
 pub mod erotate_sphere;
+pub mod erotate_sphere_atom;
+pub mod gran_local_pairs;
+pub mod gran_local_walls;
+pub mod gyration;
 pub mod ke;
+pub mod ke_atom;
+pub mod msd;
+pub mod pair_gran_local;
+pub mod per_particle;
 pub mod property_atom;
 pub mod reduce;
 pub mod temp;
@@ -59,6 +70,18 @@ pub trait Compute: Send {
     ) -> Option<std::result::Result<Vec<f64>, String>> {
         None
     }
+    /// Local values (`dump local`'s `c_ID[N]`, `compute reduce`'s `c_ID[N]`): one row per
+    /// item (a contact, ...), [`Compute::local_columns`] values each; None for a style that
+    /// has none.
+    fn local(&self, _sim: &Simulation) -> Option<std::result::Result<LocalData, String>> {
+        None
+    }
+    /// The number of columns of [`Compute::local`], None for a style without local values.
+    /// Every local compute of granroast gives an array (`c_ID[N]`, N from 1), as LIGGGHTS's
+    /// `pair/gran/local` does even for one column.
+    fn local_columns(&self) -> Option<usize> {
+        None
+    }
     /// Whether `thermo_modify norm yes` divides the global scalar (`index` None) or
     /// vector element `index` by the number of particles (an extensive value, a sum over
     /// particles). Not unless the style says so.
@@ -72,6 +95,34 @@ pub trait Compute: Send {
     /// has none (only temperatures have them).
     fn dof_settings_mut(&mut self) -> Option<&mut temp::DofSettings> {
         None
+    }
+}
+
+/// The local values of a compute ([`Compute::local`]): `rows` rows of `cols` values,
+/// row after row.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LocalData {
+    /// Values per row.
+    pub cols: usize,
+    /// The values, `rows() * cols` of them.
+    pub values: Vec<f64>,
+}
+
+impl LocalData {
+    /// No rows of `cols` values.
+    pub fn new(cols: usize) -> Self {
+        LocalData {
+            cols,
+            values: Vec::new(),
+        }
+    }
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.values.len().checked_div(self.cols).unwrap_or(0)
+    }
+    /// Value of column `col` (1-based) of row `row` (0-based).
+    pub fn get(&self, row: usize, col: usize) -> f64 {
+        self.values[row * self.cols + col - 1]
     }
 }
 
@@ -104,11 +155,21 @@ pub type Create = fn(&mut Simulation, ComputeHeader, &mut Args) -> Result<Box<dy
 
 /// Every compute style. Each has a page in docs/commands/.
 pub const STYLES: &[(&str, Create)] = &[
+    ("com", com::create),
+    ("contact/atom", contact_atom::create),
+    ("contact/atom/gran", contact_atom::create),
+    ("displace/atom", displace_atom::create),
     ("erotate/sphere", erotate_sphere::create),
+    ("erotate/sphere/atom", erotate_sphere_atom::create),
+    ("gyration", gyration::create),
     ("ke", ke::create),
+    ("ke/atom", ke_atom::create),
+    ("msd", msd::create),
+    ("pair/gran/local", pair_gran_local::create),
     ("property/atom", property_atom::create),
     ("reduce", reduce::create),
     ("temp", temp::create),
+    ("wall/gran/local", pair_gran_local::create),
 ];
 
 /// LIGGGHTS compute styles not available yet.
@@ -118,31 +179,22 @@ pub const NOT_YET: &[&str] = &[
     "centro/atom",
     "cluster/atom",
     "cna/atom",
-    "com",
     "com/molecule",
-    "contact/atom",
-    "contact/atom/gran",
     "coord/atom",
     "coord/gran",
-    "displace/atom",
     "erotate",
     "erotate/asphere",
     "erotate/multisphere",
-    "erotate/sphere/atom",
     "erotate/superquadric",
     "group/group",
-    "gyration",
     "gyration/molecule",
     "inertia/molecule",
-    "ke/atom",
     "ke/multisphere",
-    "msd",
     "msd/molecule",
     "msd/nongauss",
     "multisphere",
     "multisphere/single",
     "nparticles/tracer/region",
-    "pair/gran/local",
     "pe",
     "pe/atom",
     "pressure",
@@ -155,7 +207,6 @@ pub const NOT_YET: &[&str] = &[
     "slice",
     "stress/atom",
     "voronoi/atom",
-    "wall/gran/local",
 ];
 
 /// Look a style up.

@@ -3,6 +3,11 @@
 //! (`x`, `vx`, `radius`, ...), per-particle computes (`c_ID`, `c_ID[N]`) and
 //! fixes or properties (`f_ID`, `f_ID[N]`, e.g. `f_Temp`). One input gives a
 //! scalar; several give a vector, `c_ID[1]` for the first.
+//!
+//! A column `c_ID[N]` of a local compute (`pair/gran/local`, `wall/gran/local`) is reduced
+//! over its rows, whatever the group (as in LIGGGHTS: the group selects particles, not
+//! rows): `ave` divides by the number of rows (0 without rows), and without rows `min`
+//! and `max` give 1e20 and -1e20 (LIGGGHTS's `BIG`; measured).
 
 use super::{Compute, ComputeHeader};
 use crate::error::{InputError, Result};
@@ -19,11 +24,39 @@ enum Mode {
     Ave,
 }
 
+/// What `min` and `max` of no local rows give (LIGGGHTS's `BIG`).
+const BIG: f64 = 1e20;
+
+/// One input: a per-particle name, or a column (from 1) of a local compute.
+#[derive(Clone, Debug)]
+enum Input {
+    PerParticle(String),
+    Local(String, usize),
+}
+
 /// Reduces per-particle values.
 pub struct Reduce {
     header: ComputeHeader,
     mode: Mode,
-    inputs: Vec<String>,
+    inputs: Vec<Input>,
+}
+
+/// The local compute and column `name` refers to, if it names a local compute (`c_ID[N]`);
+/// an error for `c_ID` or a column out of range.
+fn local_input(sim: &Simulation, name: &str) -> Option<std::result::Result<Input, String>> {
+    let r = values::parse_reference(name)?.ok()?;
+    if r.kind != 'c' {
+        return None;
+    }
+    let c = sim.computes.iter().find(|c| c.header().id == r.id)?;
+    let ncols = c.local_columns()?;
+    Some(match (r.index, r.index2) {
+        (Some(n), None) if (1..=ncols).contains(&n) => Ok(Input::Local(r.id.to_string(), n)),
+        _ => Err(format!(
+            "compute {} gives local values in {ncols} columns: reduce one of them, c_{}[1] to c_{}[{ncols}]",
+            r.id, r.id, r.id
+        )),
+    })
 }
 
 /// `compute ID group reduce sum|min|max|ave inputs...`.
@@ -45,8 +78,12 @@ pub fn create(
                 .error_next("compute reduce keyword 'replace' is not supported yet by granroast"));
         }
         args.word("input")?;
+        if let Some(local) = local_input(sim, &w.text) {
+            inputs.push(local.map_err(|m| InputError::at(w.span.clone(), m))?);
+            continue;
+        }
         values::check_per_particle(sim, &w.text).map_err(|m| InputError::at(w.span.clone(), m))?;
-        inputs.push(w.text.clone());
+        inputs.push(Input::PerParticle(w.text.clone()));
     }
     if inputs.is_empty() {
         return Err(args
@@ -60,7 +97,11 @@ pub fn create(
 }
 
 impl Reduce {
-    fn reduce(&self, sim: &Simulation, input: &str) -> std::result::Result<f64, String> {
+    fn reduce(&self, sim: &Simulation, input: &Input) -> std::result::Result<f64, String> {
+        let input = match input {
+            Input::PerParticle(name) => name,
+            Input::Local(id, col) => return self.reduce_local(sim, id, *col),
+        };
         let vals = values::per_particle(sim, input)?;
         let p = &sim.world.particles;
         let mut acc = match self.mode {
@@ -85,6 +126,41 @@ impl Reduce {
             Mode::Ave => 0.0,
             Mode::Min | Mode::Max if n == 0 => 0.0,
             _ => acc,
+        })
+    }
+}
+
+impl Reduce {
+    /// Column `col` of local compute `id` reduced over its rows.
+    fn reduce_local(
+        &self,
+        sim: &Simulation,
+        id: &str,
+        col: usize,
+    ) -> std::result::Result<f64, String> {
+        let Some(c) = sim.computes.iter().find(|c| c.header().id == id) else {
+            return Err(format!(
+                "compute {}: compute {id} no longer exists",
+                self.header.id
+            ));
+        };
+        let Some(data) = c.local(sim) else {
+            return Err(format!(
+                "compute {}: compute {id} has no local values",
+                self.header.id
+            ));
+        };
+        let data = data?;
+        let rows = data.rows();
+        let mut column = (0..rows).map(|r| data.get(r, col));
+        // summed from +0 in row order, as LIGGGHTS
+        let sum = |c: &mut dyn Iterator<Item = f64>| c.fold(0.0, |a, v| a + v);
+        Ok(match self.mode {
+            Mode::Sum => sum(&mut column),
+            Mode::Ave if rows == 0 => 0.0,
+            Mode::Ave => sum(&mut column) / rows as f64,
+            Mode::Min => column.fold(BIG, f64::min),
+            Mode::Max => column.fold(-BIG, f64::max),
         })
     }
 }

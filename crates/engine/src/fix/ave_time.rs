@@ -484,6 +484,7 @@ impl Fix for AveTime {
         (!self.checked).then_some(Checks {
             file: self.file.as_ref().map(|f| &f.name),
             values: &self.values,
+            per_particle: &[],
             every: self.nevery,
         })
     }

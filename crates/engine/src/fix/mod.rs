@@ -6,9 +6,9 @@
 //!
 //! | hook | when | used by |
 //! |---|---|---|
-//! | `initial_integrate` | start of the step | nve/sphere (half kick, drift) |
+//! | `initial_integrate` | start of the step | nve/sphere, nve, nve/limit (half kick, drift), nve/noforce, move, move/mesh |
 //! | `post_force` | after the contact pass | gravity, wall/gran, freeze, heat fluxes |
-//! | `final_integrate` | after all forces | nve/sphere (second half kick), heat (temperature) |
+//! | `final_integrate` | after all forces | nve/sphere, nve, nve/limit, move (second half kick), heat (temperature) |
 //! | `end_of_step` | last | roasting bookkeeping, deletion |
 //!
 //! `setup` runs once when a run starts, after the first force computation
@@ -36,6 +36,10 @@
 
 pub mod adapt;
 pub mod addforce;
+pub mod ave_atom;
+pub mod ave_histo;
+pub mod ave_schedule;
+pub mod ave_spatial;
 pub mod ave_time;
 pub mod check_timestep_gran;
 mod force_args;
@@ -47,9 +51,12 @@ pub mod insert_pack;
 pub mod insert_rate_region;
 pub mod insert_stream;
 pub mod insertion;
+pub mod massflow_mesh;
 pub mod mesh_surface;
 pub mod momentum;
 pub mod move_mesh;
+pub mod move_particles;
+pub mod nve;
 pub mod nve_sphere;
 pub mod particledistribution_discrete;
 pub mod particletemplate_sphere;
@@ -60,6 +67,7 @@ mod property_names;
 pub(crate) mod range_forces;
 mod roast_sweep;
 pub mod setforce;
+pub mod spatial_bins;
 pub mod viscous;
 pub mod wall_gran;
 
@@ -128,6 +136,10 @@ pub enum Query<'a> {
     /// The current values of global references: `c_ID`, `c_ID[I]`, `f_ID`, `f_ID[I]`,
     /// `v_name` (as thermo reads them), each as written on the fix's line.
     Values(&'a [Word]),
+    /// The per-particle values of owned particles, one vector per word: attributes
+    /// (`vx`, `fz`), `c_ID`, `c_ID[I]`, `f_ID`, `f_ID[I]`, `v_name` of an atom-style
+    /// variable (as dumps read them), each as written on the fix's line.
+    PerParticle(&'a [Word]),
 }
 
 /// The simulation's answer to a [`Query`] of the same kind.
@@ -137,6 +149,8 @@ pub enum Answer {
     Text(String),
     /// The values, in the order asked.
     Values(Vec<f64>),
+    /// Per word asked, the values of the owned particles in index order.
+    PerParticle(Vec<Vec<f64>>),
 }
 
 /// What the simulation checks once for a new fix ([`Fix::pending_checks`]).
@@ -148,6 +162,9 @@ pub struct Checks<'a> {
     /// global scalar (`c_ID`, `f_ID`, an equal-style `v_name`) or that vector element
     /// (`c_ID[I]`, `f_ID[I]`).
     pub values: &'a [Word],
+    /// Per-particle values the fix will read ([`Query::PerParticle`]): each must exist
+    /// and give one value per particle.
+    pub per_particle: &'a [Word],
     /// The fix reads them every this many steps: a fix read must give its values on
     /// those steps ([`Fix::global_freq`] divides it).
     pub every: i64,
@@ -171,6 +188,11 @@ pub trait Fix: Send {
     /// The primitive wall this fix is, if it is one (the step computes walls that follow
     /// each other in one call, see `wall_gran::apply_walls`).
     fn as_wall_gran(&mut self) -> Option<&mut wall_gran::WallGran> {
+        None
+    }
+    /// The mesh wall this fix is, if it is one (`compute wall/gran/local` reads its
+    /// contacts).
+    fn as_mesh_wall(&self) -> Option<&wall_gran::WallGranMesh> {
         None
     }
     /// The gravity this fix is, if it is one (the step may add it in the contact pass's
@@ -285,6 +307,17 @@ pub trait Fix: Send {
     fn vector(&self, _w: &World, _index: usize) -> Option<f64> {
         None
     }
+    /// Whether `thermo_modify norm yes` divides its global scalar (`index` None) or vector
+    /// element `index` by the number of particles (a count or sum over particles, such as
+    /// fix nve/limit's count of capped particles). Not unless the style says so.
+    fn extensive(&self, _index: Option<usize>) -> bool {
+        false
+    }
+    /// Row `row`, column `col` (both 1-based) of its global array (`f_ID[I][J]`); None
+    /// when it has no array or no such column.
+    fn array(&self, _w: &World, _row: usize, _col: usize) -> Option<f64> {
+        None
+    }
     /// Per-particle data (`f_ID` in dumps).
     fn per_particle(&self) -> Option<PerParticle> {
         None
@@ -308,6 +341,9 @@ pub type Create = fn(&mut World, FixHeader, &mut Args) -> Result<Box<dyn Fix>>;
 pub const STYLES: &[(&str, Create)] = &[
     ("adapt", adapt::create),
     ("addforce", addforce::create),
+    ("ave/atom", ave_atom::create),
+    ("ave/histo", ave_histo::create),
+    ("ave/spatial", ave_spatial::create),
     ("ave/time", ave_time::create),
     ("check/timestep/gran", check_timestep_gran::create),
     ("freeze", freeze::create),
@@ -318,11 +354,16 @@ pub const STYLES: &[(&str, Create)] = &[
     ("insert/pack", insert_pack::create),
     ("insert/rate/region", insert_rate_region::create),
     ("insert/stream", insert_stream::create),
+    ("massflow/mesh", massflow_mesh::create),
     ("mesh/surface", mesh_surface::create),
     ("mesh/surface/planar", mesh_surface::create),
     ("mesh/surface/stress", mesh_surface::create),
     ("momentum", momentum::create),
+    ("move", move_particles::create),
     ("move/mesh", move_mesh::create),
+    ("nve", nve::create),
+    ("nve/limit", nve::create),
+    ("nve/noforce", nve::create),
     ("nve/sphere", nve_sphere::create),
     (
         "particledistribution/discrete",
@@ -347,12 +388,9 @@ pub const STYLES: &[(&str, Create)] = &[
 
 /// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
 pub const NOT_YET: &[&str] = &[
-    "ave/atom",
     "ave/correlate",
     "ave/euler",
     "ave/euler/stress",
-    "ave/histo",
-    "ave/spatial",
     "aveforce",
     "bond/break",
     "bond/create",
@@ -386,9 +424,7 @@ pub const NOT_YET: &[&str] = &[
     "fiber/spring/simple",
     "heat/gran/radiation",
     "lineforce",
-    "massflow/mesh",
     "massflow/mesh/sieve",
-    "move",
     "move/mesh/file",
     "move/mesh/gran",
     "multicontact/halfspace",
@@ -396,12 +432,9 @@ pub const NOT_YET: &[&str] = &[
     "multisphere/break",
     "multisphere/nointegration",
     "neighlist/mesh",
-    "nve",
     "nve/asphere",
     "nve/asphere/noforce",
-    "nve/limit",
     "nve/line",
-    "nve/noforce",
     "nve/sph",
     "nve/sph/stationary",
     "nve/superquadric",

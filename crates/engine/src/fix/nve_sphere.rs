@@ -10,6 +10,9 @@
 //!
 //! This is the scheme of LAMMPS/LIGGGHTS `fix nve/sphere` (Allen & Tildesley,
 //! velocity Verlet), written so the floating-point operations are the same.
+//! `fix nve` is the same integrator without the `omega` line
+//! ([`NveSphere::translation_only`], created by [`super::nve`]): LIGGGHTS' `fix nve`
+//! does exactly the `v` and `x` operations above and leaves the angular velocity alone.
 //!
 //! The final half kick of a step and the initial one of the next read the same forces,
 //! torques, masses and radii (nothing computes forces between them). When the step has
@@ -47,6 +50,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// The integrator.
 pub struct NveSphere {
     header: FixHeader,
+    /// Whether the angular velocity is integrated too: true for nve/sphere, false for
+    /// `fix nve` ([`NveSphere::translation_only`]), which leaves omega as it is.
+    rotate: bool,
 }
 
 /// `fix ID group nve/sphere` (the LAMMPS `update dipole` and `disc` keywords are not supported).
@@ -59,10 +65,23 @@ pub fn create(_w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<
         }
     }
     args.finish()?;
-    Ok(Box::new(NveSphere { header }))
+    Ok(Box::new(NveSphere {
+        header,
+        rotate: true,
+    }))
 }
 
 impl NveSphere {
+    /// `fix nve`: the same kicks and drift of velocity and position (LIGGGHTS' `fix nve`
+    /// does the same operations on `v` and `x`, with `dtf / rmass`), and no update of the
+    /// angular velocity; it takes part in the put-off kicks as nve/sphere does.
+    pub fn translation_only(header: FixHeader) -> NveSphere {
+        NveSphere {
+            header,
+            rotate: false,
+        }
+    }
+
     /// The half kick `v += dtf f / m`, `omega += dtf T / I` (and with `drift`, `x += dt v`
     /// between them, in LIGGGHTS' order), over the particles of the group; each thread
     /// takes its range of particles (every particle is updated on its own, so the result
@@ -80,15 +99,19 @@ impl NveSphere {
     /// One sweep over the group's particles: the final half kick when `put_off`, then the
     /// half kick (with the drift when `drift`).
     fn sweep(&self, w: &mut World, drift: bool, put_off: bool) {
-        match (drift, put_off) {
-            (false, _) => self.sweep_as::<false, false>(w),
-            (true, false) => self.sweep_as::<true, false>(w),
-            (true, true) => self.sweep_as::<true, true>(w),
+        match (drift, put_off, self.rotate) {
+            (false, _, true) => self.sweep_as::<false, false, true>(w),
+            (true, false, true) => self.sweep_as::<true, false, true>(w),
+            (true, true, true) => self.sweep_as::<true, true, true>(w),
+            (false, _, false) => self.sweep_as::<false, false, false>(w),
+            (true, false, false) => self.sweep_as::<true, false, false>(w),
+            (true, true, false) => self.sweep_as::<true, true, false>(w),
         }
     }
 
-    /// [`NveSphere::sweep`] compiled for its case (`DRIFT`, `PUT_OFF`).
-    fn sweep_as<const DRIFT: bool, const PUT_OFF: bool>(&self, w: &mut World) {
+    /// [`NveSphere::sweep`] compiled for its case (`DRIFT`, `PUT_OFF`, `ROTATE`: omega
+    /// integrated too).
+    fn sweep_as<const DRIFT: bool, const PUT_OFF: bool, const ROTATE: bool>(&self, w: &mut World) {
         let s = Kick {
             dtv: w.dt,
             dtf: 0.5 * w.dt,
@@ -147,7 +170,7 @@ impl NveSphere {
                         let mut differ = 0;
                         for (c, ((((x, v), omega), (f, t)), ((m, r), mask))) in chunks.enumerate() {
                             let first = start + c * CHUNK;
-                            s.factors(m, r, &mut factors);
+                            s.factors::<ROTATE>(m, r, &mut factors);
                             if PUT_OFF {
                                 differ |= bits_differ(m, m0) | bits_differ(r, r0);
                             }
@@ -160,9 +183,9 @@ impl NveSphere {
                             for ((((x, v), omega), (f, t)), (&factors, &mask)) in rows {
                                 if mask & s.group != 0 {
                                     if PUT_OFF {
-                                        s.particle::<false>(x, v, omega, f, t, factors);
+                                        s.particle::<false, ROTATE>(x, v, omega, f, t, factors);
                                     }
-                                    s.particle::<DRIFT>(x, v, omega, f, t, factors);
+                                    s.particle::<DRIFT, ROTATE>(x, v, omega, f, t, factors);
                                 }
                                 if PUT_OFF {
                                     // the last use of this step's forces: zero for the pass
@@ -216,18 +239,23 @@ struct Kick {
 
 impl Kick {
     /// The factors `[dtf / m, dtfrotate / (r r m)]` of the particles of masses `m` and
-    /// radii `r`, into the first `m.len()` of `factors` (LIGGGHTS' operations, in its order).
+    /// radii `r`, into the first `m.len()` of `factors` (LIGGGHTS' operations, in its order;
+    /// without `ROTATE` only the first, the second left as it was).
     #[inline(always)]
-    fn factors(&self, m: &[f64], r: &[f64], factors: &mut [[f64; 2]]) {
+    fn factors<const ROTATE: bool>(&self, m: &[f64], r: &[f64], factors: &mut [[f64; 2]]) {
         for ((&m, &r), out) in m.iter().zip(r).zip(factors) {
-            *out = [self.dtf / m, self.dtfrotate / (r * r * m)];
+            if ROTATE {
+                *out = [self.dtf / m, self.dtfrotate / (r * r * m)];
+            } else {
+                out[0] = self.dtf / m;
+            }
         }
     }
 
-    /// One particle's half kick (and drift with `DRIFT`), with its [`Kick::factors`]
-    /// `[dtfm, dtirotate]`.
+    /// One particle's half kick (and drift with `DRIFT`; of omega too with `ROTATE`), with
+    /// its [`Kick::factors`] `[dtfm, dtirotate]`.
     #[inline(always)]
-    fn particle<const DRIFT: bool>(
+    fn particle<const DRIFT: bool, const ROTATE: bool>(
         &self,
         x: &mut [f64; 3],
         v: &mut [f64; 3],
@@ -242,8 +270,10 @@ impl Kick {
                 x[d] += self.dtv * v[d];
             }
         }
-        for d in 0..3 {
-            omega[d] += dtirotate * t[d];
+        if ROTATE {
+            for d in 0..3 {
+                omega[d] += dtirotate * t[d];
+            }
         }
     }
 }

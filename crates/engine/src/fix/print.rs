@@ -166,6 +166,7 @@ impl Fix for Print {
         Some(Checks {
             file: Some(&f.name),
             values: &[],
+            per_particle: &[],
             every: self.every,
         })
     }

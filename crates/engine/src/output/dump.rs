@@ -29,7 +29,8 @@
 //! error of the step that wrote it, naming the file and the system's reason.
 //!
 //! `custom/vtk` dumps are the same [`Dump`] with [`Style::Vtk`]; the VTK
-//! writer is [`super::dump_vtk`].
+//! writer is [`super::dump_vtk`]. `local` dumps ([`Style::Local`]) write the
+//! local values of computes ([`super::dump_local`]) the same way, one text per snapshot.
 
 use super::cformat::{Arg, Format};
 use super::dump_vtk;
@@ -47,6 +48,8 @@ pub enum Style {
     Vtk(dump_vtk::Vtk),
     /// `mesh/stl`: the meshes of `fix mesh/surface` as STL, one file per snapshot.
     MeshStl(super::dump_mesh_stl::MeshStl),
+    /// `local`: the local values of computes ([`super::dump_local`]).
+    Local(super::dump_local::LocalDump),
 }
 
 /// A dump.
@@ -121,11 +124,38 @@ impl Dump {
         Ok(d)
     }
 
+    /// A new `local` dump of `fields` (names as written, resolved), with default formats.
+    pub fn new_local(
+        id: String,
+        every: i64,
+        file: String,
+        names: Vec<String>,
+        local: super::dump_local::LocalDump,
+    ) -> Self {
+        let mut d = Dump::new(id, 0, every, file, names);
+        d.formats = local
+            .fields
+            .iter()
+            .map(super::dump_local::default_format)
+            .collect();
+        d.style = Style::Local(local);
+        d
+    }
+
+    /// Whether column `k` holds integers (a format for it may be `%d`): `id`, `type`,
+    /// `ix`, ... of a custom dump, `index` of a local dump.
+    pub fn integer_column(&self, k: usize) -> bool {
+        match &self.style {
+            Style::Local(l) => l.fields.get(k) == Some(&super::dump_local::LocalField::Index),
+            _ => self.fields.get(k).is_some_and(|f| values::is_integer(f)),
+        }
+    }
+
     /// The names (with `*` for the step) of every file the dump writes: its file, and a
     /// `custom/vtk` dump's pieces and bounding-box files.
     pub fn files(&self) -> Vec<String> {
         match &self.style {
-            Style::Custom | Style::MeshStl(_) => vec![self.file.clone()],
+            Style::Custom | Style::MeshStl(_) | Style::Local(_) => vec![self.file.clone()],
             Style::Vtk(v) => v.files(&self.file),
         }
     }
@@ -137,6 +167,14 @@ impl Dump {
 
     /// The default formats again (`dump_modify format none`).
     pub fn reset_formats(&mut self) {
+        if let Style::Local(l) = &self.style {
+            self.formats = l
+                .fields
+                .iter()
+                .map(super::dump_local::default_format)
+                .collect();
+            return;
+        }
         let fresh = Dump::new(String::new(), 0, 1, String::new(), self.fields.clone());
         self.formats = fresh.formats;
     }
@@ -180,7 +218,10 @@ impl Dump {
             self.last_step = Some(step);
             return Ok(());
         }
-        let text = snapshot(sim, self.group, &self.fields, &self.formats, self.sort)?;
+        let text = match &self.style {
+            Style::Local(l) => super::dump_local::snapshot(sim, l, &self.fields, &self.formats)?,
+            _ => snapshot(sim, self.group, &self.fields, &self.formats, self.sort)?,
+        };
         if self.file.contains('*') {
             let name = self.file_name(step);
             dump_vtk::ensure_dir(&name)?;
@@ -234,18 +275,7 @@ pub fn snapshot(
         w.step,
         rows.len()
     ));
-    s.push_str(&format!("ITEM: BOX BOUNDS {}\n", w.domain.flags()));
-    let g = Format::parse("%g").expect("valid format");
-    let b = w.domain.bounds.clone().unwrap_or(crate::domain::BoxBounds {
-        lo: [0.0; 3],
-        hi: [0.0; 3],
-    });
-    for d in 0..3 {
-        g.write(&mut s, &[Arg::Float(b.lo[d])])?;
-        s.push(' ');
-        g.write(&mut s, &[Arg::Float(b.hi[d])])?;
-        s.push('\n');
-    }
+    box_bounds(sim, &mut s)?;
     s.push_str("ITEM: ATOMS");
     for f in fields {
         s.push(' ');
@@ -270,4 +300,23 @@ pub fn snapshot(
         s.push('\n');
     }
     Ok(s)
+}
+
+/// The `ITEM: BOX BOUNDS` lines of a snapshot (the boundary letters, then each axis's
+/// bounds with `%g`).
+pub fn box_bounds(sim: &Simulation, s: &mut String) -> std::result::Result<(), String> {
+    let w = &sim.world;
+    s.push_str(&format!("ITEM: BOX BOUNDS {}\n", w.domain.flags()));
+    let g = Format::parse("%g").expect("valid format");
+    let b = w.domain.bounds.clone().unwrap_or(crate::domain::BoxBounds {
+        lo: [0.0; 3],
+        hi: [0.0; 3],
+    });
+    for d in 0..3 {
+        g.write(s, &[Arg::Float(b.lo[d])])?;
+        s.push(' ');
+        g.write(s, &[Arg::Float(b.hi[d])])?;
+        s.push('\n');
+    }
+    Ok(())
 }

@@ -3,6 +3,7 @@
 
 pub mod cformat;
 pub mod dump;
+pub mod dump_local;
 pub mod dump_mesh_stl;
 pub mod dump_vtk;
 pub mod files;

@@ -87,9 +87,10 @@ pub fn column_name(k: &str) -> String {
         "zlo" => "Zlo".into(),
         "zhi" => "Zhi".into(),
         _ => match parse_reference(k) {
-            Some(Ok(r)) => match r.index {
-                Some(i) => format!("{}[{i}]", r.id),
-                None => r.id.to_string(),
+            Some(Ok(r)) => match (r.index, r.index2) {
+                (Some(i), Some(j)) => format!("{}[{i}][{j}]", r.id),
+                (Some(i), None) => format!("{}[{i}]", r.id),
+                _ => r.id.to_string(),
             },
             _ => k.to_string(),
         },
@@ -144,7 +145,8 @@ impl Thermo {
 }
 
 /// Whether `thermo_modify norm yes` divides keyword `k` by the number of particles: `ke`
-/// and the extensive values of computes ([`Compute::extensive`](crate::compute::Compute::extensive)),
+/// and the extensive values of computes ([`Compute::extensive`](crate::compute::Compute::extensive))
+/// and fixes ([`Fix::extensive`](crate::fix::Fix::extensive)),
 /// as LIGGGHTS does.
 fn extensive(sim: &Simulation, k: &str) -> bool {
     if k == "ke" {
@@ -153,12 +155,19 @@ fn extensive(sim: &Simulation, k: &str) -> bool {
     let Some(Ok(r)) = parse_reference(k) else {
         return false;
     };
-    r.kind == 'c'
-        && sim
+    match r.kind {
+        'c' => sim
             .computes
             .iter()
             .find(|c| c.header().id == r.id)
-            .is_some_and(|c| c.extensive(r.index))
+            .is_some_and(|c| c.extensive(r.index)),
+        'f' if r.index2.is_none() => sim
+            .fixes
+            .iter()
+            .find(|f| f.header().id == r.id)
+            .is_some_and(|f| f.extensive(r.index)),
+        _ => false,
+    }
 }
 
 /// The error of a thermo column `keyword` whose value `v` is not finite.
@@ -213,6 +222,9 @@ pub fn keyword_value(
                     ))
                 }
             };
+            if let (Some(i), Some(j)) = (r.index, r.index2) {
+                return global_array_element(sim, &r, i, j);
+            }
             match r.kind {
                 'c' => {
                     let c = sim
@@ -264,6 +276,34 @@ pub fn keyword_value(
                 }
             }
         }
+    })
+}
+
+/// Row `i`, column `j` of a fix's global array (`f_ID[I][J]`, both 1-based).
+fn global_array_element(
+    sim: &Simulation,
+    r: &crate::output::values::Reference<'_>,
+    i: usize,
+    j: usize,
+) -> std::result::Result<f64, String> {
+    if r.kind != 'f' {
+        let what = if r.kind == 'c' { "compute" } else { "variable" };
+        return Err(format!(
+            "{what} {} has no global array element [{i}][{j}]: only fixes have global arrays (row, column) in granroast, such as fix ave/spatial",
+            r.id
+        ));
+    }
+    let f = sim
+        .fixes
+        .iter()
+        .find(|f| f.header().id == r.id)
+        .ok_or_else(|| format!("unknown fix ID '{}' in f_{}[{i}][{j}]", r.id, r.id))?;
+    f.array(&sim.world, i, j).ok_or_else(|| {
+        format!(
+            "fix {} ({}) has no global array element [{i}][{j}]",
+            r.id,
+            f.header().style
+        )
     })
 }
 

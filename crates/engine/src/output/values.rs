@@ -22,6 +22,8 @@ pub struct Reference<'a> {
     pub id: &'a str,
     /// The index in brackets, if any.
     pub index: Option<usize>,
+    /// A second index (`f_ID[I][J]`: row I, column J of a global array), if any.
+    pub index2: Option<usize>,
 }
 
 /// Split `c_ID[N]` into its parts; None if `name` is not a reference.
@@ -31,28 +33,79 @@ pub fn parse_reference(name: &str) -> Option<std::result::Result<Reference<'_>, 
         return None;
     }
     let rest = &name[2..];
-    let (id, index) = match rest.find('[') {
-        None => (rest, None),
+    let (id, index, index2) = match rest.find('[') {
+        None => (rest, None, None),
         Some(k) => {
             let Some(inner) = rest[k + 1..].strip_suffix(']') else {
                 return Some(Err(format!(
                     "'{name}': expected a closing ']' after the index"
                 )));
             };
-            match inner.parse::<usize>() {
-                Ok(n) => (&rest[..k], Some(n)),
-                Err(_) => {
-                    return Some(Err(format!(
-                        "'{name}': the index in brackets must be a non-negative integer"
-                    )))
-                }
-            }
+            let (first, second) = match inner.split_once("][") {
+                Some((a, b)) => (a, Some(b)),
+                None => (inner, None),
+            };
+            let parse = |t: &str| {
+                t.parse::<usize>().map_err(|_| {
+                    format!("'{name}': the index in brackets must be a non-negative integer")
+                })
+            };
+            let first = match parse(first) {
+                Ok(n) => n,
+                Err(e) => return Some(Err(e)),
+            };
+            let second = match second.map(parse).transpose() {
+                Ok(n) => n,
+                Err(e) => return Some(Err(e)),
+            };
+            (&rest[..k], Some(first), second)
         }
     };
     if id.is_empty() {
         return Some(Err(format!("'{name}': missing ID after '{kind}_'")));
     }
-    Some(Ok(Reference { kind, id, index }))
+    Some(Ok(Reference {
+        kind,
+        id,
+        index,
+        index2,
+    }))
+}
+
+/// Why compute `c` has no per-particle value `name` (`c_ID` or `c_ID[index]`): it has
+/// only global values, or per-particle values named otherwise (a vector named with an
+/// index, an array without one or past its last column).
+fn missing_column(
+    sim: &Simulation,
+    c: &dyn crate::compute::Compute,
+    name: &str,
+    index: Option<usize>,
+) -> String {
+    let h = c.header();
+    let (id, style) = (&h.id, &h.style);
+    let vector = c.per_particle(sim, 0).is_some();
+    let columns = (1..=64)
+        .take_while(|&k| c.per_particle(sim, k).is_some())
+        .count();
+    match index {
+        _ if !vector && columns == 0 => format!(
+            "compute {id} ({style}) has no per-particle value {name}: it gives global values (use them in thermo_style or a variable)"
+        ),
+        Some(_) if vector && columns <= 1 => format!(
+            "compute {id} ({style}) gives one value per particle: write c_{id} without an index"
+        ),
+        None => format!(
+            "compute {id} ({style}) gives {columns} values per particle: name one, c_{id}[1] .. c_{id}[{columns}]"
+        ),
+        Some(k) => format!(
+            "{name}: compute {id} ({style}) has {columns} values per particle: expected an index from 1 to {columns}, found {k}"
+        ),
+    }
+}
+
+/// The error for `c_ID[I][J]` where per-particle values are read.
+fn two_indices(name: &str) -> String {
+    format!("'{name}' names an element of a global array (row, column): per-particle values take one index at most, c_ID[N] or f_ID[N]")
 }
 
 /// Check that a per-particle name can be resolved (at definition time).
@@ -66,16 +119,15 @@ pub fn check_per_particle(sim: &Simulation, name: &str) -> std::result::Result<(
             ATTRIBUTES.join(" ")
         )),
         Some(Err(e)) => Err(e),
+        Some(Ok(r)) if r.index2.is_some() => Err(two_indices(name)),
         Some(Ok(r)) => match r.kind {
             'c' => match sim.computes.iter().find(|c| c.header().id == r.id) {
                 None => Err(format!("unknown compute ID '{}' in '{name}'", r.id)),
                 // asked once here (property/atom reads its columns), so that a global
                 // compute is named at the command that uses it, not at `run`
-                Some(c) if c.per_particle(sim, r.index.unwrap_or(0)).is_none() => Err(format!(
-                    "compute {} ({}) has no per-particle value {name}: it gives global values (use them in thermo_style or a variable)",
-                    r.id,
-                    c.header().style
-                )),
+                Some(c) if c.per_particle(sim, r.index.unwrap_or(0)).is_none() => {
+                    Err(missing_column(sim, c.as_ref(), name, r.index))
+                }
                 Some(_) => Ok(()),
             },
             'f' => column_of(sim, r.id, r.index).map(|_| ()),
@@ -120,6 +172,9 @@ pub fn per_particle_reference(
         Ok(r) => r,
         Err(e) => return Some(Err(e)),
     };
+    if r.index2.is_some() {
+        return Some(Err(two_indices(name)));
+    }
     match r.kind {
         'c' => match sim.computes.iter().find(|c| c.header().id == r.id) {
             Some(c) => c.per_particle(sim, r.index.unwrap_or(0)),
@@ -252,6 +307,9 @@ pub fn per_particle(sim: &Simulation, name: &str) -> std::result::Result<Vec<f64
                 Some(r) => r?,
                 None => return Err(format!("unknown per-particle value '{name}'")),
             };
+            if r.index2.is_some() {
+                return Err(two_indices(name));
+            }
             match r.kind {
                 'c' => {
                     let c = sim

@@ -356,3 +356,50 @@ pub fn marked_error(script: &str, msg: &str) -> Option<String> {
     );
     error_problem(&out, &mark, msg)
 }
+
+/// The lines before a script error case on the two spheres of [`DATA_TWO`]: the settings,
+/// `read_data data.two`, a neighbor skin, and [`MATERIALS_TWO`].
+pub const TWO_SPHERES: &str = concat!(
+    settings!(),
+    "read_data data.two\nneighbor 0.002 bin\nneigh_modify delay 0\n"
+);
+
+/// One error case: script lines (after [`TWO_SPHERES`], the materials and the caller's
+/// definitions) with the word to blame between `⟦` and `⟧`, and a part of the message.
+pub struct ErrorCase {
+    pub script: &'static str,
+    pub msg: &'static str,
+}
+
+/// An [`ErrorCase`].
+pub const fn error_case(script: &'static str, msg: &'static str) -> ErrorCase {
+    ErrorCase { script, msg }
+}
+
+/// Check every case of `cases`, each after the two spheres, their materials and the lines
+/// `definitions` (computes, variables the cases use): each must stop with its message at
+/// its marked word ([`marked_error`]). Fails with all the cases that do not.
+pub fn check_error_cases(definitions: &str, cases: &[ErrorCase]) {
+    let head = format!("{TWO_SPHERES}{MATERIALS_TWO}\n{definitions}");
+    check_all_at_once(cases, |c: &ErrorCase| {
+        let script = format!("{head}{}\n", c.script);
+        assert!(marked("in.x", &script).0.line > head.lines().count());
+        marked_error(&script, c.msg).map(|what| format!("{}: {what}", c.script))
+    });
+}
+
+/// The numeric thermo rows with `ncols` columns of a log or a screen output (lines of
+/// exactly `ncols` words, all numbers).
+pub fn thermo_rows(text: &str, ncols: usize) -> Vec<Vec<f64>> {
+    text.lines()
+        .filter_map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map_while(|w| w.parse().ok()).collect();
+            (v.len() == ncols && l.split_whitespace().count() == ncols).then_some(v)
+        })
+        .collect()
+}
+
+/// The text of file `name` in `dir` (panics, naming it, when it cannot be read).
+pub fn read_text(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}

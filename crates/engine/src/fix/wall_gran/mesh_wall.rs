@@ -582,9 +582,68 @@ impl MeshStep<'_> {
     }
 }
 
+/// What `compute wall/gran/local` reads of a mesh wall (read-only): the wall's model and
+/// materials, its meshes, and per near particle and mesh the triangles listed at the last
+/// neighbor build and the contacts of the last force computation.
+pub struct LocalView<'a> {
+    /// The wall's contact model.
+    pub model: &'a ContactModel,
+    /// Its material table (None before the first run).
+    pub material: Option<&'a MaterialTable>,
+    /// The fix IDs of its meshes, in the order listed.
+    pub mesh_ids: &'a [String],
+    /// Contact area of wall conduction.
+    pub area: AreaMode,
+    /// The near particles (indices, ascending).
+    pub near: &'a [u32],
+    start: &'a [u32],
+    tris: &'a [u32],
+    contacts: &'a [Contacts],
+}
+
+impl LocalView<'_> {
+    /// The triangles of mesh `m` listed for near particle `n` (ascending).
+    pub fn triangles(&self, n: usize, m: usize) -> &[u32] {
+        let row = n * self.mesh_ids.len() + m;
+        match (self.start.get(row), self.start.get(row + 1)) {
+            (Some(&a), Some(&b)) => &self.tris[a as usize..b as usize],
+            _ => &[],
+        }
+    }
+    /// The history of the contact of near particle `n` with triangle `tri` of mesh `m`
+    /// in the last force computation, None if there was none.
+    pub fn history(&self, n: usize, m: usize, tri: u32) -> Option<&[f64]> {
+        let c = self.contacts.get(n * self.mesh_ids.len() + m)?;
+        c.slots
+            .iter()
+            .flatten()
+            .find(|s| s.tri == tri)
+            .map(|s| &s.hist[..])
+    }
+}
+
+impl WallGranMesh {
+    /// The wall as `compute wall/gran/local` reads it.
+    pub fn local_view(&self) -> LocalView<'_> {
+        LocalView {
+            model: &self.model,
+            material: self.material.as_ref(),
+            mesh_ids: &self.mesh_ids,
+            area: self.area,
+            near: &self.near,
+            start: &self.start,
+            tris: &self.tris,
+            contacts: &self.contacts,
+        }
+    }
+}
+
 impl Fix for WallGranMesh {
     fn header(&self) -> &FixHeader {
         &self.header
+    }
+    fn as_mesh_wall(&self) -> Option<&WallGranMesh> {
+        Some(self)
     }
     fn hooks(&self) -> Hooks {
         Hooks::POST_FORCE

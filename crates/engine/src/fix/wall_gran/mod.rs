@@ -18,6 +18,7 @@
 mod group;
 mod mesh_history;
 mod mesh_wall;
+pub use mesh_wall::{LocalView, WallGranMesh};
 mod near;
 
 use super::{Fix, FixHeader, Hooks};
