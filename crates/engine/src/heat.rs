@@ -131,7 +131,8 @@ pub fn overlap_area(d: f64, ri: f64, rj: f64) -> f64 {
     if d < ri.max(rj) {
         projection_area(ri, rj)
     } else {
-        -PI / 4.0 * (d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj) / (d * d)
+        // LIGGGHTS' order: the product of the four factors first, then times -pi/4
+        -PI / 4.0 * ((d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)) / (d * d)
     }
 }
 
