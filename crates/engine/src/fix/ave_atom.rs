@@ -12,7 +12,7 @@
 //! and particles outside the group, or inserted since, have 0.
 
 use super::ave_schedule::Schedule;
-use super::{Answer, Checks, Fix, FixHeader, Hooks, PerParticle, Query};
+use super::{Answer, Checks, Fix, FixHeader, PerParticle, Query};
 use crate::error::{InputError, Result};
 use crate::output::values::parse_reference;
 use crate::particles::{PropId, PropSpec};
@@ -85,19 +85,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
 }
 
 impl Fix for AveAtom {
-    fn header(&self) -> &FixHeader {
-        &self.header
-    }
-    fn hooks(&self) -> Hooks {
-        Hooks::END_OF_STEP
-    }
-    fn part(&self) -> crate::timing::Part {
-        crate::timing::Part::Output
-    }
-    fn leaves_motion_alone(&self) -> bool {
-        // it reads the state only on the steps it samples, which count as output steps
-        true
-    }
+    end_of_step_output_fix!();
     fn init(&mut self, w: &mut World) -> Result<()> {
         self.schedule.check_not_missed(&self.header, w)
     }

@@ -31,7 +31,7 @@
 
 use super::ave_schedule::Schedule;
 use super::ave_time::Ave;
-use super::{Answer, Checks, Fix, FixHeader, Hooks, Query};
+use super::{Answer, Checks, Fix, FixHeader, Query};
 use crate::error::{InputError, Result};
 use crate::output::cformat::{Arg, Format};
 use crate::output::values::parse_reference;
@@ -423,19 +423,7 @@ impl AveHisto {
 }
 
 impl Fix for AveHisto {
-    fn header(&self) -> &FixHeader {
-        &self.header
-    }
-    fn hooks(&self) -> Hooks {
-        Hooks::END_OF_STEP
-    }
-    fn part(&self) -> crate::timing::Part {
-        crate::timing::Part::Output
-    }
-    fn leaves_motion_alone(&self) -> bool {
-        // it reads the state only on the steps it samples, which count as output steps
-        true
-    }
+    end_of_step_output_fix!();
     fn init(&mut self, w: &mut World) -> Result<()> {
         self.schedule.check_not_missed(&self.header, w)
     }

@@ -48,7 +48,7 @@
 //! including that a fix read gives its values every `Nevery` steps
 //! ([`Fix::global_freq`]), and claims the file.
 
-use super::{Answer, Checks, Fix, FixHeader, Hooks, Query};
+use super::{Answer, Checks, Fix, FixHeader, Query};
 use crate::error::{InputError, Result};
 use crate::output::cformat::{Arg, Format};
 use crate::output::values::parse_reference;
@@ -437,19 +437,7 @@ impl AveTime {
 }
 
 impl Fix for AveTime {
-    fn header(&self) -> &FixHeader {
-        &self.header
-    }
-    fn hooks(&self) -> Hooks {
-        Hooks::END_OF_STEP
-    }
-    fn part(&self) -> crate::timing::Part {
-        crate::timing::Part::Output
-    }
-    fn leaves_motion_alone(&self) -> bool {
-        // it reads the state only on the steps it samples, which count as output steps
-        true
-    }
+    end_of_step_output_fix!();
     fn init(&mut self, w: &mut World) -> Result<()> {
         if w.step > self.next {
             return Err(InputError::new(format!(

@@ -34,6 +34,28 @@
 //! Adding a fix style: one file in this folder with a `create` function,
 //! and one line in [`STYLES`].
 
+/// The [`Fix`] methods every fix that only writes or averages outputs at the end of its
+/// steps shares (fix print, ave/time, ave/atom, ave/histo, ave/spatial): its header (the
+/// field `header`), the `end_of_step` hook alone, its time counted as output, and that it
+/// leaves the motion alone (it reads the state only on its output steps, which the run
+/// loop counts as output steps). Used inside `impl Fix for ...`.
+macro_rules! end_of_step_output_fix {
+    () => {
+        fn header(&self) -> &$crate::fix::FixHeader {
+            &self.header
+        }
+        fn hooks(&self) -> $crate::fix::Hooks {
+            $crate::fix::Hooks::END_OF_STEP
+        }
+        fn part(&self) -> $crate::timing::Part {
+            $crate::timing::Part::Output
+        }
+        fn leaves_motion_alone(&self) -> bool {
+            true
+        }
+    };
+}
+
 pub mod adapt;
 pub mod addforce;
 pub mod ave_atom;

@@ -25,7 +25,7 @@
 //! opened ([`Fix::pending_checks`]). A substitution or a write that fails stops
 //! the run, naming the step. `unfix` stops the printing and closes the file.
 
-use super::{Answer, Checks, Fix, FixHeader, Hooks, Query};
+use super::{Answer, Checks, Fix, FixHeader, Query};
 use crate::error::{InputError, Result};
 use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
@@ -129,19 +129,7 @@ impl Print {
 }
 
 impl Fix for Print {
-    fn header(&self) -> &FixHeader {
-        &self.header
-    }
-    fn hooks(&self) -> Hooks {
-        Hooks::END_OF_STEP
-    }
-    fn part(&self) -> crate::timing::Part {
-        crate::timing::Part::Output
-    }
-    fn leaves_motion_alone(&self) -> bool {
-        // it reads the state only on the steps it prints, which count as output steps
-        true
-    }
+    end_of_step_output_fix!();
     fn wants_evaluation(&self, w: &World, setup: bool) -> Option<Query<'_>> {
         (!setup && w.step % self.every == 0).then_some(Query::Text(&self.text))
     }
