@@ -8,23 +8,36 @@ use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::simulation::Simulation;
 
-/// A selection of integers written as `N`, `A:B`, `A*B`, `*B`, `A*`, `*`.
-fn int_range(w: &Word, what: &str) -> Result<(i64, i64)> {
+/// A selection of integers written as `N`, `A:B`, `A:B:C` (every `C`-th from `A`), `A*B`,
+/// `*B`, `A*`, `*`: the bounds and the increment.
+fn int_range(w: &Word, what: &str) -> Result<(i64, i64, i64)> {
     let t = w.text.as_str();
     let bad = || {
         InputError::at(
             w.span.clone(),
-            format!("expected {what} as N, A:B or A*B, found '{t}'"),
+            format!("expected {what} as N, A:B, A:B:C or A*B, found '{t}'"),
         )
     };
     let sep = t.find([':', '*']);
     match sep {
         None => {
             let v = t.parse::<i64>().map_err(|_| bad())?;
-            Ok((v, v))
+            Ok((v, v, 1))
         }
         Some(k) => {
-            let (a, b) = (&t[..k], &t[k + 1..]);
+            let (a, rest) = (&t[..k], &t[k + 1..]);
+            let (b, step) = match rest.split_once(':').filter(|_| t.as_bytes()[k] == b':') {
+                Some((b, c)) => (
+                    b,
+                    c.parse::<i64>().ok().filter(|&c| c > 0).ok_or_else(|| {
+                        InputError::at(
+                            w.span.clone(),
+                            format!("the increment of '{t}' must be a positive integer"),
+                        )
+                    })?,
+                ),
+                None => (rest, 1),
+            };
             let a = if a.is_empty() {
                 i64::MIN
             } else {
@@ -41,9 +54,42 @@ fn int_range(w: &Word, what: &str) -> Result<(i64, i64)> {
                     format!("empty range '{t}': the lower bound is above the upper"),
                 ));
             }
-            Ok((a, b))
+            if step > 1 && a == i64::MIN {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!("'{t}': a sequence with an increment needs its first value"),
+                ));
+            }
+            Ok((a, b, step))
         }
     }
+}
+
+/// Whether `v` is in the selection `(a, b, step)` of [`int_range`].
+fn in_range(v: i64, (a, b, step): (i64, i64, i64)) -> bool {
+    v >= a && v <= b && (step == 1 || (v - a) % step == 0)
+}
+
+/// The comparisons `group ID type|id` takes instead of a list (`<>`: between, inclusive).
+const LOGICALS: &[&str] = &["<", "<=", ">", ">=", "==", "!=", "<>"];
+
+/// `group ID type|id LOGICAL value [value2]`: the selection as bounds.
+fn logical_range(args: &mut Args, style: &str) -> Result<(i64, i64, bool)> {
+    let op = args.word("logical")?.text.as_str();
+    let what = format!("{style} to compare with");
+    let v = args.i64(&what)?;
+    Ok(match op {
+        "<" => (i64::MIN, v.saturating_sub(1), false),
+        "<=" => (i64::MIN, v, false),
+        ">" => (v.saturating_add(1), i64::MAX, false),
+        ">=" => (v, i64::MAX, false),
+        "==" => (v, v, false),
+        "!=" => (v, v, true),
+        _ => {
+            let hi = args.i64(&format!("upper {style} of '<>'"))?;
+            (v, hi, false)
+        }
+    })
 }
 
 /// A type selection from [`int_range`] must name types of the box (open ends are fine).
@@ -76,12 +122,23 @@ pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             "region",
             "type",
             "id",
+            "variable",
             "subtract",
             "union",
             "intersect",
             "delete",
         ],
     )?;
+    // an atom-style variable is evaluated before the world is borrowed for the update
+    let variable_values = if style == "variable" {
+        let vw = args.word("atom-style variable name")?;
+        args.finish()?;
+        let name = vw.text.strip_prefix("v_").unwrap_or(&vw.text);
+        sim.atom_values(name)
+            .map_err(|m| InputError::at(vw.span.clone(), m))?
+    } else {
+        Vec::new()
+    };
     let w = &mut sim.world;
     if style == "delete" {
         args.finish()?;
@@ -147,22 +204,37 @@ pub fn group(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                     args.error_next(format!("missing argument: expected the {style}s to select"))
                 );
             }
-            let mut ranges = Vec::new();
-            while !args.is_done() {
-                let v = args.word(style)?;
-                let (a, b) = int_range(v, style)?;
+            let value = |i: usize| {
                 if style == "type" {
-                    check_types(v, a, b, w.domain.ntypes)?;
-                }
-                ranges.push((a, b));
-            }
-            for (i, s) in select.iter_mut().enumerate() {
-                let v = if style == "type" {
                     w.particles.kind[i] as i64
                 } else {
                     w.particles.tag[i]
-                };
-                *s = ranges.iter().any(|&(a, b)| v >= a && v <= b);
+                }
+            };
+            if args.peek_str().is_some_and(|t| LOGICALS.contains(&t)) {
+                let (a, b, not) = logical_range(args, style)?;
+                args.finish()?;
+                for (i, s) in select.iter_mut().enumerate() {
+                    *s = (a..=b).contains(&value(i)) != not;
+                }
+            } else {
+                let mut ranges = Vec::new();
+                while !args.is_done() {
+                    let v = args.word(style)?;
+                    let (a, b, step) = int_range(v, style)?;
+                    if style == "type" {
+                        check_types(v, a, b, w.domain.ntypes)?;
+                    }
+                    ranges.push((a, b, step));
+                }
+                for (i, s) in select.iter_mut().enumerate() {
+                    *s = ranges.iter().any(|&r| in_range(value(i), r));
+                }
+            }
+        }
+        "variable" => {
+            for (s, v) in select.iter_mut().zip(variable_values.iter()) {
+                *s = *v != 0.0;
             }
         }
         _ => {
@@ -209,15 +281,13 @@ fn selection(sim: &Simulation, style: &str, idw: &Word) -> Result<Vec<usize>> {
     let n = p.nlocal;
     Ok(match style {
         "atom" => {
-            let (a, b) = int_range(idw, "atom IDs")?;
-            (0..n).filter(|&i| p.tag[i] >= a && p.tag[i] <= b).collect()
+            let r = int_range(idw, "atom IDs")?;
+            (0..n).filter(|&i| in_range(p.tag[i], r)).collect()
         }
         "type" => {
-            let (a, b) = int_range(idw, "atom types")?;
-            check_types(idw, a, b, w.domain.ntypes)?;
-            (0..n)
-                .filter(|&i| (p.kind[i] as i64) >= a && (p.kind[i] as i64) <= b)
-                .collect()
+            let r = int_range(idw, "atom types")?;
+            check_types(idw, r.0, r.1, w.domain.ntypes)?;
+            (0..n).filter(|&i| in_range(p.kind[i] as i64, r)).collect()
         }
         "group" => {
             let bit = w.groups.require(&idw.text, &idw.span)?;
