@@ -45,6 +45,25 @@ fn the_packed_bed_heats_from_its_floor() {
     );
     assert!(last[3] <= 500.0, "no bean hotter than the floor: {out}");
     assert!(out.contains("after two hours"), "{out}");
+    // the profile by height: the layer on the floor hotter than the one above it, every
+    // layer of 64 beans; the histogram holds all 512 beans
+    let profile = std::fs::read_to_string(dir.path().join("profile.roast")).expect("profile");
+    let last: Vec<Vec<f64>> = profile
+        .lines()
+        .rev()
+        .take_while(|l| l.starts_with("  "))
+        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+        .collect();
+    let (bottom, second) = (&last[last.len() - 1], &last[last.len() - 2]);
+    assert_eq!((bottom[2], second[2]), (64.0, 64.0), "{profile}");
+    assert!(bottom[3] > second[3] + 10.0, "{profile}");
+    let spread = std::fs::read_to_string(dir.path().join("spread.roast")).expect("spread");
+    let head = spread
+        .lines()
+        .rev()
+        .find(|l| l.starts_with("7200 "))
+        .expect("last histogram");
+    assert!(head.starts_with("7200 21 512 0 "), "{spread}");
 }
 
 #[test]
