@@ -307,9 +307,8 @@ pub fn uncompute(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 format!("unknown compute ID '{}'", idw.text),
             )
         })?;
-    sim.computes.remove(k);
-    // displace/atom and msd: their stored positions go with them (LIGGGHTS's fix STORE)
-    compute::displace_atom::forget(&mut sim.world, &idw.text);
+    let mut c = sim.computes.remove(k);
+    c.remove(&mut sim.world);
     Ok(())
 }
 

@@ -75,7 +75,7 @@ pub(crate) fn store(w: &mut World, id: &str, group: u32, minus_com: bool) -> Pro
     col
 }
 
-/// `uncompute ID`: the stored positions of compute `id` (displace/atom, msd), if any, are
+/// On `uncompute` ([`Compute::remove`]): the stored positions of compute `id` (displace/atom, msd) are
 /// no longer its own, so a compute defined again with that ID stores new ones (LIGGGHTS
 /// deletes the compute's fix STORE). The column stays (other columns keep their handles)
 /// under a name nothing looks up.
@@ -105,6 +105,10 @@ pub fn create(
 impl Compute for DisplaceAtom {
     fn header(&self) -> &ComputeHeader {
         &self.header
+    }
+    /// Its stored positions go with it (LIGGGHTS deletes the compute's fix STORE).
+    fn remove(&mut self, w: &mut World) {
+        forget(w, &self.header.id);
     }
     fn per_particle(
         &self,

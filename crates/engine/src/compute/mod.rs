@@ -88,6 +88,9 @@ pub trait Compute: Send {
     fn extensive(&self, _index: Option<usize>) -> bool {
         false
     }
+    /// Called on `uncompute`: undo what the compute set up in the world (displace/atom
+    /// and msd give up their stored positions). Nothing unless the style says so.
+    fn remove(&mut self, _w: &mut World) {}
     /// A run starts (before its set-up inserts anything): what a compute takes once per
     /// run is taken now. Nothing unless the style says so.
     fn run_starts(&mut self, _w: &World) {}

@@ -99,6 +99,10 @@ impl Compute for Msd {
     fn header(&self) -> &ComputeHeader {
         &self.header
     }
+    /// Its stored positions go with it (LIGGGHTS deletes the compute's fix STORE).
+    fn remove(&mut self, w: &mut World) {
+        super::displace_atom::forget(w, &self.header.id);
+    }
     fn run_starts(&mut self, w: &World) {
         self.count = w.count(self.header.group);
         self.mass = group_mass(w, self.header.group);
