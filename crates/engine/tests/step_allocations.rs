@@ -51,7 +51,8 @@ fn bench_bed() -> String {
     )
 }
 
-/// The README's roasting example without its output: a static bed of two bean types,
+/// The README's roasting example without its output (thermo, dump, print, the fix ave/*
+/// profiles): a static bed of two bean types,
 /// `fix heat/gran/roasting`, a hot floor.
 fn roasting_bed() -> String {
     let script = std::fs::read_to_string(data("examples/roasting/in.roasting_bed"))
@@ -67,6 +68,12 @@ fn roasting_bed() -> String {
             "thermo" => out.push_str("thermo 0\n"),
             "thermo_style" => out.push_str("thermo_style custom step\n"),
             "dump" | "run" | "print" => {}
+            // the output fixes (profile and histogram) allocate on their sampling steps
+            "fix"
+                if line
+                    .split_whitespace()
+                    .nth(3)
+                    .is_some_and(|s| s.starts_with("ave/")) => {}
             _ => {
                 out.push_str(line);
                 out.push('\n');
