@@ -108,20 +108,12 @@ fn check_thermo_fix_steps(sim: &Simulation, span: &Span) -> Result<()> {
         return Ok(());
     }
     for k in &sim.thermo.keywords {
-        let Some(Ok(r)) = crate::output::values::parse_reference(k) else {
-            continue;
-        };
-        let fix = sim.fixes.iter().find(|f| f.header().id == r.id);
-        let Some(fix) = fix.filter(|_| r.kind == 'f') else {
-            continue;
-        };
-        let freq = fix.global_freq();
-        if every % freq != 0 {
+        if let Some((fix, freq)) = sim.unready_fix(k, every) {
             return Err(InputError::at(
                 span.clone(),
                 format!(
                     "thermo prints {k} every {every} steps, but fix {} ({}) has its values ready every {freq} steps only: make the thermo interval a multiple of {freq} (LIGGGHTS: Thermo and fix not computed at compatible times)",
-                    r.id,
+                    fix.header().id,
                     fix.header().style
                 ),
             ));
@@ -138,22 +130,14 @@ fn check_thermo_fix_steps(sim: &Simulation, span: &Span) -> Result<()> {
 fn check_dump_fix_steps(sim: &Simulation, span: &Span) -> Result<()> {
     for d in &sim.dumps {
         for k in &d.fields {
-            let Some(Ok(r)) = crate::output::values::parse_reference(k) else {
-                continue;
-            };
-            let fix = sim.fixes.iter().find(|f| f.header().id == r.id);
-            let Some(fix) = fix.filter(|_| r.kind == 'f') else {
-                continue;
-            };
-            let freq = fix.global_freq();
-            if d.every % freq != 0 {
+            if let Some((fix, freq)) = sim.unready_fix(k, d.every) {
                 return Err(InputError::at(
                     span.clone(),
                     format!(
                         "dump {} writes {k} every {} steps, but fix {} ({}) has its values ready every {freq} steps only: make the dump interval a multiple of {freq} (LIGGGHTS: Dump custom and fix not computed at compatible times)",
                         d.id,
                         d.every,
-                        r.id,
+                        fix.header().id,
                         fix.header().style
                     ),
                 ));

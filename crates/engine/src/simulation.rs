@@ -478,7 +478,7 @@ impl Simulation {
             if result.is_ok() {
                 result = checks.per_particle.iter().try_for_each(|w| {
                     crate::output::values::check_per_particle(self, &w.text)
-                        .and_then(|()| self.check_per_particle_freq(&w.text, checks.every))
+                        .and_then(|()| self.unready_message(&w.text, checks.every))
                         .map_err(|m| InputError::at(w.span.clone(), m))
                 });
             }
@@ -501,31 +501,31 @@ impl Simulation {
         Ok(())
     }
 
-    /// Whether the per-particle value `name`, read every `every` steps, is complete on
-    /// those steps: a fix's values (`f_ID`) are complete every [`Fix::global_freq`]
-    /// steps (fix ave/atom: partial sums in between), which must divide `every`
-    /// (LIGGGHTS: "Fix for fix ave/spatial not computed at compatible time").
-    pub fn check_per_particle_freq(
-        &self,
-        name: &str,
-        every: i64,
-    ) -> std::result::Result<(), String> {
-        let Some(Ok(r)) = crate::output::values::parse_reference(name) else {
-            return Ok(());
-        };
-        let fix = self.fixes.iter().find(|f| f.header().id == r.id);
-        let Some(fix) = fix.filter(|_| r.kind == 'f') else {
-            return Ok(());
-        };
-        let freq = fix.global_freq();
-        if every % freq != 0 {
-            return Err(format!(
-                "'{name}': fix {} ({}) has its values ready every {freq} steps only, but they would be read every {every} steps: make that a multiple of {freq}",
-                r.id,
-                fix.header().style
-            ));
+    /// The fix that `name` (`f_ID`, `f_ID[I]`, `f_ID[I][J]`) reads and the interval its
+    /// values are ready at ([`Fix::global_freq`]: fix ave/time's `Nfreq`, fix ave/atom's
+    /// partial sums in between), when a reader every `every` steps would read them on
+    /// other steps; None for any other name.
+    pub fn unready_fix(&self, name: &str, every: i64) -> Option<(&dyn Fix, i64)> {
+        let r = crate::output::values::parse_reference(name)?.ok()?;
+        if r.kind != 'f' {
+            return None;
         }
-        Ok(())
+        let fix = self.fixes.iter().find(|f| f.header().id == r.id)?;
+        let freq = fix.global_freq();
+        (every % freq != 0).then_some((fix.as_ref(), freq))
+    }
+
+    /// The error of a fix or the simulation reading `name` every `every` steps when its
+    /// values are ready only on other steps ([`Simulation::unready_fix`]).
+    fn unready_message(&self, name: &str, every: i64) -> std::result::Result<(), String> {
+        match self.unready_fix(name, every) {
+            None => Ok(()),
+            Some((fix, freq)) => Err(format!(
+                "'{name}': fix {} ({}) has its values ready every {freq} steps only, but they would be read every {every} steps: make that a multiple of {freq}",
+                fix.header().id,
+                fix.header().style
+            )),
+        }
     }
 
     /// Whether `name` is a global value that a fix reading it every `every` steps can
@@ -573,13 +573,7 @@ impl Simulation {
             _ => {
                 let f = self.fixes.iter().find(|f| f.header().id == id);
                 let f = f.ok_or_else(|| format!("'{name}': there is no fix {id}"))?;
-                let freq = f.global_freq();
-                if every % freq != 0 {
-                    return Err(format!(
-                        "'{name}': fix {id} ({}) has its values ready every {freq} steps only, but they would be read every {every} steps: make that a multiple of {freq}",
-                        f.header().style
-                    ));
-                }
+                self.unready_message(name, every)?;
                 let element = match (r.index, r.index2) {
                     (Some(i), Some(j)) => Some(f.array(&self.world, i, j).is_some()),
                     (i, _) => i.map(|i| f.vector(&self.world, i).is_some()),
