@@ -29,6 +29,7 @@
 //! line `step nbins binned missing min max` and a line `bin centre count fraction` per bin,
 //! numbers with `%g`.
 
+use super::ave_file::AveFile;
 use super::ave_schedule::Schedule;
 use super::ave_time::Ave;
 use super::{Answer, Checks, Fix, FixHeader, Query};
@@ -38,7 +39,6 @@ use crate::output::values::parse_reference;
 use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::world::World;
-use std::io::{Seek, SeekFrom, Write};
 
 /// The start of the minimum and maximum, as LIGGGHTS has them.
 const BIG: f64 = 1.0e20;
@@ -119,12 +119,6 @@ impl Histogram {
     }
 }
 
-struct OutFile {
-    name: Word,
-    handle: Option<std::fs::File>,
-    header_end: u64,
-}
-
 /// Histograms of values over samples and time.
 pub struct AveHisto {
     header: FixHeader,
@@ -135,7 +129,7 @@ pub struct AveHisto {
     ave: Ave,
     overwrite: Option<crate::error::Span>,
     titles: [Option<String>; 3],
-    file: Option<OutFile>,
+    file: Option<AveFile>,
     current: Counts,
     total: Counts,
     /// `ave window`: the last outputs, oldest at `next`.
@@ -263,11 +257,7 @@ fn read_keywords(w: &mut World, fix: &mut AveHisto, args: &mut Args) -> Result<i
             "mode" => fix.per_particle = args.choice("mode", &["scalar", "vector"])? == "vector",
             "file" => {
                 let name = args.word("file name")?;
-                fix.file = Some(OutFile {
-                    name: name.clone(),
-                    handle: None,
-                    header_end: 0,
-                });
+                fix.file = Some(AveFile::new(name));
             }
             "ave" => {
                 fix.ave = match args.choice("ave setting", &["one", "running", "window"])? {
@@ -376,35 +366,16 @@ impl AveHisto {
         out
     }
 
-    fn write_section(&mut self, step: i64) -> Result<()> {
-        let text = self.section(step);
-        let Some(f) = self.file.as_ref() else {
-            return Ok(());
-        };
-        let Some(mut h) = f.handle.as_ref() else {
-            return Ok(());
-        };
-        let overwrite = self.overwrite.is_some();
-        let r = (|| {
-            if overwrite {
-                h.seek(SeekFrom::Start(f.header_end))?;
-            }
-            h.write_all(text.as_bytes())?;
-            if overwrite {
-                let end = h.stream_position()?;
-                h.set_len(end)?;
-            }
-            Ok(())
-        })();
-        r.map_err(|e: std::io::Error| {
-            InputError::at(
-                f.name.span.clone(),
-                format!(
-                    "fix {} (ave/histo) at step {step}: cannot write {}: {e}",
-                    self.header.id, f.name.text
-                ),
-            )
-        })
+    fn write_section(&self, step: i64) -> Result<()> {
+        match &self.file {
+            Some(f) => f.write(
+                &self.header,
+                step,
+                &self.section(step),
+                self.overwrite.is_some(),
+            ),
+            None => Ok(()),
+        }
     }
 
     fn file_header(&self) -> String {
@@ -473,21 +444,10 @@ impl Fix for AveHisto {
     fn checks_passed(&mut self) -> Result<()> {
         self.checked = true;
         let header = self.file_header();
-        let id = self.header.id.clone();
-        let Some(f) = self.file.as_mut() else {
-            return Ok(());
-        };
-        let open_error = |e: std::io::Error| {
-            InputError::at(
-                f.name.span.clone(),
-                format!("fix {id} (ave/histo): cannot open {}: {e}", f.name.text),
-            )
-        };
-        let mut h = std::fs::File::create(&f.name.text).map_err(open_error)?;
-        h.write_all(header.as_bytes()).map_err(open_error)?;
-        f.header_end = header.len() as u64;
-        f.handle = Some(h);
-        Ok(())
+        match self.file.as_mut() {
+            Some(f) => f.open(&self.header, &header),
+            None => Ok(()),
+        }
     }
     fn output_file(&self) -> Option<&Word> {
         self.file.as_ref().map(|f| &f.name)

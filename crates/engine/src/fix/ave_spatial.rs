@@ -34,6 +34,7 @@
 //! particles and the mean and standard deviation over the bins holding `N1` to `N2`
 //! particles.
 
+use super::ave_file::AveFile;
 use super::ave_schedule::Schedule;
 use super::ave_time::Ave;
 use super::spatial_bins::{Axis, BoxView, Layout, Origin};
@@ -44,7 +45,6 @@ use crate::output::values::parse_reference;
 use crate::script::cursor::Seen;
 use crate::script::{Args, Word};
 use crate::world::World;
-use std::io::{Seek, SeekFrom, Write};
 
 /// What one input value is.
 #[derive(Clone, Debug, PartialEq)]
@@ -70,14 +70,6 @@ enum Scale {
     Box,
     Lattice,
     Reduced,
-}
-
-/// The output file(s).
-struct OutFile {
-    name: Word,
-    handle: Option<std::fs::File>,
-    /// Where the header ends (`overwrite` rewrites from there).
-    header_end: u64,
 }
 
 /// The sums of the outputs so far (`ave`).
@@ -108,8 +100,8 @@ pub struct AveSpatial {
     overwrite: Option<crate::error::Span>,
     write_ts: bool,
     titles: [Option<String>; 3],
-    file: Option<OutFile>,
-    std: Option<(i64, i64, OutFile)>,
+    file: Option<AveFile>,
+    std: Option<(i64, i64, AveFile)>,
     layout: Option<Layout>,
     /// Sums over the samples of this output.
     counts: Vec<f64>,
@@ -280,11 +272,7 @@ fn read_keywords(w: &mut World, fix: &mut AveSpatial, args: &mut Args) -> Result
             }
             "file" => {
                 let name = args.word("file name")?;
-                fix.file = Some(OutFile {
-                    name: name.clone(),
-                    handle: None,
-                    header_end: 0,
-                });
+                fix.file = Some(AveFile::new(name));
             }
             "write_ts" => fix.write_ts = args.yes_no("write_ts")?,
             "ave" => {
@@ -304,15 +292,7 @@ fn read_keywords(w: &mut World, fix: &mut AveSpatial, args: &mut Args) -> Result
                 let lower = args.i64("N1 (fewest particles in a sampled bin)")?;
                 let upper = args.i64("N2 (most particles in a sampled bin)")?;
                 let name = args.word("file name")?;
-                fix.std = Some((
-                    lower,
-                    upper,
-                    OutFile {
-                        name: name.clone(),
-                        handle: None,
-                        header_end: 0,
-                    },
-                ));
+                fix.std = Some((lower, upper, AveFile::new(name)));
             }
             other => {
                 return Err(InputError::at(
@@ -514,16 +494,6 @@ impl AveSpatial {
         v / t.norm as f64
     }
 
-    fn write_error(&self, name: &Word, step: i64, e: std::io::Error) -> InputError {
-        InputError::at(
-            name.span.clone(),
-            format!(
-                "fix {} (ave/spatial) at step {step}: cannot write {}: {e}",
-                self.header.id, name.text
-            ),
-        )
-    }
-
     /// The file's section of an output at `step`.
     fn section(&self, step: i64) -> String {
         let g = Format::parse(" %g").expect("a valid format");
@@ -622,32 +592,16 @@ impl AveSpatial {
     }
 
     fn write_outputs(&mut self, step: i64) -> Result<()> {
-        let section = self.file.as_ref().map(|_| self.section(step));
-        let std_line = self
-            .std
-            .as_ref()
-            .map(|(lo, hi, _)| self.std_line(step, *lo, *hi));
-        if let (Some(f), Some(text)) = (self.file.as_ref(), section) {
-            if let Some(mut h) = f.handle.as_ref() {
-                let r = (|| {
-                    if self.overwrite.is_some() {
-                        h.seek(SeekFrom::Start(f.header_end))?;
-                    }
-                    h.write_all(text.as_bytes())?;
-                    if self.overwrite.is_some() {
-                        let end = h.stream_position()?;
-                        h.set_len(end)?;
-                    }
-                    Ok(())
-                })();
-                r.map_err(|e| self.write_error(&f.name, step, e))?;
-            }
+        if let Some(f) = &self.file {
+            f.write(
+                &self.header,
+                step,
+                &self.section(step),
+                self.overwrite.is_some(),
+            )?;
         }
-        if let (Some((_, _, f)), Some(line)) = (self.std.as_ref(), std_line) {
-            if let Some(mut h) = f.handle.as_ref() {
-                h.write_all(line.as_bytes())
-                    .map_err(|e| self.write_error(&f.name, step, e))?;
-            }
+        if let Some((lo, hi, f)) = &self.std {
+            f.write(&self.header, step, &self.std_line(step, *lo, *hi), false)?;
         }
         Ok(())
     }
@@ -703,30 +657,6 @@ fn add_into(t: &mut Totals, counts: &[f64], means: &[Vec<f64>], sign: f64) {
     }
 }
 
-fn open(fix: &FixHeader, f: &mut OutFile, header: &str) -> Result<()> {
-    let mut h = std::fs::File::create(&f.name.text).map_err(|e| {
-        InputError::at(
-            f.name.span.clone(),
-            format!(
-                "fix {} (ave/spatial): cannot open {}: {e}",
-                fix.id, f.name.text
-            ),
-        )
-    })?;
-    h.write_all(header.as_bytes()).map_err(|e| {
-        InputError::at(
-            f.name.span.clone(),
-            format!(
-                "fix {} (ave/spatial): cannot write {}: {e}",
-                fix.id, f.name.text
-            ),
-        )
-    })?;
-    f.header_end = header.len() as u64;
-    f.handle = Some(h);
-    Ok(())
-}
-
 impl Fix for AveSpatial {
     end_of_step_output_fix!();
     fn init(&mut self, w: &mut World) -> Result<()> {
@@ -775,10 +705,10 @@ impl Fix for AveSpatial {
             .as_ref()
             .map(|(lo, hi, _)| self.std_header(*lo, *hi));
         if let Some(f) = self.file.as_mut() {
-            open(&self.header, f, &header)?;
+            f.open(&self.header, &header)?;
         }
         if let (Some((_, _, f)), Some(h)) = (self.std.as_mut(), std_header) {
-            open(&self.header, f, &h)?;
+            f.open(&self.header, &h)?;
         }
         Ok(())
     }

@@ -59,6 +59,7 @@ macro_rules! end_of_step_output_fix {
 pub mod adapt;
 pub mod addforce;
 pub mod ave_atom;
+mod ave_file;
 pub mod ave_histo;
 pub mod ave_schedule;
 pub mod ave_spatial;
