@@ -139,9 +139,7 @@ impl Fix for AveAtom {
         Some(PerParticle::Column(self.col, self.values.len()))
     }
     fn remove(&mut self, w: &mut World) {
-        let c = &mut w.particles.extra[self.col.0];
-        c.spec.name = format!("_unfixed_ave_atom_{}", self.header.id);
-        c.spec.width = 0;
-        c.data.clear();
+        w.particles
+            .retire(self.col, format!("_unfixed_ave_atom_{}", self.header.id));
     }
 }

@@ -420,10 +420,8 @@ impl Fix for MoveParticles {
         }
     }
     fn remove(&mut self, w: &mut World) {
-        let c = &mut w.particles.extra[self.col.0];
-        c.spec.name = format!("_unfixed_move_{}", self.header.id);
-        c.spec.width = 0;
-        c.data.clear();
+        w.particles
+            .retire(self.col, format!("_unfixed_move_{}", self.header.id));
     }
 }
 

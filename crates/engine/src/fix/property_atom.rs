@@ -289,11 +289,8 @@ impl Fix for PropertyAtom {
             return;
         }
         w.atom_properties.remove(&self.name);
-        let c = &mut w.particles.extra[self.col.0];
-        c.spec.name = format!("_unfixed_{}", self.name);
-        c.spec.width = 0;
-        c.data.clear();
-        w.particles.component_defaults.remove(&self.col);
+        w.particles
+            .retire(self.col, format!("_unfixed_{}", self.name));
     }
 }
 

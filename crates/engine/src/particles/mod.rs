@@ -202,6 +202,17 @@ impl Particles {
         &mut self.extra[id.0].data
     }
 
+    /// Give up column `id` when its owner goes (`unfix`): it keeps its place, so the
+    /// other columns keep their handles, but holds nothing and goes by `name`, which no
+    /// output or new owner looks up.
+    pub fn retire(&mut self, id: PropId, name: String) {
+        let c = &mut self.extra[id.0];
+        c.spec.name = name;
+        c.spec.width = 0;
+        c.data.clear();
+        self.component_defaults.remove(&id);
+    }
+
     /// Remove all ghosts (before re-building them).
     pub fn clear_ghosts(&mut self) {
         self.truncate(self.nlocal);
