@@ -5,29 +5,6 @@
 mod common;
 use common::*;
 
-/// The thermo blocks of a log or a screen output: per run, the rows of numbers after a
-/// header line starting with `Step`, as many numbers as the header has names (lines in
-/// between, such as insertion reports, are skipped).
-fn thermo_blocks(text: &str) -> Vec<Vec<Vec<f64>>> {
-    let mut blocks: Vec<Vec<Vec<f64>>> = Vec::new();
-    let mut width = 0;
-    for line in text.lines() {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        if words.first() == Some(&"Step") {
-            width = words.len();
-            blocks.push(Vec::new());
-            continue;
-        }
-        let nums: Vec<f64> = words.iter().filter_map(|w| w.parse().ok()).collect();
-        if let Some(b) = blocks.last_mut() {
-            if width > 0 && words.len() == width && nums.len() == width {
-                b.push(nums);
-            }
-        }
-    }
-    blocks
-}
-
 /// Run granroast on `script` of the case and compare its thermo rows with `log`'s;
 /// returns granroast's screen output and LIGGGHTS' blocks.
 fn compare_with_liggghts(script: &str, log: &str) -> (String, Vec<Vec<Vec<f64>>>) {

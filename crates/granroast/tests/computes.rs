@@ -10,28 +10,6 @@ use common::*;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The thermo blocks of a log or screen output: per run, the rows of numbers after a
-/// `Step` header, as many numbers as the header has names.
-fn thermo_blocks(text: &str) -> Vec<Vec<Vec<f64>>> {
-    let mut blocks: Vec<Vec<Vec<f64>>> = Vec::new();
-    let mut width = 0;
-    for line in text.lines() {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        if words.first() == Some(&"Step") {
-            width = words.len();
-            blocks.push(Vec::new());
-            continue;
-        }
-        let nums: Vec<f64> = words.iter().filter_map(|w| w.parse().ok()).collect();
-        if let Some(b) = blocks.last_mut() {
-            if width > 0 && words.len() == width && nums.len() == width {
-                b.push(nums);
-            }
-        }
-    }
-    blocks
-}
-
 /// Compare the thermo rows of run `run` (0-based) of two outputs up to step `upto`: each
 /// column to `tol` of its largest magnitude (a tensor element near 0 is a difference of
 /// large sums). Returns the worst error.

@@ -403,3 +403,26 @@ pub fn thermo_rows(text: &str, ncols: usize) -> Vec<Vec<f64>> {
 pub fn read_text(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
+
+/// The thermo blocks of a log or a screen output: per run, the rows of numbers after a
+/// header line starting with `Step`, as many numbers as the header has names (lines in
+/// between, such as insertion reports, are skipped).
+pub fn thermo_blocks(text: &str) -> Vec<Vec<Vec<f64>>> {
+    let mut blocks: Vec<Vec<Vec<f64>>> = Vec::new();
+    let mut width = 0;
+    for line in text.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.first() == Some(&"Step") {
+            width = words.len();
+            blocks.push(Vec::new());
+            continue;
+        }
+        let nums: Vec<f64> = words.iter().filter_map(|w| w.parse().ok()).collect();
+        if let Some(b) = blocks.last_mut() {
+            if width > 0 && words.len() == width && nums.len() == width {
+                b.push(nums);
+            }
+        }
+    }
+    blocks
+}
