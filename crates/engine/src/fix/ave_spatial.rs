@@ -36,7 +36,7 @@
 
 use super::ave_file::AveFile;
 use super::ave_schedule::Schedule;
-use super::ave_time::Ave;
+use super::ave_time::{Ave, Averager};
 use super::spatial_bins::{Axis, BoxView, Layout, Origin};
 use super::{Answer, Checks, Fix, FixHeader, Query};
 use crate::error::{InputError, Result};
@@ -72,17 +72,6 @@ enum Scale {
     Reduced,
 }
 
-/// The sums of the outputs so far (`ave`).
-struct Totals {
-    counts: Vec<f64>,
-    values: Vec<Vec<f64>>,
-    /// Outputs in the totals.
-    norm: usize,
-    /// `ave window`: the last M outputs (counts, values), oldest at `next`.
-    window: Vec<(Vec<f64>, Vec<Vec<f64>>)>,
-    next: usize,
-}
-
 /// Spatial averages of per-particle values.
 pub struct AveSpatial {
     header: FixHeader,
@@ -106,7 +95,11 @@ pub struct AveSpatial {
     /// Sums over the samples of this output.
     counts: Vec<f64>,
     sums: Vec<Vec<f64>>,
-    totals: Totals,
+    /// The outputs combined (`ave`): per bin (up to `capacity` bins) the count and the
+    /// values, `1 + values` numbers a bin.
+    totals: Averager,
+    /// Bins the totals hold (the most there have been).
+    capacity: usize,
     checked: bool,
 }
 
@@ -137,13 +130,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         layout: None,
         counts: Vec::new(),
         sums: Vec::new(),
-        totals: Totals {
-            counts: Vec::new(),
-            values: Vec::new(),
-            norm: 0,
-            window: Vec::new(),
-            next: 0,
-        },
+        totals: Averager::new(1, Ave::One, Vec::new()),
+        capacity: 0,
         checked: false,
     };
     read_keywords(w, &mut fix, args)?;
@@ -338,11 +326,9 @@ impl AveSpatial {
         let layout = Layout::new(&self.axes, &view);
         let n = layout.len();
         let nv = self.values.len();
-        if n > self.totals.counts.len() {
-            self.totals.counts = vec![0.0; n];
-            self.totals.values = vec![vec![0.0; nv]; n];
-            self.totals.window.clear();
-            self.totals.next = 0;
+        if n > self.capacity {
+            self.totals = Averager::new(1, self.ave, vec![false; n * (1 + nv)]);
+            self.capacity = n;
         }
         self.counts.resize(n, 0.0);
         self.sums.resize(n, vec![0.0; nv]);
@@ -427,10 +413,12 @@ impl AveSpatial {
         let repeat = self.schedule.nrepeat as f64;
         let volume = layout.volume;
         let nbins = layout.len();
-        let mut counts = vec![0.0; nbins];
-        let mut means = vec![vec![0.0; self.values.len()]; nbins];
+        let width = 1 + self.values.len();
+        // the bins past this layout's (a box that shrank) keep 0, never output
+        let mut output = vec![0.0; self.capacity * width];
         for b in 0..nbins {
             let c = self.counts[b];
+            let row = &mut output[b * width..(b + 1) * width];
             for (j, v) in self.values.iter().enumerate() {
                 let s = self.sums[b][j];
                 let mut m = if self.norm_sample {
@@ -448,50 +436,17 @@ impl AveSpatial {
                 if v.is_density() {
                     m /= volume;
                 }
-                means[b][j] = m;
+                row[1 + j] = m;
             }
-            counts[b] = c / repeat;
+            row[0] = c / repeat;
         }
-        let t = &mut self.totals;
-        match self.ave {
-            Ave::One => {
-                t.counts[..nbins].copy_from_slice(&counts);
-                for (a, m) in t.values.iter_mut().zip(&means) {
-                    a.copy_from_slice(m);
-                }
-                t.norm = 1;
-            }
-            Ave::Running => {
-                add_into(t, &counts, &means, 1.0);
-                t.norm += 1;
-            }
-            Ave::Window(size) => {
-                add_into(t, &counts, &means, 1.0);
-                if t.window.len() == size {
-                    let (oc, om) = std::mem::take(&mut t.window[t.next]);
-                    add_into(t, &oc, &om, -1.0);
-                    t.window[t.next] = (counts, means);
-                } else {
-                    t.window.push((counts, means));
-                }
-                t.next = (t.next + 1) % size;
-                t.norm = t.window.len();
-            }
-        }
+        self.totals.combine(&output);
     }
 
-    /// The output's value of bin `b`: column 0 the count, then the values.
+    /// The output's value of bin `b`: column 0 the count, then the values (0 before the
+    /// first output).
     fn output(&self, b: usize, col: usize) -> f64 {
-        let t = &self.totals;
-        if t.norm == 0 {
-            return 0.0;
-        }
-        let v = if col == 0 {
-            t.counts[b]
-        } else {
-            t.values[b][col - 1]
-        };
-        v / t.norm as f64
+        self.totals.value(b * (1 + self.values.len()) + col)
     }
 
     /// The file's section of an output at `step`.
@@ -644,16 +599,6 @@ impl AveSpatial {
         }
         out.push('\n');
         out
-    }
-}
-
-/// `t += sign * (counts, means)` bin by bin.
-fn add_into(t: &mut Totals, counts: &[f64], means: &[Vec<f64>], sign: f64) {
-    for (b, (&c, m)) in counts.iter().zip(means).enumerate() {
-        t.counts[b] += sign * c;
-        for (a, x) in t.values[b].iter_mut().zip(m) {
-            *a += sign * x;
-        }
     }
 }
 

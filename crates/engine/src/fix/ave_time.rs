@@ -133,8 +133,9 @@ impl Averager {
         true
     }
 
-    /// Combine one output's means into the totals (`ave`).
-    fn combine(&mut self, mean: &[f64]) {
+    /// Combine one output's means into the totals (`ave`); fix ave/spatial hands its
+    /// outputs here directly, after normalising its samples its own way.
+    pub fn combine(&mut self, mean: &[f64]) {
         match self.ave {
             Ave::One => {
                 self.total.copy_from_slice(mean);
