@@ -44,6 +44,9 @@ pub struct RunOptions {
     pub pre: bool,
     /// Print the statistics after the run (`post yes`).
     pub post: bool,
+    /// The begin and end step of the ramp functions (`run start/stop`: `ramp()`,
+    /// `vdisplace()`, `swiggle()`, `cwiggle()`); None: this run's first and last step.
+    pub ramp_steps: Option<(i64, i64)>,
 }
 
 /// Check the settings and prepare a run.
@@ -74,6 +77,11 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
         return Err(InputError::at(span.clone(), msg));
     }
     let delay_warning = w.pair.as_ref().and(s.delay_warning());
+    sim.world.gravities = sim
+        .fixes
+        .iter()
+        .filter_map(|f| f.as_gravity().map(|g| g.group_and_acceleration().1))
+        .collect();
     for f in sim.fixes.iter_mut() {
         f.init(&mut sim.world).map_err(|e| e.or_at(span))?;
     }
@@ -517,16 +525,17 @@ pub fn puts_off_kicks(sim: &mut Simulation) -> bool {
 /// Whether the end of this step (the last of the run when `last`) writes or reads
 /// anything: a thermo row, a dump or a restart file ([`output`] writes exactly these), or
 /// a fix that asks to have something evaluated (fix print, fix ave/time: see
-/// [`Fix::wants_evaluation`](crate::fix::Fix::wants_evaluation)).
+/// [`Fix::wants_evaluation`](crate::fix::Fix::wants_evaluation)) or reads the velocities
+/// ([`Fix::reads_motion_at_end_of_step`](crate::fix::Fix::reads_motion_at_end_of_step)).
 fn output_due(sim: &Simulation, last: bool) -> bool {
     let step = sim.world.step;
     last || thermo_due(sim, step)
         || sim.dumps.iter().any(|d| d.due(step))
         || sim.restart.as_ref().is_some_and(|r| r.due(step))
-        || sim
-            .fixes
-            .iter()
-            .any(|f| f.wants_evaluation(&sim.world, false).is_some())
+        || sim.fixes.iter().any(|f| {
+            f.wants_evaluation(&sim.world, false).is_some()
+                || f.reads_motion_at_end_of_step(&sim.world)
+        })
 }
 
 /// Whether this step has a thermo row (besides the first and the last of a run).
@@ -582,8 +591,10 @@ fn pre_exchange(sim: &mut Simulation) -> Result<()> {
         if sim.fixes[k].hooks().has(Hooks::PRE_EXCHANGE) {
             // particles may be added or changed: the displacement check is done again,
             // the pass clears every force and compares the radii and masses itself
-            sim.world.neighbor.forget_check();
-            sim.world.swept = None;
+            if !sim.fixes[k].pre_exchange_keeps_particles(&sim.world) {
+                sim.world.neighbor.forget_check();
+                sim.world.swept = None;
+            }
             let t = Instant::now();
             sim.variable_for_fix(k)?;
             let fix = &mut sim.fixes[k];
@@ -627,7 +638,8 @@ fn run_steps(sim: &mut Simulation, opts: &RunOptions, span: &Span) -> Result<()>
     sim.world.neighbor.dangerous = 0;
     sim.thermo.run_start = Some(Instant::now());
     sim.thermo.run_first_step = sim.world.step;
-    sim.thermo.run_steps = Some((sim.world.step, sim.world.step + opts.steps));
+    let own = (sim.world.step, sim.world.step + opts.steps);
+    sim.thermo.run_steps = Some(opts.ramp_steps.unwrap_or(own));
     sim.log.line("Setting up run ...");
     // setup
     pre_exchange(sim).map_err(|e| e.or_at(span))?;

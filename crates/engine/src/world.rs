@@ -122,6 +122,9 @@ pub struct World {
     pub restart_states: crate::output::restart::FixStates,
     /// The lattice of the last `lattice` command (`lattice none 1.0` before any).
     pub lattice: crate::commands::Lattice,
+    /// The accelerations of the `fix gravity` fixes, in definition order, as a run's
+    /// set-up found them (before the fixes' `init`; fix buoyancy reads them).
+    pub gravities: Vec<[f64; 3]>,
 }
 
 /// What to do when particles leave the box through a fixed boundary.
@@ -173,6 +176,7 @@ impl World {
             spatial_sort: true,
             restart_states: Default::default(),
             lattice: Default::default(),
+            gravities: Vec::new(),
         }
     }
 

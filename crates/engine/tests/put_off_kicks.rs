@@ -195,3 +195,76 @@ fn a_roasting_bed_puts_the_kick_off_with_the_same_bits_on_any_thread_count() {
 fn a_roasting_fix_that_deletes_particles_keeps_the_kicks_in_their_places() {
     assert!(!puts_off(&roasting_bed(" delete_below 0.0001")));
 }
+
+/// The massflow/mesh deletion case of tests/data/liggghts/massflow_mesh (`in.delete`:
+/// particles falling through a plate, three counters, one deleting what it counts) for
+/// `steps` steps, from the repository's data, without its dump and file, with heat
+/// conduction (the state compared holds the temperatures).
+fn massflow_delete(steps: u32) -> String {
+    let dir = common::data("tests/data/liggghts/massflow_mesh");
+    let script = std::fs::read_to_string(format!("{dir}/in.delete")).expect("in.delete");
+    let script: String = script
+        .lines()
+        .filter(|l| !l.starts_with("dump") && !l.starts_with("run"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let script = script
+        .replace(
+            "read_data data.plate",
+            &format!("read_data {dir}/data.plate"),
+        )
+        .replace("file plate.stl", &format!("file {dir}/plate.stl"))
+        .replace(" file flow.md", "")
+        .replace("thermo 250", "thermo 7")
+        .replace(
+            "fix integr all nve/sphere",
+            "fix ftco all property/global thermalConductivity peratomtype 20 20\n\
+             fix ftca all property/global thermalCapacity peratomtype 900 900\n\
+             fix ht all heat/gran/conduction initial_temperature 290\n\
+             fix integr all nve/sphere",
+        );
+    format!("{script}run {steps}\n")
+}
+
+#[test]
+fn massflow_mesh_puts_the_kick_off_with_the_same_bits_through_its_deletions() {
+    // the counters read positions only: the kick is put off past them
+    let script = massflow_delete(4700);
+    assert!(puts_off(&script), "massflow/mesh leaves the motion alone");
+    // the two deletions in the first run (LIGGGHTS' log: at steps 4251-4500 and
+    // 4501-4750), the lists and sweeps kept on the other steps, then two more runs
+    for threads in [1, 2] {
+        let (rows, bits, builds) = run(&script, threads, true);
+        let (rows0, bits0, builds0) = run(&script, threads, false);
+        assert_eq!(rows, rows0, "thermo rows on {threads} thread(s)");
+        assert!(bits == bits0, "the state on {threads} thread(s)");
+        assert_eq!(builds, builds0, "builds on {threads} thread(s)");
+        let atoms = |row: &String| -> u64 {
+            let w: Vec<&str> = row.split_whitespace().collect();
+            w[1].parse().expect("the atoms column")
+        };
+        let (start, end) = (&rows[0], rows.last().expect("rows"));
+        assert!(atoms(start) > atoms(end), "deletions: {start} .. {end}");
+    }
+}
+
+#[test]
+fn check_timestep_gran_puts_the_kick_off_and_has_it_in_place_at_its_checks() {
+    // checks every 5 steps, thermo every 7: the checks of steps 5, 10, ... read the
+    // velocities of steps without output, so the kick must be in its place there (with
+    // it put off the velocities would lack half a kick, and the Hertz ratio in the
+    // thermo rows after would differ)
+    let script = bench_bed("neighbor 0.0008 bin\nneigh_modify delay 0 every 9 check no")
+        .replace(
+            "fix integr all nve/sphere",
+            "fix integr all nve/sphere\nfix ts all check/timestep/gran 5 0.9 0.9",
+        )
+        .replace("f_wx0[1]", "f_wx0[1] f_ts[2] f_ts[3]");
+    assert!(script.contains("f_ts[2]"), "{script}");
+    assert!(
+        puts_off(&script),
+        "check/timestep/gran leaves the motion alone"
+    );
+    let builds = same_bits_of(&script, "check/timestep/gran").remove(0).2;
+    assert_eq!(build_counts(&builds), [5, 3], "{builds:?}");
+}

@@ -132,7 +132,7 @@ const CASES: &[Case] = &[
     case("timestep extra", "{P}\ntimestep 1e-5 ⟦2e-5⟧", "unexpected extra argument '2e-5'"),
     case("run not an integer", "{P}\n{M}\nrun ⟦1.5⟧", "expected an integer for number of steps, found '1.5'"),
     case("run negative", "{P}\n{M}\nrun ⟦-1⟧", "the number of steps must not be negative"),
-    case("run keyword not yet", "{P}\n{M}\nrun 10 ⟦every⟧ 5 NULL", "run keyword 'every' is not supported yet"),
+    case("run every zero", "{P}\n{M}\nrun 10 every ⟦0⟧ NULL", "every needs a positive number of steps, found 0"),
     case("run pre maybe", "{P}\n{M}\nrun 10 pre ⟦maybe⟧", "expected yes or no for pre, found 'maybe'"),
     case("reset_timestep negative", "{P}\nreset_timestep ⟦-5⟧", "the step must not be negative"),
     // ---- order of commands

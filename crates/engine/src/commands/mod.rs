@@ -8,6 +8,7 @@
 
 mod box_cmds;
 mod compute_modify;
+mod control_cmds;
 mod lattice_cmds;
 mod output_cmds;
 pub(crate) mod particle_cmds;
@@ -19,6 +20,7 @@ pub use restart_cmds::{periodic_restart, PeriodicRestart};
 mod run_cmds;
 mod script_cmds;
 mod setup_cmds;
+mod write_data;
 
 use crate::error::{InputError, Result};
 use crate::script::{Args, Line};
@@ -47,6 +49,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("echo", script_cmds::echo),
     ("fix", run_cmds::fix),
     ("group", particle_cmds::group),
+    ("if", control_cmds::if_command),
     ("include", script_cmds::include),
     ("jump", script_cmds::jump),
     ("label", script_cmds::label),
@@ -60,6 +63,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("pair_style", run_cmds::pair_style),
     ("print", script_cmds::print),
     ("processors", setup_cmds::processors),
+    ("quit", control_cmds::quit),
     ("read_data", box_cmds::read_data),
     ("read_restart", restart_cmds::read_restart),
     ("region", box_cmds::region),
@@ -67,6 +71,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("restart", restart_cmds::restart),
     ("run", run_cmds::run),
     ("set", particle_cmds::set),
+    ("shell", control_cmds::shell),
     ("thermo", output_cmds::thermo),
     ("thermo_log", script_cmds::thermo_log),
     ("thermo_modify", output_cmds::thermo_modify),
@@ -79,6 +84,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("variable", script_cmds::variable),
     ("velocity", particle_cmds::velocity),
     ("write_dump", output_cmds::write_dump),
+    ("write_data", write_data::write_data),
     ("write_restart", restart_cmds::write_restart),
 ];
 
@@ -97,7 +103,6 @@ pub const NOT_YET: &[&str] = &[
     "fix_modify",
     "force_dt_reset",
     "hard_particles",
-    "if",
     "improper_coeff",
     "improper_style",
     "info",
@@ -112,17 +117,14 @@ pub const NOT_YET: &[&str] = &[
     "pair_modify",
     "pair_write",
     "partition",
-    "quit",
     "read_dump",
     "replicate",
     "rotate",
     "run_style",
     "run_time",
-    "shell",
     "soft_particles",
     "special_bonds",
     "suffix",
-    "write_data",
     "write_restart_on_signal",
 ];
 

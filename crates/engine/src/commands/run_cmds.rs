@@ -1,13 +1,14 @@
-//! Run commands: neighbor, neigh_modify, timestep, reset_timestep, run, fix,
-//! unfix, compute, uncompute, pair_style, pair_coeff.
+//! Run commands: neighbor, neigh_modify, timestep, reset_timestep, run (with its
+//! `start`, `stop` and `every`), fix, unfix, compute, uncompute, pair_style, pair_coeff.
 
+use super::control_cmds::{run_commands, Flow, Host};
 use crate::compute::{self, ComputeHeader};
 use crate::contact::ContactModel;
-use crate::error::{InputError, Result};
+use crate::error::{InputError, Result, Span};
 use crate::fix::{self, FixHeader};
 use crate::run::RunOptions;
 use crate::script::cursor::Seen;
-use crate::script::Args;
+use crate::script::{Args, Word};
 use crate::simulation::Simulation;
 use crate::world::PairStyle;
 
@@ -111,7 +112,14 @@ pub fn reset_timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     Ok(())
 }
 
-/// `run N [upto] [pre yes|no] [post yes|no]`.
+/// `run N [upto] [start S] [stop S] [pre yes|no] [post yes|no] [every M "cmd" ... | NULL]`.
+///
+/// As LAMMPS's `Run::command`: `every M` (the last keyword: every word after M is a
+/// command) makes the run chunks of M steps (the last one shorter), each a run of its own
+/// (`pre` as given after the first, the statistics with `post` as given before the last),
+/// and runs the commands after each chunk, the last one included ([`run_commands`]).
+/// `start` and `stop` are the begin and end step of the ramp functions (`ramp()`,
+/// `vdisplace()`, `swiggle()`, `cwiggle()`), else each run (each chunk) is its own.
 pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let span = args.line().words[0].span.clone();
     let n = args.i64("number of steps")?;
@@ -123,7 +131,11 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         steps: n,
         pre: true,
         post: true,
+        ramp_steps: None,
     };
+    let mut start: Option<(i64, Span)> = None;
+    let mut stop: Option<(i64, Span)> = None;
+    let mut every: Option<(i64, Vec<Word>)> = None;
     let mut seen = Seen::new();
     while !args.is_done() {
         let at = args.position();
@@ -142,10 +154,37 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             }
             "pre" => opts.pre = args.yes_no("pre")?,
             "post" => opts.post = args.yes_no("post")?,
-            kw => {
-                return Err(args.error_last(format!(
-                    "run keyword '{kw}' is not supported yet by granroast"
-                )))
+            kw @ ("start" | "stop") => {
+                let v = args.i64(&format!("{kw} step"))?;
+                if v < 0 {
+                    return Err(args.error_last(format!("the {kw} step must not be negative")));
+                }
+                let bound = Some((v, args.last().span.clone()));
+                if kw == "start" {
+                    start = bound;
+                } else {
+                    stop = bound;
+                }
+            }
+            _ => {
+                let m = args.i64("every (steps of a chunk)")?;
+                if m <= 0 {
+                    return Err(args
+                        .error_last(format!("every needs a positive number of steps, found {m}")));
+                }
+                let mut commands = Vec::new();
+                while !args.is_done() {
+                    commands.push(args.word("command")?.clone());
+                }
+                if commands.is_empty() {
+                    return Err(args.error_next(
+                        "missing argument: every M needs one or more commands in quotes, or NULL (every must be the last keyword of run)",
+                    ));
+                }
+                if commands.len() == 1 && commands[0].text == "NULL" {
+                    commands.clear();
+                }
+                every = Some((m, commands));
             }
         }
         seen.given(args, at);
@@ -164,7 +203,90 @@ pub fn run(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ),
         ));
     }
-    crate::run::run(sim, &opts, &span)
+    let end = sim.world.step + opts.steps;
+    if let Some((s, at)) = &start {
+        if *s > sim.world.step {
+            return Err(InputError::at(
+                at.clone(),
+                format!(
+                    "run start {s} is after the first step of this run ({}): start names the step where a series of runs began (LIGGGHTS: Run command start value is after start of run)",
+                    sim.world.step
+                ),
+            ));
+        }
+    }
+    if let Some((s, at)) = &stop {
+        if *s < end {
+            return Err(InputError::at(
+                at.clone(),
+                format!(
+                    "run stop {s} is before the last step of this run ({end}): stop names the step where a series of runs ends (LIGGGHTS: Run command stop value is before end of run)"
+                ),
+            ));
+        }
+    }
+    let bounds = RunBounds {
+        start: start.map(|(s, _)| s),
+        stop: stop.map(|(s, _)| s),
+        at: span.clone(),
+    };
+    let Some((m, commands)) = every else {
+        return run_chunk(sim, &opts, &bounds);
+    };
+    // the chunks, as LAMMPS: one at least (run 0 every M runs its commands once)
+    let mut left = opts.steps;
+    let mut first = true;
+    let mut jumped = false;
+    while left > 0 || first {
+        let steps = left.min(m);
+        let chunk = RunOptions {
+            steps,
+            pre: opts.pre || first,
+            post: opts.post || left <= steps,
+            ramp_steps: None,
+        };
+        let chunk_start = sim.world.step;
+        run_chunk(sim, &chunk, &bounds)?;
+        // after a jump to a label, LIGGGHTS skips the commands while it looks for the label
+        if !commands.is_empty() && !jumped {
+            // the commands see the chunk's begin and end steps (ramp() of LAMMPS's
+            // update->beginstep, endstep, which stay set until the whole run is done)
+            let steps_of_ramp = (
+                bounds.start.unwrap_or(chunk_start),
+                bounds.stop.unwrap_or(sim.world.step),
+            );
+            sim.thermo.run_steps = Some(steps_of_ramp);
+            let flow = run_commands(sim, &commands, Host::RunEvery);
+            sim.thermo.run_steps = None;
+            match flow? {
+                Flow::Quit => return Ok(()),
+                Flow::JumpedToLabel => jumped = true,
+                Flow::Done => {}
+            }
+        }
+        left -= steps;
+        first = false;
+    }
+    Ok(())
+}
+
+/// The `start` and `stop` of a run (None: those of each run or chunk itself).
+struct RunBounds {
+    start: Option<i64>,
+    stop: Option<i64>,
+    /// The `run` word, for errors.
+    at: Span,
+}
+
+/// One run (or chunk of `run every`) with the begin and end steps of `bounds`.
+fn run_chunk(sim: &mut Simulation, opts: &RunOptions, bounds: &RunBounds) -> Result<()> {
+    let (first, last) = (sim.world.step, sim.world.step + opts.steps);
+    let ramp_steps = (bounds.start.unwrap_or(first), bounds.stop.unwrap_or(last));
+    let opts = RunOptions {
+        ramp_steps: Some(ramp_steps),
+        ..opts.clone()
+    };
+    crate::run::run(sim, &opts, &bounds.at)
 }
 
 /// `fix ID GROUP STYLE args...`.

@@ -21,6 +21,7 @@ pub mod gyration;
 pub mod ke;
 pub mod ke_atom;
 pub mod msd;
+pub mod nparticles_tracer_region;
 pub mod pair_gran_local;
 pub mod per_particle;
 pub mod property_atom;
@@ -168,6 +169,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("ke", ke::create),
     ("ke/atom", ke_atom::create),
     ("msd", msd::create),
+    ("nparticles/tracer/region", nparticles_tracer_region::create),
     ("pair/gran/local", pair_gran_local::create),
     ("property/atom", property_atom::create),
     ("reduce", reduce::create),
@@ -197,7 +199,6 @@ pub const NOT_YET: &[&str] = &[
     "msd/nongauss",
     "multisphere",
     "multisphere/single",
-    "nparticles/tracer/region",
     "pe",
     "pe/atom",
     "pressure",

@@ -423,6 +423,25 @@ fn radius(args: &mut Args, what: &str) -> Result<f64> {
     args.f64_where(what, "positive", |r| r > 0.0)
 }
 
+/// The next word as the ID of a region of `regions` (read as "region ID", or "region ID
+/// after KEYWORD" when `keyword` is given): `unknown region ID 'R'` (and `after KEYWORD`)
+/// at the word when there is none by that ID.
+pub fn region_word<'a>(
+    args: &mut Args<'a>,
+    regions: &[Region],
+    keyword: Option<&str>,
+) -> Result<&'a Word> {
+    let after = keyword.map(|k| format!(" after {k}")).unwrap_or_default();
+    let r = args.word(&format!("region ID{after}"))?;
+    if !regions.iter().any(|region| region.id == r.text) {
+        return Err(InputError::at(
+            r.span.clone(),
+            format!("unknown region ID '{}'{after}", r.text),
+        ));
+    }
+    Ok(r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -162,6 +162,9 @@ impl Fix for Adapt {
     fn hooks(&self) -> Hooks {
         Hooks::PRE_EXCHANGE
     }
+    fn pre_exchange_keeps_particles(&self, w: &World) -> bool {
+        !self.due(w)
+    }
     fn init(&mut self, _w: &mut World) -> Result<()> {
         // the next pre_exchange is the run's set-up call
         self.setup_pending = true;

@@ -63,7 +63,7 @@ impl Fix for AddForce {
             let add = [0, 1, 2].map(|d| self.force.get(d, i).unwrap_or(0.0));
             let p = &mut w.particles;
             if constant {
-                let x: [f64; 3] = [0, 1, 2].map(|d| p.x[i][d] + p.image[i][d] as f64 * lengths[d]);
+                let x = p.unwrapped(i, lengths);
                 energy -= add[0] * x[0] + add[1] * x[1] + add[2] * x[2];
             }
             for d in 0..3 {

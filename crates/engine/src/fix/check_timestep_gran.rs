@@ -145,6 +145,17 @@ impl Fix for CheckTimestepGran {
         self.poisson = w.props.per_type("poissonsRatio", n, who)?;
         Ok(())
     }
+    fn leaves_motion_alone(&self) -> bool {
+        // it changes nothing; the steps of its checks read the velocities
+        true
+    }
+    fn reads_motion_at_end_of_step(&self, w: &World) -> bool {
+        w.step % self.every == 0
+    }
+    fn pre_exchange_keeps_particles(&self, _w: &World) -> bool {
+        // it only reports a message noted at the last end of step
+        true
+    }
     fn pre_exchange(&mut self, _w: &mut World) -> Result<()> {
         match self.pending.take() {
             Some(msg) => Err(InputError::at(self.span.clone(), msg)),

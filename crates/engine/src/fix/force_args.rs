@@ -13,6 +13,7 @@
 //!
 //! [`Fix::post_force_variables`]: super::Fix::post_force_variables
 
+use crate::domain::region::region_word;
 use crate::domain::Region;
 use crate::error::{InputError, Result};
 use crate::particles::Particles;
@@ -116,13 +117,7 @@ pub fn region_keyword(w: &mut World, args: &mut Args, style: &str) -> Result<Opt
         args.word("keyword")?;
         match k.text.as_str() {
             "region" => {
-                let r = args.word("region ID")?;
-                if w.region(&r.text).is_none() {
-                    return Err(InputError::at(
-                        r.span.clone(),
-                        format!("unknown region ID '{}'", r.text),
-                    ));
-                }
+                let r = region_word(args, &w.regions, None)?;
                 region = Some(r.text.clone());
             }
             "energy" if style == "addforce" => {

@@ -185,6 +185,10 @@ impl Fix for InsertRateRegion {
         self.setup_pending = true;
         Ok(())
     }
+    fn pre_exchange_keeps_particles(&self, w: &World) -> bool {
+        // inserts only at the steps of its schedule, not in the set-up's call
+        self.setup_pending || self.next.is_none_or(|next| w.step < next)
+    }
     fn pre_exchange(&mut self, w: &mut World) -> Result<()> {
         if self.setup_pending {
             self.setup_pending = false;

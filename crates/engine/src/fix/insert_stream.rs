@@ -846,6 +846,9 @@ impl Fix for InsertStream {
         if self.plan.is_none() {
             self.plan = Some(self.make_plan(w)?);
         }
+        if let Some(plan) = &self.plan {
+            w.insertion.set_stream_period(&self.c.header.id, plan.every);
+        }
         self.integrator = w.insertion.stream_fixes.first() == Some(&self.c.header.id);
         self.release = w
             .particles
@@ -853,6 +856,10 @@ impl Fix for InsertStream {
             .expect("registered at the fix line");
         self.setup_pending = true;
         Ok(())
+    }
+    fn pre_exchange_keeps_particles(&self, w: &World) -> bool {
+        // inserts only at the steps of its schedule, not in the set-up's call
+        self.setup_pending || self.next.is_none_or(|next| w.step < next)
     }
     fn pre_exchange(&mut self, w: &mut World) -> Result<()> {
         let plan = self.plan.clone().expect("made in init");

@@ -152,9 +152,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         normal = normal.map(|c| -c);
     }
     let name = format!("massflow_{}", header.id);
-    let restored = w
-        .restart_states
-        .contains_key(&(header.id.clone(), header.style.clone()));
+    let restored = header.restarted(w);
     let existed = w.particles.find(&name).is_some();
     let marker = w.particles.register(PropSpec {
         name,
@@ -436,6 +434,14 @@ impl Fix for MassflowMesh {
     fn setup(&mut self, w: &mut World) {
         self.in_setup = false;
         self.build_lists(w);
+    }
+    fn pre_exchange_keeps_particles(&self, w: &World) -> bool {
+        // counting changes only the markers; deletion waits for a build step
+        self.in_setup || self.s.delete.is_none() || !builds_this_step(w)
+    }
+    fn leaves_motion_alone(&self) -> bool {
+        // its end of step reads positions only (to make the triangles' lists)
+        true
     }
     fn pre_exchange(&mut self, w: &mut World) -> Result<()> {
         if self.in_setup {

@@ -64,6 +64,8 @@ pub mod ave_histo;
 pub mod ave_schedule;
 pub mod ave_spatial;
 pub mod ave_time;
+pub mod aveforce;
+pub mod buoyancy;
 pub mod check_timestep_gran;
 mod force_args;
 pub mod freeze;
@@ -74,6 +76,7 @@ pub mod insert_pack;
 pub mod insert_rate_region;
 pub mod insert_stream;
 pub mod insertion;
+pub mod lineforce;
 pub mod massflow_mesh;
 pub mod mesh_surface;
 pub mod momentum;
@@ -88,11 +91,16 @@ pub mod property_atom;
 pub mod property_global;
 mod property_names;
 pub(crate) mod range_forces;
+pub mod regiontracer_time;
 mod roast_sweep;
 pub mod setforce;
 pub mod spatial_bins;
+pub mod spring;
+pub mod spring_self;
+pub mod tracer;
 pub mod viscous;
 pub mod wall_gran;
+pub mod wall_reflect;
 
 use crate::error::Result;
 use crate::script::{Args, Word};
@@ -141,6 +149,36 @@ pub struct FixHeader {
     pub group: u32,
     /// Style name.
     pub style: String,
+}
+
+impl FixHeader {
+    /// Whether a restart file read since holds state of a fix of this ID and style: the
+    /// fix is being defined again after `read_restart` (its columns came back with the
+    /// particles).
+    pub fn restarted(&self, w: &World) -> bool {
+        w.restart_states
+            .contains_key(&(self.id.clone(), self.style.clone()))
+    }
+
+    /// The per-particle column `name` of width 3 in which the fix keeps a position per
+    /// particle (fix move's original positions, fix spring/self's anchors), and whether
+    /// the fix must fill it now: not when it is defined again after `read_restart` and
+    /// the column came back with the particles.
+    pub(crate) fn position_column(
+        &self,
+        w: &mut World,
+        name: String,
+    ) -> (crate::particles::PropId, bool) {
+        let kept = self.restarted(w) && w.particles.find(&name).is_some();
+        let col = w.particles.register(crate::particles::PropSpec {
+            name,
+            width: 3,
+            default: f64::NAN,
+            forward: false,
+            reverse: false,
+        });
+        (col, !kept)
+    }
 }
 
 /// What a fix offers to outputs (`f_ID`, `f_ID[N]`, per-particle `f_ID`).
@@ -234,10 +272,18 @@ pub trait Fix: Send {
         None
     }
     /// Whether its `final_integrate` and `end_of_step` hooks leave the motion alone: they
-    /// read no position, velocity or angular velocity, and change none of those, nor a
-    /// force, torque, mass or radius. Only then may nve/sphere's second half kick be put
+    /// read no velocity or angular velocity (positions are final by then: only the
+    /// velocities wait for a put-off kick), and change no position, velocity or angular
+    /// velocity, nor a force, torque, mass or radius. Only then may nve/sphere's second half kick be put
     /// off past them (see `run::plan_kicks`). The default is no.
     fn leaves_motion_alone(&self) -> bool {
+        false
+    }
+    /// For a fix that leaves the motion alone but reads velocities in some steps'
+    /// `end_of_step` (fix check/timestep/gran at its checks): whether this step is one.
+    /// It then counts as an output step: nve/sphere's second half kick is done in its
+    /// place first (see `run::plan_kicks`). The default is no.
+    fn reads_motion_at_end_of_step(&self, _w: &World) -> bool {
         false
     }
     /// Once at the start of a run, after the first force computation.
@@ -252,6 +298,13 @@ pub trait Fix: Send {
     /// Also called once during setup, before the first neighbor build.
     fn pre_exchange(&mut self, _w: &mut World) -> Result<()> {
         Ok(())
+    }
+    /// Whether this step's `pre_exchange` (asked right before it) will leave every
+    /// particle as it is: add none, delete none, change no position, radius or mass. Then
+    /// the step keeps what nve/sphere's sweep found for the contact pass and the
+    /// neighbor check (`World::swept`); otherwise both are done again. The default is no.
+    fn pre_exchange_keeps_particles(&self, _w: &World) -> bool {
+        false
     }
     /// A variable (atom- or equal-style) to evaluate for the owned particles
     /// right before this call of `pre_exchange` (fix adapt). Variables live in
@@ -353,6 +406,12 @@ pub trait Fix: Send {
     }
     /// Take back the state saved by `restart_state` (the fix was defined again after `read_restart`).
     fn restore_state(&mut self, _w: &mut World, _state: &[f64]) {}
+    /// The un-markings a tracer fix (property/atom/tracer, .../stream) shares with the
+    /// computes that count its tracers (`compute nparticles/tracer/region ...
+    /// reset_marker yes`); None for other fixes.
+    fn tracer_resets(&self) -> Option<tracer::SharedResets> {
+        None
+    }
     /// Called on `unfix`: undo what the fix set up in the world.
     fn remove(&mut self, _w: &mut World) {}
 }
@@ -368,6 +427,8 @@ pub const STYLES: &[(&str, Create)] = &[
     ("ave/histo", ave_histo::create),
     ("ave/spatial", ave_spatial::create),
     ("ave/time", ave_time::create),
+    ("buoyancy", buoyancy::create),
+    ("aveforce", aveforce::create),
     ("check/timestep/gran", check_timestep_gran::create),
     ("freeze", freeze::create),
     ("gravity", gravity::create),
@@ -377,6 +438,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("insert/pack", insert_pack::create),
     ("insert/rate/region", insert_rate_region::create),
     ("insert/stream", insert_stream::create),
+    ("lineforce", lineforce::create),
     ("massflow/mesh", massflow_mesh::create),
     ("mesh/surface", mesh_surface::create),
     ("mesh/surface/planar", mesh_surface::create),
@@ -401,12 +463,19 @@ pub const STYLES: &[(&str, Create)] = &[
         particledistribution_discrete::create,
     ),
     ("particletemplate/sphere", particletemplate_sphere::create),
+    ("planeforce", lineforce::create),
     ("print", print::create),
     ("property/atom", property_atom::create),
+    ("property/atom/regiontracer/time", regiontracer_time::create),
+    ("property/atom/tracer", tracer::create),
+    ("property/atom/tracer/stream", tracer::create),
     ("property/global", property_global::create),
     ("setforce", setforce::create),
+    ("spring", spring::create),
+    ("spring/self", spring_self::create),
     ("viscous", viscous::create),
     ("wall/gran", wall_gran::create),
+    ("wall/reflect", wall_reflect::create),
 ];
 
 /// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
@@ -414,11 +483,9 @@ pub const NOT_YET: &[&str] = &[
     "ave/correlate",
     "ave/euler",
     "ave/euler/stress",
-    "aveforce",
     "bond/break",
     "bond/create",
     "box/relax",
-    "buoyancy",
     "check/timestep/sph",
     "concave",
     "contacthistory",
@@ -446,7 +513,6 @@ pub const NOT_YET: &[&str] = &[
     "external",
     "fiber/spring/simple",
     "heat/gran/radiation",
-    "lineforce",
     "massflow/mesh/sieve",
     "move/mesh/file",
     "move/mesh/gran",
@@ -464,12 +530,8 @@ pub const NOT_YET: &[&str] = &[
     "particletemplate/multiplespheres",
     "particletemplate/multisphere",
     "particletemplate/superquadric",
-    "planeforce",
     "poems",
-    "property/atom/regiontracer/time",
     "property/atom/timetracer",
-    "property/atom/tracer",
-    "property/atom/tracer/stream",
     "property/atomtype",
     "property/atomtypepair",
     "recenter",
@@ -479,13 +541,10 @@ pub const NOT_YET: &[&str] = &[
     "sph/density/corr",
     "sph/density/summation",
     "sph/pressure",
-    "spring",
     "spring/rg",
-    "spring/self",
     "store/force",
     "store/state",
     "transportequation/scalar",
-    "wall/reflect",
     "wall/region",
     "wall/region/sph",
     "wall/sph",

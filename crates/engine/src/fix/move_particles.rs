@@ -31,7 +31,7 @@
 
 use super::{Fix, FixHeader, Hooks, PerParticle};
 use crate::error::{InputError, Result};
-use crate::particles::{PropId, PropSpec};
+use crate::particles::PropId;
 use crate::script::{Args, Word};
 use crate::world::World;
 use std::f64::consts::PI;
@@ -128,25 +128,14 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     } else {
         style
     };
-    let restarted = w
-        .restart_states
-        .contains_key(&(header.id.clone(), header.style.clone()));
-    let name = format!("_move_{}", header.id);
-    let kept = w.particles.find(&name).is_some();
-    let col = w.particles.register(PropSpec {
-        name,
-        width: 3,
-        default: f64::NAN,
-        forward: false,
-        reverse: false,
-    });
-    if !(restarted && kept) {
+    let (col, fill) = header.position_column(w, format!("_move_{}", header.id));
+    if fill {
         let lens = w.domain.bounds.as_ref().map_or([0.0; 3], |b| b.size());
         let p = &mut w.particles;
         let n = p.nlocal;
         for i in 0..n {
             let x0 = if p.mask[i] & header.group != 0 {
-                [0, 1, 2].map(|d| p.x[i][d] + p.image[i][d] as f64 * lens[d])
+                p.unwrapped(i, lens)
             } else {
                 [0.0; 3]
             };
@@ -335,7 +324,7 @@ impl Fix for MoveParticles {
             let p = &w.particles;
             let mut x0 = [0, 1, 2].map(|d| p.values(self.col)[3 * i + d]);
             if x0[0].is_nan() {
-                let unwrapped = [0, 1, 2].map(|d| p.x[i][d] + p.image[i][d] as f64 * period[d]);
+                let unwrapped = p.unwrapped(i, period);
                 x0 = self.back_up(p.x[i], unwrapped, t_before);
                 w.particles.values_mut(self.col)[3 * i..3 * i + 3].copy_from_slice(&x0);
             }

@@ -403,11 +403,14 @@ pub fn group_function(
 /// The LAMMPS functions of the run's progress, with `n` = steps since the run started:
 ///
 /// ```text
-/// ramp(x, y)         x + (y - x) n / (run length)
-/// vdisplace(x, y)    x + y dt n
-/// swiggle(x, y, T)   x + y sin(2 pi n dt / T)
-/// cwiggle(x, y, T)   x + y (1 - cos(2 pi n dt / T))
+/// ramp(x, y)         x + (n / (end - begin)) (y - x)
+/// vdisplace(x, y)    x + y n dt
+/// swiggle(x, y, T)   x + y sin(w n dt),        w = 2 pi / T
+/// cwiggle(x, y, T)   x + y (1 - cos(w n dt))
 /// ```
+///
+/// `n` counts from the begin step, `begin` and `end` are the run's first and last step or
+/// those `run start/stop` give; the operations are those of LAMMPS, in its order.
 fn time_function(sim: &Simulation, func: &str, args: &[&str]) -> std::result::Result<f64, String> {
     let want = if matches!(func, "ramp" | "vdisplace") {
         2
@@ -430,20 +433,19 @@ fn time_function(sim: &Simulation, func: &str, args: &[&str]) -> std::result::Re
     let n = (sim.world.step - start) as f64;
     let dt = sim.world.dt;
     Ok(match func {
+        // in the order of LAMMPS's operations (the same rounding)
         "ramp" => {
             let len = (stop - start) as f64;
-            if len > 0.0 {
-                vals[0] + (vals[1] - vals[0]) * n / len
-            } else {
-                vals[0]
-            }
+            let frac = if n != 0.0 && len != 0.0 { n / len } else { 0.0 };
+            vals[0] + frac * (vals[1] - vals[0])
         }
-        "vdisplace" => vals[0] + vals[1] * dt * n,
+        "vdisplace" => vals[0] + vals[1] * n * dt,
         _ => {
             if vals[2] == 0.0 {
                 return Err(format!("{func}(): the period must not be 0"));
             }
-            let arg = 2.0 * std::f64::consts::PI * n * dt / vals[2];
+            let omega = 2.0 * std::f64::consts::PI / vals[2];
+            let arg = omega * n * dt;
             if func == "swiggle" {
                 vals[0] + vals[1] * arg.sin()
             } else {

@@ -282,9 +282,7 @@ pub fn per_particle(sim: &Simulation, name: &str) -> std::result::Result<Vec<f64
         "z" => vec3(&p.x, 2),
         "xu" | "yu" | "zu" => {
             let d = (name.as_bytes()[0] - b'x') as usize;
-            (0..n)
-                .map(|i| p.x[i][d] + p.image[i][d] as f64 * lens[d])
-                .collect()
+            (0..n).map(|i| p.unwrapped(i, lens)[d]).collect()
         }
         "ix" | "iy" | "iz" => {
             let d = (name.as_bytes()[1] - b'x') as usize;

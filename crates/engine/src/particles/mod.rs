@@ -379,6 +379,13 @@ impl Particles {
         self.tag[..self.nlocal].iter().copied().max().unwrap_or(0)
     }
 
+    /// The position of particle `i` unwrapped by its periodic image, `x + image * L` per
+    /// dimension (LAMMPS' `Domain::unmap` of an orthogonal box); `lengths` are the box's
+    /// (zero where a dimension is not periodic, if the caller wants those left alone).
+    pub fn unwrapped(&self, i: usize, lengths: [f64; 3]) -> [f64; 3] {
+        [0, 1, 2].map(|d| self.x[i][d] + self.image[i][d] as f64 * lengths[d])
+    }
+
     /// Largest radius among owned particles (0 if none).
     pub fn max_radius(&self) -> f64 {
         self.radius[..self.nlocal]

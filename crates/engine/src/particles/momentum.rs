@@ -70,9 +70,7 @@ pub fn zero_angular(p: &mut Particles, sel: &[usize], box_lengths: [f64; 3]) {
     if mass <= 0.0 {
         return;
     }
-    let unwrapped = |p: &Particles, i: usize| -> [f64; 3] {
-        [0, 1, 2].map(|d| p.x[i][d] + p.image[i][d] as f64 * box_lengths[d])
-    };
+    let unwrapped = |p: &Particles, i: usize| p.unwrapped(i, box_lengths);
     let mut first = [0.0; 3];
     for &i in sel {
         let x = unwrapped(p, i);

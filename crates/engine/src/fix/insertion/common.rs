@@ -1,6 +1,7 @@
 //! The keywords that `insert/pack` and `insert/rate/region` share.
 
 use super::{known_ids, normal, rng, uniform, Distribution, Rand};
+use crate::domain::region;
 use crate::error::{InputError, Result, Span};
 use crate::fix::FixHeader;
 use crate::script::cursor::Seen;
@@ -320,13 +321,7 @@ pub fn parse_common_as(
                 continue;
             }
             "region" => {
-                let r = args.word("region ID")?;
-                if w.region(&r.text).is_none() {
-                    return Err(InputError::at(
-                        r.span.clone(),
-                        format!("unknown region ID '{}'", r.text),
-                    ));
-                }
+                let r = region::region_word(args, &w.regions, None)?;
                 c.region = r.text.clone();
                 region_word = Some(r);
             }

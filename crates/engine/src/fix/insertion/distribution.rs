@@ -336,9 +336,26 @@ pub struct Registry {
     /// The ID of the last `fix insert/stream` taken out (unfixed or about to be defined
     /// again), if no other is left.
     pub stream_removed: Option<String>,
+    /// The insertion period (steps) of each `fix insert/stream`, by fix ID, as its last
+    /// run's set-up planned it (fix property/atom/tracer/stream reads it).
+    pub stream_periods: Vec<(String, i64)>,
 }
 
 impl Registry {
+    /// The insertion period of `fix insert/stream` `id`, once a run's set-up planned it.
+    pub fn stream_period(&self, id: &str) -> Option<i64> {
+        self.stream_periods
+            .iter()
+            .find(|(i, _)| i == id)
+            .map(|&(_, p)| p)
+    }
+
+    /// Note the insertion period of `fix insert/stream` `id`.
+    pub fn set_stream_period(&mut self, id: &str, period: i64) {
+        self.stream_periods.retain(|(i, _)| i != id);
+        self.stream_periods.push((id.to_string(), period));
+    }
+
     /// A template by fix ID.
     pub fn template(&self, id: &str) -> Option<&Template> {
         self.templates.iter().find(|t| t.id == id)
