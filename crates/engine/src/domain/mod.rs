@@ -91,8 +91,41 @@ impl Domain {
             .unwrap_or(0.0)
     }
 
+    /// The bounds `b` with their shrink-wrapped faces (`s`, and `m` beyond the initial
+    /// box) moved to the extent of the positions `xs`; `b` itself when there are none.
+    pub fn shrink_wrapped(
+        &self,
+        b: &BoxBounds,
+        xs: impl Iterator<Item = [f64; 3]> + Clone,
+    ) -> BoxBounds {
+        let mut out = b.clone();
+        if xs.clone().next().is_none() {
+            return out;
+        }
+        let init = self.initial.as_ref().unwrap_or(b);
+        for d in 0..3 {
+            for side in 0..2 {
+                let face = self.faces[d][side];
+                if !matches!(face, Face::Shrink | Face::ShrinkMin) {
+                    continue;
+                }
+                let min = face == Face::ShrinkMin;
+                let coords = xs.clone().map(|x| x[d]);
+                if side == 0 {
+                    let ext = coords.fold(f64::INFINITY, f64::min);
+                    out.lo[d] = if min { ext.min(init.lo[d]) } else { ext };
+                } else {
+                    let ext = coords.fold(f64::NEG_INFINITY, f64::max);
+                    out.hi[d] = if min { ext.max(init.hi[d]) } else { ext };
+                }
+            }
+        }
+        out
+    }
+
     /// Wrap owned particles into periodic dimensions, remove those lost through fixed
     /// faces and shrink-wrap `s`/`m` faces. Ghosts must be cleared.
+    /// The shrink-wrapped faces' new places are [`Domain::shrink_wrapped`]'s.
     pub fn apply_boundaries(&mut self, p: &mut Particles) -> LostParticles {
         let Some(mut b) = self.bounds.clone() else {
             return LostParticles::default();
@@ -105,37 +138,7 @@ impl Domain {
                 }
             }
         }
-        // shrink-wrapping
-        for d in 0..3 {
-            for side in 0..2 {
-                let face = self.faces[d][side];
-                if !matches!(face, Face::Shrink | Face::ShrinkMin) || n == 0 {
-                    continue;
-                }
-                let ext = if side == 0 {
-                    p.x[..n].iter().map(|x| x[d]).fold(f64::INFINITY, f64::min)
-                } else {
-                    p.x[..n]
-                        .iter()
-                        .map(|x| x[d])
-                        .fold(f64::NEG_INFINITY, f64::max)
-                };
-                let init = self.initial.as_ref().unwrap_or(&b);
-                if side == 0 {
-                    b.lo[d] = if face == Face::ShrinkMin {
-                        ext.min(init.lo[d])
-                    } else {
-                        ext
-                    };
-                } else {
-                    b.hi[d] = if face == Face::ShrinkMin {
-                        ext.max(init.hi[d])
-                    } else {
-                        ext
-                    };
-                }
-            }
-        }
+        b = self.shrink_wrapped(&b, p.x[..n].iter().copied());
         self.bounds = Some(b.clone());
         // lost through fixed faces
         let mut keep = vec![true; n];

@@ -48,7 +48,7 @@
 //! every double value when the significand of `c = 4/3 pi r^3` is above 1), as
 //! with LIGGGHTS' own density.
 
-use crate::domain::{wrap_periodic, BoxBounds, Face};
+use crate::domain::{wrap_periodic, BoxBounds};
 use crate::output::cformat::{Arg, Format};
 use crate::particles::sphere_mass;
 use crate::world::World;
@@ -99,7 +99,7 @@ impl FileState {
                 Row { index: i, x, image }
             })
             .collect();
-        shrink_wrap(&mut b, dom, &rows);
+        b = dom.shrink_wrapped(&b, rows.iter().map(|r| r.x));
         let mut lost = Vec::new();
         rows.retain(|r| {
             let out = dom.fixed_face_crossed(&b, &r.x).is_some();
@@ -186,32 +186,6 @@ impl FileState {
             put(out, &velocity_row, &args)?;
         }
         Ok(())
-    }
-}
-
-/// Move the shrink-wrapped faces of `b` to the extent of the particles, as
-/// [`crate::domain::Domain::apply_boundaries`] does (an `m` face not inside the initial
-/// box); nothing moves without particles.
-fn shrink_wrap(b: &mut BoxBounds, dom: &crate::domain::Domain, rows: &[Row]) {
-    if rows.is_empty() {
-        return;
-    }
-    let init = dom.initial.clone().unwrap_or_else(|| b.clone());
-    for d in 0..3 {
-        let coords = || rows.iter().map(|r| r.x[d]);
-        for (side, face) in dom.faces[d].iter().enumerate() {
-            if !matches!(face, Face::Shrink | Face::ShrinkMin) {
-                continue;
-            }
-            let min = *face == Face::ShrinkMin;
-            if side == 0 {
-                let ext = coords().fold(f64::INFINITY, f64::min);
-                b.lo[d] = if min { ext.min(init.lo[d]) } else { ext };
-            } else {
-                let ext = coords().fold(f64::NEG_INFINITY, f64::max);
-                b.hi[d] = if min { ext.max(init.hi[d]) } else { ext };
-            }
-        }
     }
 }
 
