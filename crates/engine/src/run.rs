@@ -68,6 +68,14 @@ fn init(sim: &mut Simulation, span: &Span) -> Result<()> {
         let ntypes = w.domain.ntypes;
         pair.material =
             Some(MaterialTable::build(&pair.model, &w.props, ntypes).map_err(|e| e.or_at(span))?);
+        crate::contact::youngs_limits::check(
+            &pair.model,
+            &w.props,
+            ntypes,
+            w.units,
+            w.youngs_allowed,
+        )
+        .map_err(|e| e.or_at(span))?;
     }
     let s = &w.neighbor.settings;
     if let Some(msg) = crate::neighbor::limit::page_error(s.one, s.page) {

@@ -237,7 +237,7 @@ impl Simulation {
                 let v = self.equal_value(name, 0)?;
                 Ok(fmt_g15(v))
             }
-            Some(VarKind::Atom { .. }) => Err(InputError::new(atom_as_number(name))),
+            Some(v) if v.per_particle() => Err(InputError::new(atom_as_number(name))),
             Some(_) => Ok(self.variables.text(name).unwrap_or_default()),
         }
     }
@@ -268,7 +268,7 @@ impl Simulation {
                     ))
                 })
             }
-            Some(VarKind::Atom { .. }) => Err(InputError::new(atom_as_number(name))),
+            Some(v) if v.per_particle() => Err(InputError::new(atom_as_number(name))),
             Some(_) => {
                 let t = self.variables.text(name).unwrap_or_default();
                 t.trim().parse::<f64>().map_err(|_| {
@@ -323,6 +323,10 @@ impl Simulation {
         }
         let (text, expr) = match self.variables.get(name) {
             Some(VarKind::Atom { text, expr }) => (text, expr),
+            Some(VarKind::AtomFile { col, .. }) => {
+                let p = &self.world.particles;
+                return Ok(p.values(*col)[..p.nlocal].to_vec());
+            }
             Some(other) => {
                 return Err(format!(
                     "variable {name} is {}-style, not atom-style: only atom-style variables give per-particle values",
@@ -363,7 +367,7 @@ impl Simulation {
     pub fn variable_per_particle(&self, name: &str) -> std::result::Result<Vec<f64>, String> {
         match self.variables.get(name) {
             None => Err(format!("variable {name} is not defined")),
-            Some(VarKind::Atom { .. }) => self.atom_values(name),
+            Some(v) if v.per_particle() => self.atom_values(name),
             Some(VarKind::Equal { .. }) => {
                 let v = self.equal_value(name, 0).map_err(|e| e.message)?;
                 Ok(vec![v; self.world.particles.nlocal])
@@ -684,7 +688,7 @@ impl Simulation {
         }
         let source = if let Some(v) = base.strip_prefix("v_") {
             match self.variables.get(v) {
-                Some(VarKind::Atom { .. }) if col.is_none() => Source::Var(v),
+                Some(k) if k.per_particle() && col.is_none() => Source::Var(v),
                 _ => return None,
             }
         } else if let Some(cid) = base.strip_prefix("c_") {
@@ -841,7 +845,7 @@ fn resolve_atom_name(sim: &Simulation, name: &str) -> std::result::Result<Resolv
                 ));
             }
             match sim.variables.get(r.id) {
-                Some(VarKind::Atom { .. }) => sim.atom_values(r.id).map(Resolved::PerParticle),
+                Some(v) if v.per_particle() => sim.atom_values(r.id).map(Resolved::PerParticle),
                 Some(_) => sim
                     .equal_value(r.id, 1)
                     .map(Resolved::Global)

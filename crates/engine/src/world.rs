@@ -62,6 +62,9 @@ pub struct TimeOrigin {
 pub struct World {
     /// Unit system (set by `units`).
     pub units: Units,
+    /// `soft_particles yes` / `hard_particles yes`: Young's moduli outside LIGGGHTS' bounds
+    /// allowed ([`crate::contact::youngs_limits`]).
+    pub youngs_allowed: crate::contact::youngs_limits::Allowed,
     /// `atom_style` was given.
     pub atom_style: Option<String>,
     /// The particles.
@@ -148,6 +151,7 @@ impl World {
     pub fn with_workers(workers: crate::parallel::Workers) -> Self {
         World {
             units: Units::Si,
+            youngs_allowed: Default::default(),
             atom_style: None,
             particles: Particles::default(),
             domain: Domain::default(),

@@ -271,6 +271,22 @@ struct Case {
 
 const CASES: &[Case] = &[
     Case {
+        script: "compute r all reduce/region ⟦nowhere⟧ sum z",
+        msg: "unknown region ID 'nowhere'",
+    },
+    Case {
+        script: "region b block 0 1 0 1 0 1\ncompute r all reduce/region b ⟦total⟧ z",
+        msg: "reduce mode",
+    },
+    Case {
+        script: "region b block 0 1 0 1 0 1\ncompute r all reduce/region b sum ⟦zz⟧",
+        msg: "unknown per-particle value 'zz'",
+    },
+    Case {
+        script: "region b block 0 1 0 1 0 1\ncompute r all reduce/region b sum z\nthermo_style custom step c_r\nregion b delete\n⟦run⟧ 0",
+        msg: "compute r: region b no longer exists",
+    },
+    Case {
         script: "compute c all com ⟦extra⟧",
         msg: "unexpected extra argument 'extra'",
     },
@@ -380,4 +396,28 @@ fn problem(c: &Case) -> Option<String> {
 #[test]
 fn bad_input_names_its_word() {
     check_all_at_once(CASES, problem);
+}
+
+/// compute reduce/region (in.reduce_region: sum, min, max and ave over the particles of a
+/// group in a region the bed moves through, a `side out` sphere, a region without
+/// particles, whose `min` is 1e20 as in LIGGGHTS) and compute erotate against LIGGGHTS: to the bit at step 0,
+/// later to 1e-12 of each column (the motion's round-off); 1 and 2 threads to the bit.
+#[test]
+fn reduce_region_matches_liggghts() {
+    let dir = copy_case("liggghts/computes");
+    let d = dir.path();
+    let log = std::fs::read_to_string(d.join("log.reduce_region")).unwrap();
+    let one = run(d, "in.reduce_region", "1");
+    compare_thermo(&one, &log, 0, 0.0, 0.0);
+    compare_thermo(&one, &log, 0, 300.0, 1e-12);
+    let rows = &thermo_blocks(&log)[0];
+    assert!(rows
+        .iter()
+        .all(|r| r[12] == 0.0 && r[13] == 1e20 && r[14] == 0.0));
+    // the regions select: the sums over the lower layer and over all particles differ
+    assert!(rows.iter().all(|r| r[2] < 0.5 * r[15]));
+    // compute erotate is erotate/sphere (columns 17 and 18), and not zero
+    assert!(rows.iter().all(|r| r[16] == r[17] && r[16] > 0.0));
+    let two = run(d, "in.reduce_region", "2");
+    assert_eq!(thermo_blocks(&one), thermo_blocks(&two));
 }

@@ -393,9 +393,8 @@ fn every_liggghts_command_is_known() {
     );
     let not_yet = "is not supported yet by granroast";
     check_all(&[
-        case("soft_particles", "⟦soft_particles⟧ yes", not_yet),
         case("package", "⟦package⟧ omp 4", not_yet),
-        case("hard_particles", "print ok\n⟦hard_particles⟧ yes", not_yet),
+        case("info", "print ok\n⟦info⟧ all", not_yet),
         case(
             "write_restart_on_signal",
             "⟦write_restart_on_signal⟧ yes",

@@ -8,11 +8,15 @@ use crate::script::Args;
 use crate::simulation::Simulation;
 use std::sync::Arc;
 
-/// `region ID style args [side in|out] [units box]`.
+/// `region ID style args [side in|out] [units box|lattice]`, or `region ID delete`.
 pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let id_word = args.peek().cloned();
     if let Some(w) = &id_word {
         super::check_id(w, "region ID")?;
+    }
+    let second = args.line().words.get(args.position() + 1);
+    if second.is_some_and(|w| w.text == "delete") {
+        return delete_region(sim, args);
     }
     let bounds = sim.world.domain.bounds.clone();
     let mut seen = Seen::new();
@@ -20,6 +24,7 @@ pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         args,
         bounds.as_ref(),
         sim.world.lattice.scaling(),
+        &sim.world.regions,
         &mut seen,
     )?;
     if sim.world.region(&region.id).is_some() {
@@ -33,6 +38,58 @@ pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         sim.log.warn(&text);
     }
     sim.world.regions.push(region);
+    Ok(())
+}
+
+/// Fix styles that keep a region's ID and need the region at every insertion.
+const KEEPS_REGION: [&str; 2] = ["insert/pack", "insert/rate/region"];
+
+/// `region ID delete`: remove the region (unions and intersections made of it keep
+/// their own copy). Refused while an insertion fix exists, since granroast's
+/// insertion fixes look their region up at each insertion.
+fn delete_region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let w = args.word("region ID")?;
+    args.word("delete")?;
+    args.finish()?;
+    let Some(at) = sim.world.regions.iter().position(|r| r.id == w.text) else {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "cannot delete region {}: there is no region by that ID",
+                w.text
+            ),
+        ));
+    };
+    let header = sim.fixes.iter().map(|f| f.header());
+    if let Some(h) = header
+        .into_iter()
+        .find(|h| KEEPS_REGION.contains(&h.style.as_str()))
+    {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "cannot delete region {} while fix {} ({}) exists: granroast does not track which region an insertion uses (unfix it first)",
+                w.text, h.id, h.style
+            ),
+        ));
+    }
+    // a union or intersection keeps copies of its members, while LIGGGHTS looks them up
+    // by ID whenever it is used: deleting a member (and defining another by its ID) would
+    // make the two programs differ, so it is refused
+    let user = sim.world.regions.iter().find(|r| r.made_of(&w.text));
+    if let Some(u) = user {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "cannot delete region {}: region {} ({}) is made of it (delete region {} first)",
+                w.text,
+                u.id,
+                u.style(),
+                u.id
+            ),
+        ));
+    }
+    sim.world.regions.remove(at);
     Ok(())
 }
 

@@ -7,11 +7,13 @@
 //! one line to [`COMMANDS`] and a page under docs/commands/.
 
 mod box_cmds;
+mod change_box;
 mod compute_modify;
 mod control_cmds;
 mod lattice_cmds;
 mod output_cmds;
 pub(crate) mod particle_cmds;
+mod replicate;
 mod restart_cmds;
 
 pub use box_cmds::MAX_TYPES;
@@ -37,6 +39,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("clear", script_cmds::clear),
     ("comm_modify", setup_cmds::comm_modify),
     ("communicate", setup_cmds::communicate),
+    ("change_box", change_box::change_box),
     ("compute", run_cmds::compute),
     ("compute_modify", compute_modify::compute_modify),
     ("create_atoms", lattice_cmds::create_atoms),
@@ -49,6 +52,7 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("echo", script_cmds::echo),
     ("fix", run_cmds::fix),
     ("group", particle_cmds::group),
+    ("hard_particles", setup_cmds::hard_particles),
     ("if", control_cmds::if_command),
     ("include", script_cmds::include),
     ("jump", script_cmds::jump),
@@ -66,12 +70,14 @@ pub const COMMANDS: &[(&str, Command)] = &[
     ("quit", control_cmds::quit),
     ("read_data", box_cmds::read_data),
     ("read_restart", restart_cmds::read_restart),
+    ("replicate", replicate::replicate),
     ("region", box_cmds::region),
     ("reset_timestep", run_cmds::reset_timestep),
     ("restart", restart_cmds::restart),
     ("run", run_cmds::run),
     ("set", particle_cmds::set),
     ("shell", control_cmds::shell),
+    ("soft_particles", setup_cmds::soft_particles),
     ("thermo", output_cmds::thermo),
     ("thermo_log", script_cmds::thermo_log),
     ("thermo_modify", output_cmds::thermo_modify),
@@ -95,14 +101,12 @@ pub const NOT_YET: &[&str] = &[
     "bond_coeff",
     "bond_style",
     "box",
-    "change_box",
     "delete_bonds",
     "dielectric",
     "dihedral_coeff",
     "dihedral_style",
     "fix_modify",
     "force_dt_reset",
-    "hard_particles",
     "improper_coeff",
     "improper_style",
     "info",
@@ -118,11 +122,9 @@ pub const NOT_YET: &[&str] = &[
     "pair_write",
     "partition",
     "read_dump",
-    "replicate",
     "rotate",
     "run_style",
     "run_time",
-    "soft_particles",
     "special_bonds",
     "suffix",
     "write_restart_on_signal",

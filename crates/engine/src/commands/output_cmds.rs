@@ -324,8 +324,16 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             return crate::output::dump_mesh_stl::define(sim, args, idw, group);
         }
         "local" => return dump_local(sim, args, idw),
-        "atom/vtk" | "mesh/vtk" | "atom" | "xyz" | "local/gran/vtk" | "image" | "movie" | "cfg"
-        | "dcd" | "xtc" | "euler/vtk" | "decomposition/vtk" => {
+        "mesh/vtk" | "mesh/gran/VTK" => {
+            super::require_box(sim, args, "dump")?;
+            return crate::output::dump_mesh_vtk::define(sim, args, idw, group);
+        }
+        "euler/vtk" => {
+            super::require_box(sim, args, "dump")?;
+            return crate::output::dump_euler_vtk::define(sim, args, idw, group);
+        }
+        "atom/vtk" | "atom" | "xyz" | "local/gran/vtk" | "image" | "movie" | "cfg" | "dcd"
+        | "xtc" | "decomposition/vtk" => {
             return Err(InputError::at(
                 sw.span.clone(),
                 format!(
@@ -348,12 +356,7 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     args.finish()?;
     super::require_box(sim, args, "dump")?;
     check_writable(fw)?;
-    if sim.dumps.iter().any(|d| d.id == idw.text) {
-        return Err(InputError::at(
-            idw.span.clone(),
-            format!("dump {} already exists: undump it first", idw.text),
-        ));
-    }
+    crate::output::dump::check_free_id(sim, idw)?;
     let mut d = if vtk {
         Dump::new_vtk(idw.text.clone(), group, every, file, fields)
             .map_err(|m| InputError::at(fw.span.clone(), m))?
@@ -396,12 +399,7 @@ fn dump_local(sim: &mut Simulation, args: &mut Args, idw: &Word) -> Result<()> {
     }
     super::require_box(sim, args, "dump")?;
     check_writable(fw)?;
-    if sim.dumps.iter().any(|d| d.id == idw.text) {
-        return Err(InputError::at(
-            idw.span.clone(),
-            format!("dump {} already exists: undump it first", idw.text),
-        ));
-    }
+    crate::output::dump::check_free_id(sim, idw)?;
     let mut d = Dump::new_local(
         idw.text.clone(),
         every,

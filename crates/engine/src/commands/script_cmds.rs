@@ -6,11 +6,12 @@ use crate::error::{InputError, Result};
 use crate::output::files;
 use crate::script::cursor::Seen;
 use crate::script::lexer;
+use crate::script::var_file::ValueFile;
 use crate::script::variables::VarKind;
 use crate::script::{Args, Word};
 use crate::simulation::{parse_formula_words, Echo, Simulation, Source};
 
-/// `variable NAME index|loop|string|equal|atom|delete ...`.
+/// `variable NAME index|loop|world|universe|uloop|string|getenv|file|atomfile|equal|atom|delete ...`.
 pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let nw = args.word("variable name")?;
     let name = nw.text.as_str();
@@ -30,7 +31,8 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let kind = match style {
         "delete" => {
             args.finish()?;
-            sim.variables.delete(name);
+            let gone = sim.variables.delete(name);
+            retire(sim, gone);
             return Ok(());
         }
         "index" => {
@@ -81,6 +83,86 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
                 pad,
             }
         }
+        "world" => {
+            let v = args.str("world value (one per partition)")?.to_string();
+            if let Some(w) = args.peek() {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    "a world variable takes one value per partition, and granroast runs one partition: give exactly one value",
+                ));
+            }
+            VarKind::World(v)
+        }
+        "universe" => {
+            let mut values = Vec::new();
+            while !args.is_done() {
+                values.push(args.str("value")?.to_string());
+            }
+            if values.is_empty() {
+                return Err(args
+                    .error_next("missing argument: a universe variable needs at least one value"));
+            }
+            VarKind::Universe { values, pos: 0 }
+        }
+        "uloop" => {
+            let n = args.i64("uloop count N")?;
+            if n < 1 {
+                return Err(args.error_last(format!(
+                    "a uloop variable needs a count of at least 1, found {n}"
+                )));
+            }
+            if let Some(w) = args.peek().filter(|w| w.text != "pad") {
+                return Err(InputError::at(
+                    w.span.clone(),
+                    format!(
+                        "unexpected extra argument '{}': a uloop variable takes N and optionally pad",
+                        w.text
+                    ),
+                ));
+            }
+            let pad = args.eat("pad");
+            args.finish()?;
+            VarKind::ULoop {
+                count: n as usize,
+                pos: 0,
+                pad,
+            }
+        }
+        "file" | "atomfile" => {
+            let fw = args.word("file name")?;
+            args.finish()?;
+            if sim.variables.contains(name) {
+                return Ok(()); // kept as it is, without opening the file (as LIGGGHTS)
+            }
+            let at = |m: String| InputError::at(fw.span.clone(), m);
+            let mut file = ValueFile::open(&fw.text).map_err(at)?;
+            if style == "file" {
+                let value = file.next_value().map_err(at)?.ok_or_else(|| {
+                    at(format!(
+                        "variable file {} holds no value (every line is blank or a comment)",
+                        fw.text
+                    ))
+                })?;
+                VarKind::File { value, file }
+            } else {
+                super::require_box(sim, args, "variable atomfile")?;
+                let values = file.next_set(max_id(sim)).map_err(at)?.ok_or_else(|| {
+                    at(format!(
+                        "variable file {} holds no complete set of values (a count N, then N lines ID value)",
+                        fw.text
+                    ))
+                })?;
+                let col = sim.world.particles.register(crate::particles::PropSpec {
+                    name: format!("_atomfile_{name}"),
+                    width: 1,
+                    default: 0.0,
+                    forward: false,
+                    reverse: false,
+                });
+                fill_atomfile(sim, col, &values);
+                VarKind::AtomFile { values, file, col }
+            }
+        }
         "string" => {
             let s = args.str("string value")?.to_string();
             args.finish()?;
@@ -118,6 +200,36 @@ pub fn variable(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     sim.variables
         .define(name, kind)
         .map_err(|msg| InputError::at(span, msg))
+}
+
+/// The largest ID of the owned particles (0 without particles): the largest an atomfile
+/// may name.
+fn max_id(sim: &Simulation) -> i64 {
+    let p = &sim.world.particles;
+    p.tag[..p.nlocal].iter().copied().max().unwrap_or(0)
+}
+
+/// Put an atomfile set into its column: each owned particle its value by ID, 0 if the set
+/// leaves it out.
+fn fill_atomfile(
+    sim: &mut Simulation,
+    col: crate::particles::PropId,
+    values: &std::collections::HashMap<i64, f64>,
+) {
+    let p = &mut sim.world.particles;
+    let n = p.nlocal;
+    let data = &mut p.extra[col.0].data;
+    for i in 0..n {
+        data[i] = values.get(&p.tag[i]).copied().unwrap_or(0.0);
+    }
+}
+
+/// Give up the column of an atomfile variable that was deleted or ran out.
+fn retire(sim: &mut Simulation, gone: Option<VarKind>) {
+    if let Some(VarKind::AtomFile { col, .. }) = gone {
+        let name = format!("_retired{}", sim.world.particles.column(col).spec.name);
+        sim.world.particles.retire(col, name);
+    }
 }
 
 /// `print "text" [screen yes|no] [file F] [append F]`: the text is substituted again.
@@ -278,25 +390,27 @@ pub fn next(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     if args.is_done() {
         return Err(args.error_next("missing argument: expected variable names"));
     }
+    let mut words = Vec::new();
     while !args.is_done() {
-        let w = args.word("variable name")?;
-        match sim.variables.next(&w.text) {
-            None => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!("unknown variable '{}'", w.text),
-                ))
-            }
-            Some(false) => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!(
-                        "variable {} is not an index or loop variable: next cannot advance it",
-                        w.text
-                    ),
-                ))
-            }
-            Some(true) => {}
+        words.push(args.word("variable name")?.clone());
+    }
+    let names: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
+    let max = max_id(sim);
+    let stepped = sim
+        .variables
+        .next(&names, max)
+        .map_err(|(k, msg)| InputError::at(words[k].span.clone(), msg))?;
+    if let Some(n) = stepped.universe {
+        sim.log
+            .line(&format!("Increment via next: value {n} on partition 0"));
+    }
+    for gone in stepped.removed {
+        retire(sim, Some(gone));
+    }
+    for name in &names {
+        if let Some(VarKind::AtomFile { values, col, .. }) = sim.variables.get(name) {
+            let (values, col) = (values.clone(), *col);
+            fill_atomfile(sim, col, &values);
         }
     }
     Ok(())

@@ -125,6 +125,16 @@ pub fn atom_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
 /// `boundary x y z`, each `p`, `f`, `s`, `m` or a pair like `fm`.
 pub fn boundary(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     before_box(sim, args, "boundary")?;
+    let faces = boundary_faces(args)?;
+    args.finish()?;
+    sim.world.domain.faces = faces;
+    Ok(())
+}
+
+/// The three words `x y z` of `boundary` (also of `change_box ... boundary`): each `p`,
+/// `f`, `s`, `m` or two of them (lower, upper face); a periodic dimension is periodic on
+/// both sides.
+pub(crate) fn boundary_faces(args: &mut Args) -> Result<[[Face; 2]; 3]> {
     let mut faces = [[Face::Periodic; 2]; 3];
     for (d, name) in ["x", "y", "z"].iter().enumerate() {
         let w = args.word(&format!("boundary style for {name} (p, f, s or m)"))?;
@@ -163,9 +173,7 @@ pub fn boundary(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         }
         faces[d] = pair;
     }
-    args.finish()?;
-    sim.world.domain.faces = faces;
-    Ok(())
+    Ok(faces)
 }
 
 /// `newton on|off` (accepted; granroast always stores each pair once).
@@ -175,6 +183,23 @@ pub fn newton(_sim: &mut Simulation, args: &mut Args) -> Result<()> {
         args.choice("newton setting for bonds", &["on", "off"])?;
     }
     args.finish()
+}
+
+/// `hard_particles yes|no`: allow Young's moduli above LIGGGHTS' bound
+/// ([`crate::contact::youngs_limits`]); `no` keeps the bound.
+pub fn hard_particles(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let allow = args.choice("hard_particles setting", &["yes", "no"])? == "yes";
+    args.finish()?;
+    sim.world.youngs_allowed.hard = allow;
+    Ok(())
+}
+
+/// `soft_particles yes|no`: allow Young's moduli below LIGGGHTS' bound.
+pub fn soft_particles(sim: &mut Simulation, args: &mut Args) -> Result<()> {
+    let allow = args.choice("soft_particles setting", &["yes", "no"])? == "yes";
+    args.finish()?;
+    sim.world.youngs_allowed.soft = allow;
+    Ok(())
 }
 
 /// `communicate single vel yes` (and `cutoff X`): accepted for one process.

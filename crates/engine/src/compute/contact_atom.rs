@@ -113,12 +113,7 @@ impl ContactAtom {
         let p = t.p;
         let list = &sim.world.neighbor.list;
         let hl = list.hist_len;
-        let current = list.ids.len() == list.pairs.len()
-            && list.pairs.iter().zip(&list.ids).all(|(&[i, j], ids)| {
-                let (i, j) = (i as usize, j as usize);
-                i < p.nlocal && j < p.len() && [p.tag[i], p.tag[j]] == *ids
-            });
-        if !current {
+        if !list.matches(p) {
             return Err(format!(
                 "compute {} ({}): the neighbor list does not match the particles (evaluate it during a run)",
                 self.header.id, self.header.style

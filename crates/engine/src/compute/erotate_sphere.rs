@@ -1,5 +1,10 @@
 //! `compute ID group erotate/sphere`: rotational kinetic energy
 //! `sum 1/2 I w^2` with `I = 2/5 m r^2` (solid spheres), as LIGGGHTS.
+//!
+//! `compute ID group erotate` is the same: LIGGGHTS 3.8.0's generic rotational energy adds
+//! the energies of erotate/sphere, erotate/multisphere and erotate/superquadric for the
+//! particle kinds present, and granroast has spheres only (its value is erotate/sphere's
+//! to the bit, measured).
 
 use super::{Compute, ComputeHeader};
 use crate::error::Result;

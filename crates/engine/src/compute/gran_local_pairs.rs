@@ -153,6 +153,12 @@ pub fn rows(
         return Err("compute pair/gran/local: the pair style was removed".to_string());
     };
     let mut data = LocalData::new(cols);
+    if !w.neighbor.list.matches(&w.particles) {
+        return Err(
+            "compute pair/gran/local: the neighbor list does not match the particles (evaluate it during a run)"
+                .to_string(),
+        );
+    }
     let contacts = listed(sim, group);
     if contacts.is_empty() {
         return Ok(data);

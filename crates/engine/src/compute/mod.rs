@@ -26,6 +26,7 @@ pub mod pair_gran_local;
 pub mod per_particle;
 pub mod property_atom;
 pub mod reduce;
+pub mod stress_atom;
 pub mod temp;
 
 use crate::error::Result;
@@ -163,6 +164,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("contact/atom", contact_atom::create),
     ("contact/atom/gran", contact_atom::create),
     ("displace/atom", displace_atom::create),
+    ("erotate", erotate_sphere::create),
     ("erotate/sphere", erotate_sphere::create),
     ("erotate/sphere/atom", erotate_sphere_atom::create),
     ("gyration", gyration::create),
@@ -173,6 +175,8 @@ pub const STYLES: &[(&str, Create)] = &[
     ("pair/gran/local", pair_gran_local::create),
     ("property/atom", property_atom::create),
     ("reduce", reduce::create),
+    ("reduce/region", reduce::create),
+    ("stress/atom", stress_atom::create),
     ("temp", temp::create),
     ("wall/gran/local", pair_gran_local::create),
 ];
@@ -187,7 +191,6 @@ pub const NOT_YET: &[&str] = &[
     "com/molecule",
     "coord/atom",
     "coord/gran",
-    "erotate",
     "erotate/asphere",
     "erotate/multisphere",
     "erotate/superquadric",
@@ -205,11 +208,9 @@ pub const NOT_YET: &[&str] = &[
     "property/local",
     "property/molecule",
     "rdf",
-    "reduce/region",
     "reduce/sph",
     "rigid",
     "slice",
-    "stress/atom",
     "voronoi/atom",
 ];
 

@@ -1,8 +1,13 @@
 //! `compute ID group reduce MODE input1 input2 ...`: sum, min, max or average
-//! of per-particle values over the group. Inputs are particle attributes
+//! of per-particle values over the group; `compute ID group reduce/region R MODE input1 ...`
+//! takes only the particles of the group whose centre lies in region `R` (looked up at each
+//! evaluation, so a region deleted meanwhile is an error there). Inputs are particle attributes
 //! (`x`, `vx`, `radius`, ...), per-particle computes (`c_ID`, `c_ID[N]`) and
 //! fixes or properties (`f_ID`, `f_ID[N]`, e.g. `f_Temp`). One input gives a
 //! scalar; several give a vector, `c_ID[1]` for the first.
+//!
+//! `min` and `max` start from LIGGGHTS's `BIG`, so a group (or region) without particles
+//! gives 1e20 and -1e20, as in LIGGGHTS 3.8.0 (measured); `sum` and `ave` give 0.
 //!
 //! A column `c_ID[N]` of a local compute (`pair/gran/local`, `wall/gran/local`) is reduced
 //! over its rows, whatever the group (as in LIGGGHTS: the group selects particles, not
@@ -24,7 +29,7 @@ enum Mode {
     Ave,
 }
 
-/// What `min` and `max` of no local rows give (LIGGGHTS's `BIG`).
+/// Where `min` and `max` start (LIGGGHTS's `BIG`): what they give without particles or rows.
 const BIG: f64 = 1e20;
 
 /// One input: a per-particle name, or a column (from 1) of a local compute.
@@ -37,6 +42,8 @@ enum Input {
 /// Reduces per-particle values.
 pub struct Reduce {
     header: ComputeHeader,
+    /// `reduce/region`: the region's ID.
+    region: Option<String>,
     mode: Mode,
     inputs: Vec<Input>,
 }
@@ -59,12 +66,19 @@ fn local_input(sim: &Simulation, name: &str) -> Option<std::result::Result<Input
     })
 }
 
-/// `compute ID group reduce sum|min|max|ave inputs...`.
+/// `compute ID group reduce sum|min|max|ave inputs...` and
+/// `compute ID group reduce/region R sum|min|max|ave inputs...`.
 pub fn create(
     sim: &mut Simulation,
     header: ComputeHeader,
     args: &mut Args,
 ) -> Result<Box<dyn Compute>> {
+    let region = if header.style == "reduce/region" {
+        let w = crate::domain::region::region_word(args, &sim.world.regions, None)?;
+        Some(w.text.clone())
+    } else {
+        None
+    };
     let mode = match args.choice("reduce mode", &["sum", "min", "max", "ave"])? {
         "sum" => Mode::Sum,
         "min" => Mode::Min,
@@ -91,6 +105,7 @@ pub fn create(
     }
     Ok(Box::new(Reduce {
         header,
+        region,
         mode,
         inputs,
     }))
@@ -104,14 +119,21 @@ impl Reduce {
         };
         let vals = values::per_particle(sim, input)?;
         let p = &sim.world.particles;
+        let region = match &self.region {
+            None => None,
+            Some(id) => Some(sim.world.region(id).ok_or_else(|| {
+                format!("compute {}: region {id} no longer exists", self.header.id)
+            })?),
+        };
         let mut acc = match self.mode {
             Mode::Sum | Mode::Ave => 0.0,
-            Mode::Min => f64::INFINITY,
-            Mode::Max => f64::NEG_INFINITY,
+            // from LIGGGHTS's BIG: an empty selection gives 1e20 and -1e20 (measured)
+            Mode::Min => BIG,
+            Mode::Max => -BIG,
         };
         let mut n = 0usize;
         for (i, v) in vals.iter().enumerate().take(p.nlocal) {
-            if p.mask[i] & self.header.group == 0 {
+            if p.mask[i] & self.header.group == 0 || region.is_some_and(|r| !r.contains(p.x[i])) {
                 continue;
             }
             n += 1;
@@ -124,7 +146,6 @@ impl Reduce {
         Ok(match self.mode {
             Mode::Ave if n > 0 => acc / n as f64,
             Mode::Ave => 0.0,
-            Mode::Min | Mode::Max if n == 0 => 0.0,
             _ => acc,
         })
     }

@@ -80,6 +80,7 @@ pub mod rolling;
 pub mod stiffness;
 mod surface;
 pub mod tangential;
+pub mod youngs_limits;
 
 pub use material::MaterialTable;
 pub use model::{CohesionKind, ContactModel, NormalKind, RollingKind, TangentialKind};

@@ -243,6 +243,43 @@ pub fn wrap_periodic(x: &mut f64, image: &mut i32, lo: f64, hi: f64) {
     }
 }
 
+/// Bring coordinate `x` into `[lo, hi)` of a periodic axis however far out it lies,
+/// counting the periods in `image`: LAMMPS' `Domain::remap` (used by `change_box` after
+/// its operations): whole periods added while `x < lo`, taken while `x >= hi`, then
+/// `x = max(x, lo)` (a position that rounds below `lo` on the way down). Unlike
+/// [`wrap_periodic`] (LAMMPS' `pbc`), a position that rounds onto `hi` after an
+/// addition is taken down again. A particle more than [`SINGLE_WRAPS`] periods out
+/// jumps by the whole number at once; a coordinate that is not finite is left alone.
+pub fn remap_periodic(x: &mut f64, image: &mut i32, lo: f64, hi: f64) {
+    if !x.is_finite() {
+        return;
+    }
+    let period = hi - lo;
+    let far = SINGLE_WRAPS as f64 * period;
+    if *x < lo - far || *x >= hi + far {
+        let periods = ((*x - lo) / period).floor();
+        *x -= periods * period;
+        // `as` saturates: an image count beyond i32 is as far as it can say
+        *image = image.saturating_add(periods as i32);
+    }
+    while *x < lo {
+        *x += period;
+        *image = image.saturating_sub(1);
+    }
+    while *x >= hi {
+        *x -= period;
+        *image = image.saturating_add(1);
+    }
+    *x = x.max(lo);
+}
+
+/// The box `b` as LIGGGHTS prints it: `orthogonal box = (xlo ylo zlo) to (xhi yhi zhi)`,
+/// with `%g` numbers.
+pub fn box_line(b: &BoxBounds) -> String {
+    let g = |v: &[f64; 3]| v.map(crate::simulation::fmt_g6).join(" ");
+    format!("orthogonal box = ({}) to ({})", g(&b.lo), g(&b.hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,5 +349,26 @@ mod tests {
         dom.make_ghosts(&mut p, 0.1);
         // particle 1 (x=0.05): one x ghost; particle 2 (0.02,0.02): x, y and corner ghosts
         assert_eq!(p.nghost(), 1 + 3);
+    }
+
+    #[test]
+    fn remap_takes_a_coordinate_back_however_far_and_counts_the_periods() {
+        let remapped = |x: f64| {
+            let (mut x, mut image) = (x, 0);
+            remap_periodic(&mut x, &mut image, 0.0, 0.1);
+            (x, image)
+        };
+        assert_eq!(remapped(0.05), (0.05, 0));
+        assert_eq!(remapped(0.13), (0.13 - 0.1, 1));
+        assert_eq!(remapped(-0.02), (-0.02 + 0.1, -1));
+        let (x, image) = remapped(0.35);
+        assert!((x - 0.05).abs() < 1e-12 && image == 3, "{x} {image}");
+        let (x, image) = remapped(-1.0e5 + 0.01);
+        assert!(
+            (0.0..0.1).contains(&x) && image == -1_000_000,
+            "{x} {image}"
+        );
+        assert!(remapped(f64::NAN).0.is_nan());
+        assert_eq!(remapped(f64::INFINITY), (f64::INFINITY, 0));
     }
 }

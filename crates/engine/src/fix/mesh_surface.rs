@@ -28,6 +28,9 @@ use crate::world::World;
 /// the fix ID) and takes it out again when unfixed.
 pub struct MeshSurface {
     header: FixHeader,
+    /// `mesh/surface/stress` with `stress on` or `wear finnie`: the fix finishes each
+    /// step's loads (stresses, wear) at `final_integrate`.
+    loaded: bool,
 }
 
 /// Keywords of the first group.
@@ -66,6 +69,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let stressed = header.style == "mesh/surface/stress";
     let mut reference = [0.0; 3];
     let mut stress = stressed;
+    let mut wear = false;
     let kw = args.word("'file' (the STL file of the mesh)")?;
     match kw.text.as_str() {
         "file" => {}
@@ -178,13 +182,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             "stress" => {
                 stress = args.choice("stress", &["on", "off"])? == "on";
             }
-            "wear" => {
-                if args.choice("wear", &["finnie", "off"])? == "finnie" {
-                    return Err(args.error_last(
-                        "wear finnie (the per-triangle Finnie wear model) is not supported yet by granroast: use wear off",
-                    ));
-                }
-            }
+            "wear" => wear = args.choice("wear", &["finnie", "off"])? == "finnie",
             "surface_vel" | "surface_ang_vel" => {
                 if let Some((first, _)) = &surface_motion {
                     return Err(InputError::at(
@@ -222,18 +220,25 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     let atom_type = atom_type.unwrap_or(1);
     let mut wall = MeshWall::new(&header.id, mesh, atom_type, temperature);
     wall.group = header.group;
-    if stress {
-        wall.load = Some(crate::mesh::store::MeshLoad {
-            reference,
-            ..Default::default()
-        });
+    if wear && !stress {
+        w.warnings.push(format!(
+            "fix {} mesh/surface/stress: wear finnie with stress off stays zero: LIGGGHTS adds the contacts (forces and wear) only to meshes with stress on",
+            header.id
+        ));
+    }
+    let loaded = stress || wear;
+    if loaded {
+        let n = wall.mesh.len();
+        wall.load = Some(crate::mesh::store::MeshLoad::new(
+            n, reference, stress, wear,
+        ));
     }
     if let Some((_, motion)) = surface_motion {
         wall.node_velocity = Some(motion.node_velocities(&wall.mesh));
         wall.surface_velocity = true;
     }
     w.meshes.insert(wall);
-    Ok(Box::new(MeshSurface { header }))
+    Ok(Box::new(MeshSurface { header, loaded }))
 }
 
 /// `surface_vel` or `surface_ang_vel`: the surface moves within itself, the nodes stay.
@@ -545,15 +550,58 @@ impl Fix for MeshSurface {
         &self.header
     }
     fn hooks(&self) -> Hooks {
-        Hooks::NONE
+        if self.loaded {
+            Hooks::FINAL_INTEGRATE
+        } else {
+            Hooks::NONE
+        }
     }
     fn mesh_id(&self) -> Option<&str> {
         Some(&self.header.id)
+    }
+    /// `wear finnie`: `k_finnie` (`fix property/global k_finnie peratomtypepair N ...`).
+    fn init(&mut self, w: &mut World) -> Result<()> {
+        let ntypes = w.domain.ntypes;
+        let has_wear = w
+            .meshes
+            .get(&self.header.id)
+            .and_then(|m| m.load.as_ref())
+            .is_some_and(|l| l.wear.is_some());
+        if !has_wear {
+            return Ok(());
+        }
+        let who = format!("fix {} mesh/surface/stress wear finnie", self.header.id);
+        let table = w.props.per_type_pair("k_finnie", ntypes, &who)?;
+        if let Some(wear) = w
+            .meshes
+            .get_mut(&self.header.id)
+            .and_then(|m| m.load.as_mut())
+            .and_then(|l| l.wear.as_mut())
+        {
+            wear.k_finnie = table;
+            wear.ntypes = ntypes;
+        }
+        Ok(())
+    }
+    /// Reads and changes no particle: only the mesh's stresses and wear.
+    fn leaves_motion_alone(&self) -> bool {
+        true
+    }
+    /// The step's wear into the total, the stresses from the triangle forces.
+    fn final_integrate(&mut self, w: &mut World) {
+        if let Some(m) = w.meshes.get_mut(&self.header.id) {
+            if let Some(l) = m.load.as_mut() {
+                l.finish_step(&m.mesh);
+            }
+        }
     }
     /// `mesh/surface/stress`: 1-3 the force the particles exert on the mesh, 4-6 its torque
     /// about the reference point, 7-9 the reference point (moving with the mesh).
     fn vector(&self, w: &World, index: usize) -> Option<f64> {
         let l = w.meshes.get(&self.header.id)?.load.as_ref()?;
+        if !l.stress {
+            return None;
+        }
         match index {
             1..=3 => Some(l.force[index - 1]),
             4..=6 => Some(l.torque[index - 4]),
@@ -565,16 +613,30 @@ impl Fix for MeshSurface {
         w.meshes.remove(&self.header.id);
     }
     /// A mesh that has moved: its nodes and centres (as LIGGGHTS, whose mesh restart holds
-    /// the moved nodes; the surface properties follow from the nodes at the run set-up).
+    /// the moved nodes; the surface properties follow from the nodes at the run set-up):
+    /// `[n, nodes and centre (12 values) per triangle]`. A mesh with `wear finnie` also
+    /// keeps its wear (as LIGGGHTS): `[-n, moved (0 or 1), the nodes and centres if moved,
+    /// the wear per triangle]`.
     fn restart_state(&self, w: &World) -> Option<Vec<f64>> {
         let m = w.meshes.get(&self.header.id)?;
-        if m.generation == 0 {
+        let wear = m.load.as_ref().and_then(|l| l.wear.as_ref());
+        let moved = m.generation != 0;
+        if !moved && wear.is_none() {
             return None;
         }
-        let mut out = vec![m.mesh.len() as f64];
-        for (nodes, c) in m.mesh.nodes.iter().zip(&m.mesh.center) {
-            out.extend(nodes.iter().flatten());
-            out.extend(c);
+        let n = m.mesh.len() as f64;
+        let mut out = match wear {
+            Some(_) => vec![-n, f64::from(u8::from(moved))],
+            None => vec![n],
+        };
+        if moved {
+            for (nodes, c) in m.mesh.nodes.iter().zip(&m.mesh.center) {
+                out.extend(nodes.iter().flatten());
+                out.extend(c);
+            }
+        }
+        if let Some(wear) = wear {
+            out.extend(&wear.total);
         }
         Some(out)
     }
@@ -583,11 +645,35 @@ impl Fix for MeshSurface {
             return;
         };
         let n = m.mesh.len();
-        if state.first() != Some(&(n as f64)) || state.len() != 1 + 12 * n {
+        let (moved, nodes, wear) = match state {
+            [first, rest @ ..] if *first == n as f64 && rest.len() == 12 * n => {
+                (true, rest, &[][..])
+            }
+            [first, flag, rest @ ..] if *first == -(n as f64) && n > 0 => {
+                let moved = *flag == 1.0;
+                let k = if moved { 12 * n } else { 0 };
+                if rest.len() != k + n {
+                    return;
+                }
+                (moved, &rest[..k], &rest[k..])
+            }
             // another mesh under this ID: it stays as read
+            _ => return,
+        };
+        if let Some(total) = m
+            .load
+            .as_mut()
+            .and_then(|l| l.wear.as_mut())
+            .map(|wr| &mut wr.total)
+        {
+            if wear.len() == total.len() {
+                total.copy_from_slice(wear);
+            }
+        }
+        if !moved {
             return;
         }
-        for (i, v) in state[1..].chunks(12).enumerate() {
+        for (i, v) in nodes.chunks(12).enumerate() {
             m.mesh.nodes[i] = [[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]];
             m.mesh.center[i] = [v[9], v[10], v[11]];
         }

@@ -59,6 +59,7 @@ macro_rules! end_of_step_output_fix {
 pub mod adapt;
 pub mod addforce;
 pub mod ave_atom;
+pub mod ave_euler;
 mod ave_file;
 pub mod ave_histo;
 pub mod ave_schedule;
@@ -97,6 +98,7 @@ pub mod setforce;
 pub mod spatial_bins;
 pub mod spring;
 pub mod spring_self;
+pub mod store_force;
 pub mod tracer;
 pub mod viscous;
 pub mod wall_gran;
@@ -424,6 +426,8 @@ pub const STYLES: &[(&str, Create)] = &[
     ("adapt", adapt::create),
     ("addforce", addforce::create),
     ("ave/atom", ave_atom::create),
+    ("ave/euler", ave_euler::create),
+    ("ave/euler/stress", ave_euler::create),
     ("ave/histo", ave_histo::create),
     ("ave/spatial", ave_spatial::create),
     ("ave/time", ave_time::create),
@@ -473,6 +477,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("setforce", setforce::create),
     ("spring", spring::create),
     ("spring/self", spring_self::create),
+    ("store/force", store_force::create),
     ("viscous", viscous::create),
     ("wall/gran", wall_gran::create),
     ("wall/reflect", wall_reflect::create),
@@ -481,8 +486,6 @@ pub const STYLES: &[(&str, Create)] = &[
 /// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
 pub const NOT_YET: &[&str] = &[
     "ave/correlate",
-    "ave/euler",
-    "ave/euler/stress",
     "bond/break",
     "bond/create",
     "box/relax",
@@ -542,7 +545,6 @@ pub const NOT_YET: &[&str] = &[
     "sph/density/summation",
     "sph/pressure",
     "spring/rg",
-    "store/force",
     "store/state",
     "transportequation/scalar",
     "wall/region",

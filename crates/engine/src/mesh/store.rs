@@ -67,18 +67,192 @@ pub struct MeshWall {
     pub load: Option<MeshLoad>,
 }
 
-/// The total force and torque the particles exert on a mesh in the last force computation
-/// (`fix mesh/surface/stress`, LIGGGHTS's `MeshModuleStress`): each contact adds
-/// `-f` (`f` the force it added to the particle, as the particle's force after less
-/// before) and `(c - r) × (-f)`, `c` the contact point and `r` the reference point.
+/// What `fix mesh/surface/stress` keeps of a mesh (LIGGGHTS 3.8.0
+/// `FixMeshSurfaceStress`, read off its source and measured):
+///
+/// * the total force and torque of the last force computation: each contact adds `-f`
+///   (`f` the force it added to the particle, as the particle's force after less before)
+///   and `(c - r) × (-f)`, `c = x + δ` the contact point and `r` the reference point;
+/// * per triangle (`stress on`), the force `F_t = Σ (-f)` of its contacts in the last force
+///   computation (element property `f`, summed in ascending particle order), and at each
+///   step's `final_integrate` the normal and shear stress from it, with `n̂` the unit
+///   normal and `A` the area:
+///   `σ_n = |F_t · n̂| (1/A)`, `σ_t = |F_t - n̂ (F_t · n̂)| (1/A)`
+///   (`sigma_n`, `sigma_t`; zero until the first step);
+/// * per triangle (`wear finnie`, needs `stress on`: LIGGGHTS adds no contact to a mesh
+///   that does not track stress), the Finnie wear ([`Wear`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshLoad {
+    /// `stress on`: the wall adds its contacts (with `stress off` only `wear` is kept,
+    /// and stays zero).
+    pub stress: bool,
     /// The reference point of the torque; it moves with the mesh.
     pub reference: V3,
     /// The total force on the mesh.
     pub force: V3,
     /// The total torque about the reference point.
     pub torque: V3,
+    /// Per triangle: the force of its contacts in the last force computation.
+    pub tri_force: Vec<V3>,
+    /// Per triangle: the normal stress at the last `final_integrate`.
+    pub sigma_n: Vec<f64>,
+    /// Per triangle: the shear stress at the last `final_integrate`.
+    pub sigma_t: Vec<f64>,
+    /// `wear finnie`.
+    pub wear: Option<Wear>,
+}
+
+/// The per-triangle Finnie wear of `fix mesh/surface/stress ... wear finnie` (LIGGGHTS
+/// 3.8.0 `FixMeshSurfaceStress::add_particle_contribution`). For a contact of a particle
+/// at `x` with velocity `v`, contact point `c = x + δ`, wall velocity `v_w`, and `-f` the
+/// force on the mesh:
+///
+/// ```text
+/// d = c - x,  u = v - v_w                      no wear when d · u < 0 or |u| < 1e-7
+/// sin γ = min(1, |u · n̂| / |u|),   cos γ = min(1, |u × n̂| / |u|)
+/// E = 0.33333 cos²γ                  if cos γ < 1e-4 or 3 sin γ > cos γ
+/// E = 2 sin γ cos γ - 3 sin²γ        otherwise
+/// E = E (2 k |u| |f|),   wear_step += (E Δt) / A
+/// ```
+///
+/// `k` the `k_finnie` of (wall type, particle type), `Δt` the time step and `A` the
+/// triangle's area. (The `FixMeshSurfaceStress` source in LIGGGHTS-PUBLIC adds `E / A`;
+/// the 3.8.0 program, like its later `MeshModuleStress`, adds `E Δt / A`: measured.)
+/// Each step's `final_integrate` adds
+/// `wear_step` to `total` and zeroes it; the force computation of a run's set-up adds
+/// to `wear_step` only, which the next step's force computation clears first, so it
+/// never counts.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Wear {
+    /// `k_finnie`, row-major `ntypes x ntypes` (empty until the run set-up reads it).
+    pub k_finnie: Vec<f64>,
+    /// The number of atom types of the table.
+    pub ntypes: usize,
+    /// Per triangle: the wear summed over the steps.
+    pub total: Vec<f64>,
+    /// Per triangle: the wear of the current step.
+    pub step: Vec<f64>,
+}
+
+impl Wear {
+    /// Zero wear on `n` triangles.
+    pub fn new(n: usize) -> Self {
+        Wear {
+            k_finnie: Vec::new(),
+            ntypes: 0,
+            total: vec![0.0; n],
+            step: vec![0.0; n],
+        }
+    }
+
+    /// `k_finnie` of the wall type and particle type (0-based).
+    pub fn k(&self, wall_type: usize, particle_type: usize) -> f64 {
+        self.k_finnie
+            .get(wall_type * self.ntypes + particle_type)
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// The wear increment `E Δt / A` of one contact (see the type's doc), or None for none.
+    #[allow(clippy::too_many_arguments)]
+    pub fn increment(
+        &self,
+        x: &V3,
+        point: &V3,
+        v: &V3,
+        v_wall: &V3,
+        frc: &V3,
+        normal: &V3,
+        area: f64,
+        k: f64,
+        dt: f64,
+    ) -> Option<f64> {
+        use super::{cross, dot, mag, sub};
+        let c = sub(point, x);
+        let u = sub(v, v_wall);
+        if dot(&c, &u) < 0.0 {
+            return None;
+        }
+        let u_mag = mag(&u);
+        if 0.0000001 > u_mag {
+            return None;
+        }
+        let sin_g = (liggghts_abs(dot(&u, normal)) / u_mag).min(1.0);
+        let cos_g = (liggghts_abs(mag(&cross(&u, normal))) / u_mag).min(1.0);
+        let mut e = if cos_g < 1e-4 || 3.0 * sin_g > cos_g {
+            0.33333 * cos_g * cos_g
+        } else {
+            let sin_2g = 2.0 * sin_g * cos_g;
+            sin_2g - 3.0 * sin_g * sin_g
+        };
+        e *= 2.0 * k * u_mag * mag(frc);
+        Some(e * dt / area)
+    }
+}
+
+/// `|x|` as LIGGGHTS's `MathExtraLiggghts::abs` takes it: `-x` for `x < 0`, else `x`, so
+/// `-0` stays `-0` (a triangle without contacts whose normal has no positive component
+/// has `σ_n = -0`, which LIGGGHTS writes as `-0`).
+fn liggghts_abs(x: f64) -> f64 {
+    if x < 0.0 {
+        -x
+    } else {
+        x
+    }
+}
+
+impl MeshLoad {
+    /// The load of a mesh of `n` triangles (`stress` on or off, with or without wear).
+    pub fn new(n: usize, reference: V3, stress: bool, wear: bool) -> Self {
+        let per = |on: bool| if on { vec![0.0; n] } else { Vec::new() };
+        MeshLoad {
+            stress,
+            reference,
+            tri_force: if stress {
+                vec![[0.0; 3]; n]
+            } else {
+                Vec::new()
+            },
+            sigma_n: per(stress),
+            sigma_t: per(stress),
+            wear: wear.then(|| Wear::new(n)),
+            ..Default::default()
+        }
+    }
+
+    /// Before a force computation: the totals, the triangle forces and the step's wear
+    /// start from zero.
+    pub fn zero(&mut self) {
+        self.force = [0.0; 3];
+        self.torque = [0.0; 3];
+        self.tri_force.iter_mut().for_each(|f| *f = [0.0; 3]);
+        if let Some(w) = &mut self.wear {
+            w.step.iter_mut().for_each(|s| *s = 0.0);
+        }
+    }
+
+    /// A step's `final_integrate`: the step's wear goes into the total, and the stresses
+    /// follow from the triangle forces (see the type's doc).
+    pub fn finish_step(&mut self, mesh: &super::Mesh) {
+        if let Some(w) = &mut self.wear {
+            for (t, s) in w.total.iter_mut().zip(w.step.iter_mut()) {
+                *t += *s;
+                *s = 0.0;
+            }
+        }
+        if !self.stress {
+            return;
+        }
+        for (i, f) in self.tri_force.iter().enumerate() {
+            let n = &mesh.normal[i];
+            let inv_area = 1.0 / mesh.area[i];
+            let sn = super::dot(f, n);
+            let tangential = [f[0] - n[0] * sn, f[1] - n[1] * sn, f[2] - n[2] * sn];
+            let st = super::mag(&tangential);
+            self.sigma_n[i] = liggghts_abs(sn) * inv_area;
+            self.sigma_t[i] = liggghts_abs(st) * inv_area;
+        }
+    }
 }
 
 /// A `fix move/mesh` of a mesh, with the reference point it rotates about (if any).
@@ -369,11 +543,10 @@ impl Meshes {
     }
 
     /// Before a force computation: the loads of the meshes (`fix mesh/surface/stress`)
-    /// start from zero.
+    /// start from zero ([`MeshLoad::zero`]).
     pub fn zero_loads(&mut self) {
         for l in self.walls.iter_mut().filter_map(|m| m.load.as_mut()) {
-            l.force = [0.0; 3];
-            l.torque = [0.0; 3];
+            l.zero();
         }
     }
 

@@ -101,6 +101,21 @@ pub struct PairList {
     pub ids: Vec<[i64; 2]>,
 }
 
+impl PairList {
+    /// Whether the list still describes `p`'s particles: every pair's indices are in range
+    /// (the first owned) and name the particles of its IDs. Between runs a command that
+    /// adds, deletes, renumbers or re-orders particles (delete_atoms, displace_atoms,
+    /// replicate, change_box, ...) leaves the list as it was until the next build, so a
+    /// reader of the list outside a run checks this first.
+    pub fn matches(&self, p: &crate::particles::Particles) -> bool {
+        self.ids.len() == self.pairs.len()
+            && self.pairs.iter().zip(&self.ids).all(|(&[i, j], ids)| {
+                let (i, j) = (i as usize, j as usize);
+                i < p.nlocal && j < p.len() && [p.tag[i], p.tag[j]] == *ids
+            })
+    }
+}
+
 /// Neighbor list state.
 #[derive(Clone, Debug, Default)]
 pub struct Neighbor {

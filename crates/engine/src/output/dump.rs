@@ -50,6 +50,21 @@ pub enum Style {
     MeshStl(super::dump_mesh_stl::MeshStl),
     /// `local`: the local values of computes ([`super::dump_local`]).
     Local(super::dump_local::LocalDump),
+    /// `mesh/vtk` (also `mesh/gran/VTK`): meshes with per-triangle values as legacy VTK.
+    MeshVtk(super::dump_mesh_vtk::MeshVtk),
+    /// `euler/vtk`: the cells of `fix ave/euler` as legacy VTK.
+    EulerVtk(super::dump_euler_vtk::EulerVtk),
+}
+
+/// Refuse a dump ID that is taken (`dump ID already exists: undump it first`).
+pub fn check_free_id(sim: &Simulation, id: &crate::script::Word) -> crate::error::Result<()> {
+    if sim.dumps.iter().any(|d| d.id == id.text) {
+        return Err(crate::error::InputError::at(
+            id.span.clone(),
+            format!("dump {} already exists: undump it first", id.text),
+        ));
+    }
+    Ok(())
 }
 
 /// A dump.
@@ -155,7 +170,11 @@ impl Dump {
     /// `custom/vtk` dump's pieces and bounding-box files.
     pub fn files(&self) -> Vec<String> {
         match &self.style {
-            Style::Custom | Style::MeshStl(_) | Style::Local(_) => vec![self.file.clone()],
+            Style::Custom
+            | Style::MeshStl(_)
+            | Style::Local(_)
+            | Style::MeshVtk(_)
+            | Style::EulerVtk(_) => vec![self.file.clone()],
             Style::Vtk(v) => v.files(&self.file),
         }
     }
@@ -215,6 +234,16 @@ impl Dump {
         }
         if let Style::MeshStl(m) = &self.style {
             m.write(sim, &self.file_name(step))?;
+            self.last_step = Some(step);
+            return Ok(());
+        }
+        if let Style::MeshVtk(m) = &self.style {
+            m.write(sim, &self.file_name(step))?;
+            self.last_step = Some(step);
+            return Ok(());
+        }
+        if let Style::EulerVtk(e) = &self.style {
+            e.write(sim, &self.file_name(step))?;
             self.last_step = Some(step);
             return Ok(());
         }

@@ -151,12 +151,7 @@ pub fn define(
             }
         }
     }
-    if sim.dumps.iter().any(|d| d.id == id.text) {
-        return Err(InputError::at(
-            id.span.clone(),
-            format!("dump {} already exists: undump it first", id.text),
-        ));
-    }
+    super::dump::check_free_id(sim, id)?;
     let mut d = super::dump::Dump::new(id.text.clone(), group, every, fw.text.clone(), Vec::new());
     d.style = super::dump::Style::MeshStl(MeshStl { meshes });
     d.at = Some(fw.span.clone());

@@ -3,8 +3,10 @@
 
 pub mod cformat;
 pub mod dump;
+pub mod dump_euler_vtk;
 pub mod dump_local;
 pub mod dump_mesh_stl;
+pub mod dump_mesh_vtk;
 pub mod dump_vtk;
 pub mod files;
 pub mod log;

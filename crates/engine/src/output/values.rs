@@ -3,7 +3,6 @@
 //! variable) for dumps and reductions, and global keywords (`step`, `ke`,
 //! `c_ID`, `f_ID[3]`, `v_name`) for thermo and formulas.
 
-use crate::script::variables::VarKind;
 use crate::simulation::Simulation;
 
 /// Particle attributes a dump or `compute property/atom` can name.
@@ -149,7 +148,7 @@ fn atom_variable<'a>(
         ));
     }
     match sim.variables.get(id) {
-        Some(VarKind::Atom { .. }) => Ok(id),
+        Some(v) if v.per_particle() => Ok(id),
         Some(other) => Err(format!(
             "variable {id} is {}-style: per-particle output (dump custom, compute reduce) needs an atom-style variable (variable {id} atom ...)",
             other.style()
@@ -196,7 +195,7 @@ pub fn per_particle_reference(
             Some(per_particle(sim, name))
         }
         _ => match sim.variables.get(r.id) {
-            Some(VarKind::Atom { .. }) if r.index.is_none() => Some(sim.atom_values(r.id)),
+            Some(v) if v.per_particle() && r.index.is_none() => Some(sim.atom_values(r.id)),
             _ => None,
         },
     }

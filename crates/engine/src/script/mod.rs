@@ -3,6 +3,7 @@
 pub mod cursor;
 pub mod expr;
 pub mod lexer;
+pub mod var_file;
 pub mod variables;
 
 pub use cursor::Args;

@@ -84,6 +84,10 @@ pub struct WallGranMesh {
     /// else empty): summed in particle order after the threads, so the same bits on any
     /// number of them.
     loads: Vec<[f64; 6]>,
+    /// Per thread, the contacts with the triangles of meshes that keep per-triangle loads
+    /// (`stress on`), in particle order: added to the triangles after the threads, thread
+    /// by thread, so the same sums on any number of them.
+    tri_loads: Vec<Vec<TriLoad>>,
     /// Contacts read from a restart file, by particle tag, until the first build.
     restored: HashMap<i64, Vec<Contacts>>,
     warned_no_heat: bool,
@@ -221,6 +225,7 @@ pub fn create(
         tris: Vec::new(),
         contacts: Vec::new(),
         loads: Vec::new(),
+        tri_loads: Vec::new(),
         near_build: None,
         restored: HashMap::new(),
         warned_no_heat: false,
@@ -373,7 +378,7 @@ impl WallGranMesh {
         let loaded: Vec<bool> = self
             .mesh_ids
             .iter()
-            .map(|id| w.meshes.get(id).is_some_and(|m| m.load.is_some()))
+            .map(|id| w.meshes.get(id).is_some_and(stressed))
             .collect();
         self.loads.clear();
         if loaded.contains(&true) {
@@ -412,6 +417,10 @@ impl WallGranMesh {
             let near_cut: Bounds = near_bounds.iter().map(|&b| b * nm).collect();
             let wl = usize::from(!self.loads.is_empty());
             let mut loads = split(&mut self.loads, wl, &near_cut).into_iter();
+            self.tri_loads
+                .resize_with(threads.max(self.tri_loads.len()), Vec::new);
+            self.tri_loads.iter_mut().for_each(Vec::clear);
+            let mut tri_loads = self.tri_loads.iter_mut();
             let tasks = split(&mut f[..n], 1, &bounds)
                 .into_iter()
                 .zip(split(&mut torque[..n], 1, &bounds))
@@ -431,6 +440,7 @@ impl WallGranMesh {
                         wall_data,
                         contacts,
                         loads: loads.next().unwrap_or_default(),
+                        tri_loads: tri_loads.next(),
                     },
                 );
             let tasks: PerThread<MeshTask<'_>> = tasks.collect();
@@ -438,13 +448,32 @@ impl WallGranMesh {
         }
         // the meshes' loads, in particle order
         for (k, id) in self.mesh_ids.iter().enumerate() {
-            let Some(load) = w.meshes.get_mut(id).and_then(|m| m.load.as_mut()) else {
+            let Some(load) = w
+                .meshes
+                .get_mut(id)
+                .and_then(|m| m.load.as_mut())
+                .filter(|l| l.stress)
+            else {
                 continue;
             };
             for row in self.loads.iter().skip(k).step_by(nm.max(1)) {
                 for d in 0..3 {
                     load.force[d] += row[d];
                     load.torque[d] += row[3 + d];
+                }
+            }
+            for c in self
+                .tri_loads
+                .iter()
+                .flatten()
+                .filter(|c| c.mesh == k as u32)
+            {
+                let f = &mut load.tri_force[c.tri as usize];
+                for d in 0..3 {
+                    f[d] += c.force[d];
+                }
+                if let (Some(wear), Some(inc)) = (&mut load.wear, c.wear) {
+                    wear.step[c.tri as usize] += inc;
                 }
             }
         }
@@ -458,6 +487,21 @@ impl WallGranMesh {
         }
         self.material = Some(mat);
     }
+}
+
+/// Whether a mesh keeps the loads of its contacts (`fix mesh/surface/stress`, `stress on`).
+fn stressed(m: &MeshWall) -> bool {
+    m.load.as_ref().is_some_and(|l| l.stress)
+}
+
+/// One contact's share of a triangle's load: the force on the mesh and the Finnie wear
+/// increment (None: no wear, or the mesh does not track it).
+#[derive(Clone, Copy, Debug)]
+struct TriLoad {
+    mesh: u32,
+    tri: u32,
+    force: V3,
+    wear: Option<f64>,
 }
 
 /// Near particles per thread below which fewer threads are used.
@@ -494,11 +538,13 @@ struct MeshTask<'a> {
     contacts: &'a mut [Contacts],
     /// The loads of the task's rows (empty when no mesh has one).
     loads: &'a mut [[f64; 6]],
+    /// Where the task puts its contacts' triangle loads.
+    tri_loads: Option<&'a mut Vec<TriLoad>>,
 }
 
 impl MeshStep<'_> {
     /// The contacts of the task's near particles, each with each mesh in turn.
-    fn run(&self, t: MeshTask<'_>) {
+    fn run(&self, mut t: MeshTask<'_>) {
         let p = self.p;
         let nm = self.meshes.len();
         let first = t.near.start;
@@ -547,16 +593,41 @@ impl MeshStep<'_> {
                         t.torque[k][d] += out.torque_i[d];
                     }
                     if let (Some(l), false) = (&mw.load, t.loads.is_empty()) {
-                        // the force on the mesh: minus what the particle's force changed
-                        // by; the torque about the reference point at the contact point
-                        let frc: V3 = std::array::from_fn(|d| -(t.f[k][d] - before[d]));
-                        let point: V3 = std::array::from_fn(|d| x[d] + c.delta[d]);
-                        let r: V3 = std::array::from_fn(|d| point[d] - l.reference[d]);
-                        let sums = &mut t.loads[row - first * nm];
-                        let tq = crate::mesh::cross(&r, &frc);
-                        for d in 0..3 {
-                            sums[d] += frc[d];
-                            sums[3 + d] += tq[d];
+                        if l.stress {
+                            // the force on the mesh: minus what the particle's force
+                            // changed by; the torque about the reference point at the
+                            // contact point
+                            let frc: V3 = std::array::from_fn(|d| -(t.f[k][d] - before[d]));
+                            let point: V3 = std::array::from_fn(|d| x[d] + c.delta[d]);
+                            let r: V3 = std::array::from_fn(|d| point[d] - l.reference[d]);
+                            let sums = &mut t.loads[row - first * nm];
+                            let tq = crate::mesh::cross(&r, &frc);
+                            for d in 0..3 {
+                                sums[d] += frc[d];
+                                sums[3 + d] += tq[d];
+                            }
+                            let wear = l.wear.as_ref().and_then(|wr| {
+                                let ti = tri as usize;
+                                wr.increment(
+                                    &x,
+                                    &point,
+                                    &p.v[i],
+                                    &contact.v_wall,
+                                    &frc,
+                                    &mesh.normal[ti],
+                                    mesh.area[ti],
+                                    wr.k(mw.atom_type - 1, p.kind[i] - 1),
+                                    self.dt,
+                                )
+                            });
+                            if let Some(out) = t.tri_loads.as_deref_mut() {
+                                out.push(TriLoad {
+                                    mesh: m as u32,
+                                    tri,
+                                    force: frc,
+                                    wear,
+                                });
+                            }
                         }
                     }
                     if let (Some(tw), Some((cond, temp))) = (mw.temperature, self.heat) {
@@ -812,6 +883,46 @@ mod tests {
         out.extend(wall.iter().map(|x| x.to_bits()));
         let _ = std::fs::remove_dir_all(&dir);
         out
+    }
+
+    /// The floor as a stress mesh with wear: the per-triangle forces, stresses and wear
+    /// after a few steps, as bits.
+    fn loads(threads: usize) -> Vec<u64> {
+        let (dir, data) = packing_file(&format!("meshwear{threads}"), 8, 3);
+        let stl = dir.join("floor.stl");
+        std::fs::write(&stl, floor_stl()).unwrap();
+        let mut sim = setup(&data, "model hertz tangential history", "", threads);
+        sim.command(&format!(
+            "fix kf all property/global k_finnie peratomtypepair 2 1.0 0.5 0.5 2.0\n\
+             fix cad all mesh/surface/stress file {} type 2 wear finnie\n\
+             fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad\n\
+             fix integr all nve/sphere\nrun 5",
+            stl.display()
+        ))
+        .unwrap_or_else(|e| panic!("{e}"));
+        let l = sim.world.meshes.get("cad").unwrap().load.as_ref().unwrap();
+        let wear = &l.wear.as_ref().unwrap().total;
+        assert!(
+            wear.iter().filter(|&&x| x > 0.0).count() > 3,
+            "little wear: {wear:?}"
+        );
+        let mut out: Vec<u64> = Vec::new();
+        for v in l.tri_force.iter().chain([&l.force, &l.torque]) {
+            out.extend(v.iter().map(|x| x.to_bits()));
+        }
+        for v in [&l.sigma_n, &l.sigma_t, wear] {
+            out.extend(v.iter().map(|x| x.to_bits()));
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+        out
+    }
+
+    #[test]
+    fn the_mesh_loads_and_wear_summed_after_the_threads_are_those_of_one_thread() {
+        let one = loads(1);
+        for threads in [2, 3] {
+            assert!(loads(threads) == one, "{threads} threads differ from one");
+        }
     }
 
     #[test]

@@ -256,10 +256,15 @@ pub(crate) fn wall_material(
     model: &ContactModel,
     w: &World,
 ) -> Result<crate::contact::MaterialTable> {
-    crate::contact::MaterialTable::build(model, &w.props, w.domain.ntypes).map_err(|mut e| {
+    let named = |mut e: crate::error::InputError| {
         e.message = format!("fix {} wall/gran: {}", header.id, e.message);
         e
-    })
+    };
+    let ntypes = w.domain.ntypes;
+    let table = crate::contact::MaterialTable::build(model, &w.props, ntypes).map_err(named)?;
+    crate::contact::youngs_limits::check(model, &w.props, ntypes, w.units, w.youngs_allowed)
+        .map_err(named)?;
+    Ok(table)
 }
 
 #[cfg(test)]

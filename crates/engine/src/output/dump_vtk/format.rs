@@ -137,7 +137,8 @@ fn xml_type(int: bool) -> &'static str {
 
 const XML_HEAD: &str = "<?xml version=\"1.0\"?>\n";
 
-fn xml_array(s: &mut String, name: &str, ty: &str, ncomp: usize, body: impl FnOnce(&mut String)) {
+/// The opening tag of an ASCII `DataArray` of type `ty` with `ncomp` components.
+pub fn xml_open(s: &mut String, name: &str, ty: &str, ncomp: usize) {
     let comps = if ncomp > 1 {
         format!(" NumberOfComponents=\"{ncomp}\"")
     } else {
@@ -148,6 +149,10 @@ fn xml_array(s: &mut String, name: &str, ty: &str, ncomp: usize, body: impl FnOn
         "        <DataArray type=\"{ty}\" Name=\"{}\"{comps} format=\"ascii\">",
         xml_escape(name)
     );
+}
+
+fn xml_array(s: &mut String, name: &str, ty: &str, ncomp: usize, body: impl FnOnce(&mut String)) {
+    xml_open(s, name, ty, ncomp);
     body(s);
     s.push_str("        </DataArray>\n");
 }

@@ -80,7 +80,9 @@ pub mod read;
 
 use crate::simulation::Simulation;
 
-pub use format::{box_legacy, box_pvtr, box_vtr, legacy, parallel, push_f64, xml, xml_escape};
+pub use format::{
+    box_legacy, box_pvtr, box_vtr, legacy, parallel, push_f64, xml, xml_escape, xml_open,
+};
 pub use layout::{frame, layout, ArraySpec, Frame, FrameArray};
 
 /// The format, from the file name's ending.
