@@ -121,6 +121,10 @@ fn bad_variable_lines_point_at_the_word() {
             "sets.txt:5: expected a particle ID (a positive integer) and a value, found 'x y'",
         ),
         (
+            "variable a atomfile sets.txt\nvariable a delete\nprint \"$(⟦v_a[1]⟧)\"",
+            "v_a[1]: there is no variable a",
+        ),
+        (
             "variable a atomfile ⟦high.txt⟧",
             "high.txt:2: particle ID 3 is above the largest ID, 2 (LIGGGHTS: Invalid atom ID in variable file)",
         ),

@@ -268,9 +268,12 @@ pub fn keyword_value(
                 }
                 _ => {
                     if r.index.is_some() {
-                        return Err(format!(
-                            "{name}: vector-style variables are not supported yet by granroast"
-                        ));
+                        return Err(match sim.variables.get(r.id) {
+                            None => format!("{name}: there is no variable {}", r.id),
+                            Some(_) => format!(
+                                "{name}: vector-style variables are not supported yet by granroast"
+                            ),
+                        });
                     }
                     sim.equal_value(r.id, depth + 1).map_err(|e| e.message)?
                 }
