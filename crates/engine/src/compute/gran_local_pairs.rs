@@ -196,26 +196,14 @@ pub fn rows(
             *h = if l.periodic { -*s } else { *s };
         }
         let delta = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-        let rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
         let (ri, rj) = (p.radius[i], p.radius[j]);
+        // the partner's motion is its image's (`js`) for a pair across a periodic face
         let c = PairContact {
-            delta,
-            rsq,
-            radi: ri,
-            radj: rj,
-            massi: p.rmass[i],
-            massj: p.rmass[j],
-            frozen_i: p.mask[i] & w.frozen_bits != 0,
-            frozen_j: p.mask[j] & w.frozen_bits != 0,
-            vi: p.v[i],
             vj: p.v[js],
-            omegai: p.omega[i],
             omegaj: p.omega[js],
-            typei: p.kind[i] - 1,
-            typej: p.kind[j] - 1,
-            dt: w.dt,
-            update_history: false,
+            ..PairContact::between(p, i, j, delta, w.frozen_bits, w.dt, false)
         };
+        let rsq = c.rsq;
         let out = pair.model.pair(mat, &c, &mut hist);
         let r = rsq.sqrt();
         let (fnorm, ftan) = split_force(out.force_i, [xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]]);

@@ -128,6 +128,41 @@ pub struct PairContact {
     pub update_history: bool,
 }
 
+impl PairContact {
+    /// The contact of particles `i` and `j` of `p` (owned or ghost) whose separation
+    /// `x_i - x_j` is `delta`, with their radii, masses, types and velocities, and those
+    /// in a group of `frozen_bits` frozen; a reader outside the contact pass (which has
+    /// its own columns) overrides the velocities it takes from elsewhere.
+    pub fn between(
+        p: &crate::particles::Particles,
+        i: usize,
+        j: usize,
+        delta: [f64; 3],
+        frozen_bits: u32,
+        dt: f64,
+        update_history: bool,
+    ) -> PairContact {
+        PairContact {
+            delta,
+            rsq: delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2],
+            radi: p.radius[i],
+            radj: p.radius[j],
+            massi: p.rmass[i],
+            massj: p.rmass[j],
+            frozen_i: p.mask[i] & frozen_bits != 0,
+            frozen_j: p.mask[j] & frozen_bits != 0,
+            vi: p.v[i],
+            vj: p.v[j],
+            omegai: p.omega[i],
+            omegaj: p.omega[j],
+            typei: p.kind[i] - 1,
+            typej: p.kind[j] - 1,
+            dt,
+            update_history,
+        }
+    }
+}
+
 /// One particle-wall contact.
 ///
 /// `delta` and `overlap` are the wall geometry exactly as LIGGGHTS' primitive

@@ -56,6 +56,48 @@ pub enum Style {
     EulerVtk(super::dump_euler_vtk::EulerVtk),
 }
 
+/// The file name of a dump that writes one file per snapshot (`mesh/stl`, `euler/vtk`):
+/// it must hold a `*` for the step, as LIGGGHTS requires.
+pub fn per_snapshot_file<'a>(
+    args: &mut crate::script::Args<'a>,
+    style: &str,
+    example: &str,
+) -> crate::error::Result<&'a crate::script::Word> {
+    let fw = args.word("dump file name (with * for the step)")?;
+    if !fw.text.contains('*') {
+        return Err(crate::error::InputError::at(
+            fw.span.clone(),
+            format!(
+                "dump {style} writes one file per snapshot: the file name needs a * for the step (e.g. {example}), as LIGGGHTS requires, found '{}'",
+                fw.text
+            ),
+        ));
+    }
+    Ok(fw)
+}
+
+/// The fix a dump line names by `w`, which must be one that `fits`: otherwise an error
+/// `fix ID is a STYLE fix{wrong}` or `unknown fix ID 'ID'{unknown}`.
+pub fn named_fix<'s>(
+    sim: &'s Simulation,
+    w: &crate::script::Word,
+    fits: impl Fn(&dyn crate::fix::Fix) -> bool,
+    wrong: &str,
+    unknown: &str,
+) -> crate::error::Result<&'s dyn crate::fix::Fix> {
+    match sim.fixes.iter().find(|f| f.header().id == w.text) {
+        Some(f) if fits(f.as_ref()) => Ok(f.as_ref()),
+        Some(f) => Err(crate::error::InputError::at(
+            w.span.clone(),
+            format!("fix {} is a {} fix{wrong}", w.text, f.header().style),
+        )),
+        None => Err(crate::error::InputError::at(
+            w.span.clone(),
+            format!("unknown fix ID '{}'{unknown}", w.text),
+        )),
+    }
+}
+
 /// Refuse a dump ID that is taken (`dump ID already exists: undump it first`).
 pub fn check_free_id(sim: &Simulation, id: &crate::script::Word) -> crate::error::Result<()> {
     if sim.dumps.iter().any(|d| d.id == id.text) {

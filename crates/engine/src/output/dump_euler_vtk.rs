@@ -115,16 +115,7 @@ pub fn define(
     group: u32,
 ) -> crate::error::Result<()> {
     let every = args.positive("dump interval N")? as i64;
-    let fw = args.word("dump file name (with * for the step)")?;
-    if !fw.text.contains('*') {
-        return Err(InputError::at(
-            fw.span.clone(),
-            format!(
-                "dump euler/vtk writes one file per snapshot: the file name needs a * for the step (e.g. euler*.vtk), as LIGGGHTS requires, found '{}'",
-                fw.text
-            ),
-        ));
-    }
+    let fw = super::dump::per_snapshot_file(args, "euler/vtk", "euler*.vtk")?;
     if fw.text.contains('%') {
         return Err(InputError::at(
             fw.span.clone(),
@@ -134,28 +125,14 @@ pub fn define(
     let mut fix = None;
     if let Some(w) = args.peek() {
         args.word("fix ave/euler ID")?;
-        match sim.fixes.iter().find(|f| f.header().id == w.text) {
-            Some(f) if is_ave_euler(f.as_ref()) => fix = Some(w.text.clone()),
-            Some(f) => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!(
-                        "fix {} is a {} fix: dump euler/vtk writes the cells of a fix ave/euler",
-                        w.text,
-                        f.header().style
-                    ),
-                ))
-            }
-            None => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!(
-                        "unknown fix ID '{}': dump euler/vtk takes the ID of a fix ave/euler",
-                        w.text
-                    ),
-                ))
-            }
-        }
+        super::dump::named_fix(
+            sim,
+            w,
+            is_ave_euler,
+            ": dump euler/vtk writes the cells of a fix ave/euler",
+            ": dump euler/vtk takes the ID of a fix ave/euler",
+        )?;
+        fix = Some(w.text.clone());
     }
     args.finish()?;
     super::dump::check_free_id(sim, id)?;

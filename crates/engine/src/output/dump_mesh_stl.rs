@@ -100,16 +100,7 @@ pub fn define(
 ) -> crate::error::Result<()> {
     use crate::error::InputError;
     let every = args.positive("dump interval N")? as i64;
-    let fw = args.word("dump file name (with * for the step)")?;
-    if !fw.text.contains('*') {
-        return Err(InputError::at(
-            fw.span.clone(),
-            format!(
-                "dump mesh/stl writes one file per snapshot: the file name needs a * for the step (e.g. mesh*.stl), as LIGGGHTS requires, found '{}'",
-                fw.text
-            ),
-        ));
-    }
+    let fw = super::dump::per_snapshot_file(args, "mesh/stl", "mesh*.stl")?;
     let mut meshes = Vec::new();
     while let Some(w) = args.peek() {
         args.word("mesh ID")?;
@@ -128,28 +119,10 @@ pub fn define(
             }
             _ => {}
         }
-        match sim.fixes.iter().find(|f| f.header().id == w.text) {
-            Some(f) if f.mesh_id().is_some() => meshes.push(w.text.clone()),
-            Some(f) => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!(
-                        "fix {} is a {} fix, not a mesh: dump mesh/stl takes fix mesh/surface IDs",
-                        w.text,
-                        f.header().style
-                    ),
-                ))
-            }
-            None => {
-                return Err(InputError::at(
-                    w.span.clone(),
-                    format!(
-                        "unknown fix ID '{}': dump mesh/stl takes fix mesh/surface IDs",
-                        w.text
-                    ),
-                ))
-            }
-        }
+        let takes = ": dump mesh/stl takes fix mesh/surface IDs";
+        let wrong = format!(", not a mesh{takes}");
+        super::dump::named_fix(sim, w, |f| f.mesh_id().is_some(), &wrong, takes)?;
+        meshes.push(w.text.clone());
     }
     super::dump::check_free_id(sim, id)?;
     let mut d = super::dump::Dump::new(id.text.clone(), group, every, fw.text.clone(), Vec::new());

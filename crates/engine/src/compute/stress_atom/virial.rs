@@ -164,30 +164,19 @@ impl PairVirial {
             let (i, j) = (pr[0] as usize, pr[1] as usize);
             let (xi, xj) = (p.x[i], p.x[j]);
             let delta = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
-            let radsum = p.radius[i] + p.radius[j];
-            if rsq >= radsum * radsum {
-                continue;
-            }
-            hist.copy_from_slice(before.get(k * hl..(k + 1) * hl).unwrap_or(&[]));
+            // the velocities the pass saw, saved before the integration moved them on
             let c = PairContact {
-                delta,
-                rsq,
-                radi: p.radius[i],
-                radj: p.radius[j],
-                massi: p.rmass[i],
-                massj: p.rmass[j],
-                frozen_i: p.mask[i] & w.frozen_bits != 0,
-                frozen_j: p.mask[j] & w.frozen_bits != 0,
                 vi: s.v[i],
                 vj: s.v[j],
                 omegai: s.omega[i],
                 omegaj: s.omega[j],
-                typei: p.kind[i] - 1,
-                typej: p.kind[j] - 1,
-                dt: w.dt,
-                update_history: s.update_history,
+                ..PairContact::between(p, i, j, delta, w.frozen_bits, w.dt, s.update_history)
             };
+            let radsum = c.radi + c.radj;
+            if c.rsq >= radsum * radsum {
+                continue;
+            }
+            hist.copy_from_slice(before.get(k * hl..(k + 1) * hl).unwrap_or(&[]));
             let f = pair.model.pair(mat, &c, &mut hist).force_i;
             let d = delta;
             let v = [
