@@ -46,6 +46,7 @@ pub mod output;
 pub mod parallel;
 pub mod particles;
 pub mod properties;
+pub mod random_park;
 pub mod run;
 pub mod script;
 pub mod simd;

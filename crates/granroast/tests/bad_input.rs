@@ -106,7 +106,7 @@ const CASES: &[Case] = &[
     case_with("fix move/mesh zero axis", "{P}\n{M}\nfix cad all mesh/surface file box.stl type 1 scale 0.05 move -0.025 -0.025 -0.025\nfix mv all move/mesh mesh cad rotate origin 0 0 0 axis ⟦0⟧ 0 0 period 1", &[("box.stl", BOX_STL)], "the axis must not be the zero vector"),
     case_with("fix move/mesh variable not a variable", "{P}\n{M}\nfix cad all mesh/surface file box.stl type 1 scale 0.05 move -0.025 -0.025 -0.025\nfix mv all move/mesh mesh cad rotate/variable origin 0 0 0 axis 0 0 1 omega ⟦3⟧", &[("box.stl", BOX_STL)], "expected the angular velocity as v_name (an equal-style variable), found '3'"),
     case_with("fix move/mesh missing keyword", "{P}\n{M}\nfix cad all mesh/surface file box.stl type 1 scale 0.05 move -0.025 -0.025 -0.025\nfix mv all move/mesh mesh cad wiggle ⟦period⟧ 1", &[("box.stl", BOX_STL)], "expected 'amplitude' (amplitude), found 'period'"),
-    case("compute not yet", "{P}\ncompute p all ⟦coord/atom⟧ cutoff 0.01", "compute style 'coord/atom' (LIGGGHTS) is not supported yet"),
+    case("compute not yet", "{P}\ncompute p all ⟦rdf⟧ 50", "compute style 'rdf' (LIGGGHTS) is not supported yet"),
     case("unknown fix style", "{P}\nfix i all ⟦nve/spheer⟧", "unknown fix style 'nve/spheer'"),
     case("unknown compute style", "{P}\ncompute c all ⟦kinetic⟧", "unknown compute style 'kinetic'"),
     case("fix extra argument", "{P}\nfix i all nve/sphere ⟦extra⟧", "unexpected extra argument 'extra'"),
@@ -453,7 +453,7 @@ const CASES: &[Case] = &[
     // ---- dumps
     case("dump_modify format count", "{P}\ndump d all custom 1 dump.x id x y z\ndump_modify d format ⟦\"%d %g\"⟧", "the format has 2 conversions but the dump has 4 columns"),
     case("dump field unknown", "{P}\ndump d all custom 1 dump.x id ⟦colour⟧", "unknown per-particle value 'colour'"),
-    case("dump style not yet", "{P}\ndump d all ⟦atom⟧ 1 dump.x", "dump style atom is not supported yet"),
+    case("dump style not yet", "{P}\ndump d all ⟦image⟧ 1 a.jpg", "dump style image is not supported yet"),
     case("dump interval 0", "{P}\ndump d all custom ⟦0⟧ dump.x id", "dump interval N must be positive"),
     case("dump twice", "{P}\ndump d all custom 1 dump.x id\ndump ⟦d⟧ all custom 1 dump.y id", "dump d already exists"),
     case("dump fields missing", "{P}\ndump d all custom 1 dump.x ⟦⟧", "missing argument: expected dump fields"),

@@ -187,7 +187,7 @@ const CASES: &[ErrorCase] = &[
     ),
     error_case(
         "fix a all ave/spatial 1 1 10 z lower 0.01 vx\nfix t all ave/time 5 1 10 ⟦f_a[1][2]⟧",
-        "fix a (ave/spatial) has its values ready every 10 steps only, but they would be read every 5 steps",
+        "fix ave/time takes global scalars and vector elements",
     ),
     error_case(
         "fix a all ave/spatial 1 1 10 z lower 0.01 vx\nthermo_style custom step f_a[1][2]\nthermo 5\n⟦run⟧ 20",

@@ -200,13 +200,16 @@ fn same_seed_same_particles_for_any_thread_count() {
         da == std::fs::read(c.path().join("dump.ins")).unwrap(),
         "two runs differ"
     );
-    // a different seed gives other positions
+    // another seed of insert/pack gives its particles other positions (insert/rate/region
+    // keeps its seed, so most of its particles keep theirs, as in LIGGGHTS)
     let (d, _) = run(&dynamic("49979693"), &[]);
     let first = |dir: &Path| rows(&read_dump(&dir.join("dump.ins"))[&100]);
     let (pa, pd) = (first(a.path()), first(d.path()));
+    let same = pa.iter().zip(&pd).filter(|(p, q)| p.1 == q.1).count();
     assert!(
-        pa.iter().zip(&pd).all(|(p, q)| p.1 != q.1),
-        "seeds 32452867 and 49979693 placed a particle at the same spot"
+        same <= 60 && same < pa.len() / 2,
+        "seeds 32452867 and 49979693 placed {same} of {} particles at the same spot",
+        pa.len()
     );
 }
 

@@ -234,7 +234,7 @@ fn names_keywords_and_an_empty_box() {
 #[test]
 fn shrink_wrapped_faces_and_lost_particles() {
     // the box written is the one the next run's set-up makes: shrink-wrapped z at the
-    // particles' extent
+    // particles' extent plus 1e-4 of the box length (LIGGGHTS 3.8.0 writes these bits)
     let script = concat!(
         "atom_style granular\natom_modify map array\nboundary f f s\nnewton off\n",
         "communicate single vel yes\nunits si\nread_data data.two\nwrite_data s.data\n"
@@ -243,7 +243,7 @@ fn shrink_wrapped_faces_and_lost_particles() {
     let s = read_data_file(&dir.path().join("s.data"));
     assert_eq!(
         s.header[4],
-        "0.0000000000000000e+00 5.0000000000000001e-04 zlo zhi"
+        "-1.0000000000000001e-05 5.1000000000000004e-04 zlo zhi"
     );
     // a particle beyond a fixed face (moved since the last rebuild) follows thermo_modify lost
     let lost = |policy: &str| {

@@ -37,6 +37,7 @@ pub fn region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     for text in seen.take_warnings() {
         sim.log.warn(&text);
     }
+    sim.world.insertion.rngs.forget_region(&region.id);
     sim.world.regions.push(region);
     Ok(())
 }
@@ -89,7 +90,8 @@ fn delete_region(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             ),
         ));
     }
-    sim.world.regions.remove(at);
+    let gone = sim.world.regions.remove(at);
+    sim.world.insertion.rngs.forget_region(&gone.id);
     Ok(())
 }
 

@@ -113,20 +113,31 @@ fn numeric_format(w: &Word, text: &str) -> Result<Format> {
 }
 
 /// One format per dump column; a real-valued column (anything but id, type, ix, iy, iz
-/// of a custom dump, index of a local dump) needs a float conversion.
+/// of a custom dump, index of a local dump) needs a float conversion. The element column
+/// of an xyz dump also takes `%s` (LIGGGHTS's default there).
 fn dump_formats(w: &Word, parts: &[&str], d: &Dump) -> Result<Vec<Format>> {
     parts
         .iter()
         .zip(&d.fields)
         .enumerate()
         .map(|(k, (part, field))| {
-            if d.integer_column(k) {
+            if k == 0 && matches!(d.style, Style::Xyz(_)) {
+                string_or_number_format(w, part)
+            } else if d.integer_column(k) {
                 numeric_format(w, part)
             } else {
                 float_format(w, part, &format!("column {field} holds"))
             }
         })
         .collect()
+}
+
+/// One C conversion, `%s` (with flags, width, precision) or one for a number.
+fn string_or_number_format(w: &Word, text: &str) -> Result<Format> {
+    match Format::parse(text) {
+        Ok(f) if f.conversions() == 1 && f.kinds()[0] == 's' => Ok(f),
+        _ => numeric_format(w, text),
+    }
 }
 
 /// `pad N`: digits of the step in file names, at most 20 (a step has at most 19).
@@ -310,12 +321,13 @@ fn check_writable(fw: &Word) -> Result<()> {
         })
 }
 
-/// `dump ID group custom|custom/vtk N FILE fields...`.
+/// `dump ID group STYLE N FILE ...`: `custom`, `custom/vtk`, `local`, `mesh/stl`,
+/// `mesh/vtk`, `euler/vtk`, `atom`, `xyz`, `atom/vtk`, `local/gran/vtk`.
 pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let idw = args.word("dump ID")?;
     let gw = args.word("group ID")?;
     let group = sim.world.groups.require(&gw.text, &gw.span)?;
-    let sw = args.word("dump style (custom, custom/vtk, local or mesh/stl)")?;
+    let sw = args.word("dump style (custom, custom/vtk, local, atom, xyz, atom/vtk, local/gran/vtk, mesh/stl, mesh/vtk or euler/vtk)")?;
     let vtk = match sw.text.as_str() {
         "custom" => false,
         "custom/vtk" => true,
@@ -332,12 +344,14 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
             super::require_box(sim, args, "dump")?;
             return crate::output::dump_euler_vtk::define(sim, args, idw, group);
         }
-        "atom/vtk" | "atom" | "xyz" | "local/gran/vtk" | "image" | "movie" | "cfg" | "dcd"
-        | "xtc" | "decomposition/vtk" => {
+        "atom" | "xyz" | "atom/vtk" => return dump_fixed_columns(sim, args, idw, group, sw),
+        "local/gran/vtk" => return dump_local_gran_vtk(sim, args, idw),
+        "image" | "movie" | "cfg" | "dcd" | "xtc" | "decomposition/vtk" | "custom/vtm"
+        | "mesh/vtm" | "stl" => {
             return Err(InputError::at(
                 sw.span.clone(),
                 format!(
-                "dump style {} is not supported yet by granroast: use custom, custom/vtk or local",
+                "dump style {} is not supported yet by granroast: use custom, custom/vtk, atom, xyz, atom/vtk, local or local/gran/vtk",
                 sw.text
             ),
             ))
@@ -345,7 +359,7 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         o => {
             return Err(InputError::at(
                 sw.span.clone(),
-                format!("unknown dump style '{o}': expected custom, custom/vtk, local or mesh/stl"),
+                format!("unknown dump style '{o}': expected custom, custom/vtk, local, atom, xyz, atom/vtk, local/gran/vtk, mesh/stl, mesh/vtk or euler/vtk"),
             ))
         }
     };
@@ -367,6 +381,213 @@ pub fn dump(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     files::claim(sim, files::Output::Dump(&idw.text), fw, &d.files())?;
     sim.dumps.push(d);
     Ok(())
+}
+
+/// `dump ID group atom|xyz|atom/vtk N FILE` (after the style word): styles whose columns
+/// are fixed (see [`crate::output::dump_atom`], [`crate::output::dump_xyz`],
+/// [`crate::output::dump_atom_vtk`]).
+fn dump_fixed_columns(
+    sim: &mut Simulation,
+    args: &mut Args,
+    idw: &Word,
+    group: u32,
+    sw: &Word,
+) -> Result<()> {
+    use crate::output::{dump_atom, dump_atom_vtk, dump_xyz};
+    let style = sw.text.as_str();
+    let every = args.positive("dump interval N")? as i64;
+    let fw = args.word("dump file name")?;
+    if let Some(w) = args.peek() {
+        return Err(InputError::at(
+            w.span.clone(),
+            format!(
+                "dump {style} takes nothing after the file name (LIGGGHTS: Illegal dump {style} command): its columns are fixed, dump custom chooses them"
+            ),
+        ));
+    }
+    super::require_box(sim, args, "dump")?;
+    let name = fw.text.as_str();
+    let refuse = |m: String| Err(InputError::at(fw.span.clone(), m));
+    if style == "atom" && name.ends_with(".bin") {
+        return refuse(format!(
+            "dump atom to a binary file ('{name}' ends in .bin) is not supported yet by granroast: use another name for text snapshots"
+        ));
+    }
+    if style == "atom" && name.contains('%') {
+        return refuse(format!(
+            "dump atom with a % in the file name (one file per process) is not supported yet by granroast: found '{name}'"
+        ));
+    }
+    if style != "atom" && (name.ends_with(".bin") || name.contains('%')) {
+        return refuse(format!(
+            "dump {style} writes one text file for all processes: a file name with % or ending in .bin is refused (LIGGGHTS: Invalid dump filename), found '{name}'"
+        ));
+    }
+    check_writable(fw)?;
+    crate::output::dump::check_free_id(sim, idw)?;
+    let id = idw.text.clone();
+    let file = fw.text.clone();
+    let mut d = match style {
+        "atom" => {
+            let a = dump_atom::AtomDump::default();
+            let mut d = Dump::new(id, group, every, file, a.fields());
+            d.style = Style::Atom(a);
+            d
+        }
+        "xyz" => {
+            let mut d = Dump::new(id, group, every, file, dump_xyz::fields());
+            d.style = Style::Xyz(dump_xyz::XyzDump::default());
+            d.sort = true;
+            d
+        }
+        _ => {
+            let mut d = Dump::new(id, group, every, file, Vec::new());
+            d.style = Style::AtomVtk(dump_atom_vtk::AtomVtk);
+            d.sort = true;
+            d
+        }
+    };
+    d.at = Some(fw.span.clone());
+    files::claim(sim, files::Output::Dump(&idw.text), fw, &d.files())?;
+    sim.dumps.push(d);
+    Ok(())
+}
+
+/// `dump ID group local/gran/vtk N FILE compute-ID` (after the style word): see
+/// [`crate::output::dump_local_gran_vtk`].
+fn dump_local_gran_vtk(sim: &mut Simulation, args: &mut Args, idw: &Word) -> Result<()> {
+    use crate::output::dump_local_gran_vtk::{Kind, LocalGranVtk, DEFAULT_LABEL};
+    let every = args.positive("dump interval N")? as i64;
+    let fw = args.word("dump file name")?;
+    let cw = args.word("ID of a compute pair/gran/local or wall/gran/local")?;
+    args.finish()?;
+    super::require_box(sim, args, "dump")?;
+    let name = fw.text.as_str();
+    if name.contains('%') {
+        return Err(InputError::at(
+            fw.span.clone(),
+            format!("dump local/gran/vtk writes one file for all processes: a % in the file name is refused, as LIGGGHTS refuses it, found '{name}'"),
+        ));
+    }
+    let kind = if name.ends_with(".pvtu") || name.ends_with(".pvtp") {
+        return Err(InputError::at(
+            fw.span.clone(),
+            "dump local/gran/vtk to a parallel .pvtu/.pvtp file is not supported yet by granroast: use .vtk, .vtp or .vtu",
+        ));
+    } else if name.ends_with(".vtp") {
+        Kind::Vtp
+    } else if name.ends_with(".vtu") {
+        Kind::Vtu
+    } else if name.ends_with(".vtk") {
+        Kind::Legacy
+    } else {
+        return Err(InputError::at(
+            fw.span.clone(),
+            format!("dump local/gran/vtk: the file name '{name}' has no VTK ending: use .vtk (legacy), .vtp or .vtu (as LIGGGHTS 3.8.0, which stops with \"Could not find allowed filetype\")"),
+        ));
+    };
+    let Some(c) = sim.computes.iter().find(|c| c.header().id == cw.text) else {
+        return Err(InputError::at(
+            cw.span.clone(),
+            format!(
+                "unknown compute ID '{}': dump local/gran/vtk takes the ID of a compute pair/gran/local or wall/gran/local",
+                cw.text
+            ),
+        ));
+    };
+    let Some(keywords) = c.gran_local_keywords() else {
+        return Err(InputError::at(
+            cw.span.clone(),
+            format!(
+                "compute {} is a {} compute: dump local/gran/vtk takes the ID of a compute pair/gran/local or wall/gran/local",
+                cw.text,
+                c.header().style
+            ),
+        ));
+    };
+    if !keywords.pos {
+        return Err(InputError::at(
+            cw.span.clone(),
+            format!(
+                "compute {} does not write the positions: dump local/gran/vtk needs its keyword pos (as LIGGGHTS requires)",
+                cw.text
+            ),
+        ));
+    }
+    crate::output::dump::check_free_id(sim, idw)?;
+    let mut d = Dump::new(idw.text.clone(), 0, every, fw.text.clone(), Vec::new());
+    d.style = Style::LocalGranVtk(LocalGranVtk {
+        compute: cw.text.clone(),
+        kind,
+        label: DEFAULT_LABEL.to_string(),
+    });
+    d.at = Some(fw.span.clone());
+    files::claim(sim, files::Output::Dump(&idw.text), fw, &d.files())?;
+    sim.dumps.push(d);
+    Ok(())
+}
+
+/// The `dump_modify` keywords that belong to one dump style: `scale yes|no` and
+/// `image yes|no` of `atom`, `element name1 ... nameN` (one per particle type) of `xyz`,
+/// `label text` and `binary no` of `local/gran/vtk`. When the next word of `args` is
+/// one of these for dump `k`'s style, reads it and its values and returns true; otherwise
+/// reads nothing and returns false (`dump_modify` calls this before its own keywords).
+pub fn dump_modify_style_keyword(sim: &mut Simulation, k: usize, args: &mut Args) -> Result<bool> {
+    let Some(w) = args.peek() else {
+        return Ok(false);
+    };
+    let ntypes = sim.world.domain.ntypes;
+    let d = &mut sim.dumps[k];
+    match (&mut d.style, w.text.as_str()) {
+        (Style::Atom(a), "scale" | "image") => {
+            args.word("dump_modify keyword")?;
+            let on = args.yes_no(&w.text)?;
+            if w.text == "scale" {
+                a.scale = on;
+            } else {
+                a.image = on;
+            }
+            d.fields = a.fields();
+            if d.formats.len() != d.fields.len() {
+                // a format of the other column count (LAMMPS would print its line as is)
+                d.reset_formats();
+            }
+        }
+        (Style::Xyz(x), "element") => {
+            args.word("dump_modify keyword")?;
+            let mut names = Vec::with_capacity(ntypes);
+            for t in 1..=ntypes {
+                let nw = args.word(&format!(
+                    "element name of type {t} (dump_modify element takes one name per type, {ntypes} here)"
+                ))?;
+                names.push(nw.text.clone());
+            }
+            x.elements = names;
+        }
+        (Style::LocalGranVtk(g), "label") => {
+            args.word("dump_modify keyword")?;
+            g.label = args
+                .word("label (title line of legacy VTK files)")?
+                .text
+                .clone();
+        }
+        (Style::LocalGranVtk(_), "binary") => {
+            args.word("dump_modify keyword")?;
+            if args.yes_no("binary")? {
+                return Err(args.error_last(
+                    "dump_modify binary yes is not supported yet by granroast: local/gran/vtk files are ASCII",
+                ));
+            }
+        }
+        (_, kw @ ("scale" | "image")) => {
+            return Err(InputError::at(
+                w.span.clone(),
+                format!("dump_modify {kw} applies to atom dumps only (as in LIGGGHTS)"),
+            ))
+        }
+        _ => return Ok(false),
+    }
+    Ok(true)
 }
 
 /// `dump ID group local N FILE fields...` (after the style word): `index` and columns of
@@ -432,6 +653,10 @@ pub fn dump_modify(sim: &mut Simulation, args: &mut Args) -> Result<()> {
     let mut seen = Seen::new();
     while !args.is_done() {
         let at = args.position();
+        if dump_modify_style_keyword(sim, k, args)? {
+            seen.given(args, at);
+            continue;
+        }
         match args.choice(
             "dump_modify keyword",
             &[

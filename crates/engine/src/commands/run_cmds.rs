@@ -370,6 +370,32 @@ pub fn unfix(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         .ok_or_else(|| {
             InputError::at(idw.span.clone(), format!("unknown fix ID '{}'", idw.text))
         })?;
+    // the hidden helper fixes of compute pressure and stress/atom (which keep the contact
+    // virial) go with their compute, not alone
+    let helper = [
+        ("pressure/virial", "_pressure_virial", "pressure"),
+        ("stress/atom/virial", "_stress_atom_virial", "stress/atom"),
+    ];
+    let f = &sim.fixes[k];
+    for (style, suffix, owner) in helper {
+        let Some(cid) = idw.text.strip_suffix(suffix) else {
+            continue;
+        };
+        if f.header().style == style
+            && sim
+                .computes
+                .iter()
+                .any(|c| c.header().id == cid && c.header().style == owner)
+        {
+            return Err(InputError::at(
+                idw.span.clone(),
+                format!(
+                    "fix {} is the helper of compute {cid} ({owner}) that keeps its contact virial: it cannot be unfixed while the compute exists (uncompute {cid} instead)",
+                    idw.text
+                ),
+            ));
+        }
+    }
     let mut f = sim.fixes.remove(k);
     f.remove(&mut sim.world);
     Ok(())

@@ -12,6 +12,7 @@
 
 pub mod com;
 pub mod contact_atom;
+pub mod coord_atom;
 pub mod displace_atom;
 pub mod erotate_sphere;
 pub mod erotate_sphere_atom;
@@ -23,9 +24,13 @@ pub mod ke_atom;
 pub mod msd;
 pub mod nparticles_tracer_region;
 pub mod pair_gran_local;
+pub mod pe;
 pub mod per_particle;
+pub mod pressure;
 pub mod property_atom;
+pub mod property_local;
 pub mod reduce;
+pub mod slice;
 pub mod stress_atom;
 pub mod temp;
 
@@ -82,6 +87,12 @@ pub trait Compute: Send {
     /// Every local compute of granroast gives an array (`c_ID[N]`, N from 1), as LIGGGHTS's
     /// `pair/gran/local` does even for one column.
     fn local_columns(&self) -> Option<usize> {
+        None
+    }
+    /// The keywords a `pair/gran/local` or `wall/gran/local` compute was given (which
+    /// columns its rows hold, as parsed from its definition, the default set filled in);
+    /// None for every other style.
+    fn gran_local_keywords(&self) -> Option<pair_gran_local::Keywords> {
         None
     }
     /// Whether `thermo_modify norm yes` divides the global scalar (`index` None) or
@@ -163,6 +174,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("com", com::create),
     ("contact/atom", contact_atom::create),
     ("contact/atom/gran", contact_atom::create),
+    ("coord/atom", coord_atom::create),
     ("displace/atom", displace_atom::create),
     ("erotate", erotate_sphere::create),
     ("erotate/sphere", erotate_sphere::create),
@@ -173,9 +185,14 @@ pub const STYLES: &[(&str, Create)] = &[
     ("msd", msd::create),
     ("nparticles/tracer/region", nparticles_tracer_region::create),
     ("pair/gran/local", pair_gran_local::create),
+    ("pe", pe::create),
+    ("pe/atom", pe::create),
+    ("pressure", pressure::create),
     ("property/atom", property_atom::create),
+    ("property/local", property_local::create),
     ("reduce", reduce::create),
     ("reduce/region", reduce::create),
+    ("slice", slice::create),
     ("stress/atom", stress_atom::create),
     ("temp", temp::create),
     ("wall/gran/local", pair_gran_local::create),
@@ -189,7 +206,6 @@ pub const NOT_YET: &[&str] = &[
     "cluster/atom",
     "cna/atom",
     "com/molecule",
-    "coord/atom",
     "coord/gran",
     "erotate/asphere",
     "erotate/multisphere",
@@ -199,18 +215,12 @@ pub const NOT_YET: &[&str] = &[
     "inertia/molecule",
     "ke/multisphere",
     "msd/molecule",
-    "msd/nongauss",
     "multisphere",
     "multisphere/single",
-    "pe",
-    "pe/atom",
-    "pressure",
-    "property/local",
     "property/molecule",
     "rdf",
     "reduce/sph",
     "rigid",
-    "slice",
     "voronoi/atom",
 ];
 

@@ -361,6 +361,9 @@ impl Compute for GranLocal {
     fn local_columns(&self) -> Option<usize> {
         Some(self.keywords.columns(self.hist_len))
     }
+    fn gran_local_keywords(&self) -> Option<Keywords> {
+        Some(self.keywords)
+    }
     fn local(&self, sim: &Simulation) -> Option<std::result::Result<LocalData, String>> {
         let cols = self.keywords.columns(self.hist_len);
         Some(match &self.source {

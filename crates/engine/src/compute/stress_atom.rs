@@ -210,10 +210,11 @@ impl Compute for StressAtom {
     }
 }
 
-/// The helper fix: fills the store after every contact pass while the compute exists.
-struct VirialKeeper {
-    header: FixHeader,
-    store: Shared,
+/// The helper fix: fills the store after every contact pass while the compute exists
+/// (also compute pressure's).
+pub(crate) struct VirialKeeper {
+    pub(crate) header: FixHeader,
+    pub(crate) store: Shared,
 }
 
 impl VirialKeeper {

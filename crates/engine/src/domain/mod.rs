@@ -38,6 +38,10 @@ impl Face {
     }
 }
 
+/// The margin of a shrink-wrapped face beyond the outermost particle, as a fraction of the
+/// initial box length (LAMMPS' `SMALL`).
+pub const SHRINK_MARGIN: f64 = 1e-4;
+
 /// The box: bounds (once created) and boundary kinds per face.
 #[derive(Clone, Debug)]
 pub struct Domain {
@@ -92,7 +96,8 @@ impl Domain {
     }
 
     /// The bounds `b` with their shrink-wrapped faces (`s`, and `m` beyond the initial
-    /// box) moved to the extent of the positions `xs`; `b` itself when there are none.
+    /// box) moved to the extent of the positions `xs` plus a margin of `1e-4` of the
+    /// initial box length (LAMMPS' and LIGGGHTS' `small`); `b` itself when there are none.
     pub fn shrink_wrapped(
         &self,
         b: &BoxBounds,
@@ -110,12 +115,13 @@ impl Domain {
                     continue;
                 }
                 let min = face == Face::ShrinkMin;
+                let small = SHRINK_MARGIN * (init.hi[d] - init.lo[d]);
                 let coords = xs.clone().map(|x| x[d]);
                 if side == 0 {
-                    let ext = coords.fold(f64::INFINITY, f64::min);
+                    let ext = coords.fold(f64::INFINITY, f64::min) - small;
                     out.lo[d] = if min { ext.min(init.lo[d]) } else { ext };
                 } else {
-                    let ext = coords.fold(f64::NEG_INFINITY, f64::max);
+                    let ext = coords.fold(f64::NEG_INFINITY, f64::max) + small;
                     out.hi[d] = if min { ext.max(init.hi[d]) } else { ext };
                 }
             }

@@ -33,8 +33,10 @@
 //!   lattice spacings are 1 (no `lattice` command); LIGGGHTS scales by other
 //!   spacings, which granroast refuses for now (an error at `lattice`).
 //! * `side` or `units` given twice keeps the last value, with a warning.
-//!   `seed` and `volume_limit` (LIGGGHTS's Monte Carlo volume) are read and
-//!   have no effect, with a warning.
+//!   `seed S` seeds the region's random numbers (LIGGGHTS' default 3012211): the
+//!   insertion fixes draw their points in it with them, as LIGGGHTS does
+//!   ([`crate::fix::insertion`]). `volume_limit` (LIGGGHTS' floor for its Monte Carlo
+//!   volumes) is read and has no effect, with a warning.
 //! * `move`, `rotate`, `open` and variable radii (`v_name`) are rejected by name
 //!   as not supported yet.
 //!
@@ -147,7 +149,12 @@ pub struct Region {
     /// is only its bounding block (for callers that match on [`Shape`]); the
     /// methods of [`Region`] use the solid.
     pub solid: Option<Box<Solid>>,
+    /// The seed of its random numbers (`seed S`; [`DEFAULT_SEED`] otherwise).
+    pub seed: i32,
 }
+
+/// The seed of a region's random numbers without `seed` (LIGGGHTS 3.8.0's).
+pub const DEFAULT_SEED: i32 = 3012211;
 
 const STYLES: &str =
     "block, cylinder, sphere, plane, cone, prism, wedge, mesh/tet, union, intersect";
@@ -274,6 +281,7 @@ impl Region {
         let id = args.str("region ID")?.to_string();
         let (shape, solid) = shape(args, &id, bounds, regions, seen)?;
         let mut inside = true;
+        let mut seed = DEFAULT_SEED;
         while let Some(w) = args.peek() {
             let kw_at = args.position();
             args.word("region keyword")?;
@@ -293,14 +301,11 @@ impl Region {
                         return Err(args.error_last(msg));
                     }
                 }
-                kw @ ("seed" | "volume_limit") => {
-                    let what = format!("region {kw}");
-                    match kw {
-                        "seed" => drop(args.positive(&what)?),
-                        _ => drop(args.f64_where(&what, "positive", |v| v > 0.0)?),
-                    }
-                    let msg = format!("region keyword '{kw}' has no effect in granroast: LIGGGHTS uses it for its Monte Carlo region volumes, granroast computes volumes without random numbers");
-                    seen.warn(&w.span, &msg);
+                "seed" => seed = crate::fix::insertion::park_seed(args, "region seed")?,
+                "volume_limit" => {
+                    args.f64_where("region volume_limit", "positive", |v| v > 0.0)?;
+                    let msg = "region keyword 'volume_limit' has no effect in granroast: LIGGGHTS uses it as the floor of its Monte Carlo region volumes";
+                    seen.warn(&w.span, msg);
                 }
                 kw @ ("move" | "rotate" | "open") => {
                     let msg = format!("region keyword '{kw}' is not supported yet by granroast");
@@ -325,6 +330,7 @@ impl Region {
             shape,
             inside,
             solid,
+            seed,
         })
     }
 

@@ -40,9 +40,10 @@ use super::{Fix, FixHeader, Hooks};
 use crate::compute::stress_atom::virial::{PairVirial, Six};
 use crate::domain::Face;
 use crate::error::{InputError, Result};
+use crate::random_park::RanPark;
 use crate::script::Args;
 use crate::world::World;
-use grid::{Grid, ParkMiller, SEED, TRIES_PER_CELL};
+use grid::{Grid, SEED, TRIES_PER_CELL};
 use std::f64::consts::PI;
 
 /// The averages of each cell.
@@ -84,7 +85,7 @@ pub struct AveEuler {
     region: Option<String>,
     /// The largest contact distance at the run's start (LIGGGHTS: cutneighmax - skin).
     contact_range: f64,
-    rng: ParkMiller,
+    rng: RanPark,
     grid: Grid,
     cells: Cells,
     pass: PairVirial,
@@ -149,7 +150,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         parallel,
         region,
         contact_range: 0.0,
-        rng: ParkMiller::new(SEED),
+        rng: RanPark::new(SEED),
         grid: Grid::default(),
         cells: Cells::default(),
         pass: PairVirial::new(),

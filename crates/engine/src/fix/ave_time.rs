@@ -375,7 +375,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
 /// The values: the words after `Nfreq` that start with `c_`, `f_` or `v_` (at least one).
 /// Whether each exists and is global is checked once the fix is defined
 /// ([`Fix::pending_checks`]); here only its form.
-fn read_values(header: &FixHeader, args: &mut Args) -> Result<Vec<Word>> {
+pub(crate) fn read_values(header: &FixHeader, args: &mut Args) -> Result<Vec<Word>> {
     let mut values = Vec::new();
     while let Some(v) = args.peek() {
         let Some(r) = parse_reference(&v.text) else {
@@ -388,6 +388,15 @@ fn read_values(header: &FixHeader, args: &mut Args) -> Result<Vec<Word>> {
                 format!(
                     "'{}': an equal-style variable gives one value: write v_{} without an index",
                     v.text, r.id
+                ),
+            ));
+        }
+        if r.index2.is_some() {
+            return Err(InputError::at(
+                v.span.clone(),
+                format!(
+                    "'{}': fix {} takes global scalars and vector elements (c_ID, c_ID[I], f_ID, f_ID[I], v_name), not an element of a global array (LIGGGHTS: Fix {} fix does not calculate a vector)",
+                    v.text, header.style, header.style
                 ),
             ));
         }
@@ -437,16 +446,22 @@ impl AveTime {
     }
 }
 
+/// The error at a run's start for a time-averaging fix whose next sample step `next` lies
+/// before the run's first step (a `reset_timestep` past it), as LIGGGHTS' "missed
+/// timestep".
+pub(crate) fn missed_sample(id: &str, style: &str, next: i64, step: i64) -> Result<()> {
+    if step > next {
+        return Err(InputError::new(format!(
+            "fix {id} ({style}) was to sample step {next}, but the run starts at step {step}: the step was reset past it (LIGGGHTS: Fix {style} missed timestep); define the fix again after reset_timestep"
+        )));
+    }
+    Ok(())
+}
+
 impl Fix for AveTime {
     end_of_step_output_fix!();
     fn init(&mut self, w: &mut World) -> Result<()> {
-        if w.step > self.next {
-            return Err(InputError::new(format!(
-                "fix {} (ave/time) was to sample step {}, but the run starts at step {}: the step was reset past it (LIGGGHTS: Fix ave/time missed timestep); define the fix again after reset_timestep",
-                self.header.id, self.next, w.step
-            )));
-        }
-        Ok(())
+        missed_sample(&self.header.id, "ave/time", self.next, w.step)
     }
     fn wants_evaluation(&self, w: &World, _setup: bool) -> Option<Query<'_>> {
         (w.step == self.next).then_some(Query::Values(&self.values))

@@ -7,15 +7,17 @@
 //! in the region and inserts what is missing: `N - n_region` particles, or
 //! `(F V - V_region) / v_expect` (resp. `(M - m_region) / m_expect`) rounded
 //! down after adding a uniform random number in [0, 1), so the expectation is
-//! exact. `V` is the exact region volume. Particles are placed as described in
-//! [`super::insertion`]. The common keywords are parsed by
+//! exact. `V` is the region's volume by LIGGGHTS' Monte Carlo, measured at the first
+//! run's set-up ([`insertion::setup_region`]), so the counts are LIGGGHTS'. Particles are
+//! placed as described in [`super::insertion`]. The common keywords are parsed by
 //! [`super::insertion::parse_common`].
 //!
 //! Global vector: `f_ID[1]` particles inserted so far, `f_ID[2]` their mass.
 
-use super::insertion::{self, Common, Kw, Rand};
+use super::insertion::{self, Common, Kw};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result};
+use crate::random_park::RanPark;
 use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
@@ -35,7 +37,9 @@ pub enum Target {
 pub struct InsertPack {
     c: Common,
     target: Target,
-    rng: Rand,
+    rng: RanPark,
+    /// The region's Monte Carlo volume, once the first run's set-up measured it.
+    volume: Option<f64>,
     next: Option<i64>,
     setup_pending: bool,
     announced: bool,
@@ -124,12 +128,13 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
             ),
         ));
     }
-    let rng = insertion::rng(c.seed, 0);
+    let rng = RanPark::new(c.seed as i32);
     let next = Some(c.start);
     Ok(Box::new(InsertPack {
         c,
         target,
         rng,
+        volume: None,
         next,
         setup_pending: false,
         announced: false,
@@ -144,31 +149,27 @@ impl InsertPack {
     fn missing(&mut self, w: &World) -> usize {
         let region = w.region(&self.c.region).expect("region exists");
         let p = &w.particles;
+        let four_pi_3 = 4.0 * std::f64::consts::PI / 3.0;
         let (mut n, mut vol, mut mass) = (0usize, 0.0, 0.0);
         for i in 0..p.nlocal {
             if region.contains(p.x[i]) {
                 n += 1;
-                vol += 4.0 / 3.0 * std::f64::consts::PI * p.radius[i].powi(3);
+                let r = p.radius[i];
+                vol += four_pi_3 * r * r * r;
                 mass += p.rmass[i];
             }
         }
-        let rounded = |x: f64, rng: &mut Rand| -> usize {
-            let v = (x + insertion::uniform(rng)).trunc();
-            if v > 0.0 {
-                v as usize
-            } else {
-                0
-            }
-        };
+        // C's cast: toward zero, negative counts are none
+        let count = |x: f64| -> usize { x.max(0.0) as usize };
         let (missing, filled) = match self.target {
             Target::Particles(t) => (t.saturating_sub(n), n as f64 / t as f64),
             Target::VolumeFraction(f) => {
-                let v = region.volume().expect("bounded");
-                let n = rounded((f * v - vol) / self.c.dist.volume_expect(), &mut self.rng);
+                let v = self.volume.expect("measured at the set-up");
+                let n = count((f * v - vol) / self.c.dist.volume_expect() + self.rng.uniform());
                 (n, vol / (f * v))
             }
             Target::Mass(m) => (
-                rounded((m - mass) / self.c.dist.mass_expect(), &mut self.rng),
+                count((m - mass) / self.c.dist.mass_expect() + self.rng.uniform()),
                 mass / m,
             ),
         };
@@ -200,6 +201,9 @@ impl Fix for InsertPack {
     fn pre_exchange(&mut self, w: &mut World) -> Result<()> {
         if self.setup_pending {
             self.setup_pending = false;
+            if self.volume.is_none() {
+                self.volume = Some(insertion::setup_region(&self.c, w)?);
+            }
             if !self.announced {
                 self.announced = true;
                 w.notes.push(format!(
@@ -217,13 +221,38 @@ impl Fix for InsertPack {
             return Ok(());
         }
         self.next = self.c.every.map(|e| w.step + e);
+        insertion::warn_region_outside(&mut self.c, w);
         let n = self.missing(w);
+        if insertion::box_changes(w) {
+            self.volume = Some(insertion::remeasure_region(&self.c, w)?);
+        }
         let totals = (&mut self.total, &mut self.total_mass);
-        insertion::insert_counted(&mut self.c, &mut self.rng, w, n, totals, true)?;
+        insertion::insert_counted(&mut self.c, &mut self.rng, w, n, totals)?;
         Ok(())
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
         insertion::totals_vector(self.total, self.total_mass, index)
+    }
+    fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
+        Some(insertion::restart_list(
+            self.total,
+            self.total_mass,
+            self.next,
+            &self.rng,
+        ))
+    }
+    fn restore_state(&mut self, _w: &mut World, state: &[f64]) {
+        insertion::restore_list(
+            state,
+            (&mut self.total, &mut self.total_mass),
+            &mut self.next,
+            &mut self.rng,
+        );
+        if state.len() == 4 {
+            // LIGGGHTS' restart sets the fix's seed to the saved state: the region is
+            // re-seeded from it at the set-up
+            self.c.seed = self.rng.state() as u64;
+        }
     }
 }
 
@@ -298,6 +327,20 @@ region ins block 0 0.1 0 0.1 0 0.1
             "{log}"
         );
         no_overlaps(&s);
+    }
+
+    #[test]
+    fn a_region_leaving_a_fixed_box_is_warned_about_once() {
+        let run = |extra: &str| {
+            let mut s = Simulation::new(1, Log::capture());
+            let src = format!("boundary f f f\n{SETUP}region out block 0.05 0.15 0 0.1 0 0.1\nfix ins all insert/pack seed 32452843 distributiontemplate pdd1 insert_every 5 particles_in_region 5 region out{extra}\nrun 12\n");
+            s.run_script("in.t", &src).unwrap();
+            s.log.captured.clone().unwrap()
+        };
+        let log = run("");
+        let n = log.matches("extends outside the simulation box").count();
+        assert_eq!(n, 1, "{log}");
+        assert!(!run(" warn_region no").contains("extends outside the simulation box"));
     }
 
     /// Message part ; lines, with `@` before the word the error must point at

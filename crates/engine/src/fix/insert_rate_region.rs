@@ -11,9 +11,10 @@
 //!
 //! Global vector: `f_ID[1]` particles inserted so far, `f_ID[2]` their mass.
 
-use super::insertion::{self, Amount, Common, Kw, Rand, Rate, RateKeywords};
+use super::insertion::{self, Amount, Common, Kw, Rate, RateKeywords};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
+use crate::random_park::RanPark;
 use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
@@ -21,7 +22,12 @@ use crate::world::World;
 /// Inserts at a rate.
 pub struct InsertRateRegion {
     c: Common,
-    rng: Rand,
+    rng: RanPark,
+    /// Whether the first run's set-up measured the region (LIGGGHTS draws its Monte
+    /// Carlo volume though the rate does not need it).
+    measured: bool,
+    /// [`InsertRateRegion::per_insertion`] once the first set-up fixed it.
+    per: Option<f64>,
     /// Particles to insert in all (`None`: no end).
     ntotal: Option<usize>,
     rate: Rate,
@@ -68,13 +74,15 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     })?;
     let ntotal = match amount {
         Amount::Particles(n) => n,
-        Amount::Mass(m) => m.map(|m| (m / c.dist.mass_expect()).round() as usize),
+        Amount::Mass(m) => m.map(|m| (m / c.dist.mass_expect()) as usize),
     };
-    let rng = insertion::rng(c.seed, 0);
+    let rng = RanPark::new(c.seed as i32);
     let next = Some(c.start);
     let f = InsertRateRegion {
         c,
         rng,
+        measured: false,
+        per: None,
         ntotal,
         rate,
         rate_span,
@@ -98,8 +106,11 @@ impl InsertRateRegion {
     }
 
     /// Particles per insertion (a real number).
+    /// Particles per insertion: `rate * (every * dt)`, fixed at the first run's set-up as
+    /// LIGGGHTS fixes it (a later `timestep` does not change it).
     fn per_insertion(&self, w: &World) -> f64 {
-        self.particle_rate() * self.every() as f64 * w.dt
+        self.per
+            .unwrap_or_else(|| self.particle_rate() * (self.every() as f64 * w.dt))
     }
 
     fn every(&self) -> i64 {
@@ -192,6 +203,11 @@ impl Fix for InsertRateRegion {
     fn pre_exchange(&mut self, w: &mut World) -> Result<()> {
         if self.setup_pending {
             self.setup_pending = false;
+            if !self.measured {
+                self.measured = true;
+                insertion::setup_region(&self.c, w)?;
+                self.per = Some(self.per_insertion(w));
+            }
             if !self.announced {
                 self.announced = true;
                 let lines = self.announce(w);
@@ -206,10 +222,19 @@ impl Fix for InsertRateRegion {
             return Ok(());
         }
         self.next = Some(w.step + self.every());
+        insertion::warn_region_outside(&mut self.c, w);
         let per = self.per_insertion(w);
-        let mut n = (per + insertion::uniform(&mut self.rng)).floor() as usize;
+        let mut n = (per + self.rng.uniform()) as usize;
         if let Some(t) = self.ntotal {
-            n = n.min(t.saturating_sub(self.total));
+            let left = t.saturating_sub(self.total);
+            if n >= left {
+                // the last batch: LIGGGHTS distributes it exactly from then on
+                n = left;
+                self.c.exact = true;
+            }
+        }
+        if insertion::box_changes(w) {
+            insertion::remeasure_region(&self.c, w)?;
         }
         if n == 0 {
             w.warnings.push(format!(
@@ -220,7 +245,7 @@ impl Fix for InsertRateRegion {
             ));
         }
         let totals = (&mut self.total, &mut self.total_mass);
-        insertion::insert_counted(&mut self.c, &mut self.rng, w, n, totals, false)?;
+        insertion::insert_counted(&mut self.c, &mut self.rng, w, n, totals)?;
         if self.ntotal.is_some_and(|t| self.total >= t) {
             self.next = None;
         }
@@ -228,6 +253,27 @@ impl Fix for InsertRateRegion {
     }
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
         insertion::totals_vector(self.total, self.total_mass, index)
+    }
+    fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
+        Some(insertion::restart_list(
+            self.total,
+            self.total_mass,
+            self.next,
+            &self.rng,
+        ))
+    }
+    fn restore_state(&mut self, _w: &mut World, state: &[f64]) {
+        insertion::restore_list(
+            state,
+            (&mut self.total, &mut self.total_mass),
+            &mut self.next,
+            &mut self.rng,
+        );
+        if state.len() == 4 {
+            // LIGGGHTS' restart sets the fix's seed to the saved state: the region is
+            // re-seeded from it at the set-up
+            self.c.seed = self.rng.state() as u64;
+        }
     }
 }
 

@@ -47,11 +47,12 @@
 //! random numbers); a volume whose bounding box leaves the box gives a warning at each
 //! insertion. Global vector: `f_ID[1]` particles inserted so far, `f_ID[2]` their mass.
 
-use super::insertion::{self, Amount, Common, Kw, Rand, Rate, RateKeywords};
+use super::insertion::{self, Amount, Common, Kw, Rate, RateKeywords};
 use super::{Fix, FixHeader, Hooks};
 use crate::error::{InputError, Result, Span};
 use crate::mesh::{dot, mag, sub, V3};
 use crate::particles::{NewParticle, PropId, PropSpec};
+use crate::random_park::RanPark;
 use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
@@ -105,7 +106,7 @@ struct Plan {
 /// Inserts a stream of particles through a face.
 pub struct InsertStream {
     c: Common,
-    rng: Rand,
+    rng: RanPark,
     /// The mesh fix ID and the word that named it.
     face_id: String,
     face_span: Span,
@@ -121,7 +122,8 @@ pub struct InsertStream {
     ntotal: Option<usize>,
     rate: Rate,
     plan: Option<Plan>,
-    fraction_checked: bool,
+    /// The share of the insertion volume in the box, measured at the first insertion.
+    fraction: Option<f64>,
     release: PropId,
     next: Option<i64>,
     setup_pending: bool,
@@ -217,7 +219,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
                 "ntry_mc" => {
                     let v = args.positive("ntry_mc")?;
                     if v < 1000 {
-                        return Err(args.error_last(format!("ntry_mc must be at least 1000, found {v}")));
+                        return Err(args.error_last(format!("ntry_mc must be at least 1000 (LIGGGHTS' floor), found {v}")));
                     }
                     ntry_mc = v;
                 }
@@ -414,7 +416,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
     }
     w.insertion.stream_fixes.push(c.header.id.clone());
     w.insertion.stream_removed = None;
-    let rng = insertion::rng(c.seed, 0);
+    let rng = RanPark::new(c.seed as i32);
     let next = Some(c.start);
     Ok(Box::new(InsertStream {
         c,
@@ -432,7 +434,7 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         ntotal,
         rate,
         plan: None,
-        fraction_checked: false,
+        fraction: None,
         release,
         next,
         setup_pending: false,
@@ -444,6 +446,16 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
 }
 
 impl InsertStream {
+    /// `orientation random`: the three numbers LIGGGHTS draws for a quaternion (spheres
+    /// have no orientation).
+    fn draw_orientation(&mut self) {
+        if self.c.orientation_random {
+            for _ in 0..3 {
+                self.rng.uniform();
+            }
+        }
+    }
+
     /// Particles per second.
     fn particle_rate(&self) -> f64 {
         match self.rate {
@@ -571,18 +583,21 @@ impl InsertStream {
         out
     }
 
-    /// A random point of the face (with `all_in`, at least `r` from its active edges).
-    fn face_point(&mut self, r: f64, warnings: &mut Vec<String>) -> V3 {
+    /// A random point of the face (with `all_in`, at least `r` from its active edges),
+    /// from the face mesh's generator `mesh_rng` as LIGGGHTS' `generateRandomOwnedGhost`
+    /// draws it: a triangle by area (`u A` on the running sums of the areas), then
+    /// barycentric `(u, v)` pairs until `u + v <= 1`.
+    fn face_point(&self, r: f64, mesh_rng: &mut RanPark, warnings: &mut Vec<String>) -> V3 {
         let mut tries = 0;
         loop {
             tries += 1;
             let f = &self.face;
             let total = *f.area_acc.last().expect("a triangle");
-            let a = insertion::uniform(&mut self.rng) * total;
+            let a = mesh_rng.uniform() * total;
             let t = f.area_acc.partition_point(|&s| s < a).min(f.tris.len() - 1);
             let (u, v) = loop {
-                let u = insertion::uniform(&mut self.rng);
-                let v = insertion::uniform(&mut self.rng);
+                let u = mesh_rng.uniform();
+                let v = mesh_rng.uniform();
                 if u + v <= 1.0 {
                     break (u, v);
                 }
@@ -603,10 +618,17 @@ impl InsertStream {
         }
     }
 
-    /// A random position in the insertion volume for a sphere of radius `r`.
-    fn position(&mut self, plan: &Plan, r: f64, warnings: &mut Vec<String>) -> V3 {
-        let x = self.face_point(r, warnings);
-        let u = insertion::uniform(&mut self.rng);
+    /// A random position in the insertion volume for a sphere of radius `r`: a point of
+    /// the face moved upstream by a length from the fix's generator.
+    fn position(
+        &mut self,
+        plan: &Plan,
+        r: f64,
+        mesh_rng: &mut RanPark,
+        warnings: &mut Vec<String>,
+    ) -> V3 {
+        let x = self.face_point(r, mesh_rng, warnings);
+        let u = self.rng.uniform();
         let d = if self.c.overlapcheck {
             -(u * plan.ext_max + r + plan.ext_min)
         } else {
@@ -626,27 +648,28 @@ impl InsertStream {
         self.face.tris.iter().any(|t| in_triangle(&proj, t))
     }
 
-    /// The fraction of the insertion volume in the box, by sampling (at the first
-    /// insertion, as LIGGGHTS).
-    fn check_fraction(&mut self, w: &World, plan: &Plan) -> Result<()> {
+    /// The fraction of the insertion volume in the box, by LIGGGHTS' sampling at the
+    /// first insertion (`calc_ins_fraction`): `ntry_mc` points of the face (the mesh's
+    /// generator) moved upstream by `u L` (the fix's); the fraction in the box. An error
+    /// below 90 %.
+    fn ins_fraction(&mut self, w: &mut World, plan: &Plan) -> Result<f64> {
         let Some(b) = w.domain.bounds.clone() else {
-            return Ok(());
+            return Ok(1.0);
         };
-        let mut rng = insertion::rng(self.c.seed, 1);
-        std::mem::swap(&mut rng, &mut self.rng);
         let all_in = std::mem::replace(&mut self.c.all_in, false);
+        let mut mesh_rng = w.insertion.rngs.mesh(&self.face_id).clone();
         let mut inside = 0usize;
         let mut sink = Vec::new();
         for _ in 0..self.ntry_mc {
-            let x = self.face_point(0.0, &mut sink);
-            let u = insertion::uniform(&mut self.rng);
-            let x = add(&x, &scaled(&self.face.normal, -u * plan.extrude));
+            let x = self.face_point(0.0, &mut mesh_rng, &mut sink);
+            let u = self.rng.uniform();
+            let x = add(&x, &scaled(&self.face.normal, -(u * plan.extrude)));
             if (0..3).all(|k| x[k] >= b.lo[k] && x[k] < b.hi[k]) {
                 inside += 1;
             }
         }
+        *w.insertion.rngs.mesh(&self.face_id) = mesh_rng;
         self.c.all_in = all_in;
-        std::mem::swap(&mut rng, &mut self.rng);
         let f = inside as f64 / self.ntry_mc as f64;
         if f < 0.9 {
             return Err(InputError::at(
@@ -659,7 +682,7 @@ impl InsertStream {
                 ),
             ));
         }
-        Ok(())
+        Ok(f)
     }
 
     /// Place `n` particles; returns (requested, inserted, mass).
@@ -681,7 +704,13 @@ impl InsertStream {
             ));
         }
         let props = insertion::property_columns(&self.c, w)?;
-        let drawn = self.c.dist.draw(n, self.c.exact);
+        let drawn = self.c.dist.draw(n, self.c.exact, &mut w.insertion.rngs);
+        batch.requested = drawn.len();
+        let n = drawn.len();
+        if n == 0 {
+            return Ok(batch);
+        }
+        let mut mesh_rng = w.insertion.rngs.mesh(&self.face_id).clone();
         let r_new = drawn.iter().map(|d| d.radius).fold(0.0, f64::max);
         let r_max = self.c.dist.r_max();
         let in_box = |x: &V3| (0..3).all(|k| x[k] >= bounds.lo[k] && x[k] < bounds.hi[k]);
@@ -730,14 +759,17 @@ impl InsertStream {
                 while ok.is_none() && ntry < maxtry {
                     let mut x;
                     loop {
-                        x = self.position(plan, r, &mut warnings);
+                        x = self.position(plan, r, &mut mesh_rng, &mut warnings);
                         ntry += 1;
                         if ntry >= maxtry || (in_box(&x) && border(&x) >= r) {
                             break;
                         }
                     }
-                    if ntry < maxtry && !g.overlaps(x, r) {
-                        ok = Some(x);
+                    if ntry < maxtry {
+                        self.draw_orientation();
+                        if !g.overlaps(x, r) {
+                            ok = Some(x);
+                        }
                     }
                 }
                 if let Some(x) = ok {
@@ -751,17 +783,19 @@ impl InsertStream {
                 let r = drawn[k].radius;
                 let mut x;
                 loop {
-                    x = self.position(plan, r, &mut warnings);
+                    x = self.position(plan, r, &mut mesh_rng, &mut warnings);
                     ntry += 1;
                     if ntry >= maxtry || in_box(&x) {
                         break;
                     }
                 }
                 if ntry < maxtry {
+                    self.draw_orientation();
                     placed.push((k, x));
                 }
             }
         }
+        *w.insertion.rngs.mesh(&self.face_id) = mesh_rng;
         w.warnings.extend(warnings);
         // the particles, then their release data (velocities drawn after all positions)
         let mut first = None;
@@ -782,8 +816,7 @@ impl InsertStream {
             );
             first.get_or_insert(idx);
             // the mass as LIGGGHTS's sphere template computes it (the same bits)
-            let r = d.radius;
-            w.particles.rmass[idx] = d.density * (r * r * r * 4.0 * std::f64::consts::PI / 3.0);
+            w.particles.rmass[idx] = d.mass;
             for &(id, v) in &props {
                 w.particles.values_mut(id)[idx] = v;
             }
@@ -887,12 +920,31 @@ impl Fix for InsertStream {
                 ));
             }
         }
-        let mut n = (plan.per + insertion::uniform(&mut self.rng)) as usize;
+        let mut n = (plan.per + self.rng.uniform()) as usize;
         if let Some(t) = self.ntotal {
-            n = n.min(t.saturating_sub(self.total));
+            let left = t.saturating_sub(self.total);
+            if n >= left {
+                // the last batch: LIGGGHTS distributes it exactly from then on
+                n = left;
+                self.c.exact = true;
+            }
         }
         let more = |s: &Self| s.ntotal.is_none_or(|t| s.total < t);
+        // the share of the one process (measured at the first insertion)
+        let fraction = match self.fraction.filter(|_| !insertion::box_changes(w)) {
+            Some(f) => f,
+            None => {
+                let f = self.ins_fraction(w, &plan)?;
+                self.fraction = Some(f);
+                f
+            }
+        };
+        if !self.c.exact {
+            n = (fraction * n as f64 + self.rng.uniform()) as usize;
+        }
         if n == 0 {
+            // the distribution draws its numbers for the empty batch all the same
+            self.c.dist.draw(0, self.c.exact, &mut w.insertion.rngs);
             w.warnings.push(format!(
                 "Particle insertion {}: inserting no particle at step {} ({} expected per insertion): check the insertion settings",
                 self.c.header.id,
@@ -902,14 +954,10 @@ impl Fix for InsertStream {
             self.next = more(self).then_some(w.step + plan.every);
             return Ok(());
         }
-        if !self.fraction_checked {
-            self.fraction_checked = true;
-            self.check_fraction(w, &plan)?;
-        }
         let b = self.insert(w, &plan, n)?;
         self.total += b.inserted;
         self.total_mass += b.mass;
-        if self.c.verbose {
+        if self.c.verbose && b.requested > 0 {
             let lines =
                 insertion::report(&self.c.header.id, &b, w.step, self.total, self.total_mass);
             w.notes.extend(lines);
@@ -963,21 +1011,20 @@ impl Fix for InsertStream {
         insertion::totals_vector(self.total, self.total_mass, index)
     }
     fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
-        Some(vec![
-            self.total as f64,
+        Some(insertion::restart_list(
+            self.total,
             self.total_mass,
-            self.next.map_or(0.0, |n| n as f64),
-        ])
+            self.next,
+            &self.rng,
+        ))
     }
     fn restore_state(&mut self, _w: &mut World, state: &[f64]) {
-        if let [total, mass, next] = *state {
-            self.total = total as usize;
-            self.total_mass = mass;
-            // as LIGGGHTS: a finished insertion keeps the new fix's own start
-            if next != 0.0 {
-                self.next = Some(next as i64);
-            }
-        }
+        insertion::restore_list(
+            state,
+            (&mut self.total, &mut self.total_mass),
+            &mut self.next,
+            &mut self.rng,
+        );
     }
     fn remove(&mut self, w: &mut World) {
         let reg = &mut w.insertion;

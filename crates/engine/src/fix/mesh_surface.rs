@@ -237,6 +237,8 @@ pub fn create(w: &mut World, header: FixHeader, args: &mut Args) -> Result<Box<d
         wall.node_velocity = Some(motion.node_velocities(&wall.mesh));
         wall.surface_velocity = true;
     }
+    // a mesh defined again starts a fresh generator for insertion, as in LIGGGHTS
+    w.insertion.rngs.forget_mesh(&header.id);
     w.meshes.insert(wall);
     Ok(Box::new(MeshSurface { header, loaded }))
 }
@@ -611,6 +613,7 @@ impl Fix for MeshSurface {
     }
     fn remove(&mut self, w: &mut World) {
         w.meshes.remove(&self.header.id);
+        w.insertion.rngs.forget_mesh(&self.header.id);
     }
     /// A mesh that has moved: its nodes and centres (as LIGGGHTS, whose mesh restart holds
     /// the moved nodes; the surface properties follow from the nodes at the run set-up):

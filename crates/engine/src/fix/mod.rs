@@ -59,6 +59,7 @@ macro_rules! end_of_step_output_fix {
 pub mod adapt;
 pub mod addforce;
 pub mod ave_atom;
+pub mod ave_correlate;
 pub mod ave_euler;
 mod ave_file;
 pub mod ave_histo;
@@ -68,6 +69,8 @@ pub mod ave_time;
 pub mod aveforce;
 pub mod buoyancy;
 pub mod check_timestep_gran;
+pub mod drag;
+pub mod dt_reset;
 mod force_args;
 pub mod freeze;
 pub mod gravity;
@@ -99,6 +102,7 @@ pub mod spatial_bins;
 pub mod spring;
 pub mod spring_self;
 pub mod store_force;
+pub mod store_state;
 pub mod tracer;
 pub mod viscous;
 pub mod wall_gran;
@@ -426,6 +430,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("adapt", adapt::create),
     ("addforce", addforce::create),
     ("ave/atom", ave_atom::create),
+    ("ave/correlate", ave_correlate::create),
     ("ave/euler", ave_euler::create),
     ("ave/euler/stress", ave_euler::create),
     ("ave/histo", ave_histo::create),
@@ -434,6 +439,8 @@ pub const STYLES: &[(&str, Create)] = &[
     ("buoyancy", buoyancy::create),
     ("aveforce", aveforce::create),
     ("check/timestep/gran", check_timestep_gran::create),
+    ("drag", drag::create),
+    ("dt/reset", dt_reset::create),
     ("freeze", freeze::create),
     ("gravity", gravity::create),
     ("heat/gran", heat_gran::create),
@@ -478,6 +485,7 @@ pub const STYLES: &[(&str, Create)] = &[
     ("spring", spring::create),
     ("spring/self", spring_self::create),
     ("store/force", store_force::create),
+    ("store/state", store_state::create),
     ("viscous", viscous::create),
     ("wall/gran", wall_gran::create),
     ("wall/reflect", wall_reflect::create),
@@ -485,7 +493,6 @@ pub const STYLES: &[(&str, Create)] = &[
 
 /// LIGGGHTS 3.8.0 fix styles that granroast does not have yet (named in the error).
 pub const NOT_YET: &[&str] = &[
-    "ave/correlate",
     "bond/break",
     "bond/create",
     "box/relax",
@@ -509,8 +516,6 @@ pub const NOT_YET: &[&str] = &[
     "deform",
     "deform/check",
     "diam/max",
-    "drag",
-    "dt/reset",
     "efield",
     "enforce2d",
     "external",
@@ -537,7 +542,6 @@ pub const NOT_YET: &[&str] = &[
     "property/atom/timetracer",
     "property/atomtype",
     "property/atomtypepair",
-    "recenter",
     "region/variable",
     "rigid",
     "sph/density/continuity",
@@ -545,7 +549,6 @@ pub const NOT_YET: &[&str] = &[
     "sph/density/summation",
     "sph/pressure",
     "spring/rg",
-    "store/state",
     "transportequation/scalar",
     "wall/region",
     "wall/region/sph",

@@ -112,7 +112,6 @@ pub fn parse(
             group: header.group,
             seed,
             components: comps,
-            rng: insertion::rng(seed, 1),
             defined_at: args.line().words.get(1).map(|w| w.span.clone()),
         },
         warn,
@@ -153,6 +152,19 @@ impl Fix for ParticleDistributionDiscrete {
     }
     fn remove(&mut self, w: &mut World) {
         w.insertion.remove(&self.header.id);
+    }
+    fn restart_state(&self, w: &World) -> Option<Vec<f64>> {
+        let seed = w.insertion.distribution(&self.header.id)?.seed;
+        Some(vec![
+            w.insertion.rngs.fix_state(&self.header.id, seed) as f64
+        ])
+    }
+    fn restore_state(&mut self, w: &mut World, state: &[f64]) {
+        if let [s] = *state {
+            w.insertion
+                .rngs
+                .restore_fix(&self.header.id, true, s as i32);
+        }
     }
 }
 

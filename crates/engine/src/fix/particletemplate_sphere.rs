@@ -142,7 +142,6 @@ pub fn parse(header: &FixHeader, args: &mut Args, seen: &mut Seen) -> Result<Tem
         density,
         radius,
         relative,
-        rng: insertion::rng(seed, 0),
         defined_at: args.line().words.get(1).map(|w| w.span.clone()),
     };
     let v = t.volume_expect();
@@ -167,6 +166,19 @@ impl Fix for ParticleTemplateSphere {
     }
     fn remove(&mut self, w: &mut World) {
         w.insertion.remove(&self.header.id);
+    }
+    fn restart_state(&self, w: &World) -> Option<Vec<f64>> {
+        let seed = w.insertion.template(&self.header.id)?.seed;
+        Some(vec![
+            w.insertion.rngs.fix_state(&self.header.id, seed) as f64
+        ])
+    }
+    fn restore_state(&mut self, w: &mut World, state: &[f64]) {
+        if let [s] = *state {
+            w.insertion
+                .rngs
+                .restore_fix(&self.header.id, false, s as i32);
+        }
     }
 }
 

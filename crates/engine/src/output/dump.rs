@@ -54,6 +54,14 @@ pub enum Style {
     MeshVtk(super::dump_mesh_vtk::MeshVtk),
     /// `euler/vtk`: the cells of `fix ave/euler` as legacy VTK.
     EulerVtk(super::dump_euler_vtk::EulerVtk),
+    /// `atom`: LAMMPS atom text snapshots ([`super::dump_atom`]).
+    Atom(super::dump_atom::AtomDump),
+    /// `xyz`: XYZ text snapshots ([`super::dump_xyz`]).
+    Xyz(super::dump_xyz::XyzDump),
+    /// `atom/vtk`: the particles as a VTK XML grid ([`super::dump_atom_vtk`]).
+    AtomVtk(super::dump_atom_vtk::AtomVtk),
+    /// `local/gran/vtk`: contacts as VTK lines ([`super::dump_local_gran_vtk`]).
+    LocalGranVtk(super::dump_local_gran_vtk::LocalGranVtk),
 }
 
 /// The file name of a dump that writes one file per snapshot (`mesh/stl`, `euler/vtk`):
@@ -216,7 +224,11 @@ impl Dump {
             | Style::MeshStl(_)
             | Style::Local(_)
             | Style::MeshVtk(_)
-            | Style::EulerVtk(_) => vec![self.file.clone()],
+            | Style::EulerVtk(_)
+            | Style::Atom(_)
+            | Style::Xyz(_)
+            | Style::AtomVtk(_)
+            | Style::LocalGranVtk(_) => vec![self.file.clone()],
             Style::Vtk(v) => v.files(&self.file),
         }
     }
@@ -289,8 +301,20 @@ impl Dump {
             self.last_step = Some(step);
             return Ok(());
         }
+        if let Style::AtomVtk(a) = &self.style {
+            a.write(sim, self.group, self.sort, &self.file_name(step))?;
+            self.last_step = Some(step);
+            return Ok(());
+        }
+        if let Style::LocalGranVtk(g) = &self.style {
+            g.write(sim, &self.file_name(step))?;
+            self.last_step = Some(step);
+            return Ok(());
+        }
         let text = match &self.style {
             Style::Local(l) => super::dump_local::snapshot(sim, l, &self.fields, &self.formats)?,
+            Style::Atom(a) => a.snapshot(sim, self.group, &self.formats, self.sort)?,
+            Style::Xyz(x) => x.snapshot(sim, self.group, &self.formats, self.sort)?,
             _ => snapshot(sim, self.group, &self.fields, &self.formats, self.sort)?,
         };
         if self.file.contains('*') {

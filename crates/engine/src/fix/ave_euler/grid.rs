@@ -18,7 +18,7 @@
 //! bounds, `x`, `y`, `z` in that order, by a Park-Miller generator seeded once with
 //! 15485863 when the fix is created (and drawing on at each new grid); each point in the
 //! region adds 1/50 to its cell's weight, capped at 1. granroast draws the same numbers
-//! ([`ParkMiller`], LIGGGHTS's `RanPark::uniform`), so the weights are LIGGGHTS's to
+//! ([`crate::random_park::RanPark`]), so the weights are LIGGGHTS's to
 //! the bit. Without the region every weight is 1.
 
 use crate::domain::Region;
@@ -29,32 +29,7 @@ pub const TRIES_PER_CELL: usize = 50;
 /// The seed LIGGGHTS hard-codes for the Monte Carlo.
 pub const SEED: i32 = 15485863;
 
-/// LIGGGHTS's Park-Miller minimal standard generator (`RanPark::uniform`).
-#[derive(Clone, Debug)]
-pub struct ParkMiller {
-    seed: i32,
-}
-
-impl ParkMiller {
-    /// A generator with `seed` (> 0).
-    pub fn new(seed: i32) -> Self {
-        ParkMiller { seed }
-    }
-
-    /// The next number in (0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        const IA: i32 = 16807;
-        const IM: i32 = 2147483647;
-        const IQ: i32 = 127773;
-        const IR: i32 = 2836;
-        let k = self.seed / IQ;
-        self.seed = IA * (self.seed - k * IQ) - IR * k;
-        if self.seed < 0 {
-            self.seed += IM;
-        }
-        (1.0 / IM as f64) * self.seed as f64
-    }
-}
+use crate::random_park::RanPark;
 
 /// The cells.
 #[derive(Clone, Debug, Default)]
@@ -140,7 +115,7 @@ impl Grid {
     }
 
     /// The weights from `region` by LIGGGHTS's Monte Carlo, drawing on `rng`.
-    pub fn weigh(&mut self, region: &Region, rng: &mut ParkMiller) {
+    pub fn weigh(&mut self, region: &Region, rng: &mut RanPark) {
         let tries = self.len() * TRIES_PER_CELL;
         let contribution = 1.0 / TRIES_PER_CELL as f64;
         self.weight.iter_mut().for_each(|w| *w = 0.0);

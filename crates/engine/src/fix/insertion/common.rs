@@ -1,20 +1,29 @@
 //! The keywords that `insert/pack` and `insert/rate/region` share.
 
-use super::{known_ids, normal, rng, uniform, Distribution, Rand};
+use super::{known_ids, Distribution};
 use crate::domain::region;
 use crate::error::{InputError, Result, Span};
 use crate::fix::FixHeader;
+use crate::random_park::RanPark;
 use crate::script::cursor::Seen;
 use crate::script::Args;
 use crate::world::World;
 
-/// A random seed: a positive integer.
+/// A random seed: a positive integer that fits LIGGGHTS' generators (at most 2^31 - 1).
 pub fn seed(args: &mut Args, what: &str) -> Result<u64> {
+    park_seed(args, what).map(|v| v as u64)
+}
+
+/// A random seed as [`seed`] reads it, as the generator takes it.
+pub fn park_seed(args: &mut Args, what: &str) -> Result<i32> {
     let v = args.i64(what)?;
-    if v <= 0 {
-        return Err(args.error_last(format!("{what} must be a positive integer, found {v}")));
+    if v <= 0 || v > i32::MAX as i64 {
+        return Err(args.error_last(format!(
+            "{what} must be a positive integer of at most {} (LIGGGHTS' generators are 32-bit), found {v}",
+            i32::MAX
+        )));
     }
-    Ok(v as u64)
+    Ok(v as i32)
 }
 
 /// Initial velocity of inserted particles.
@@ -29,12 +38,15 @@ pub enum Velocity {
 }
 
 impl Velocity {
-    /// One velocity drawn from it.
-    pub fn sample(&self, r: &mut Rand) -> [f64; 3] {
+    /// One velocity drawn from it, as LIGGGHTS draws it: `v + dv 2 (u - 1/2)` or
+    /// `v + s g` per component, `x` first (nothing is drawn for a constant one).
+    pub fn sample(&self, r: &mut RanPark) -> [f64; 3] {
         match self {
             Velocity::Constant(v) => *v,
-            Velocity::Uniform(v, dv) => [0, 1, 2].map(|k| v[k] + dv[k] * (2.0 * uniform(r) - 1.0)),
-            Velocity::Gaussian(v, s) => [0, 1, 2].map(|k| v[k] + s[k] * normal(r)),
+            Velocity::Uniform(v, dv) => {
+                [0, 1, 2].map(|k| v[k] + dv[k] * 2.0 * (r.uniform() - 0.50))
+            }
+            Velocity::Gaussian(v, s) => [0, 1, 2].map(|k| v[k] + s[k] * r.gaussian()),
         }
     }
 }
@@ -69,6 +81,11 @@ pub struct Common {
     pub vel: Velocity,
     /// `omega constant` (default 0 0 0).
     pub omega: [f64; 3],
+    /// `orientation random`: spheres have no orientation, but LIGGGHTS draws a random
+    /// quaternion (three numbers of the fix's generator) for each position it tests.
+    pub orientation_random: bool,
+    /// `ntry_mc` (default 100000): the points of the Monte Carlo region volume.
+    pub ntry_mc: usize,
     /// `set_property NAME VALUE` pairs, with the span of NAME.
     pub set_property: Vec<(String, f64, Span)>,
     /// `region` ID.
@@ -77,6 +94,11 @@ pub struct Common {
     pub verbose: bool,
     /// `check_dist_from_subdomain_border` (default yes).
     pub check_border: bool,
+    /// `warn_region` (default yes): warn, once, when the region's bounding box leaves a
+    /// box with a fixed face (LIGGGHTS stops with an error there).
+    pub warn_region: bool,
+    /// Whether the fix gave that warning.
+    pub warned_outside: bool,
     /// Span of the style word (for errors at run time).
     pub span: Span,
 }
@@ -89,7 +111,7 @@ pub enum Kw {
     Unknown,
 }
 
-const COMMON_KEYWORDS: &str = "seed, distributiontemplate, maxattempt, insert_every, start, overlapcheck, all_in, random_distribute, vel, omega, set_property, region, verbose, check_dist_from_subdomain_border, ntry_mc, compress_tags, orientation";
+const COMMON_KEYWORDS: &str = "seed, distributiontemplate, maxattempt, insert_every, start, overlapcheck, all_in, random_distribute, vel, omega, set_property, region, verbose, check_dist_from_subdomain_border, ntry_mc, warn_region, compress_tags, orientation";
 
 /// The common keywords of a style that inserts into no region.
 const COMMON_KEYWORDS_NO_REGION: &str = "seed, distributiontemplate, maxattempt, insert_every, start, overlapcheck, all_in, random_distribute, vel, omega, set_property, verbose, compress_tags, orientation";
@@ -175,7 +197,6 @@ pub fn parse_common_as(
             group: 0,
             seed: 0,
             components: Vec::new(),
-            rng: rng(0, 0),
             defined_at: None,
         },
         maxattempt: 50,
@@ -187,10 +208,14 @@ pub fn parse_common_as(
         exact: true,
         vel: Velocity::Constant([0.0; 3]),
         omega: [0.0; 3],
+        orientation_random: false,
+        ntry_mc: 100_000,
         set_property: Vec::new(),
         region: String::new(),
         verbose: true,
         check_border: true,
+        warn_region: true,
+        warned_outside: false,
         span,
     };
     let mut region_word = None;
@@ -199,7 +224,7 @@ pub fn parse_common_as(
         let kw = args.word("keyword")?.text.as_str();
         let region_kw = matches!(
             kw,
-            "region" | "check_dist_from_subdomain_border" | "ntry_mc"
+            "region" | "check_dist_from_subdomain_border" | "ntry_mc" | "warn_region"
         );
         if region_kw && !opts.region {
             match style_kw(kw, args)? {
@@ -259,9 +284,15 @@ pub fn parse_common_as(
             "check_dist_from_subdomain_border" => {
                 c.check_border = args.yes_no("check_dist_from_subdomain_border")?
             }
+            "warn_region" => c.warn_region = args.yes_no("warn_region")?,
             "ntry_mc" => {
-                // region volumes are exact here; the Monte Carlo count is not needed
-                args.positive("ntry_mc")?;
+                let v = args.positive("ntry_mc")?;
+                if v < 1000 {
+                    return Err(args.error_last(format!(
+                        "ntry_mc must be at least 1000 (LIGGGHTS' floor), found {v}"
+                    )));
+                }
+                c.ntry_mc = v;
             }
             "compress_tags" => {
                 if args.yes_no("compress_tags")? {
@@ -271,8 +302,9 @@ pub fn parse_common_as(
                 }
             }
             "orientation" => {
-                // spheres have no orientation
+                // spheres have no orientation; random still draws numbers
                 let o = args.choice("orientation", &["random", "template", "constant"])?;
+                c.orientation_random = o == "random";
                 if o == "constant" {
                     for q in 1..=4 {
                         args.f64(&format!("orientation quaternion component {q}"))?;
@@ -360,7 +392,7 @@ pub fn parse_common_as(
         )
     })?;
     super::check_at_definition(dist, &w.insertion, &dw.span)?;
-    c.dist = dist.copy_for(c.seed);
+    c.dist = dist.clone();
     if !every_given && opts.region {
         let what = if once_ok { "once or N" } else { "N" };
         return Err(InputError::at(

@@ -1,7 +1,9 @@
 //! Particle templates and radius distributions, and the registry the insert fixes find them in.
 
-use super::{mix, normal, rng, uniform, Rand, CUT_SIGMAS};
+use super::CUT_SIGMAS;
 use crate::error::Span;
+use crate::random_park::RanPark;
+use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// How a template's radius is drawn.
@@ -51,16 +53,23 @@ impl RadiusDist {
         self.at(CUT_SIGMAS)
     }
 
-    /// One radius.
-    pub fn sample(&self, r: &mut Rand) -> f64 {
-        if let RadiusDist::Constant(v) = *self {
-            return v;
-        }
-        loop {
-            let z = normal(r);
-            if z.abs() <= CUT_SIGMAS {
-                return self.at(z);
-            }
+    /// One radius. A Gaussian radius is drawn as LIGGGHTS draws it: `mu + g sigma` for
+    /// normal numbers `g` until it lies in `[mu - 3 sigma, mu + 3 sigma]`.
+    pub fn sample(&self, r: &mut RanPark) -> f64 {
+        match *self {
+            RadiusDist::Constant(v) => v,
+            RadiusDist::Gaussian { mu, sigma } => loop {
+                let v = mu + r.gaussian() * sigma;
+                if v >= mu - 3.0 * sigma && v <= mu + 3.0 * sigma {
+                    return v;
+                }
+            },
+            RadiusDist::Lognormal { .. } => loop {
+                let z = r.gaussian();
+                if z.abs() <= CUT_SIGMAS {
+                    return self.at(z);
+                }
+            },
         }
     }
 
@@ -107,25 +116,28 @@ pub struct Template {
     pub radius: RadiusDist,
     /// `relative yes` (kept for other commands; insertion ignores it).
     pub relative: bool,
-    /// Draws the radii.
-    pub rng: Rand,
     /// Where the script defined it (the fix's ID word), for messages.
     pub defined_at: Option<Span>,
 }
 
+/// The volume of a sphere as LIGGGHTS' templates compute it, `((r r r) 4) pi / 3`.
+pub fn template_volume(r: f64) -> f64 {
+    r * r * r * 4.0 * PI / 3.0
+}
+
 impl Template {
-    /// Expected particle volume.
+    /// Expected particle volume (for a constant radius [`template_volume`], as
+    /// LIGGGHTS).
     pub fn volume_expect(&self) -> f64 {
-        4.0 / 3.0 * PI * self.radius.moment(3)
+        match self.radius {
+            RadiusDist::Constant(r) => template_volume(r),
+            _ => self.radius.moment(3) * 4.0 * PI / 3.0,
+        }
     }
 
-    /// Expected particle mass.
+    /// Expected particle mass: density times [`Template::volume_expect`], as LIGGGHTS.
     pub fn mass_expect(&self) -> f64 {
-        // as sphere_mass does it for a constant radius
-        match self.radius {
-            RadiusDist::Constant(r) => crate::particles::sphere_mass(r, self.density),
-            _ => self.density * self.volume_expect(),
-        }
+        self.density * self.volume_expect()
     }
 
     /// Largest radius it can give (the bounding radius).
@@ -170,8 +182,6 @@ pub struct Distribution {
     pub seed: u64,
     /// Templates and weights.
     pub components: Vec<Component>,
-    /// Picks templates.
-    pub rng: Rand,
     /// Where the script defined it (the fix's ID word), for messages.
     pub defined_at: Option<Span>,
 }
@@ -185,6 +195,8 @@ pub struct Drawn {
     pub radius: f64,
     /// Density.
     pub density: f64,
+    /// Mass: density times [`template_volume`], as LIGGGHTS' templates give it.
+    pub mass: f64,
     /// Atom type.
     pub atom_type: usize,
     /// Group bits (template's and distribution's).
@@ -192,22 +204,19 @@ pub struct Drawn {
 }
 
 impl Distribution {
-    /// Expected particle volume.
+    /// Expected particle volume: `sum_i p_i v_i` in the order of the components.
     pub fn volume_expect(&self) -> f64 {
-        self.components
-            .iter()
-            .map(|c| c.number_frac * c.template.volume_expect())
-            .sum()
+        self.components.iter().fold(0.0, |acc, c| {
+            acc + c.template.volume_expect() * c.number_frac
+        })
     }
 
-    /// Expected particle mass.
+    /// Expected particle mass: `sum_i p_i m_i` in the order of the components.
     pub fn mass_expect(&self) -> f64 {
         self.components
             .iter()
-            .map(|c| c.number_frac * c.template.mass_expect())
-            .sum()
+            .fold(0.0, |acc, c| acc + c.template.mass_expect() * c.number_frac)
     }
-
     /// Largest radius any template can give.
     pub fn r_max(&self) -> f64 {
         self.components
@@ -230,96 +239,170 @@ impl Distribution {
             })
     }
 
-    /// A copy for an insert fix: every generator re-seeded from `owner_seed`.
-    pub fn copy_for(&self, owner_seed: u64) -> Distribution {
-        let mut d = self.clone();
-        d.rng = rng(mix(owner_seed, d.seed), 1);
-        for (k, c) in d.components.iter_mut().enumerate() {
-            c.template.rng = rng(mix(owner_seed, c.template.seed), 2 + k as u64);
-        }
-        d
+    /// The order LIGGGHTS inserts the components in: by expected volume, largest first
+    /// (a stable sort, as its bubble sort: equal volumes keep the script's order).
+    pub fn insertion_order(&self) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..self.components.len()).collect();
+        let vol: Vec<f64> = self
+            .components
+            .iter()
+            .map(|c| c.template.volume_expect())
+            .collect();
+        order.sort_by(|&a, &b| vol[b].total_cmp(&vol[a]));
+        order
     }
 
-    /// How many particles of each component a batch of `n` gets. `exact`:
-    /// `floor(n p_i)` each, and the remainder spread by systematic sampling
-    /// over the fractional parts (so the expectation is exactly `n p_i` and
-    /// the total is `n`); otherwise each particle picks its template alone.
-    pub fn counts(&mut self, n: usize, exact: bool) -> Vec<usize> {
-        let k = self.components.len();
-        let mut counts = vec![0usize; k];
-        if exact {
-            let mut fracs = Vec::with_capacity(k);
-            for (i, c) in self.components.iter().enumerate() {
-                let x = n as f64 * c.number_frac;
-                counts[i] = x.floor() as usize;
-                fracs.push(x - x.floor());
+    /// How many particles of each component a batch of `n` gets, as LIGGGHTS'
+    /// `randomize_list`: `exact` truncates `n p_i` and gives each of the missing ones to
+    /// the component where `u gap` (`u` uniform, `gap` the number missing) falls on the
+    /// running sum of the remainders `n p_i - floor(n p_i)`; otherwise each component gets
+    /// `floor(n p_i + u)` (one `u` each), so the total may differ from `n`.
+    pub fn counts(&self, n: usize, exact: bool, rng: &mut RanPark) -> Vec<usize> {
+        let nf = n as f64;
+        if !exact {
+            return self
+                .components
+                .iter()
+                .map(|c| (nf * c.number_frac + rng.uniform()) as usize)
+                .collect();
+        }
+        let mut counts: Vec<usize> = self
+            .components
+            .iter()
+            .map(|c| (nf * c.number_frac) as usize)
+            .collect();
+        let remainder: Vec<f64> = self
+            .components
+            .iter()
+            .zip(&counts)
+            .map(|(c, &k)| nf * c.number_frac - k as f64)
+            .collect();
+        let gap = n.saturating_sub(counts.iter().sum());
+        for _ in 0..gap {
+            let r = rng.uniform() * gap as f64;
+            let mut j = 0;
+            let mut rsum = remainder[0];
+            while rsum < r && j + 1 < remainder.len() {
+                j += 1;
+                rsum += remainder[j];
             }
-            let rest = n.saturating_sub(counts.iter().sum());
-            if rest > 0 {
-                let total: f64 = fracs.iter().sum();
-                // systematic sampling: points u, u+1, ... on the cumulative sums
-                let scale = rest as f64 / total.max(f64::MIN_POSITIVE);
-                let u = uniform(&mut self.rng);
-                let mut cum = 0.0;
-                let mut next = u;
-                let mut given = 0;
-                for (i, f) in fracs.iter().enumerate() {
-                    cum += f * scale;
-                    while given < rest && next < cum {
-                        counts[i] += 1;
-                        given += 1;
-                        next += 1.0;
-                    }
-                }
-                // round-off: whatever is left goes to the largest fractions
-                while given < rest {
-                    let i = (0..k)
-                        .max_by(|&a, &b| fracs[a].total_cmp(&fracs[b]))
-                        .unwrap_or(0);
-                    counts[i] += 1;
-                    fracs[i] = -1.0;
-                    given += 1;
-                }
-            }
-        } else {
-            for _ in 0..n {
-                let u = uniform(&mut self.rng);
-                let mut cum = 0.0;
-                let mut pick = k - 1;
-                for (i, c) in self.components.iter().enumerate() {
-                    cum += c.number_frac;
-                    if u < cum {
-                        pick = i;
-                        break;
-                    }
-                }
-                counts[pick] += 1;
-            }
+            counts[j] += 1;
         }
         counts
     }
 
-    /// Draw a batch of `n` particles, largest first.
-    pub fn draw(&mut self, n: usize, exact: bool) -> Vec<Drawn> {
-        let counts = self.counts(n, exact);
-        let group = self.group;
-        let mut out = Vec::with_capacity(n);
-        for (i, (c, &m)) in self.components.iter_mut().zip(&counts).enumerate() {
-            let t = &mut c.template;
-            for _ in 0..m {
-                let radius = t.radius.sample(&mut t.rng);
-                out.push(Drawn {
-                    component: i,
-                    radius,
-                    density: t.density,
-                    atom_type: t.atom_type,
-                    groups: t.group | group,
-                });
-            }
+    /// Draw a batch of `n` particles: the counts ([`Distribution::counts`], from the
+    /// distribution's generator in `rngs`), the radii of each component in the script's
+    /// order (from its template's generator), then listed in
+    /// [`Distribution::insertion_order`].
+    pub fn draw(&self, n: usize, exact: bool, rngs: &mut Rngs) -> Vec<Drawn> {
+        let counts = self.counts(n, exact, rngs.distribution(&self.id, self.seed));
+        let mut per: Vec<Vec<Drawn>> = Vec::with_capacity(counts.len());
+        for (i, (c, &m)) in self.components.iter().zip(&counts).enumerate() {
+            let t = &c.template;
+            let trng = rngs.template(&t.id, t.seed);
+            per.push(
+                (0..m)
+                    .map(|_| {
+                        let radius = t.radius.sample(trng);
+                        Drawn {
+                            component: i,
+                            radius,
+                            density: t.density,
+                            mass: t.density * template_volume(radius),
+                            atom_type: t.atom_type,
+                            groups: t.group | self.group,
+                        }
+                    })
+                    .collect(),
+            );
         }
-        // largest first; equal radii keep the component order (stable sort)
-        out.sort_by(|a, b| b.radius.total_cmp(&a.radius));
+        let mut out = Vec::with_capacity(counts.iter().sum());
+        for i in self.insertion_order() {
+            out.append(&mut per[i]);
+        }
         out
+    }
+}
+
+/// The state of LIGGGHTS' generators that the insertion shares: one per distribution
+/// (it picks the templates of every batch), one per template (its radii) and one per
+/// region (the points the insertion fixes draw in it), each by ID, made from its seed
+/// when first used and dropped when its owner is defined again or removed (and one per
+/// insertion face mesh, [`MESH_SEED`]). As in
+/// LIGGGHTS, every insert fix that uses a distribution, template or region draws from
+/// its one generator, in the order the fixes insert.
+#[derive(Clone, Debug, Default)]
+pub struct Rngs {
+    distributions: HashMap<String, RanPark>,
+    templates: HashMap<String, RanPark>,
+    regions: HashMap<String, RanPark>,
+    meshes: HashMap<String, RanPark>,
+}
+
+/// The seed of every mesh's generator in LIGGGHTS 3.8.0 (`MultiNodeMesh`).
+pub const MESH_SEED: i32 = 179424799;
+
+fn park<'a>(map: &'a mut HashMap<String, RanPark>, id: &str, seed: i32) -> &'a mut RanPark {
+    map.entry(id.to_string())
+        .or_insert_with(|| RanPark::new(seed.max(1)))
+}
+
+impl Rngs {
+    /// The generator of distribution `id` (seed `seed`).
+    pub fn distribution(&mut self, id: &str, seed: u64) -> &mut RanPark {
+        park(&mut self.distributions, id, seed as i32)
+    }
+
+    /// The generator of template `id` (seed `seed`).
+    pub fn template(&mut self, id: &str, seed: u64) -> &mut RanPark {
+        park(&mut self.templates, id, seed as i32)
+    }
+
+    /// The generator of region `region`.
+    pub fn region(&mut self, region: &crate::domain::Region) -> &mut RanPark {
+        park(&mut self.regions, &region.id, region.seed)
+    }
+
+    /// The generator of the mesh of `fix mesh/surface` `id` (an insertion face).
+    pub fn mesh(&mut self, id: &str) -> &mut RanPark {
+        park(&mut self.meshes, id, MESH_SEED)
+    }
+
+    /// Forget the generator of mesh `id` (its fix defined again or removed).
+    pub fn forget_mesh(&mut self, id: &str) {
+        self.meshes.remove(id);
+    }
+
+    /// The state of the generator of template or distribution fix `id` (its seed while
+    /// unused), for restart files (LIGGGHTS writes both).
+    pub fn fix_state(&self, id: &str, seed: u64) -> i32 {
+        self.distributions
+            .get(id)
+            .or_else(|| self.templates.get(id))
+            .map_or(seed as i32, RanPark::state)
+    }
+
+    /// Set the generator of template or distribution fix `id` to `state` (from a restart
+    /// file), as LIGGGHTS' `restart` resets it.
+    pub fn restore_fix(&mut self, id: &str, distribution: bool, state: i32) {
+        let map = if distribution {
+            &mut self.distributions
+        } else {
+            &mut self.templates
+        };
+        map.insert(id.to_string(), RanPark::new(state.max(1)));
+    }
+
+    /// Forget the generator of region `id` (defined again or deleted).
+    pub fn forget_region(&mut self, id: &str) {
+        self.regions.remove(id);
+    }
+
+    /// Forget the generators of the template or distribution fix `id`.
+    pub fn forget_fix(&mut self, id: &str) {
+        self.templates.remove(id);
+        self.distributions.remove(id);
     }
 }
 
@@ -339,6 +422,8 @@ pub struct Registry {
     /// The insertion period (steps) of each `fix insert/stream`, by fix ID, as its last
     /// run's set-up planned it (fix property/atom/tracer/stream reads it).
     pub stream_periods: Vec<(String, i64)>,
+    /// The generators of the distributions, templates and regions.
+    pub rngs: Rngs,
 }
 
 impl Registry {
@@ -368,18 +453,21 @@ impl Registry {
 
     /// Define or replace a template.
     pub fn put_template(&mut self, t: Template) {
+        self.rngs.forget_fix(&t.id);
         self.templates.retain(|o| o.id != t.id);
         self.templates.push(t);
     }
 
     /// Define or replace a distribution.
     pub fn put_distribution(&mut self, d: Distribution) {
+        self.rngs.forget_fix(&d.id);
         self.distributions.retain(|o| o.id != d.id);
         self.distributions.push(d);
     }
 
     /// Forget what fix `id` defined (on `unfix`).
     pub fn remove(&mut self, id: &str) {
+        self.rngs.forget_fix(id);
         self.templates.retain(|t| t.id != id);
         self.distributions.retain(|d| d.id != id);
     }

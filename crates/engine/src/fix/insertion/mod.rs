@@ -4,24 +4,41 @@
 //! `insert/pack` and `insert/rate/region`, and the placement of one batch of
 //! particles without overlaps.
 //!
-//! Random numbers come from ChaCha8 generators seeded from the script seeds.
-//! An insert fix takes a private copy of its distribution when it is created
-//! and re-seeds every generator of the copy from the pair (its own seed, the
-//! component's seed), each on its own stream. So the same script gives the
-//! same particles on every run and any thread count (insertion is serial),
-//! and two insert fixes that share a distribution still draw independently.
+//! **Random numbers** are LIGGGHTS 3.8.0's, drawn in its order, so a script inserts the
+//! particles it inserts in LIGGGHTS, to the bit ([`crate::random_park::RanPark`]
+//! generators; source: `fix_insert.cpp`, `fix_insert_pack.cpp`, `region.cpp`,
+//! `fix_particledistribution_discrete.cpp`, checked against its runs in
+//! tests/data/liggghts/insert_random). Each insert fix has a generator seeded with its
+//! `seed`; each distribution, template and region has one too ([`Rngs`], shared by all
+//! the fixes that use it; a region's seed is its `seed` keyword, 3012211 without).
 //!
-//! Placement of a batch of `n` particles (as LIGGGHTS does it):
+//! * At its first run's set-up an insert/pack or insert/rate/region fix re-seeds its
+//!   region's generator with `seed + 12` and measures the region's volume by
+//!   LIGGGHTS' Monte Carlo: `ntry_mc` points (default 100000) uniform in the region's
+//!   bounding box, `x`, `y`, `z` drawn in turn; those in the box and the region count,
+//!   and `V = n_in / ntry_mc * V_box`. insert/pack fills `volumefraction_region` of
+//!   that volume.
 //!
-//! 1. the distribution draws `n` particles (template, radius), largest first;
-//! 2. each is tried at uniformly random positions inside the region (with
-//!    `all_in yes` the whole sphere must be inside) and, with `overlapcheck
-//!    yes`, at least one radius away from non-periodic box faces;
-//! 3. with `overlapcheck yes` a position is taken only if the sphere overlaps
-//!    neither an existing particle (periodic images included) nor one
-//!    inserted before it in the batch; touching is allowed;
-//! 4. the batch has `n * maxattempt` positions to try in total; when they are
-//!    used up the rest of the batch is not inserted and the fix warns.
+//! Placement of a batch of `n` particles ([`insert_batch`]):
+//!
+//! 1. with `random_distribute uncorrelated` the fix's generator draws one number (the
+//!    share of the one process); the distribution's generator then gives each template
+//!    its count ([`Distribution::counts`]) and the particles are listed template by
+//!    template, largest expected volume first;
+//! 2. for each particle, positions are drawn from the region's generator, uniform in
+//!    the region's bounding box cut to the simulation box, until one lies in the region
+//!    (with `all_in yes` until the whole sphere does); each such draw is one try;
+//! 3. with `overlapcheck yes`, a position less than the radius from a face of the box is
+//!    drawn again (`check_dist_from_subdomain_border`, default yes), then the velocity
+//!    (`vel uniform`: `v + dv 2 (u - 1/2)`, `vel gaussian`: `v + s g`, from the fix's
+//!    generator; `orientation random` draws three numbers more) and the position is
+//!    taken unless the sphere overlaps or touches an existing particle (periodic images
+//!    included) or one placed before it in the batch;
+//! 4. the batch has `n * maxattempt` tries in all (insert/pack divides them by
+//!    `1 - f`, `f` how full the region is already); when they are used up the rest of
+//!    the batch is not inserted and the fix warns. The try that uses up the last one is
+//!    not tested;
+//! 5. the particles get the next IDs in that order, mass `rho (r r r 4 pi / 3)`.
 //!
 //! Walls are not checked (neither does LIGGGHTS): keep the region inside the
 //! walls, or use `all_in yes`.
@@ -41,44 +58,6 @@ pub use rate::{Amount, Rate, RateKeywords};
 pub use stale::{check_at_definition, check_before_run};
 
 use crate::output::cformat::{format_one, Arg};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
-/// The random number generator of the insertion fixes.
-pub type Rand = ChaCha8Rng;
-
-/// A generator for `seed` on stream `stream`.
-pub fn rng(seed: u64, stream: u64) -> Rand {
-    let mut r = ChaCha8Rng::seed_from_u64(seed);
-    r.set_stream(stream);
-    r
-}
-
-/// Mixes two seeds into one (SplitMix64 finaliser), so (insert seed, template
-/// seed) pairs give unrelated generators.
-pub fn mix(a: u64, b: u64) -> u64 {
-    let mut z = a ^ b.rotate_left(32) ^ 0x9e37_79b9_7f4a_7c15;
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-/// Uniform in `[0, 1)`.
-pub fn uniform(r: &mut Rand) -> f64 {
-    r.random::<f64>()
-}
-
-/// Standard normal deviate (Marsaglia's polar method).
-pub fn normal(r: &mut Rand) -> f64 {
-    loop {
-        let u = 2.0 * uniform(r) - 1.0;
-        let v = 2.0 * uniform(r) - 1.0;
-        let s = u * u + v * v;
-        if s > 0.0 && s < 1.0 {
-            return u * (-2.0 * s.ln() / s).sqrt();
-        }
-    }
-}
 
 /// Where random radius distributions are cut: this many standard deviations.
 pub const CUT_SIGMAS: f64 = 3.0;

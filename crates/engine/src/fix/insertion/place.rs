@@ -1,8 +1,10 @@
 //! Placing one batch of particles without overlaps, and what the fixes report about it.
 
-use super::{fmt_e, uniform, Common, Rand};
+use super::{fmt_e, Common};
+use crate::domain::{BoxBounds, Region};
 use crate::error::{InputError, Result};
 use crate::particles::NewParticle;
+use crate::random_park::RanPark;
 use crate::world::World;
 use std::collections::HashMap;
 
@@ -80,7 +82,8 @@ impl Grid {
                         let (p, rs) = self.spheres[s];
                         let d2 = (0..3).map(|d| (p[d] - x[d]).powi(2)).sum::<f64>();
                         let rr = r + rs;
-                        if d2 < rr * rr {
+                        // touching counts, as in LIGGGHTS' RegionNeighborList
+                        if d2 <= rr * rr {
                             return true;
                         }
                     }
@@ -104,28 +107,173 @@ pub struct Batch {
     pub tries: usize,
 }
 
-/// Place a batch of `n` particles of `c.dist` in the region; the positions and
-/// velocities come from `rng`.
-pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> Result<Batch> {
-    let mut batch = Batch {
-        requested: n,
-        ..Batch::default()
-    };
-    if n == 0 {
-        return Ok(batch);
+/// Consecutive draws without a point in the region after which a batch gives up with an
+/// error (LIGGGHTS would loop for ever): the region is too thin for its bounding box.
+const MAX_DRAWS_PER_POINT: usize = 10_000_000;
+
+/// The volume of `region` by LIGGGHTS' Monte Carlo (`Region::volume_mc`): `n` points
+/// uniform in its bounding box from `rng`; those in the closed simulation box and the
+/// region count. An error when none does.
+pub fn region_volume_mc(
+    region: &Region,
+    bounds: &BoxBounds,
+    n: usize,
+    rng: &mut RanPark,
+) -> std::result::Result<f64, String> {
+    let ext = region
+        .bounding_box()
+        .ok_or("an unbounded region has no volume")?;
+    let mut n_in = 0usize;
+    for _ in 0..n {
+        let p = [0, 1, 2].map(|k| ext.lo[k] + rng.uniform() * (ext.hi[k] - ext.lo[k]));
+        if bounds.contains(p) && region.contains(p) {
+            n_in += 1;
+        }
     }
+    if n_in == 0 {
+        return Err(format!(
+            "none of the {n} Monte Carlo points of region {} lies in it and in the box (LIGGGHTS: unable to calculate region volume): the region is too thin or outside the box",
+            region.id
+        ));
+    }
+    let vol_box = (ext.hi[0] - ext.lo[0]) * (ext.hi[1] - ext.lo[1]) * (ext.hi[2] - ext.lo[2]);
+    Ok(n_in as f64 / n as f64 * vol_box)
+}
+
+/// The set-up of insert/pack and insert/rate/region at their first run (LIGGGHTS'
+/// `calc_insertion_properties`): the region's generator re-seeded with `seed + 12`, then
+/// the region's Monte Carlo volume ([`remeasure_region`]), which is returned.
+pub fn setup_region(c: &Common, w: &mut World) -> Result<f64> {
+    if let Some(region) = w.region(&c.region).cloned() {
+        w.insertion
+            .rngs
+            .region(&region)
+            .reset((c.seed as i32).saturating_add(12));
+    }
+    remeasure_region(c, w)
+}
+
+/// Whether the box changes during a run (a shrink-wrapped face): LIGGGHTS then measures
+/// the insertion volume again at every insertion (`domain->box_change`), drawing the
+/// numbers again.
+pub fn box_changes(w: &World) -> bool {
+    use crate::domain::Face;
+    w.domain
+        .faces
+        .iter()
+        .flatten()
+        .any(|f| matches!(f, Face::Shrink | Face::ShrinkMin))
+}
+
+/// The fix's region and the simulation box (errors at the fix's style word when either
+/// is gone).
+fn region_and_box(c: &Common, w: &World) -> Result<(Region, BoxBounds)> {
     let region = w.region(&c.region).cloned().ok_or_else(|| {
         InputError::at(
             c.span.clone(),
             format!("region {} no longer exists", c.region),
         )
     })?;
-    let Some(bounds) = w.domain.bounds.clone() else {
-        return Err(InputError::at(
-            c.span.clone(),
-            "insertion needs the simulation box",
-        ));
+    let bounds = w
+        .domain
+        .bounds
+        .clone()
+        .ok_or_else(|| InputError::at(c.span.clone(), "insertion needs the simulation box"))?;
+    Ok((region, bounds))
+}
+
+/// The region's Monte Carlo volume measured again in the current box, from where its
+/// generator is (LIGGGHTS' `insertion_fraction` when the box changes).
+pub fn remeasure_region(c: &Common, w: &mut World) -> Result<f64> {
+    let (region, bounds) = region_and_box(c, w)?;
+    let rng = w.insertion.rngs.region(&region);
+    region_volume_mc(&region, &bounds, c.ntry_mc, rng)
+        .map_err(|m| InputError::at(c.span.clone(), m))
+}
+
+/// With `warn_region yes`, the warning (once per fix) for a region whose
+/// bounding box, shrunk by 1e-8, leaves the box while a face of the box is fixed: LIGGGHTS
+/// stops with an error there (`bbox_extends_outside_box`); granroast inserts into the
+/// part inside the box.
+pub fn warn_region_outside(c: &mut Common, w: &mut World) {
+    use crate::domain::Face;
+    if !c.warn_region || c.warned_outside {
+        return;
+    }
+    let (Some(b), Some(r)) = (
+        w.domain.bounds.clone(),
+        w.region(&c.region).and_then(|r| r.bounding_box()),
+    ) else {
+        return;
     };
+    let fixed = w.domain.faces.iter().flatten().any(|f| *f == Face::Fixed);
+    let lo = r.lo.map(|v| v + 1e-8);
+    let hi = r.hi.map(|v| v - 1e-8);
+    if fixed && !(b.contains(lo) && b.contains(hi)) {
+        c.warned_outside = true;
+        w.warnings.push(format!(
+            "Particle insertion {}: region {} extends outside the simulation box and a face of the box is fixed: particles are inserted in the part inside the box (LIGGGHTS 3.8.0 stops with an error here; warn_region no silences this)",
+            c.header.id, c.region
+        ));
+    }
+}
+
+/// LIGGGHTS' `dist_subbox_borders`: the distance from `x` to the nearest face of the box
+/// (periodic or not).
+fn distance_to_faces(x: [f64; 3], b: &BoxBounds) -> f64 {
+    let dlo = (0..3)
+        .map(|k| (b.lo[k] - x[k]).abs())
+        .fold(f64::INFINITY, f64::min);
+    let dhi = (0..3)
+        .map(|k| (b.hi[k] - x[k]).abs())
+        .fold(f64::INFINITY, f64::min);
+    if dlo < dhi {
+        dlo
+    } else {
+        dhi
+    }
+}
+
+/// Where a batch draws its points: the region's bounding box cut to the simulation box.
+struct Sampler<'a> {
+    region: &'a Region,
+    lo: [f64; 3],
+    diff: [f64; 3],
+    all_in: bool,
+}
+
+impl Sampler<'_> {
+    /// A point of the region (with `all_in`, the centre of a sphere of radius `r` inside
+    /// it), by rejection from `rng` (LIGGGHTS' `generate_random(_shrinkby_cut)`).
+    fn point(&self, r: f64, rng: &mut RanPark) -> std::result::Result<[f64; 3], String> {
+        for _ in 0..MAX_DRAWS_PER_POINT {
+            let p = [0, 1, 2].map(|k| self.lo[k] + rng.uniform() * self.diff[k]);
+            let inside = if self.all_in {
+                self.region.contains_sphere(p, r)
+            } else {
+                self.region.contains(p)
+            };
+            if inside {
+                return Ok(p);
+            }
+        }
+        Err(format!(
+            "no point of region {} found in {MAX_DRAWS_PER_POINT} draws in its bounding box{}: the region is too thin",
+            self.region.id,
+            if self.all_in { format!(" for a sphere of radius {r} (all_in yes)") } else { String::new() }
+        ))
+    }
+}
+
+/// Place a batch of `n` particles of `c.dist` in the region, as LIGGGHTS does (see the
+/// module documentation): `rng` is the fix's generator; the distribution's, templates'
+/// and region's come from the world's [`super::Rngs`].
+pub fn insert_batch(c: &mut Common, rng: &mut RanPark, w: &mut World, n: usize) -> Result<Batch> {
+    let mut batch = Batch {
+        requested: n,
+        ..Batch::default()
+    };
+    let (region, bounds) = region_and_box(c, w)?;
     let rbox = region.bounding_box().expect("bounded region");
     if let Some(msg) = crate::particles::capacity_error(w.particles.nlocal.saturating_add(n)) {
         return Err(InputError::at(
@@ -134,15 +282,35 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
         ));
     }
     let props = property_columns(c, w)?;
-    let drawn = c.dist.draw(n, c.exact);
+    if !c.exact {
+        // the one process's share of the batch: n itself
+        rng.uniform();
+    }
+    let drawn = c.dist.draw(n, c.exact, &mut w.insertion.rngs);
+    batch.requested = drawn.len();
+    if drawn.is_empty() {
+        return Ok(batch);
+    }
     let r_new = drawn.iter().map(|d| d.radius).fold(0.0, f64::max);
-    // where centres may go, before the region test
     let mut lo = [0.0; 3];
-    let mut hi = [0.0; 3];
+    let mut diff = [0.0; 3];
     for k in 0..3 {
         lo[k] = rbox.lo[k].max(bounds.lo[k]);
-        hi[k] = rbox.hi[k].min(bounds.hi[k]);
+        let hi = rbox.hi[k].min(bounds.hi[k]);
+        if lo[k] >= hi {
+            return Err(InputError::at(
+                c.span.clone(),
+                format!("region {} does not reach into the simulation box: no particle can be inserted there", c.region),
+            ));
+        }
+        diff[k] = hi - lo[k];
     }
+    let sampler = Sampler {
+        region: &region,
+        lo,
+        diff,
+        all_in: c.all_in,
+    };
     let periodic = [0, 1, 2].map(|k| w.domain.periodic(k));
     // the grid of existing particles near the region
     let mut grid = None;
@@ -163,8 +331,8 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
             cells: HashMap::new(),
             spheres: Vec::new(),
             period,
-            lo: lo.map(|v| v - reach),
-            hi: hi.map(|v| v + reach),
+            lo: rbox.lo.map(|v| v - reach),
+            hi: rbox.hi.map(|v| v + reach),
         };
         for i in 0..p.nlocal {
             g.add(p.x[i], p.radius[i]);
@@ -172,70 +340,66 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
         grid = Some(g);
     }
     // LIGGGHTS's calc_maxtry: more tries for a batch that tops up a region already filled
-    let plain = n.saturating_mul(c.maxattempt);
-    let mut budget = if c.filled > 0.0 && c.filled < 1.0 {
+    let plain = drawn.len().saturating_mul(c.maxattempt);
+    let maxtry = if c.filled > 0.0 && c.filled < 1.0 {
         (plain as f64 / (1.0 - c.filled)) as usize
     } else {
         plain
     };
-    batch.tries = budget;
-    let mut tag = w.particles.max_tag();
-    for d in &drawn {
-        let r = d.radius;
-        // the box of candidate centres for this radius
-        let mut blo = lo;
-        let mut bhi = hi;
-        for k in 0..3 {
-            if c.all_in {
-                blo[k] = blo[k].max(rbox.lo[k] + r);
-                bhi[k] = bhi[k].min(rbox.hi[k] - r);
-            }
-            if c.overlapcheck && c.check_border && !periodic[k] {
-                blo[k] = blo[k].max(bounds.lo[k] + r);
-                bhi[k] = bhi[k].min(bounds.hi[k] - r);
+    batch.tries = maxtry;
+    let mut region_rng = w.insertion.rngs.region(&region).clone();
+    let at = |m: String| InputError::at(c.span.clone(), m);
+    let mut placed: Vec<([f64; 3], [f64; 3])> = Vec::with_capacity(drawn.len());
+    match grid.as_mut() {
+        None => {
+            for d in &drawn {
+                let x = sampler.point(d.radius, &mut region_rng).map_err(at)?;
+                let v = c.vel.sample(rng);
+                draw_orientation(c, rng);
+                placed.push((x, v));
             }
         }
-        if (0..3).any(|k| blo[k] > bhi[k]) {
-            continue;
-        }
-        let mut placed = None;
-        while budget > 0 {
-            budget -= 1;
-            // a point of the region (bounded tries: a thin region may reject most)
-            let mut pos = None;
-            for _ in 0..1000 {
-                let x = [0, 1, 2].map(|k| blo[k] + (bhi[k] - blo[k]) * uniform(rng));
-                let inside = if c.all_in {
-                    region.contains_sphere(x, r)
-                } else {
-                    region.contains(x)
-                };
-                if inside {
-                    pos = Some(x);
-                    break;
+        Some(g) => {
+            let mut ntry = 0usize;
+            while ntry < maxtry && placed.len() < drawn.len() {
+                let r = drawn[placed.len()].radius;
+                let mut taken = None;
+                while taken.is_none() && ntry < maxtry {
+                    let mut x;
+                    loop {
+                        x = sampler.point(r, &mut region_rng).map_err(at)?;
+                        ntry += 1;
+                        let near_face = distance_to_faces(x, &bounds) < r;
+                        if !(c.check_border && ntry < maxtry && near_face) {
+                            break;
+                        }
+                    }
+                    if ntry == maxtry {
+                        break;
+                    }
+                    let v = c.vel.sample(rng);
+                    draw_orientation(c, rng);
+                    if !g.overlaps(x, r) {
+                        g.add(x, r);
+                        taken = Some((x, v));
+                    }
+                }
+                match taken {
+                    Some(t) => placed.push(t),
+                    None => break,
                 }
             }
-            let Some(x) = pos else { continue };
-            if let Some(g) = &grid {
-                if g.overlaps(x, r) {
-                    continue;
-                }
-            }
-            placed = Some(x);
-            break;
         }
-        let Some(x) = placed else { break };
-        if let Some(g) = grid.as_mut() {
-            g.add(x, r);
-        }
-        let v = c.vel.sample(rng);
-        tag += 1;
+    }
+    *w.insertion.rngs.region(&region) = region_rng;
+    let first_tag = w.particles.max_tag() + 1;
+    for ((d, &(x, v)), tag) in drawn.iter().zip(&placed).zip(first_tag..) {
         let groups = c.header.group | d.groups;
         let idx = w.add_particle(
             NewParticle {
                 tag,
                 kind: d.atom_type,
-                radius: r,
+                radius: d.radius,
                 density: d.density,
                 x,
                 v,
@@ -243,13 +407,24 @@ pub fn insert_batch(c: &mut Common, rng: &mut Rand, w: &mut World, n: usize) -> 
             },
             groups,
         );
+        w.particles.rmass[idx] = d.mass;
         for &(id, v) in &props {
             w.particles.values_mut(id)[idx] = v;
         }
         batch.inserted += 1;
-        batch.mass += w.particles.rmass[idx];
+        batch.mass += d.mass;
     }
     Ok(batch)
+}
+
+/// `orientation random`: the three numbers LIGGGHTS draws for a random quaternion
+/// (unused: spheres have no orientation).
+fn draw_orientation(c: &Common, rng: &mut RanPark) {
+    if c.orientation_random {
+        for _ in 0..3 {
+            rng.uniform();
+        }
+    }
 }
 
 /// The columns that `set_property` names, with their values (an error at the name for a
@@ -297,20 +472,19 @@ pub fn totals_vector(total: usize, total_mass: f64, index: usize) -> Option<f64>
 }
 
 /// Insert `n` particles, add them to `total` / `total_mass`, and queue the report (with
-/// `verbose`, and only for a non-empty batch unless `report_empty`) and the warning for a
-/// batch that fell short. Shared by the insertion fixes.
+/// `verbose`, for a batch that drew particles: LIGGGHTS says nothing when the batch is
+/// empty) and the warning for a batch that fell short. Shared by the insertion fixes.
 pub fn insert_counted(
     c: &mut Common,
-    rng: &mut Rand,
+    rng: &mut RanPark,
     w: &mut World,
     n: usize,
     (total, total_mass): (&mut usize, &mut f64),
-    report_empty: bool,
 ) -> Result<()> {
     let b = insert_batch(c, rng, w, n)?;
     *total += b.inserted;
     *total_mass += b.mass;
-    if c.verbose && (n > 0 || report_empty) {
+    if c.verbose && b.requested > 0 {
         let lines = report(&c.header.id, &b, w.step, *total, *total_mass);
         w.notes.extend(lines);
     }
@@ -345,6 +519,42 @@ pub fn short_warning(id: &str, b: &Batch, step: i64, maxattempt: usize) -> Strin
         b.tries.max(b.requested * maxattempt),
         maxattempt
     )
+}
+
+/// What an insert fix keeps in a restart file: particles and mass inserted so far, the
+/// next insertion step (0: none) and the state of its generator (LIGGGHTS' `write_restart`
+/// keeps the same, with the step of the first insertion).
+pub fn restart_list(total: usize, mass: f64, next: Option<i64>, rng: &RanPark) -> Vec<f64> {
+    vec![
+        total as f64,
+        mass,
+        next.map_or(0.0, |n| n as f64),
+        rng.state() as f64,
+    ]
+}
+
+/// Restore [`restart_list`]: as LIGGGHTS, a finished insertion keeps the new fix's own
+/// start (so a script may go on inserting after a restart), and the generator goes on from
+/// its saved state. Restart files written before the state was kept have three values.
+pub fn restore_list(
+    state: &[f64],
+    (total, mass): (&mut usize, &mut f64),
+    next: &mut Option<i64>,
+    rng: &mut RanPark,
+) {
+    let (t, m, n, s) = match *state {
+        [t, m, n] => (t, m, n, None),
+        [t, m, n, s] => (t, m, n, Some(s)),
+        _ => return,
+    };
+    *total = t as usize;
+    *mass = m;
+    if n != 0.0 {
+        *next = Some(n as i64);
+    }
+    if let Some(s) = s.filter(|&s| s >= 1.0 && s <= i32::MAX as f64) {
+        rng.reset(s as i32);
+    }
 }
 
 /// Check the atom types of the distribution against the box (at run start).
@@ -391,8 +601,9 @@ mod tests {
         g.add([9.8, 5.0, 5.0], 0.5);
         assert!(g.overlaps([0.1, 5.0, 5.0], 0.5));
         assert!(!g.overlaps([1.0, 5.0, 5.0], 0.5));
-        // touching is not overlapping
-        assert!(!g.overlaps([9.8, 5.0, 6.0], 0.5));
+        // touching counts as overlapping, as in LIGGGHTS
+        assert!(g.overlaps([9.8, 5.0, 6.0], 0.5));
+        assert!(!g.overlaps([9.8, 5.0, 6.01], 0.5));
         assert!(g.overlaps([9.8, 5.0, 5.99], 0.5));
     }
 }
