@@ -99,3 +99,10 @@ fn a_shrink_wrapped_box_measures_again_as_liggghts() {
 fn a_restarted_insertion_goes_on_as_liggghts() {
     check("restart_pack", "1");
 }
+
+/// insert/rate/region every 100 steps, `reset_timestep 1000` after 150 steps: the next
+/// insertion moves with the step (to 1051), as LIGGGHTS' reset_timestep hook moves it.
+#[test]
+fn reset_timestep_moves_the_insertion_schedule_as_liggghts() {
+    check("reset_ts", "1");
+}

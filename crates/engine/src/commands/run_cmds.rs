@@ -102,7 +102,11 @@ pub fn reset_timestep(sim: &mut Simulation, args: &mut Args) -> Result<()> {
         return Err(args.error_last("the step must not be negative"));
     }
     args.finish()?;
+    let old = sim.world.step;
     sim.world.step = n;
+    for f in sim.fixes.iter_mut() {
+        f.timestep_reset(&mut sim.world, old, n);
+    }
     if sim.world.time() < 0.0 {
         sim.world.time_origin = crate::world::TimeOrigin { time: 0.0, step: n };
     }

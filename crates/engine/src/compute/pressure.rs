@@ -36,7 +36,6 @@ use super::stress_atom::virial::PairVirial;
 use super::stress_atom::VirialKeeper;
 use super::{Compute, ComputeHeader};
 use crate::error::{InputError, Result};
-use crate::fix::FixHeader;
 use crate::particles::groups::ALL_BIT;
 use crate::script::Args;
 use crate::simulation::Simulation;
@@ -130,32 +129,7 @@ fn parse_terms(args: &mut Args) -> Result<(bool, bool)> {
 /// Add the helper fix that keeps each contact pass for the pair virial (replacing one
 /// of an earlier compute of the same ID).
 fn add_keeper(sim: &mut Simulation, header: &ComputeHeader, args: &Args) -> Result<Shared> {
-    let store: Shared = Arc::new(Mutex::new(PairVirial::new()));
-    let id = format!("{}_pressure_virial", header.id);
-    if let Some(k) = sim.fixes.iter().position(|f| f.header().id == id) {
-        if sim.fixes[k].header().style != KEEPER_STYLE {
-            let style = &sim.fixes[k].header().style;
-            return Err(InputError::at(
-                args.line().words[1].span.clone(),
-                format!(
-                    "compute pressure {} keeps its contact virial in a fix {id}, but fix {id} ({style}) exists: give the compute another ID",
-                    header.id
-                ),
-            ));
-        }
-        let mut old = sim.fixes.remove(k);
-        old.remove(&mut sim.world);
-    }
-    sim.fixes.push(Box::new(VirialKeeper {
-        header: FixHeader {
-            id,
-            group_name: "all".to_string(),
-            group: ALL_BIT,
-            style: KEEPER_STYLE.to_string(),
-        },
-        store: store.clone(),
-    }));
-    Ok(store)
+    VirialKeeper::install(sim, &header.id, "pressure", KEEPER_STYLE, args)
 }
 
 impl Pressure {

@@ -65,31 +65,7 @@ pub fn create(
     args: &mut Args,
 ) -> Result<Box<dyn Compute>> {
     let terms = parse_terms(args)?;
-    let store: Shared = Arc::new(Mutex::new(PairVirial::new()));
-    let id = format!("{}_stress_atom_virial", header.id);
-    if let Some(k) = sim.fixes.iter().position(|f| f.header().id == id) {
-        if sim.fixes[k].header().style != "stress/atom/virial" {
-            let style = &sim.fixes[k].header().style;
-            return Err(InputError::at(
-                args.line().words[1].span.clone(),
-                format!(
-                    "compute stress/atom {} keeps its contact virial in a fix {id}, but fix {id} ({style}) exists: give the compute another ID",
-                    header.id
-                ),
-            ));
-        }
-        let mut old = sim.fixes.remove(k);
-        old.remove(&mut sim.world);
-    }
-    sim.fixes.push(Box::new(VirialKeeper {
-        header: FixHeader {
-            id,
-            group_name: "all".to_string(),
-            group: crate::particles::groups::ALL_BIT,
-            style: "stress/atom/virial".to_string(),
-        },
-        store: store.clone(),
-    }));
+    let store = VirialKeeper::install(sim, &header.id, "stress/atom", "stress/atom/virial", args)?;
     Ok(Box::new(StressAtom {
         header,
         terms,
@@ -213,11 +189,49 @@ impl Compute for StressAtom {
 /// The helper fix: fills the store after every contact pass while the compute exists
 /// (also compute pressure's).
 pub(crate) struct VirialKeeper {
-    pub(crate) header: FixHeader,
-    pub(crate) store: Shared,
+    header: FixHeader,
+    store: Shared,
 }
 
 impl VirialKeeper {
+    /// Add the helper fix `<compute ID>_<suffix>` of style `style` (`stress/atom/virial`,
+    /// `pressure/virial`) that keeps each contact pass for compute `compute` of style
+    /// `what`, replacing one of an earlier compute of the same ID; returns the store it
+    /// fills. An error at the compute's ID when a user fix has the helper's ID.
+    pub(crate) fn install(
+        sim: &mut Simulation,
+        compute: &str,
+        what: &str,
+        style: &str,
+        args: &Args,
+    ) -> Result<Shared> {
+        let store: Shared = Arc::new(Mutex::new(PairVirial::new()));
+        let id = format!("{compute}_{}", style.replace('/', "_"));
+        if let Some(k) = sim.fixes.iter().position(|f| f.header().id == id) {
+            if sim.fixes[k].header().style != style {
+                let other = &sim.fixes[k].header().style;
+                return Err(InputError::at(
+                    args.line().words[1].span.clone(),
+                    format!(
+                        "compute {what} {compute} keeps its contact virial in a fix {id}, but fix {id} ({other}) exists: give the compute another ID"
+                    ),
+                ));
+            }
+            let mut old = sim.fixes.remove(k);
+            old.remove(&mut sim.world);
+        }
+        sim.fixes.push(Box::new(VirialKeeper {
+            header: FixHeader {
+                id,
+                group_name: "all".to_string(),
+                group: crate::particles::groups::ALL_BIT,
+                style: style.to_string(),
+            },
+            store: store.clone(),
+        }));
+        Ok(store)
+    }
+
     fn keep(&mut self, w: &World, setup: bool) {
         // the compute was uncomputed: nothing reads the store any more
         if Arc::strong_count(&self.store) < 2 {

@@ -233,6 +233,10 @@ impl Fix for InsertPack {
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
         insertion::totals_vector(self.total, self.total_mass, index)
     }
+    fn timestep_reset(&mut self, _w: &mut World, old: i64, new: i64) {
+        // as LIGGGHTS: the next insertion moves with the step
+        self.next = self.next.map(|s| s + (new - old));
+    }
     fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         Some(insertion::restart_list(
             self.total,

@@ -1010,6 +1010,30 @@ impl Fix for InsertStream {
     fn vector(&self, _w: &World, index: usize) -> Option<f64> {
         insertion::totals_vector(self.total, self.total_mass, index)
     }
+    fn timestep_reset(&mut self, w: &mut World, old: i64, new: i64) {
+        // as LIGGGHTS: the next insertion and the insertion and release steps of the
+        // particles on their way move with the step (LIGGGHTS also restarts their paths
+        // from where they are, which makes them jump: granroast keeps the paths)
+        let shift = (new - old) as f64;
+        self.next = self.next.map(|s| s + (new - old));
+        // the release data are shared: the first insert/stream fix shifts them (once)
+        if w.insertion.stream_fixes.first() != Some(&self.c.header.id) {
+            return;
+        }
+        let Some(col) = w.particles.find(RELEASE) else {
+            return;
+        };
+        let p = &mut w.particles;
+        let n = p.nlocal;
+        let rows = p.values_mut(col);
+        for i in 0..n {
+            let row = &mut rows[i * RELEASE_WIDTH..(i + 1) * RELEASE_WIDTH];
+            if row[3].abs() >= 1e-13 {
+                row[3] += shift;
+                row[4] += shift;
+            }
+        }
+    }
     fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         Some(insertion::restart_list(
             self.total,

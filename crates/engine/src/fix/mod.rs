@@ -406,6 +406,9 @@ pub trait Fix: Send {
     }
     /// Particles were added, removed or re-ordered (history kept in columns moves by itself).
     fn particles_changed(&mut self, _w: &mut World) {}
+    /// `reset_timestep` moved the step from `old` to `new` (insertion fixes shift their
+    /// schedule, as LIGGGHTS' `reset_timestep` hook does).
+    fn timestep_reset(&mut self, _w: &mut World, _old: i64, _new: i64) {}
     /// State to keep in restart files (beyond the particle columns), if any.
     fn restart_state(&self, _w: &World) -> Option<Vec<f64>> {
         None
