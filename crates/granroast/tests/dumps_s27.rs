@@ -696,3 +696,28 @@ fn xyz_takes_a_string_conversion_for_the_element() {
         read_text(dir.path(), "a.xyz")
     );
 }
+
+/// `dump_modify image yes` after a user's `format` of the atom columns changes the column
+/// count: the format is dropped with a warning (a default format is renewed silently).
+#[test]
+fn image_after_a_user_format_warns_that_the_format_is_dropped() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("data.two"), DATA_TWO).unwrap();
+    std::fs::write(
+        dir.path().join("in.da"),
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
+         communicate single vel yes\nunits si\nread_data data.two\n\
+         dump d all atom 1 dump.a\ndump_modify d image yes\n\
+         dump e all atom 1 dump.b\ndump_modify e format \"%d %d %.3f %.3f %.3f\" image yes\nrun 0\n",
+    )
+    .unwrap();
+    let out = granroast_ok(dir.path(), &["-in", "in.da"]);
+    let warned: Vec<&str> = out
+        .lines()
+        .filter(|l| l.contains("its format of 5 is dropped"))
+        .collect();
+    assert_eq!(warned.len(), 1, "{out}");
+    assert!(warned[0].contains("dump e now has 8 columns"), "{out}");
+    let b = std::fs::read_to_string(dir.path().join("dump.b")).unwrap();
+    assert!(b.contains("ITEM: ATOMS id type xs ys zs ix iy iz"), "{b}");
+}

@@ -547,10 +547,26 @@ pub fn dump_modify_style_keyword(sim: &mut Simulation, k: usize, args: &mut Args
             } else {
                 a.image = on;
             }
+            let defaults = |fields: &[String]| {
+                Dump::new(String::new(), 0, 1, String::new(), fields.to_vec()).formats
+            };
+            let users = d.formats != defaults(&d.fields);
             d.fields = a.fields();
-            if d.formats.len() != d.fields.len() {
-                // a format of the other column count (LAMMPS would print its line as is)
+            if d.formats.len() != d.fields.len() && !users {
                 d.reset_formats();
+            } else if d.formats.len() != d.fields.len() {
+                // a format of the other column count (LAMMPS would print its line as is)
+                let msg = format!(
+                    "dump_modify {} {}: dump {} now has {} columns, so its format of {} is dropped (the default format again): give dump_modify format after {}",
+                    w.text,
+                    if on { "yes" } else { "no" },
+                    d.id,
+                    d.fields.len(),
+                    d.formats.len(),
+                    w.text
+                );
+                d.reset_formats();
+                sim.log.warn(&msg);
             }
         }
         (Style::Xyz(x), "element") => {

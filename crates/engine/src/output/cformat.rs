@@ -43,7 +43,7 @@ pub enum Arg<'a> {
     Str(&'a str),
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 struct Spec {
     left: bool,
     plus: bool,
@@ -55,14 +55,14 @@ struct Spec {
     conv: u8,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 enum Piece {
     Lit(String),
     Conv(Spec),
 }
 
 /// A parsed format string (parse once, use for every line).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Format {
     pieces: Vec<Piece>,
     count: usize,
