@@ -250,13 +250,8 @@ impl Fix for InsertPack {
             state,
             (&mut self.total, &mut self.total_mass),
             &mut self.next,
-            &mut self.rng,
+            (&mut self.rng, &mut self.c.seed),
         );
-        if state.len() == 4 {
-            // LIGGGHTS' restart sets the fix's seed to the saved state: the region is
-            // re-seeded from it at the set-up
-            self.c.seed = self.rng.state() as u64;
-        }
     }
 }
 

@@ -271,13 +271,8 @@ impl Fix for InsertRateRegion {
             state,
             (&mut self.total, &mut self.total_mass),
             &mut self.next,
-            &mut self.rng,
+            (&mut self.rng, &mut self.c.seed),
         );
-        if state.len() == 4 {
-            // LIGGGHTS' restart sets the fix's seed to the saved state: the region is
-            // re-seeded from it at the set-up
-            self.c.seed = self.rng.state() as u64;
-        }
     }
 }
 

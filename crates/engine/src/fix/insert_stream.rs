@@ -714,11 +714,6 @@ impl InsertStream {
         let r_new = drawn.iter().map(|d| d.radius).fold(0.0, f64::max);
         let r_max = self.c.dist.r_max();
         let in_box = |x: &V3| (0..3).all(|k| x[k] >= bounds.lo[k] && x[k] < bounds.hi[k]);
-        let border = |x: &V3| {
-            (0..3)
-                .map(|k| (bounds.lo[k] - x[k]).abs().min((bounds.hi[k] - x[k]).abs()))
-                .fold(f64::INFINITY, f64::min)
-        };
         // existing particles near the volume (and their periodic images)
         let mut grid = None;
         if self.c.overlapcheck {
@@ -761,7 +756,9 @@ impl InsertStream {
                     loop {
                         x = self.position(plan, r, &mut mesh_rng, &mut warnings);
                         ntry += 1;
-                        if ntry >= maxtry || (in_box(&x) && border(&x) >= r) {
+                        if ntry >= maxtry
+                            || (in_box(&x) && insertion::distance_to_faces(x, &bounds) >= r)
+                        {
                             break;
                         }
                     }
@@ -1047,7 +1044,7 @@ impl Fix for InsertStream {
             state,
             (&mut self.total, &mut self.total_mass),
             &mut self.next,
-            &mut self.rng,
+            (&mut self.rng, &mut self.c.seed),
         );
     }
     fn remove(&mut self, w: &mut World) {

@@ -219,8 +219,8 @@ pub fn warn_region_outside(c: &mut Common, w: &mut World) {
 }
 
 /// LIGGGHTS' `dist_subbox_borders`: the distance from `x` to the nearest face of the box
-/// (periodic or not).
-fn distance_to_faces(x: [f64; 3], b: &BoxBounds) -> f64 {
+/// (periodic or not); insert/stream's border test too.
+pub fn distance_to_faces(x: [f64; 3], b: &BoxBounds) -> f64 {
     let dlo = (0..3)
         .map(|k| (b.lo[k] - x[k]).abs())
         .fold(f64::INFINITY, f64::min);
@@ -535,12 +535,14 @@ pub fn restart_list(total: usize, mass: f64, next: Option<i64>, rng: &RanPark) -
 
 /// Restore [`restart_list`]: as LIGGGHTS, a finished insertion keeps the new fix's own
 /// start (so a script may go on inserting after a restart), and the generator goes on from
-/// its saved state. Restart files written before the state was kept have three values.
+/// its saved state, which also becomes the fix's `seed` (LIGGGHTS' restart sets it: the
+/// region is re-seeded from it at the set-up). Restart files written before the state was
+/// kept have three values.
 pub fn restore_list(
     state: &[f64],
     (total, mass): (&mut usize, &mut f64),
     next: &mut Option<i64>,
-    rng: &mut RanPark,
+    (rng, seed): (&mut RanPark, &mut u64),
 ) {
     let (t, m, n, s) = match *state {
         [t, m, n] => (t, m, n, None),
@@ -554,6 +556,7 @@ pub fn restore_list(
     }
     if let Some(s) = s.filter(|&s| s >= 1.0 && s <= i32::MAX as f64) {
         rng.reset(s as i32);
+        *seed = s as u64;
     }
 }
 
